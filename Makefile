@@ -1,0 +1,72 @@
+# entropy_explorer — the user's commands. See README.md.
+#   make run    install what is missing, build, run the full system on the default world
+#   make test   install what is missing, build, run every unit test and rostest
+#   make bench  build and run the Google Benchmark programs (JSON in bench-results/)
+SHELL := /bin/bash
+ROOT := $(CURDIR)
+WS := $(ROOT)/build/ws
+# Debian's ROS lives in /usr; a pyenv/conda python3 earlier in PATH breaks catkin's CMake.
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+# Keep every ROS process on the loopback interface unless the user says otherwise.
+export ROS_HOSTNAME ?= localhost
+export ROS_MASTER_URI ?= http://localhost:11311
+export ROS_IP :=
+export PYTHONDONTWRITEBYTECODE := 1
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+JOBS ?= 2
+
+DEBS := build-essential cmake ros-core-dev catkin libnodeletlib-dev libnodelet-dev \
+  libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev librosbag-dev python3-rosbag \
+  librostest-dev python3-rostest rosbash ros-nav-msgs ros-sensor-msgs ros-visualization-msgs \
+  ros-geometry-msgs ros-std-srvs ros-message-generation ros-message-runtime rviz xvfb \
+  liboctomap-dev libopencv-dev libeigen3-dev libyaml-cpp-dev libbenchmark-dev libgtest-dev \
+  python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-msgs python3-std-msgs \
+  python3-visualization-msgs python3-numpy python3-matplotlib python3-yaml imagemagick ffmpeg \
+  x11-utils
+
+CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+  -DCATKIN_ENABLE_TESTING=ON
+
+.PHONY: deps workspace build test run bench teleop evaluate clean
+
+deps:
+	@missing=""; for p in $(DEBS); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "Installing missing Debian packages:$$missing"; \
+	  $(SUDO) apt-get update && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends $$missing; \
+	fi
+
+workspace:
+	@mkdir -p $(WS)/src && ln -sfn $(ROOT) $(WS)/src/entropy_explorer
+
+build: deps workspace
+	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=OFF -j$(JOBS)
+
+test: build
+	@rm -rf $(WS)/build/test_results
+	@cd $(WS) && source devel/setup.bash && \
+	  catkin_make $(CATKIN_ARGS) -j$(JOBS) tests > $(WS)/build_tests.log 2>&1 || { tail -n 60 $(WS)/build_tests.log; echo "0 passed, 1 failed"; exit 1; }
+	@cd $(WS) && source devel/setup.bash && catkin_make $(CATKIN_ARGS) -j1 run_tests; \
+	  catkin_test_results build/test_results; \
+	  /usr/bin/python3 $(ROOT)/scripts/test_summary.py build/test_results
+
+run: build
+	@source $(WS)/devel/setup.bash && $(ROOT)/scripts/run.sh $(ARGS)
+
+teleop: build
+	@source $(WS)/devel/setup.bash && roslaunch entropy_explorer teleop.launch $(ARGS)
+
+bench: deps workspace
+	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=ON -j$(JOBS)
+	@mkdir -p $(ROOT)/bench-results; status=0; \
+	for b in $(WS)/devel/lib/entropy_explorer/*_bench; do \
+	  name=$$(basename $$b); echo "== $$name"; \
+	  $$b --benchmark_out=$(ROOT)/bench-results/$$name.json --benchmark_out_format=json || status=1; \
+	done; \
+	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=OFF > /dev/null; exit $$status
+
+clean:
+	rm -rf build bench-results
