@@ -1,0 +1,59 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "entropy_explorer/core/common/types.h"
+
+namespace entropy_explorer::control {
+
+struct PdControllerConfig {
+  double kp = 1.0;                   ///< proportional gain, 1/s
+  double kd = 0.1;                   ///< derivative gain, dimensionless (m/s per m/s)
+  double max_speed_mps = 1.0;        ///< |u| is clamped to this, m/s
+  double waypoint_tolerance_m = 0.2; ///< advance to the next waypoint when |e| < this, m
+
+  ValidationErrors Validate() const;
+};
+
+/// PD waypoint follower for a holonomic point robot (SPEC section 6 "PD controller"):
+/// target = current waypoint, e = target - p, advance when |e| < tolerance,
+/// u = kp e + kd de/dt, |u| clamped to max_speed_mps, zero once the last waypoint is reached.
+///
+/// de/dt is a backward difference of e over dt. It is taken as zero on the first Compute() for a
+/// target (after SetPath() or an advance): the error jumps when the target changes, and
+/// differentiating that jump would kick the command.
+///
+/// For the plant p' = u sampled at dt, the unsaturated error obeys
+/// e[k+1] = (1 - kp dt - kd) e[k] + kd e[k-1], so with kp dt + kd <= 1 the response to a step
+/// never overshoots the target; saturation only shortens steps and keeps that property.
+///
+/// Not thread-safe.
+class PdController {
+ public:
+  /// Throws std::invalid_argument listing every problem when `config` is invalid.
+  explicit PdController(const PdControllerConfig& config);
+
+  /// Replaces the path (map frame, metres) and starts at its first waypoint. An empty path
+  /// means Done() at once. Non-finite waypoints are a broken contract (std::invalid_argument).
+  void SetPath(const std::vector<Vec2>& waypoints);
+
+  /// Velocity command, m/s, map frame, for the estimated `position` after `dt_s` seconds since
+  /// the previous call. Returns zero when Done() or when `position` is not finite; a dt_s that is
+  /// not finite or not positive drops the derivative term for this call.
+  Vec2 Compute(const Vec2& position, double dt_s);
+
+  bool Done() const { return index_ >= waypoints_.size(); }
+  /// Index of the waypoint being driven to; equals the path size when Done().
+  std::size_t waypoint_index() const { return index_; }
+  const PdControllerConfig& config() const { return config_; }
+
+ private:
+  PdControllerConfig config_;
+  std::vector<Vec2> waypoints_;
+  std::size_t index_ = 0;
+  Vec2 previous_error_ = Vec2::Zero();
+  bool has_previous_error_ = false;
+};
+
+}  // namespace entropy_explorer::control

@@ -1,0 +1,71 @@
+#include "entropy_explorer/core/control/pd_controller.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace entropy_explorer::control {
+
+namespace {
+
+std::string Describe(const char* field, double value, const char* requirement) {
+  std::ostringstream out;
+  out << "PdControllerConfig." << field << " = " << value << " must be " << requirement;
+  return out.str();
+}
+
+}  // namespace
+
+ValidationErrors PdControllerConfig::Validate() const {
+  ValidationErrors errors;
+  if (!std::isfinite(kp) || kp <= 0.0) errors.push_back(Describe("kp", kp, "finite and > 0"));
+  if (!std::isfinite(kd) || kd < 0.0) errors.push_back(Describe("kd", kd, "finite and >= 0"));
+  if (!std::isfinite(max_speed_mps) || max_speed_mps <= 0.0) {
+    errors.push_back(Describe("max_speed_mps", max_speed_mps, "finite and > 0"));
+  }
+  if (!std::isfinite(waypoint_tolerance_m) || waypoint_tolerance_m <= 0.0) {
+    errors.push_back(Describe("waypoint_tolerance_m", waypoint_tolerance_m, "finite and > 0"));
+  }
+  return errors;
+}
+
+PdController::PdController(const PdControllerConfig& config) : config_(config) {
+  const ValidationErrors errors = config_.Validate();
+  if (!errors.empty()) {
+    std::string message = "invalid PdControllerConfig:";
+    for (const std::string& e : errors) message += "\n  " + e;
+    throw std::invalid_argument(message);
+  }
+}
+
+void PdController::SetPath(const std::vector<Vec2>& waypoints) {
+  for (const Vec2& w : waypoints) {
+    if (!w.allFinite()) throw std::invalid_argument("PdController::SetPath: non-finite waypoint");
+  }
+  waypoints_ = waypoints;
+  index_ = 0;
+  has_previous_error_ = false;
+}
+
+Vec2 PdController::Compute(const Vec2& position, double dt_s) {
+  if (Done() || !position.allFinite()) return Vec2::Zero();
+  Vec2 error = waypoints_[index_] - position;
+  while (error.norm() < config_.waypoint_tolerance_m) {
+    ++index_;
+    has_previous_error_ = false;
+    if (Done()) return Vec2::Zero();
+    error = waypoints_[index_] - position;
+  }
+  Vec2 u = config_.kp * error;
+  if (has_previous_error_ && std::isfinite(dt_s) && dt_s > 0.0) {
+    u += config_.kd * (error - previous_error_) / dt_s;
+  }
+  previous_error_ = error;
+  has_previous_error_ = true;
+  const double speed = u.norm();
+  if (speed > config_.max_speed_mps) u *= config_.max_speed_mps / speed;
+  return u;
+}
+
+}  // namespace entropy_explorer::control

@@ -1,0 +1,146 @@
+#include "entropy_explorer/core/control/pd_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace entropy_explorer::control {
+namespace {
+
+// Integrates the plant p' = u with forward Euler until Done() or `max_steps`.
+struct SimRun {
+  Vec2 final_position;
+  int steps = 0;
+  double min_error_x = std::numeric_limits<double>::infinity();
+  double max_speed = 0.0;
+};
+
+SimRun Simulate(PdController* controller, Vec2 p, double dt, int max_steps, double target_x) {
+  SimRun run;
+  for (; run.steps < max_steps && !controller->Done(); ++run.steps) {
+    const Vec2 u = controller->Compute(p, dt);
+    run.max_speed = std::max(run.max_speed, u.norm());
+    p += u * dt;
+    run.min_error_x = std::min(run.min_error_x, target_x - p.x());
+  }
+  run.final_position = p;
+  return run;
+}
+
+TEST(PdControllerTest, DefaultConfigIsValid) { EXPECT_TRUE(PdControllerConfig().Validate().empty()); }
+
+TEST(PdControllerTest, BadConfigListsEveryField) {
+  PdControllerConfig config;
+  config.kp = 0.0;
+  config.kd = -1.0;
+  config.max_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  config.waypoint_tolerance_m = -0.2;
+  const ValidationErrors errors = config.Validate();
+  ASSERT_EQ(errors.size(), 4u);
+  EXPECT_NE(errors[0].find("kp"), std::string::npos);
+  EXPECT_NE(errors[1].find("kd"), std::string::npos);
+  EXPECT_NE(errors[2].find("max_speed_mps"), std::string::npos);
+  EXPECT_NE(errors[3].find("waypoint_tolerance_m = -0.2"), std::string::npos);
+  try {
+    PdController controller(config);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("waypoint_tolerance_m"), std::string::npos);
+  }
+}
+
+TEST(PdControllerTest, StepResponseConvergesWithoutOvershoot) {
+  // Unsaturated error recurrence: e[k+1] = (1 - kp dt - kd) e[k] + kd e[k-1] (header). With
+  // kp dt + kd = 0.15 <= 1 both coefficients are >= 0, so e stays >= 0: the derived overshoot
+  // bound is zero (only rounding, 1e-12 m). Saturation only shortens steps along e.
+  PdControllerConfig config;
+  config.waypoint_tolerance_m = 1e-3;
+  PdController controller(config);
+  controller.SetPath({Vec2(5.0, 0.0)});
+  const double dt = 0.05;
+  // Saturated for ~4 m at 1 m/s (80 steps), then |e| shrinks by the dominant root
+  // 0.955 per step (root of l^2 - 0.85 l - 0.1): ln(1.1 / 1e-3) / -ln(0.955) ~ 150 steps.
+  const SimRun run = Simulate(&controller, Vec2::Zero(), dt, 400, 5.0);
+  EXPECT_TRUE(controller.Done());
+  EXPECT_LT(run.steps, 400);
+  EXPECT_GE(run.min_error_x, -1e-12);
+  EXPECT_LT((run.final_position - Vec2(5.0, 0.0)).norm(), 1e-3);
+  EXPECT_NEAR(run.final_position.y(), 0.0, 1e-12);
+}
+
+TEST(PdControllerTest, FirstCommandIsProportionalThenDerivativeActs) {
+  PdControllerConfig config;
+  config.kp = 2.0;
+  config.kd = 0.5;
+  config.max_speed_mps = 100.0;
+  PdController controller(config);
+  controller.SetPath({Vec2(1.0, 0.0)});
+  const Vec2 u0 = controller.Compute(Vec2::Zero(), 0.1);
+  EXPECT_NEAR(u0.x(), 2.0, 1e-12);  // kp * 1, no derivative on the first call
+  // e goes 1.0 -> 0.5 in 0.1 s: de/dt = -5, u = 2 * 0.5 + 0.5 * -5 = -1.5.
+  const Vec2 u1 = controller.Compute(Vec2(0.5, 0.0), 0.1);
+  EXPECT_NEAR(u1.x(), -1.5, 1e-12);
+  EXPECT_NEAR(u1.y(), 0.0, 1e-12);
+}
+
+TEST(PdControllerTest, SaturatesAtMaxSpeedKeepingDirection) {
+  PdControllerConfig config;
+  config.max_speed_mps = 0.7;
+  PdController controller(config);
+  controller.SetPath({Vec2(30.0, 40.0)});
+  const Vec2 u = controller.Compute(Vec2::Zero(), 0.1);
+  EXPECT_NEAR(u.norm(), 0.7, 1e-12);
+  EXPECT_NEAR(u.x(), 0.7 * 0.6, 1e-12);
+  EXPECT_NEAR(u.y(), 0.7 * 0.8, 1e-12);
+  const SimRun run = Simulate(&controller, Vec2::Zero(), 0.1, 1000, 30.0);
+  EXPECT_LE(run.max_speed, 0.7 + 1e-12);
+}
+
+TEST(PdControllerTest, AdvancesThroughWaypointsAndStopsAtTheEnd) {
+  PdController controller(PdControllerConfig{});
+  const std::vector<Vec2> path = {Vec2(0.0, 0.0), Vec2(2.0, 0.0), Vec2(2.0, 2.0), Vec2(0.0, 2.0)};
+  controller.SetPath(path);
+  EXPECT_EQ(controller.waypoint_index(), 0u);
+  Vec2 p(0.0, 0.0);
+  std::size_t last_index = 0;
+  for (int k = 0; k < 2000 && !controller.Done(); ++k) {
+    const Vec2 u = controller.Compute(p, 0.05);
+    EXPECT_GE(controller.waypoint_index(), last_index);  // never goes back
+    last_index = controller.waypoint_index();
+    p += u * 0.05;
+  }
+  ASSERT_TRUE(controller.Done());
+  EXPECT_EQ(controller.waypoint_index(), path.size());
+  EXPECT_LT((p - path.back()).norm(), 0.2);
+  EXPECT_EQ(controller.Compute(p, 0.05), Vec2::Zero());
+  EXPECT_EQ(controller.Compute(Vec2(10.0, 10.0), 0.05), Vec2::Zero());
+}
+
+TEST(PdControllerTest, StartingOnAWaypointSkipsItInTheSameCall) {
+  PdController controller(PdControllerConfig{});
+  controller.SetPath({Vec2(0.0, 0.0), Vec2(0.05, 0.0), Vec2(3.0, 0.0)});
+  const Vec2 u = controller.Compute(Vec2::Zero(), 0.1);
+  EXPECT_EQ(controller.waypoint_index(), 2u);
+  EXPECT_NEAR(u.x(), 1.0, 1e-12);  // kp * 3 clamped to 1
+}
+
+TEST(PdControllerTest, EmptyPathAndBadInputsGiveZero) {
+  PdController controller(PdControllerConfig{});
+  EXPECT_TRUE(controller.Done());
+  EXPECT_EQ(controller.Compute(Vec2::Zero(), 0.1), Vec2::Zero());
+  controller.SetPath({});
+  EXPECT_TRUE(controller.Done());
+  controller.SetPath({Vec2(1.0, 0.0)});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(controller.Compute(Vec2(nan, 0.0), 0.1), Vec2::Zero());
+  // A bad dt drops only the derivative term.
+  const Vec2 u = controller.Compute(Vec2(0.5, 0.0), nan);
+  EXPECT_NEAR(u.x(), 0.5, 1e-12);
+  EXPECT_THROW(controller.SetPath({Vec2(nan, 0.0)}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace entropy_explorer::control
