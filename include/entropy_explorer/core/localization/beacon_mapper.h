@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/localization/beacon.h"
+#include "entropy_explorer/core/localization/particle_filter.h"
+
+namespace entropy_explorer::localization {
+
+struct BeaconMapperConfig {
+  /// One of "kalman", "particle", "hybrid", "fastslam" (SPEC section 6, "Beacon mappers").
+  std::string type = "kalman";
+  /// r_b for kalman / particle / hybrid association, metres.
+  double association_radius_m = 1.0;
+  /// particle / hybrid: points kept per beacon (reservoir sampling bounds the memory).
+  int reservoir_size = 4096;
+  /// particle / hybrid: the best beacon takes a cluster when it has at least this share of votes.
+  double vote_fraction = 0.5;
+  /// hybrid: observations after which a beacon switches from its point cluster to Kalman fusion.
+  int hybrid_switch_count = 20;
+  /// fastslam: squared Mahalanobis gate for association (chi-square, 2 dof; 9.21 = 99 %).
+  double fastslam_gate_chi2 = 9.21;
+  /// Master seed; the reservoir draws from DeriveSeed(seed, "beacon_reservoir").
+  std::uint64_t seed = 0;
+
+  ValidationErrors Validate() const;
+};
+
+/// Builds the world-frame beacon map from relative observations and the particle cloud.
+/// Implementations are not thread-safe.
+class BeaconMapper {
+ public:
+  virtual ~BeaconMapper() = default;
+
+  /// Called once per step after the particle filter's correction of this step (the pose
+  /// estimate p̂ = pf.Mean(), C = pf.Covariance() and the particles come from `pf`).
+  /// `relative_observations` are beacon positions relative to the robot (metres, map-aligned),
+  /// `camera_cov` their noise covariance R_cam (m^2). Inputs must be finite.
+  virtual void Update(const std::vector<Vec2>& relative_observations, const ParticleFilter& pf,
+                      const Mat2& camera_cov) = 0;
+
+  /// The published map; also the map the particle filter weights against.
+  virtual BeaconSet Beacons() const = 0;
+};
+
+/// Makes the mapper named by config.type. Throws std::invalid_argument when the config does not
+/// validate. "fastslam" returns a FastSlam used as a mapper over an external particle filter;
+/// Slam runs FastSLAM as the full filter instead.
+std::unique_ptr<BeaconMapper> MakeBeaconMapper(const BeaconMapperConfig& config);
+
+}  // namespace entropy_explorer::localization

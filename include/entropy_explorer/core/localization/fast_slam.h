@@ -1,0 +1,83 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "entropy_explorer/core/localization/beacon_mapper.h"
+#include "entropy_explorer/core/localization/particle_filter.h"
+
+namespace entropy_explorer::localization {
+
+/// FastSLAM 1.0 (Montemerlo, Thrun, Koller, Wegbreit, AAAI 2002) for a position-only robot and
+/// point beacons observed relative to it (z = b - x + v, v ~ N(0, R_cam), so the measurement
+/// Jacobian with respect to the beacon is I). Every particle carries its own map of 2x2 EKFs.
+/// Per particle and observation: maximum-likelihood association among the landmarks whose
+/// innovation passes the chi-square gate nu^T S^-1 nu <= fastslam_gate_chi2, S = Sigma + R_cam;
+/// EKF update mu += K nu, Sigma = (I - K) Sigma, K = Sigma S^-1; the particle's weight is
+/// multiplied by N(nu; 0, S). When no landmark passes the gate a new one starts at (x + z, R_cam)
+/// and the weight is multiplied by p0 = N at the gate boundary for S = 2 R_cam (the likelihood
+/// the new landmark would give the same observation again at the edge of the gate).
+/// The published map is the map of the highest-weight particle.
+///
+/// Two ways to use it:
+/// - full filter ("FastSLAM mode", what Slam does): Initialize / Predict / Correct; it owns its
+///   particles (a ParticleFilter used for predict, weights and resampling only);
+/// - BeaconMapper over an external ParticleFilter: Update() follows that filter's resampling via
+///   ParticleFilter::Ancestors() and updates every particle's map, leaving the weights to it.
+/// Maps are shared between particles after resampling and copied only when written
+/// (copy-on-write of each particle's landmark vector). Not thread-safe.
+class FastSlam : public BeaconMapper {
+ public:
+  struct Landmark {
+    Vec2 mean = Vec2::Zero();
+    Mat2 covariance = Mat2::Identity();
+    int observation_count = 0;
+  };
+  using LandmarkMap = std::vector<Landmark>;
+
+  /// Throws std::invalid_argument when either config does not validate.
+  FastSlam(const ParticleFilterConfig& pf_config, const BeaconMapperConfig& config);
+  FastSlam(const FastSlam&) = delete;
+  FastSlam& operator=(const FastSlam&) = delete;
+
+  /// Particles from N(start, init_std_m^2 I), every map empty.
+  void Initialize(const Vec2& start);
+  void Predict(const Vec2& displacement_m);
+  /// Weights every particle by its maps' innovation likelihoods, updates the maps, resamples per
+  /// the particle filter config. Stats count the observations associated / new in the
+  /// highest-weight particle. Inputs must be finite.
+  CorrectionStats Correct(const std::vector<Vec2>& relative_observations, const Mat2& camera_cov);
+
+  void Update(const std::vector<Vec2>& relative_observations, const ParticleFilter& pf,
+              const Mat2& camera_cov) override;
+  BeaconSet Beacons() const override;
+
+  Vec2 Mean() const { return pf_.Mean(); }
+  Mat2 Covariance() const { return pf_.Covariance(); }
+  /// The particle positions and weights of the full filter.
+  const ParticleFilter& particles() const { return pf_; }
+  /// Particle i's map.
+  const LandmarkMap& MapOf(int i) const { return *maps_[i]; }
+
+  /// Updates one particle's map with all observations from pose `x`; returns the log-likelihood
+  /// added to its weight. Counts the associated and new observations when the pointers are set.
+  double UpdateMap(const Vec2& x, const std::vector<Vec2>& relative_observations,
+                   const Mat2& camera_cov, std::shared_ptr<LandmarkMap>* map, int* associated,
+                   int* created) const;
+
+ private:
+  void FollowResampling(const ParticleFilter& pf);
+
+  BeaconMapperConfig config_;
+  ParticleFilter pf_;
+  std::vector<std::shared_ptr<LandmarkMap>> maps_;
+  std::shared_ptr<LandmarkMap> best_map_;
+  // The filter whose resampling the maps follow: &pf_, or the external one of Update().
+  const ParticleFilter* followed_ = nullptr;
+  std::uint64_t followed_resample_count_ = 0;
+  std::vector<double> log_likelihoods_;
+  std::vector<std::shared_ptr<LandmarkMap>> maps_tmp_;
+};
+
+}  // namespace entropy_explorer::localization

@@ -1,0 +1,119 @@
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/localization/beacon.h"
+
+namespace entropy_explorer::localization {
+
+struct ParticleFilterConfig {
+  enum class Resample { kAdaptive, kAlways };
+
+  int num_particles = 1000;
+  /// Initial spread: particles ~ N(start, init_std_m^2 I).
+  double init_std_m = 0.05;
+  /// Per-step process noise sigma_p, metres (SPEC: sigma_u * dt).
+  double process_noise_std_m = 0.01;
+  /// r_b: an observed beacon is matched to the nearest mapped beacon within this distance.
+  double association_radius_m = 1.0;
+  /// kAdaptive resamples when N_eff < resample_threshold * N; kAlways every correction (report).
+  Resample resample = Resample::kAdaptive;
+  double resample_threshold = 0.5;
+  /// Master seed; the filter draws from DeriveSeed(seed, "particle_filter").
+  std::uint64_t seed = 0;
+
+  ValidationErrors Validate() const;
+};
+
+/// What one correction did.
+struct CorrectionStats {
+  /// Observations associated by at least one particle (these weighted the particles).
+  int associated_observations = 0;
+  /// Observations no particle could associate: new beacons, not weighted.
+  int new_beacon_observations = 0;
+  /// 1 when every weight came out -inf / non-finite and the correction was skipped.
+  int degenerate_corrections = 0;
+  /// 1 when the particles were resampled.
+  int resampled = 0;
+  /// Effective sample size 1 / sum w_i^2 after the correction (before resampling).
+  double n_eff = 0.0;
+};
+
+/// Log of sum(exp(v)), stable for large |v|. -inf entries contribute nothing; an empty or all -inf
+/// input gives -inf; a NaN or +inf entry gives NaN or +inf (callers treat it as degenerate).
+double LogSumExp(const std::vector<double>& v);
+
+/// Low-variance (systematic) resampling: N = weights.size() pointers at (k + u0) / N, k = 0..N-1,
+/// on the cumulative sum of the normalised weights; returns the selected index for each pointer
+/// (ascending). `u0` is in [0, 1). Particle i is selected floor(N w_i) or ceil(N w_i) times.
+/// Weights must be finite, >= 0, and not all zero (they are normalised here).
+std::vector<int> SystematicResample(const std::vector<double>& weights, double u0);
+
+/// Particle filter over the 2D robot position (SPEC section 6, "Particle filter"), particles
+/// stored as structure-of-arrays. Map frame, metres. Not thread-safe.
+class ParticleFilter {
+ public:
+  /// Throws std::invalid_argument when `config` does not validate.
+  explicit ParticleFilter(const ParticleFilterConfig& config);
+
+  /// Draws the particles from N(start, init_std_m^2 I) with uniform weights.
+  void Initialize(const Vec2& start);
+
+  /// p_i += displacement_m + N(0, sigma_p^2 I); displacement_m is u * dt (e.g. an odometry
+  /// increment), metres.
+  void Predict(const Vec2& displacement_m);
+
+  /// Weights the particles against the mapped beacons and resamples per the config.
+  /// For each observation z (beacon relative to the robot, metres): q_i = p_i + z is matched to
+  /// the nearest beacon b within r_b and log w_i += -0.5 d^T S^-1 d, d = q_i - b,
+  /// S = P_b + camera_cov. An observation no particle can associate does not weight (a new
+  /// beacon); a particle that cannot associate an observation some other particle does gets
+  /// log-weight -inf. If no weight stays finite the correction is skipped (particles and weights
+  /// unchanged). Inputs must be finite (Slam checks them).
+  CorrectionStats Correct(const std::vector<Vec2>& relative_observations,
+                          const BeaconSet& mapped_beacons, const Mat2& camera_cov);
+
+  /// Adds log_likelihoods[i] to particle i's log-weight, normalises, and resamples per the config.
+  /// The shared back end of Correct() and of FastSlam. Size must equal NumParticles().
+  CorrectionStats Reweight(const std::vector<double>& log_likelihoods);
+
+  /// Weighted mean and covariance (sum w_i (p_i - mean)(p_i - mean)^T) of the particles.
+  Vec2 Mean() const;
+  Mat2 Covariance() const;
+
+  int NumParticles() const { return static_cast<int>(x_.size()); }
+  const std::vector<double>& x() const { return x_; }
+  const std::vector<double>& y() const { return y_; }
+  /// Normalised log-weights (log-sum-exp = 0).
+  const std::vector<double>& log_weights() const { return log_w_; }
+  std::vector<double> Weights() const;
+  Vec2 Particle(int i) const { return Vec2(x_[i], y_[i]); }
+  /// For every current particle, the index of the particle it was copied from by the last
+  /// resampling (identity after Initialize). `resample_count()` tells when that changed.
+  const std::vector<int>& Ancestors() const { return ancestors_; }
+  std::uint64_t resample_count() const { return resample_count_; }
+  const ParticleFilterConfig& config() const { return config_; }
+
+ private:
+  void Resample();
+
+  ParticleFilterConfig config_;
+  std::mt19937_64 rng_;
+  NormalSampler normal_;
+  std::vector<double> x_;
+  std::vector<double> y_;
+  std::vector<double> log_w_;
+  std::vector<int> ancestors_;
+  std::uint64_t resample_count_ = 0;
+  // Scratch buffers reused across calls.
+  std::vector<double> obs_ll_;
+  std::vector<double> weights_;
+  std::vector<double> x_tmp_;
+  std::vector<double> y_tmp_;
+};
+
+}  // namespace entropy_explorer::localization

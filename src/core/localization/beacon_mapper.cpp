@@ -1,0 +1,47 @@
+#include "entropy_explorer/core/localization/beacon_mapper.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "entropy_explorer/core/localization/fast_slam.h"
+#include "entropy_explorer/core/localization/hybrid_beacon_mapper.h"
+#include "entropy_explorer/core/localization/kalman_beacon_mapper.h"
+#include "entropy_explorer/core/localization/particle_beacon_mapper.h"
+
+namespace entropy_explorer::localization {
+
+ValidationErrors BeaconMapperConfig::Validate() const {
+  ValidationErrors errors;
+  auto bad = [&errors](const std::string& field, const auto& value, const std::string& rule) {
+    std::ostringstream out;
+    out << "beacon_mapper." << field << " = " << value << ": " << rule;
+    errors.push_back(out.str());
+  };
+  if (type != "kalman" && type != "particle" && type != "hybrid" && type != "fastslam")
+    bad("type", "\"" + type + "\"", "must be one of kalman, particle, hybrid, fastslam");
+  if (!(std::isfinite(association_radius_m) && association_radius_m > 0.0))
+    bad("association_radius_m", association_radius_m, "must be finite and > 0");
+  if (reservoir_size < 1) bad("reservoir_size", reservoir_size, "must be >= 1");
+  if (!(vote_fraction > 0.0 && vote_fraction <= 1.0))
+    bad("vote_fraction", vote_fraction, "must be in (0, 1]");
+  if (hybrid_switch_count < 1) bad("hybrid_switch_count", hybrid_switch_count, "must be >= 1");
+  if (!(std::isfinite(fastslam_gate_chi2) && fastslam_gate_chi2 > 0.0))
+    bad("fastslam_gate_chi2", fastslam_gate_chi2, "must be finite and > 0");
+  return errors;
+}
+
+std::unique_ptr<BeaconMapper> MakeBeaconMapper(const BeaconMapperConfig& config) {
+  const ValidationErrors errors = config.Validate();
+  if (!errors.empty()) {
+    std::string joined;
+    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
+    throw std::invalid_argument("invalid BeaconMapperConfig: " + joined);
+  }
+  if (config.type == "kalman") return std::make_unique<KalmanBeaconMapper>(config);
+  if (config.type == "particle") return std::make_unique<ParticleBeaconMapper>(config);
+  if (config.type == "hybrid") return std::make_unique<HybridBeaconMapper>(config);
+  return std::make_unique<FastSlam>(ParticleFilterConfig{}, config);
+}
+
+}  // namespace entropy_explorer::localization
