@@ -1,5 +1,6 @@
 #include "entropy_explorer/core/localization/beacon.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 

@@ -1,5 +1,6 @@
 #include "entropy_explorer/core/localization/fast_slam.h"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <stdexcept>

@@ -1,5 +1,6 @@
 #include "entropy_explorer/core/localization/kalman_beacon_mapper.h"
 
+#include <Eigen/LU>
 #include <stdexcept>
 
 namespace entropy_explorer::localization {

@@ -1,5 +1,6 @@
 #include "entropy_explorer/core/localization/particle_filter.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
