@@ -1,0 +1,95 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/planning/plan_result.h"
+#include "entropy_explorer/core/planning/planning_grid.h"
+
+namespace entropy_explorer::planning {
+
+struct AStarConfig {
+  long max_expansions = 5000000;  ///< give up with kIterationLimit after this many expansions
+  bool smooth = true;             ///< shortcut the path by line of sight (path_smoothing.h)
+
+  ValidationErrors Validate() const;
+};
+
+/// A* on a PlanningGrid (SPEC section 6 "A*"): 8-connected, step cost resolution and
+/// sqrt(2) * resolution plus the extra cost of the cell entered, no corner cutting (a diagonal
+/// move needs both orthogonal neighbours free), octile heuristic (admissible and consistent
+/// because extra costs are >= 0). Ties in f are broken towards larger g, then smaller cell
+/// index, so results are deterministic.
+///
+/// Speed: the planner keeps its per-cell arrays between queries (only the cells a query touched
+/// are reset, so nothing is cleared or allocated per query), plans on a copy
+/// of the grid with a blocked 1-cell border (no bounds checks in the inner loop), and uses a
+/// 4-ary heap of 16-byte integer keys with lazy deletion (an improved node is pushed again and
+/// its stale entry skipped when popped; with a consistent heuristic that is rare, and it saves
+/// the position bookkeeping of decrease-key). The copy is refreshed only when the grid's
+/// contents change. Not thread-safe.
+class AStarPlanner {
+ public:
+  /// Throws std::invalid_argument listing every problem when `config` is invalid.
+  explicit AStarPlanner(const AStarConfig& config = AStarConfig());
+
+  /// Plans from cell `start` to cell `goal`. Failures are statuses (plan_result.h). A malformed
+  /// grid (PlanningGrid::Validate() not empty) is a broken contract: std::invalid_argument.
+  PlanResult Plan(const PlanningGrid& grid, const Cell& start, const Cell& goal);
+  /// Same, for points in the map frame (metres); the path runs through cell centres.
+  PlanResult PlanWorld(const PlanningGrid& grid, const Vec2& start, const Vec2& goal);
+
+  const AStarConfig& config() const { return config_; }
+
+ private:
+  // Heap key, compared as one unsigned 128-bit number: high 64 bits = the bits of f (a
+  // non-negative double, so its bit pattern orders like its value), then the complemented bits
+  // of g as a float (ties in f go to larger g; the float only breaks ties, it never enters the
+  // cost), then the node index.
+  __extension__ typedef unsigned __int128 HeapKey;
+
+  void PrepareGrid(const PlanningGrid& grid);
+  void HeapPush(HeapKey key);
+  HeapKey HeapPop();
+
+  AStarConfig config_;
+
+  // Cached grid (unpadded, to detect changes) and its padded form.
+  GridInfo cached_info_;
+  std::vector<std::uint8_t> cached_blocked_;
+  std::vector<float> cached_extra_;
+  bool has_grid_ = false;
+  int padded_width_ = 0;
+  std::vector<std::uint8_t> passable_;
+  std::vector<float> extra_;  ///< padded extra cost, empty when the grid has none
+
+  // Per-node search state in one 8-byte word per padded cell, so that a neighbour costs one
+  // memory access: +inf = not reached, g >= 0 = open with cost g, sign bit set = closed with
+  // cost -g. Only the cells a query touched are reset after it (touched_), so no query clears
+  // the whole grid.
+  std::vector<double> g_;
+  std::vector<std::uint32_t> touched_;
+  std::vector<std::uint8_t> parent_direction_;  ///< move (0..7) that reached the node
+  std::vector<HeapKey> heap_;
+};
+
+/// Plain textbook A* with the same costs, rules and heuristic: std::priority_queue with lazy
+/// deletion, std::vector<double> g allocated per query, bounds checks per neighbour. It is the
+/// baseline of bench/astar_bench.cpp and the oracle of the tests; it never smooths
+/// (path_m = the cell centres). Not thread-safe.
+class AStarReference {
+ public:
+  explicit AStarReference(long max_expansions = AStarConfig().max_expansions)
+      : max_expansions_(max_expansions) {}
+  PlanResult Plan(const PlanningGrid& grid, const Cell& start, const Cell& goal) const;
+
+ private:
+  long max_expansions_;
+};
+
+/// Checks start and goal against the grid: kOk or the matching failure status
+/// (outside before blocked, start before goal).
+PlanStatus CheckEndpoints(const PlanningGrid& grid, const Cell& start, const Cell& goal);
+
+}  // namespace entropy_explorer::planning

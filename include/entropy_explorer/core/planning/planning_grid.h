@@ -1,0 +1,48 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "entropy_explorer/core/common/grid_info.h"
+#include "entropy_explorer/core/common/types.h"
+
+namespace entropy_explorer::planning {
+
+/// The grid a planner plans on. Cells are row-major as in GridInfo; cells outside the grid are
+/// blocked.
+struct PlanningGrid {
+  GridInfo info;
+  /// 1 = the robot's centre may not be in this cell (obstacle grown by the robot's size).
+  std::vector<std::uint8_t> blocked;
+  /// Optional additive cost, metres, charged when a path enters the cell (e.g. an unknown-cell
+  /// penalty); >= 0. Empty = none.
+  std::vector<float> extra_cost;
+
+  bool IsBlocked(const Cell& c) const { return !info.Contains(c) || blocked[info.Index(c)] != 0; }
+  /// Empty when the vectors match info (blocked has NumCells() entries, extra_cost none or
+  /// NumCells() finite values >= 0, resolution > 0); otherwise every problem found.
+  ValidationErrors Validate() const;
+};
+
+struct InflationConfig {
+  double robot_radius_m = 0.1;
+  double margin_m = 0.2;           ///< clearance kept beyond the robot radius
+  double occupied_threshold = 0.5; ///< a cell is an obstacle when P(occupied) > this
+  double unknown_penalty = 0.0;    ///< extra cost, metres, per unknown cell entered; 0 = none
+
+  ValidationErrors Validate() const;
+};
+
+/// Builds the planning grid from an occupancy probability grid (SPEC section 6 "A*"):
+/// a cell is an obstacle when P > occupied_threshold; every cell whose centre lies within
+/// robot_radius_m + margin_m of an obstacle cell's centre is blocked (exact Euclidean disc, by a
+/// distance transform). Unknown cells (known == 0) are free, as in the report; with
+/// unknown_penalty > 0 they carry that extra cost. NaN probabilities count as unknown.
+/// `known` may be empty, meaning every cell is known.
+/// Throws std::invalid_argument when the config is invalid or the vector sizes do not match
+/// `info`.
+PlanningGrid BuildPlanningGrid(const GridInfo& info, const std::vector<float>& probability,
+                               const std::vector<std::uint8_t>& known,
+                               const InflationConfig& config);
+
+}  // namespace entropy_explorer::planning

@@ -1,0 +1,366 @@
+#include "entropy_explorer/core/planning/astar_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "entropy_explorer/core/planning/path_smoothing.h"
+
+namespace entropy_explorer::planning {
+
+namespace {
+
+constexpr double kSqrt2 = 1.41421356237309504880;
+constexpr double kOctileDiagonalExtra = kSqrt2 - 1.0;
+
+void ThrowIfInvalid(const PlanningGrid& grid) {
+  const ValidationErrors errors = grid.Validate();
+  if (errors.empty()) return;
+  std::string message = "A*: invalid PlanningGrid:";
+  for (const std::string& e : errors) message += "\n  " + e;
+  throw std::invalid_argument(message);
+}
+
+double Octile(int dx, int dy, double resolution) {
+  const int ax = std::abs(dx);
+  const int ay = std::abs(dy);
+  return resolution * (std::max(ax, ay) + kOctileDiagonalExtra * std::min(ax, ay));
+}
+
+// Length through the cell centres of an 8-connected cell path.
+double CellPathLength(const std::vector<Cell>& cells, double resolution) {
+  long straight = 0;
+  long diagonal = 0;
+  for (std::size_t i = 1; i < cells.size(); ++i) {
+    const Cell d = (cells[i] - cells[i - 1]).abs();
+    if (d.x() == 1 && d.y() == 1) {
+      ++diagonal;
+    } else {
+      ++straight;
+    }
+  }
+  return resolution * (static_cast<double>(straight) + kSqrt2 * static_cast<double>(diagonal));
+}
+
+// Fills path_m, length_m and raw_length_m of a successful result from its cells.
+void FinishPath(const PlanningGrid& grid, bool smooth, PlanResult* result) {
+  result->status = PlanStatus::kOk;
+  result->raw_length_m = CellPathLength(result->cells, grid.info.resolution_m);
+  result->path_m.clear();
+  if (smooth) {
+    for (int i : ShortcutIndices(grid, result->cells)) {
+      result->path_m.push_back(grid.info.CellCenter(result->cells[i]));
+    }
+  } else {
+    for (const Cell& c : result->cells) result->path_m.push_back(grid.info.CellCenter(c));
+  }
+  result->length_m = PolylineLength(result->path_m);
+}
+
+}  // namespace
+
+ValidationErrors AStarConfig::Validate() const {
+  ValidationErrors errors;
+  if (max_expansions <= 0) {
+    errors.push_back("AStarConfig.max_expansions = " + std::to_string(max_expansions) +
+                     " must be > 0");
+  }
+  return errors;
+}
+
+PlanStatus CheckEndpoints(const PlanningGrid& grid, const Cell& start, const Cell& goal) {
+  if (!grid.info.Contains(start)) return PlanStatus::kStartOutside;
+  if (!grid.info.Contains(goal)) return PlanStatus::kGoalOutside;
+  if (grid.IsBlocked(start)) return PlanStatus::kStartBlocked;
+  if (grid.IsBlocked(goal)) return PlanStatus::kGoalBlocked;
+  return PlanStatus::kOk;
+}
+
+AStarPlanner::AStarPlanner(const AStarConfig& config) : config_(config) {
+  const ValidationErrors errors = config_.Validate();
+  if (!errors.empty()) {
+    std::string message = "invalid AStarConfig:";
+    for (const std::string& e : errors) message += "\n  " + e;
+    throw std::invalid_argument(message);
+  }
+}
+
+void AStarPlanner::PrepareGrid(const PlanningGrid& grid) {
+  if (has_grid_ && grid.info == cached_info_ && grid.blocked == cached_blocked_ &&
+      grid.extra_cost == cached_extra_) {
+    return;
+  }
+  ThrowIfInvalid(grid);
+  cached_info_ = grid.info;
+  cached_blocked_ = grid.blocked;
+  cached_extra_ = grid.extra_cost;
+  has_grid_ = true;
+
+  const int w = grid.info.width;
+  const int h = grid.info.height;
+  padded_width_ = w + 2;
+  const std::size_t padded_cells = static_cast<std::size_t>(w + 2) * (h + 2);
+  if (padded_cells >= std::numeric_limits<std::uint32_t>::max()) {
+    throw std::invalid_argument("A*: grid too large for 32-bit node indices");
+  }
+  passable_.assign(padded_cells, 0);
+  extra_.clear();
+  if (!grid.extra_cost.empty()) extra_.assign(padded_cells, 0.0f);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t from = static_cast<std::size_t>(y) * w + x;
+      const std::size_t to = static_cast<std::size_t>(y + 1) * padded_width_ + x + 1;
+      passable_[to] = grid.blocked[from] == 0 ? 1 : 0;
+      if (!extra_.empty()) extra_[to] = grid.extra_cost[from];
+    }
+  }
+  if (g_.size() != padded_cells) {
+    g_.assign(padded_cells, std::numeric_limits<double>::infinity());
+    parent_direction_.assign(padded_cells, 0);
+  }
+}
+
+void AStarPlanner::HeapPush(HeapKey key) {
+  std::size_t position = heap_.size();
+  heap_.push_back(key);
+  HeapKey* heap = heap_.data();
+  while (position > 0) {
+    const std::size_t parent = (position - 1) / 4;
+    if (heap[parent] <= key) break;
+    heap[position] = heap[parent];
+    position = parent;
+  }
+  heap[position] = key;
+}
+
+AStarPlanner::HeapKey AStarPlanner::HeapPop() {
+  HeapKey* heap = heap_.data();
+  const HeapKey top = heap[0];
+  const HeapKey last = heap_.back();
+  heap_.pop_back();
+  const std::size_t size = heap_.size();
+  if (size == 0) return top;
+  std::size_t position = 0;
+  while (true) {
+    const std::size_t first = 4 * position + 1;
+    if (first >= size) break;
+    std::size_t best = first;
+    if (first + 3 < size) {
+      const std::size_t a = heap[first + 1] < heap[first] ? first + 1 : first;
+      const std::size_t b = heap[first + 3] < heap[first + 2] ? first + 3 : first + 2;
+      best = heap[b] < heap[a] ? b : a;
+    } else {
+      for (std::size_t c = first + 1; c < size; ++c) {
+        if (heap[c] < heap[best]) best = c;
+      }
+    }
+    if (heap[best] >= last) break;
+    heap[position] = heap[best];
+    position = best;
+  }
+  heap[position] = last;
+  return top;
+}
+
+namespace {
+
+std::uint64_t DoubleBits(double value) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &value, sizeof(bits));
+  return bits;
+}
+
+std::uint32_t FloatBits(float value) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &value, sizeof(bits));
+  return bits;
+}
+
+}  // namespace
+
+PlanResult AStarPlanner::Plan(const PlanningGrid& grid, const Cell& start, const Cell& goal) {
+  PrepareGrid(grid);
+  PlanResult result;
+  result.status = CheckEndpoints(grid, start, goal);
+  if (result.status != PlanStatus::kOk) return result;
+
+  const int pw = padded_width_;
+  const double resolution = grid.info.resolution_m;
+  const double diagonal = resolution * kSqrt2;
+  const std::uint32_t start_node =
+      static_cast<std::uint32_t>((start.y() + 1) * pw + start.x() + 1);
+  const std::uint32_t goal_node = static_cast<std::uint32_t>((goal.y() + 1) * pw + goal.x() + 1);
+  const int goal_x = goal.x() + 1;
+  const int goal_y = goal.y() + 1;
+  const bool has_extra = !extra_.empty();
+  const std::uint8_t* passable = passable_.data();
+  const float* extra = extra_.data();
+  double* g_of = g_.data();
+  const double unreached = std::numeric_limits<double>::infinity();
+  const auto make_key = [](double f, double g, std::uint32_t node) {
+    const std::uint64_t low =
+        (static_cast<std::uint64_t>(~FloatBits(static_cast<float>(g))) << 32) | node;
+    return (static_cast<HeapKey>(DoubleBits(f)) << 64) | low;
+  };
+
+  heap_.clear();
+  touched_.clear();
+  g_of[start_node] = 0.0;
+  touched_.push_back(start_node);
+  HeapPush(make_key(Octile(goal.x() - start.x(), goal.y() - start.y(), resolution), 0.0,
+                    start_node));
+
+  // Orthogonal moves E, W, N, S, then diagonals NE, NW, SE, SW; a diagonal needs both of its
+  // orthogonal neighbours passable (no corner cutting).
+  const int offsets[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};
+  const int step_x[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+  const int step_y[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+
+  bool found = false;
+  bool limit = false;
+  long expansions = 0;
+  while (!heap_.empty()) {
+    const std::uint32_t node = static_cast<std::uint32_t>(HeapPop());
+    const double g = g_of[node];
+    if (std::signbit(g)) continue;  // stale entry of a node improved after it was pushed
+    g_of[node] = -g;
+    ++expansions;
+    if (node == goal_node) {
+      found = true;
+      break;
+    }
+    if (expansions >= config_.max_expansions) {
+      limit = true;
+      break;
+    }
+    const int x = static_cast<int>(node % pw);
+    const int y = static_cast<int>(node / pw);
+    bool open[4];
+    for (int k = 0; k < 4; ++k) open[k] = passable[node + offsets[k]] != 0;
+    const bool diagonal_open[4] = {open[0] && open[2], open[1] && open[2], open[0] && open[3],
+                                   open[1] && open[3]};
+    for (int k = 0; k < 8; ++k) {
+      const std::uint32_t next = node + offsets[k];
+      if (k < 4 ? !open[k] : !(diagonal_open[k - 4] && passable[next])) continue;
+      double g_next = g + (k < 4 ? resolution : diagonal);
+      if (has_extra) g_next += extra[next];
+      const double g_old = g_of[next];
+      if (std::signbit(g_old) || g_next >= g_old) continue;  // closed, or no better
+      if (g_old == unreached) touched_.push_back(next);
+      g_of[next] = g_next;
+      parent_direction_[next] = static_cast<std::uint8_t>(k);
+      const double f =
+          g_next + Octile(goal_x - x - step_x[k], goal_y - y - step_y[k], resolution);
+      HeapPush(make_key(f, g_next, next));
+    }
+  }
+  result.expansions = expansions;
+  const double goal_cost = std::abs(g_of[goal_node]);
+  for (std::uint32_t node : touched_) g_of[node] = unreached;
+  if (!found) {
+    result.status = limit ? PlanStatus::kIterationLimit : PlanStatus::kNoPath;
+    return result;
+  }
+  for (std::uint32_t node = goal_node;; node -= offsets[parent_direction_[node]]) {
+    result.cells.push_back(Cell(static_cast<int>(node % pw) - 1, static_cast<int>(node / pw) - 1));
+    if (node == start_node) break;
+  }
+  std::reverse(result.cells.begin(), result.cells.end());
+  result.cost = goal_cost;
+  FinishPath(grid, config_.smooth, &result);
+  return result;
+}
+
+PlanResult AStarPlanner::PlanWorld(const PlanningGrid& grid, const Vec2& start, const Vec2& goal) {
+  PrepareGrid(grid);
+  PlanResult result;
+  if (!start.allFinite() || !grid.info.Contains(grid.info.WorldToCell(start))) {
+    result.status = PlanStatus::kStartOutside;
+    return result;
+  }
+  if (!goal.allFinite() || !grid.info.Contains(grid.info.WorldToCell(goal))) {
+    result.status = PlanStatus::kGoalOutside;
+    return result;
+  }
+  return Plan(grid, grid.info.WorldToCell(start), grid.info.WorldToCell(goal));
+}
+
+PlanResult AStarReference::Plan(const PlanningGrid& grid, const Cell& start,
+                                const Cell& goal) const {
+  ThrowIfInvalid(grid);
+  PlanResult result;
+  result.status = CheckEndpoints(grid, start, goal);
+  if (result.status != PlanStatus::kOk) return result;
+
+  const GridInfo& info = grid.info;
+  const double resolution = info.resolution_m;
+  const int n = info.NumCells();
+  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  std::vector<int> parent(n, -1);
+  std::vector<bool> closed(n, false);
+  using Entry = std::tuple<double, double, int>;  // f, -g, index: smallest first
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  const int start_index = info.Index(start);
+  const int goal_index = info.Index(goal);
+  g[start_index] = 0.0;
+  open.emplace(Octile(goal.x() - start.x(), goal.y() - start.y(), resolution), -0.0, start_index);
+  const int dx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+  const int dy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+  long expansions = 0;
+  bool found = false;
+  bool limit = false;
+  while (!open.empty()) {
+    const auto [f, negative_g, index] = open.top();
+    open.pop();
+    if (closed[index]) continue;
+    closed[index] = true;
+    ++expansions;
+    if (index == goal_index) {
+      found = true;
+      break;
+    }
+    if (expansions >= max_expansions_) {
+      limit = true;
+      break;
+    }
+    const Cell c = info.CellOfIndex(index);
+    for (int k = 0; k < 8; ++k) {
+      const Cell next(c.x() + dx[k], c.y() + dy[k]);
+      if (grid.IsBlocked(next)) continue;
+      if (k >= 4 && (grid.IsBlocked(Cell(c.x() + dx[k], c.y())) ||
+                     grid.IsBlocked(Cell(c.x(), c.y() + dy[k])))) {
+        continue;
+      }
+      const int next_index = info.Index(next);
+      if (closed[next_index]) continue;
+      double g_next = g[index] + (k < 4 ? resolution : resolution * kSqrt2);
+      if (!grid.extra_cost.empty()) g_next += grid.extra_cost[next_index];
+      if (g_next < g[next_index]) {
+        g[next_index] = g_next;
+        parent[next_index] = index;
+        open.emplace(g_next + Octile(goal.x() - next.x(), goal.y() - next.y(), resolution),
+                     -g_next, next_index);
+      }
+    }
+  }
+  result.expansions = expansions;
+  if (!found) {
+    result.status = limit ? PlanStatus::kIterationLimit : PlanStatus::kNoPath;
+    return result;
+  }
+  for (int index = goal_index; index != -1; index = parent[index]) {
+    result.cells.push_back(info.CellOfIndex(index));
+  }
+  std::reverse(result.cells.begin(), result.cells.end());
+  result.cost = g[goal_index];
+  FinishPath(grid, false, &result);
+  return result;
+}
+
+}  // namespace entropy_explorer::planning
