@@ -15,7 +15,7 @@ export PYTHONDONTWRITEBYTECODE := 1
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 JOBS ?= 2
 
-DEBS := build-essential cmake ros-core-dev catkin libnodeletlib-dev libnodelet-dev \
+DEBS := build-essential cmake ros-core-dev catkin libnodeletlib-dev libnodeletlib-tools libnodelet-dev \
   libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev librosbag-dev python3-rosbag \
   librostest-dev python3-rostest rosbash ros-nav-msgs ros-sensor-msgs ros-visualization-msgs \
   ros-geometry-msgs ros-std-srvs ros-message-generation ros-message-runtime rviz xvfb \

@@ -1,0 +1,37 @@
+<!-- The foundation demo: the simulator drives a built-in route on a world (no SLAM yet:
+     map -> odom is the identity, so odom is naive odometry in the map frame).
+     roslaunch entropy_explorer demo.launch world:=default rviz:=true -->
+<launch>
+  <arg name="world" default="default" doc="world name in config/worlds/ or a path to a world YAML"/>
+  <arg name="route" default="$(arg world)" doc="route name in config/routes/ or a path to a route YAML"/>
+  <arg name="seed" default="0" doc="master seed of every random stream"/>
+  <arg name="rviz" default="false" doc="start RViz (needs a display)"/>
+  <arg name="record" default="" doc="bag path to record to; empty = no recording"/>
+  <arg name="real_time_factor" default="1.0" doc="sim s per wall s; 0 = as fast as possible"/>
+  <arg name="max_sim_time" default="0" doc="stop after this much sim time (s); 0 = when the route ends"/>
+  <arg name="pose_source" default="odom" doc="what the route follower steers by: odom | ground_truth"/>
+  <arg name="world_file" value="$(eval arg('world') if '/' in arg('world') else find('entropy_explorer') + '/config/worlds/' + arg('world') + '.yaml')"/>
+  <arg name="route_file" value="$(eval arg('route') if '/' in arg('route') else find('entropy_explorer') + '/config/routes/' + arg('route') + '.yaml')"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="nodelet" type="nodelet" name="manager" args="manager" required="true" output="screen">
+    <param name="num_worker_threads" value="2"/>
+  </node>
+  <include file="$(find entropy_explorer)/launch/include/simulator.launch.xml">
+    <arg name="manager" value="manager"/>
+    <arg name="world_file" value="$(arg world_file)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="max_sim_time" value="$(arg max_sim_time)"/>
+    <arg name="publish_map_to_odom" value="true"/>
+  </include>
+  <node pkg="nodelet" type="nodelet" name="route_follower" args="load entropy_explorer/RouteFollower manager"
+        required="true" output="screen">
+    <rosparam file="$(arg route_file)" command="load"/>
+    <param name="pose_source" value="$(arg pose_source)"/>
+    <param name="shutdown_when_done" value="true"/>
+  </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find entropy_explorer)/rviz/explore.rviz"/>
+  <node if="$(eval arg('record') != '')" pkg="rosbag" type="record" name="record"
+        args="--lz4 -O $(arg record) /clock /tf /tf_static odom ground_truth scan beacons/observed simulator/status cmd_vel plan"/>
+</launch>

@@ -1,0 +1,22 @@
+<!-- The simulator nodelet in manager $(arg manager). Included by the top-level launch files. -->
+<launch>
+  <arg name="manager"/>
+  <arg name="world_file"/>
+  <arg name="seed" default="0"/>
+  <arg name="real_time_factor" default="0"/>
+  <arg name="lockstep" default="true"/>
+  <arg name="max_sim_time" default="0"/>
+  <arg name="shutdown_at_end" default="true"/>
+  <arg name="publish_map_to_odom" default="false"/>
+  <node pkg="nodelet" type="nodelet" name="simulator" args="load entropy_explorer/Simulator $(arg manager)"
+        required="true" output="screen">
+    <rosparam file="$(find entropy_explorer)/config/simulator.yaml" command="load"/>
+    <param name="world_file" value="$(arg world_file)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="max_sim_time_s" value="$(arg max_sim_time)"/>
+    <param name="shutdown_at_end" value="$(arg shutdown_at_end)"/>
+    <param name="publish_map_to_odom" value="$(arg publish_map_to_odom)"/>
+  </node>
+</launch>

@@ -1,0 +1,110 @@
+// Route follower nodelet: drives a fixed waypoint route with the PD controller, one command per
+// step of the lockstep ring (for the demo, tests and experiments).
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include <memory>
+
+#include "entropy_explorer/core/control/pd_controller.h"
+#include "entropy_explorer/ros/conversions.h"
+#include "entropy_explorer/ros/route_params.h"
+
+namespace entropy_explorer {
+
+class RouteFollowerNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    try {
+      config_ = ros_params::LoadRouteFollowerConfig(getPrivateNodeHandle());
+      pd_ = std::make_unique<control::PdController>(config_.pd);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("%s", e.what());
+      throw;
+    }
+    pd_->SetPath(config_.Route());
+    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", 10);
+    path_pub_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
+    if (config_.pose_source == "pose") {
+      pose_sub_ = nh.subscribe("pose", 10, &RouteFollowerNodelet::OnPose, this);
+    } else {
+      pose_sub_ = nh.subscribe(config_.pose_source, 10, &RouteFollowerNodelet::OnOdometry, this);
+    }
+    PublishRoute();
+    NODELET_INFO("route follower: %zu waypoints x %d loops, pose from '%s'",
+                 config_.waypoints.size(), config_.loops, config_.pose_source.c_str());
+  }
+
+  void OnOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    OnPosition(msg->header.stamp, ros_conv::ToEigen(msg->pose.pose.position));
+  }
+  void OnPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+    OnPosition(msg->header.stamp, ros_conv::ToEigen(msg->pose.pose.position));
+  }
+
+  void OnPosition(const ros::Time& stamp, const Vec2& position) {
+    if (!ros_conv::AllFinite(position.x(), position.y())) {
+      ++rejected_;
+      NODELET_WARN_THROTTLE(1.0, "route follower: non-finite pose ignored (%u so far)", rejected_);
+      return;
+    }
+    // A re-sent step (lockstep watchdog) gets the same answer again, not a new computation.
+    if (has_last_ && stamp <= last_stamp_) {
+      if (stamp == last_stamp_) Publish(stamp, last_command_);
+      return;
+    }
+    const double dt = has_last_ ? (stamp - last_stamp_).toSec() : 0.0;
+    last_command_ = pd_->Compute(position, dt);
+    last_stamp_ = stamp;
+    has_last_ = true;
+    Publish(stamp, last_command_);
+    if (pd_->Done() && config_.shutdown_when_done && ++done_steps_ > config_.done_hold_steps) {
+      NODELET_INFO("route follower: route complete at t = %.1f s, shutting down", stamp.toSec());
+      ros::requestShutdown();
+    }
+  }
+
+  void Publish(const ros::Time& stamp, const Vec2& u) {
+    geometry_msgs::TwistStampedPtr stamped(new geometry_msgs::TwistStamped);
+    stamped->header.stamp = stamp;
+    stamped->header.frame_id = "base_link";
+    stamped->twist.linear.x = u.x();
+    stamped->twist.linear.y = u.y();
+    cmd_stamped_pub_.publish(stamped);
+    cmd_pub_.publish(boost::make_shared<geometry_msgs::Twist>(stamped->twist));
+  }
+
+  void PublishRoute() {
+    nav_msgs::PathPtr path(new nav_msgs::Path);
+    path->header.frame_id = config_.map_frame;
+    for (const Vec2& w : config_.Route()) {
+      geometry_msgs::PoseStamped pose;
+      pose.header.frame_id = config_.map_frame;
+      pose.pose.position = ros_conv::ToPoint(w);
+      pose.pose.orientation.w = 1.0;
+      path->poses.push_back(pose);
+    }
+    path_pub_.publish(path);
+  }
+
+  ros_params::RouteFollowerConfig config_;
+  std::unique_ptr<control::PdController> pd_;
+  ros::Publisher cmd_pub_, cmd_stamped_pub_, path_pub_;
+  ros::Subscriber pose_sub_;
+  ros::Time last_stamp_;
+  bool has_last_ = false;
+  Vec2 last_command_ = Vec2::Zero();
+  int done_steps_ = 0;
+  unsigned rejected_ = 0;
+};
+
+}  // namespace entropy_explorer
+
+PLUGINLIB_EXPORT_CLASS(entropy_explorer::RouteFollowerNodelet, nodelet::Nodelet)

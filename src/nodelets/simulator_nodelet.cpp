@@ -1,0 +1,232 @@
+// Simulator nodelet: owns sim time, steps the plant in lockstep with the pipeline (SPEC section 5)
+// and publishes /clock, tf, odom, ground_truth, scan, beacons/observed and simulator/status.
+#include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_msgs/TFMessage.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "entropy_explorer/BeaconObservations.h"
+#include "entropy_explorer/SimulatorStatus.h"
+#include "entropy_explorer/core/sim/lockstep_gate.h"
+#include "entropy_explorer/core/sim/simulator.h"
+#include "entropy_explorer/ros/conversions.h"
+#include "entropy_explorer/ros/simulator_params.h"
+#include "entropy_explorer/ros/simulator_messages.h"
+
+namespace entropy_explorer {
+
+class SimulatorNodelet : public nodelet::Nodelet {
+ public:
+  ~SimulatorNodelet() override {
+    running_ = false;
+    wake_.notify_all();
+    if (loop_.joinable()) loop_.join();
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    try {
+      config_ = ros_params::LoadSimulatorNodeConfig(pnh);
+      sim_ = std::make_unique<sim::Simulator>(ros_params::LoadWorldOrThrow(config_.world_file),
+                                              config_.sim);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("%s", e.what());
+      throw;
+    }
+    sim::LockstepConfig gate_config;
+    gate_config.lockstep = config_.lockstep;
+    gate_config.dt_s = config_.sim.dt_s;
+    gate_config.real_time_factor = config_.real_time_factor;
+    gate_config.watchdog_timeout_s = config_.watchdog_timeout_s;
+    gate_config.watchdog_max_resends = config_.watchdog_max_resends;
+    gate_ = std::make_unique<sim::LockstepGate>(gate_config);
+    stamps_ = ros_msgs::StepClock(config_.start_time_s, config_.sim.dt_s);
+
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
+    truth_pub_ = nh.advertise<nav_msgs::Odometry>("ground_truth", 10);
+    scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 10);
+    beacons_pub_ = nh.advertise<BeaconObservations>("beacons/observed", 10);
+    status_pub_ = nh.advertise<SimulatorStatus>("simulator/status", 10);
+    world_pub_ = nh.advertise<visualization_msgs::MarkerArray>("world/markers", 1, true);
+    world_pub_.publish(ros_msgs::MakeWorldMarkers(sim_->world(), config_.map_frame));
+    cmd_sub_ = nh.subscribe("cmd_vel", 10, &SimulatorNodelet::OnTwist, this);
+    cmd_stamped_sub_ = nh.subscribe("cmd_vel_stamped", 10, &SimulatorNodelet::OnTwistStamped, this);
+    reset_srv_ = pnh.advertiseService("reset", &SimulatorNodelet::OnReset, this);
+    NODELET_INFO("simulator: world '%s' (%s), seed %lu, dt %.3f s, %s, real_time_factor %.2f",
+                 sim_->world().name.c_str(), config_.world_file.c_str(),
+                 static_cast<unsigned long>(config_.sim.seed), config_.sim.dt_s,
+                 config_.lockstep ? "lockstep" : "free-running", config_.real_time_factor);
+    running_ = true;
+    loop_ = std::thread(&SimulatorNodelet::Loop, this);
+  }
+
+  void OnTwist(const geometry_msgs::Twist::ConstPtr& msg) {
+    // Plain Twist answers the current step only when no stamped controller is connected.
+    const bool as_answer = cmd_stamped_sub_.getNumPublishers() == 0;
+    Accept(Vec2(msg->linear.x, msg->linear.y), as_answer ? -1 : -2);
+  }
+  void OnTwistStamped(const geometry_msgs::TwistStamped::ConstPtr& msg) {
+    Accept(Vec2(msg->twist.linear.x, msg->twist.linear.y), stamps_.StepOf(msg->header.stamp));
+  }
+
+  // for_step: the step the command answers; -1 = the current one, -2 = none (just the latest).
+  void Accept(const Vec2& u, std::int64_t for_step) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!ros_conv::AllFinite(u.x(), u.y()) || u.norm() > config_.sim.max_command_speed_mps) {
+      ++rejected_commands_;
+      NODELET_WARN_THROTTLE(1.0, "simulator: rejected cmd_vel (%g, %g): must be finite and at most "
+                            "%.2f m/s (%u rejected so far)", u.x(), u.y(),
+                            config_.sim.max_command_speed_mps, rejected_commands_);
+      return;
+    }
+    if (for_step == -1) for_step = gate_->step();
+    if (for_step >= 0 && !gate_->OnCommand(for_step)) return;
+    command_ = u;
+    command_step_ = gate_->step();
+    wake_.notify_all();
+  }
+
+  bool OnReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    reset_requested_ = true;
+    wake_.notify_all();
+    res.success = true;
+    res.message = "simulator reset to step 0 at the world's start";
+    return true;
+  }
+
+  void Loop() {
+    WaitForPipeline();
+    std::unique_lock<std::mutex> lock(mutex_);
+    PublishStep();
+    while (running_ && ros::ok()) {
+      if (reset_requested_) {
+        reset_requested_ = false;
+        sim_->Reset();
+        command_ = Vec2::Zero();
+        PublishStep();
+        gate_->Restart(sim_->step(), ros::WallTime::now().toSec());
+        continue;
+      }
+      double wait_s = 0.0;
+      const sim::GateAction action = gate_->Poll(ros::WallTime::now().toSec(), &wait_s);
+      if (action == sim::GateAction::kWait) {
+        wake_.wait_for(lock, std::chrono::duration<double>(std::min(wait_s, 0.1)));
+        continue;
+      }
+      if (action == sim::GateAction::kResend) {
+        ++watchdog_resends_;
+        NODELET_WARN_THROTTLE(5.0, "simulator: no command for step %ld after %.2f s wall, re-sending",
+                              static_cast<long>(sim_->step()), config_.watchdog_timeout_s);
+        PublishStep();
+        continue;
+      }
+      Vec2 u = command_;
+      if (action == sim::GateAction::kAdvanceWithoutCommand) {
+        ++watchdog_advances_;
+        NODELET_WARN_THROTTLE(5.0, "simulator: step %ld advanced without a command (watchdog)",
+                              static_cast<long>(sim_->step()));
+        u = Vec2::Zero();
+      } else if (!config_.lockstep &&
+                 (sim_->step() - command_step_) * config_.sim.dt_s > config_.command_timeout_s) {
+        u = Vec2::Zero();
+      }
+      sim_->Step(u);
+      last_command_ = u;
+      if (config_.max_sim_time_s > 0.0 && sim_->time_s() >= config_.max_sim_time_s - 1e-9) {
+        PublishStep();
+        NODELET_INFO("simulator: reached max_sim_time_s %.1f at step %ld (%u collisions)",
+                     config_.max_sim_time_s, static_cast<long>(sim_->step()), sim_->collisions());
+        if (config_.shutdown_at_end) ros::requestShutdown();
+        return;
+      }
+      PublishStep();
+    }
+  }
+
+  void WaitForPipeline() {
+    if (!config_.lockstep) return;
+    const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(config_.startup_timeout_s);
+    while (running_ && ros::ok() && ros::WallTime::now() < give_up &&
+           cmd_sub_.getNumPublishers() + cmd_stamped_sub_.getNumPublishers() == 0) {
+      ros::WallDuration(0.01).sleep();
+    }
+    if (cmd_sub_.getNumPublishers() + cmd_stamped_sub_.getNumPublishers() == 0) {
+      NODELET_WARN("simulator: no cmd_vel publisher after %.1f s; starting anyway",
+                   config_.startup_timeout_s);
+    }
+  }
+
+  // Called with mutex_ held.
+  void PublishStep() {
+    const ros::Time stamp = stamps_.StampOf(sim_->step());
+    rosgraph_msgs::ClockPtr clock(new rosgraph_msgs::Clock);
+    clock->clock = stamp;
+    clock_pub_.publish(clock);
+
+    tf_pub_.publish(ros_msgs::MakeSimulatorTf(stamp, config_, *sim_));
+    odom_pub_.publish(boost::make_shared<nav_msgs::Odometry>(ros_conv::MakeOdometry(
+        stamp, config_.odom_frame, config_.base_frame, sim_->odom_position(), last_command_,
+        Mat2::Zero())));
+    truth_pub_.publish(boost::make_shared<nav_msgs::Odometry>(ros_conv::MakeOdometry(
+        stamp, config_.map_frame, config_.truth_frame, sim_->true_position(), last_command_,
+        Mat2::Zero())));
+
+    sim_->Scan(&ranges_);
+    scan_pub_.publish(ros_msgs::MakeLaserScan(stamp, config_.base_frame, sim_->lidar(), ranges_));
+    sim_->ObserveBeacons(&observed_);
+    beacons_pub_.publish(ros_msgs::MakeBeaconObservations(stamp, config_.base_frame, observed_,
+                                                          sim_->camera_covariance()));
+    SimulatorStatusPtr status(new SimulatorStatus);
+    status->header.stamp = stamp;
+    status->step = static_cast<std::uint64_t>(sim_->step());
+    status->collisions = sim_->collisions();
+    status->rejected_commands = rejected_commands_;
+    status->watchdog_resends = watchdog_resends_;
+    status->watchdog_advances = watchdog_advances_;
+    status->path_length_m = sim_->path_length_m();
+    status_pub_.publish(status);
+    gate_->OnPublished(sim_->step(), ros::WallTime::now().toSec());
+  }
+
+  ros_params::SimulatorNodeConfig config_;
+  std::unique_ptr<sim::Simulator> sim_;
+  std::unique_ptr<sim::LockstepGate> gate_;
+  ros_msgs::StepClock stamps_;
+  ros::Publisher clock_pub_, tf_pub_, odom_pub_, truth_pub_, scan_pub_, beacons_pub_, status_pub_;
+  ros::Publisher world_pub_;
+  ros::Subscriber cmd_sub_, cmd_stamped_sub_;
+  ros::ServiceServer reset_srv_;
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::thread loop_;
+  std::atomic<bool> running_{false};
+  bool reset_requested_ = false;
+  Vec2 command_ = Vec2::Zero();
+  Vec2 last_command_ = Vec2::Zero();
+  std::int64_t command_step_ = 0;
+  unsigned rejected_commands_ = 0, watchdog_resends_ = 0, watchdog_advances_ = 0;
+  std::vector<float> ranges_;
+  std::vector<Vec2> observed_;
+};
+
+}  // namespace entropy_explorer
+
+PLUGINLIB_EXPORT_CLASS(entropy_explorer::SimulatorNodelet, nodelet::Nodelet)

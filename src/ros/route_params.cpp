@@ -1,0 +1,91 @@
+#include "entropy_explorer/ros/route_params.h"
+
+#include <XmlRpcValue.h>
+
+#include <cmath>
+
+#include "entropy_explorer/ros/params.h"
+
+namespace entropy_explorer::ros_params {
+namespace {
+
+bool ToDouble(const XmlRpc::XmlRpcValue& v, double* out) {
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+    *out = static_cast<double>(const_cast<XmlRpc::XmlRpcValue&>(v));
+    return true;
+  }
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) {
+    *out = static_cast<int>(const_cast<XmlRpc::XmlRpcValue&>(v));
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<Vec2> ReadPointList(const ros::NodeHandle& nh, const std::string& name,
+                                ValidationErrors* errors) {
+  std::vector<Vec2> points;
+  XmlRpc::XmlRpcValue list;
+  if (!nh.getParam(name, list)) return points;
+  const std::string full = nh.resolveName(name);
+  if (list.getType() != XmlRpc::XmlRpcValue::TypeArray) {
+    errors->push_back("parameter '" + full + "' must be a list of [x, y] pairs");
+    return points;
+  }
+  for (int i = 0; i < list.size(); ++i) {
+    const XmlRpc::XmlRpcValue& item = list[i];
+    double x = 0.0, y = 0.0;
+    if (item.getType() != XmlRpc::XmlRpcValue::TypeArray || item.size() != 2 ||
+        !ToDouble(item[0], &x) || !ToDouble(item[1], &y)) {
+      errors->push_back("parameter '" + full + "[" + std::to_string(i) +
+                        "]' must be a pair of numbers [x, y]");
+      continue;
+    }
+    if (!std::isfinite(x) || !std::isfinite(y)) {
+      errors->push_back("parameter '" + full + "[" + std::to_string(i) + "]' is not finite");
+      continue;
+    }
+    points.emplace_back(x, y);
+  }
+  return points;
+}
+
+ValidationErrors RouteFollowerConfig::Validate() const {
+  ValidationErrors e;
+  for (const std::string& p : pd.Validate()) e.push_back("pd/" + p);
+  if (waypoints.empty()) e.push_back("waypoints must list at least one [x, y] point");
+  if (loops < 1) e.push_back("loops must be >= 1, got " + std::to_string(loops));
+  if (pose_source != "odom" && pose_source != "ground_truth" && pose_source != "pose") {
+    e.push_back("pose_source must be one of odom, ground_truth, pose; got '" + pose_source + "'");
+  }
+  if (done_hold_steps < 0) e.push_back("done_hold_steps must be >= 0");
+  return e;
+}
+
+std::vector<Vec2> RouteFollowerConfig::Route() const {
+  std::vector<Vec2> route;
+  for (int i = 0; i < loops; ++i) route.insert(route.end(), waypoints.begin(), waypoints.end());
+  return route;
+}
+
+RouteFollowerConfig LoadRouteFollowerConfig(const ros::NodeHandle& pnh) {
+  RouteFollowerConfig c;
+  ValidationErrors e;
+  c.waypoints = ReadPointList(pnh, "waypoints", &e);
+  Read(pnh, "loops", &c.loops, &e);
+  Read(pnh, "pose_source", &c.pose_source, &e);
+  Read(pnh, "pd/kp", &c.pd.kp, &e);
+  Read(pnh, "pd/kd", &c.pd.kd, &e);
+  Read(pnh, "pd/max_speed_mps", &c.pd.max_speed_mps, &e);
+  Read(pnh, "pd/waypoint_tolerance_m", &c.pd.waypoint_tolerance_m, &e);
+  Read(pnh, "shutdown_when_done", &c.shutdown_when_done, &e);
+  Read(pnh, "done_hold_steps", &c.done_hold_steps, &e);
+  Read(pnh, "map_frame", &c.map_frame, &e);
+  const ValidationErrors v = c.Validate();
+  e.insert(e.end(), v.begin(), v.end());
+  ThrowIfInvalid("route follower (" + pnh.getNamespace() + ")", e);
+  return c;
+}
+
+}  // namespace entropy_explorer::ros_params
