@@ -49,25 +49,38 @@ bool OctomapMirror::Compatible(const OccupancyGrid& grid) const {
          static_cast<float>(grid.config().l_max) == l_max_;
 }
 
-void OctomapMirror::WriteCell(const OccupancyGrid& grid, int index) {
+bool OctomapMirror::WriteCell(const OccupancyGrid& grid, int index) {
   const GridInfo& info = grid.info();
-  const Cell cell = info.CellOfIndex(index);
-  const std::optional<octomap::OcTreeKey> key = KeyOf(info, cell);
-  if (!key) return;
+  const std::optional<octomap::OcTreeKey> key = KeyOf(info, info.CellOfIndex(index));
+  if (!key) return true;
   const float value = grid.log_odds()[index];
-  if (value == 0.0f) {
-    tree_.deleteNode(*key);
-  } else {
+  if (value != 0.0f) {
     tree_.setNodeValue(*key, value);
+    return true;
   }
+  if (tree_.search(*key) == nullptr) return true;
+  // OcTree::deleteNode is only safe while the leaf has a sibling: removing a parent's last
+  // child makes it delete that parent with its (empty) child array still allocated, which
+  // trips an assertion in liboctomap 1.9. Without a sibling the caller rebuilds the tree.
+  const octomap::OcTreeNode* parent = tree_.search(*key, tree_.getTreeDepth() - 1);
+  int children = 0;
+  for (unsigned int i = 0; i < 8; ++i) children += tree_.nodeChildExists(parent, i) ? 1 : 0;
+  if (children < 2) return false;
+  tree_.deleteNode(*key);
+  return true;
 }
 
 bool OctomapMirror::Update(const OccupancyGrid& grid, const std::vector<int>& touched_cells) {
   if (!Compatible(grid)) return false;
   info_ = grid.info();
   const int n = info_.NumCells();
+  bool rebuild = false;
   for (int index : touched_cells) {
-    if (index >= 0 && index < n) WriteCell(grid, index);
+    if (index >= 0 && index < n && !WriteCell(grid, index)) rebuild = true;
+  }
+  if (rebuild) {
+    ++num_rebuilds_;
+    return UpdateAll(grid);
   }
   return true;
 }
@@ -78,7 +91,7 @@ bool OctomapMirror::UpdateAll(const OccupancyGrid& grid) {
   info_ = grid.info();
   const int n = info_.NumCells();
   for (int index = 0; index < n; ++index) {
-    if (grid.log_odds()[index] != 0.0f) WriteCell(grid, index);
+    if (grid.log_odds()[index] != 0.0f) WriteCell(grid, index);  // never a delete
   }
   return true;
 }

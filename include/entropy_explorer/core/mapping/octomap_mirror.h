@@ -33,7 +33,9 @@ class OctomapMirror {
   /// Copies the listed cells (row-major indices into `grid`, as from IntegrateScan's
   /// touched_cells) into the tree: their log-odds, or no node when L == 0. Returns false and
   /// writes nothing when `grid` has another resolution or other clamp limits than the grid the
-  /// mirror was made for; indices outside the grid are ignored.
+  /// mirror was made for; indices outside the grid are ignored. A cell that returns to exactly
+  /// L = 0 while no neighbour shares its OcTree parent makes the call rebuild the whole tree
+  /// (UpdateAll, counted in num_rebuilds()), working around a node-deletion bug of OctoMap 1.9.
   bool Update(const OccupancyGrid& grid, const std::vector<int>& touched_cells);
 
   /// Rebuilds the tree from every cell of `grid` (for a mirror made after the grid changed, or
@@ -60,6 +62,8 @@ class OctomapMirror {
   size_t NumNodes() const { return tree_.getNumLeafNodes(); }
 
   const octomap::OcTree& tree() const { return tree_; }
+  /// Number of full rebuilds Update() needed (see Update).
+  size_t num_rebuilds() const { return num_rebuilds_; }
 
   /// The tree key of grid cell `cell` of a grid with geometry `info`, or nullopt when it falls
   /// outside the key range.
@@ -67,13 +71,15 @@ class OctomapMirror {
 
  private:
   bool Compatible(const OccupancyGrid& grid) const;
-  void WriteCell(const OccupancyGrid& grid, int index);
+  /// Writes one cell; false when removing its node needs a rebuild instead.
+  bool WriteCell(const OccupancyGrid& grid, int index);
 
   octomap::OcTree tree_;
   float l_min_;
   float l_max_;
   /// Geometry of the grid last written, to turn keys back into map-frame cell centres.
   GridInfo info_;
+  size_t num_rebuilds_ = 0;
 };
 
 }  // namespace entropy_explorer::mapping
