@@ -28,6 +28,10 @@ ValidationErrors BeaconMapperConfig::Validate() const {
   if (hybrid_switch_count < 1) bad("hybrid_switch_count", hybrid_switch_count, "must be >= 1");
   if (!(std::isfinite(fastslam_gate_chi2) && fastslam_gate_chi2 > 0.0))
     bad("fastslam_gate_chi2", fastslam_gate_chi2, "must be finite and > 0");
+  if (!std::isfinite(fastslam_new_landmark_chi2) ||
+      (std::isfinite(fastslam_gate_chi2) && fastslam_new_landmark_chi2 < fastslam_gate_chi2))
+    bad("fastslam_new_landmark_chi2", fastslam_new_landmark_chi2,
+        "must be finite and >= fastslam_gate_chi2");
   return errors;
 }
 

@@ -1,6 +1,7 @@
 #include "entropy_explorer/core/localization/fast_slam.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -47,6 +48,7 @@ double FastSlam::UpdateMap(const Vec2& x, const std::vector<Vec2>& relative_obse
                            const Mat2& camera_cov, std::shared_ptr<LandmarkMap>* map,
                            int* associated, int* created) const {
   const double gate = config_.fastslam_gate_chi2;
+  const double new_gate = config_.fastslam_new_landmark_chi2;
   const double log_p0 = -0.5 * gate - 0.5 * std::log((2.0 * camera_cov).determinant()) - kLog2Pi;
   const double r00 = camera_cov(0, 0);
   const double r01 = 0.5 * (camera_cov(0, 1) + camera_cov(1, 0));
@@ -58,6 +60,7 @@ double FastSlam::UpdateMap(const Vec2& x, const std::vector<Vec2>& relative_obse
     const LandmarkMap& landmarks = **map;
     int best = -1;
     double best_score = -std::numeric_limits<double>::infinity();
+    double min_d2 = std::numeric_limits<double>::infinity();
     for (int j = 0; j < static_cast<int>(landmarks.size()); ++j) {
       const Landmark& l = landmarks[j];
       const double nx = qx - l.mean.x();
@@ -67,15 +70,20 @@ double FastSlam::UpdateMap(const Vec2& x, const std::vector<Vec2>& relative_obse
       const double s11 = l.covariance(1, 1) + r11;
       // nu^T S^-1 nu <= |nu|^2 / lambda_min(S) and lambda_max(S) <= trace(S): a cheap reject first.
       const double n2 = nx * nx + ny * ny;
-      if (n2 > gate * (s00 + s11)) continue;
+      if (n2 > new_gate * (s00 + s11)) continue;
       const double det = s00 * s11 - s01 * s01;
       const double d2 = (s11 * nx * nx - 2.0 * s01 * nx * ny + s00 * ny * ny) / det;
+      min_d2 = std::min(min_d2, d2);
       if (!(d2 <= gate)) continue;
       const double score = -0.5 * d2 - 0.5 * std::log(det);
       if (score > best_score) {
         best_score = score;
         best = j;
       }
+    }
+    if (best < 0 && min_d2 <= new_gate) {
+      log_likelihood += log_p0;
+      continue;
     }
     MakeOwned(map);
     LandmarkMap& owned = **map;

@@ -24,6 +24,11 @@ struct BeaconMapperConfig {
   int hybrid_switch_count = 20;
   /// fastslam: squared Mahalanobis gate for association (chi-square, 2 dof; 9.21 = 99 %).
   double fastslam_gate_chi2 = 9.21;
+  /// fastslam: a new landmark starts only when every landmark's squared Mahalanobis distance
+  /// exceeds this (>= the gate; 18.42 = 99.99 %). Observations between the two thresholds are
+  /// ambiguous and ignored by that particle. With a single gate (set equal to
+  /// fastslam_gate_chi2) ~1 % of a beacon's observations would each start a duplicate landmark.
+  double fastslam_new_landmark_chi2 = 18.42;
   /// Master seed; the reservoir draws from DeriveSeed(seed, "beacon_reservoir").
   std::uint64_t seed = 0;
 

@@ -15,9 +15,11 @@ namespace entropy_explorer::localization {
 /// Per particle and observation: maximum-likelihood association among the landmarks whose
 /// innovation passes the chi-square gate nu^T S^-1 nu <= fastslam_gate_chi2, S = Sigma + R_cam;
 /// EKF update mu += K nu, Sigma = (I - K) Sigma, K = Sigma S^-1; the particle's weight is
-/// multiplied by N(nu; 0, S). When no landmark passes the gate a new one starts at (x + z, R_cam)
-/// and the weight is multiplied by p0 = N at the gate boundary for S = 2 R_cam (the likelihood
-/// the new landmark would give the same observation again at the edge of the gate).
+/// multiplied by N(nu; 0, S). When no landmark passes the gate the weight is multiplied by
+/// p0 = N at the gate boundary for S = 2 R_cam (the likelihood a fresh landmark would give the
+/// same observation again at the edge of the gate), and a new landmark starts at (x + z, R_cam)
+/// if no landmark is within fastslam_new_landmark_chi2 either (otherwise the observation is
+/// ambiguous and not mapped by this particle).
 /// The published map is the map of the highest-weight particle.
 ///
 /// Two ways to use it:
@@ -61,7 +63,8 @@ class FastSlam : public BeaconMapper {
   const LandmarkMap& MapOf(int i) const { return *maps_[i]; }
 
   /// Updates one particle's map with all observations from pose `x`; returns the log-likelihood
-  /// added to its weight. Counts the associated and new observations when the pointers are set.
+  /// added to its weight. Counts the associated and new observations when the pointers are set
+  /// (ambiguous observations count as neither).
   double UpdateMap(const Vec2& x, const std::vector<Vec2>& relative_observations,
                    const Mat2& camera_cov, std::shared_ptr<LandmarkMap>* map, int* associated,
                    int* created) const;
