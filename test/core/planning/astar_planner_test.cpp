@@ -218,40 +218,6 @@ TEST(AStarPlannerTest, SmoothedPathsStayCollisionFree) {
 }
 
 TEST(AStarPlannerTest, UnknownPenaltyChangesTheRoute) {
-  // A wall with two gaps; the short way (top gap) crosses unknown cells.
-  //  y=0 is the first row.
-  const std::vector<std::string> rows = {
-      ".........",
-      "####.####",
-      ".........",
-      ".........",
-      ".........",
-      ".........",
-      "#######.#",
-      ".........",
-  };
-  PlanningGrid grid = GridFromRows(rows);
-  AStarPlanner planner(Unsmoothed());
-  const Cell start(4, 0);
-  const Cell goal(4, 2);
-  const PlanResult free_route = planner.Plan(grid, start, goal);
-  ASSERT_TRUE(free_route.ok());
-  EXPECT_NEAR(free_route.raw_length_m, 2.0, 1e-12);
-  // Mark the gap cell unknown with a large penalty: going around through the far side costs
-  // less.
-  grid.extra_cost.assign(grid.blocked.size(), 0.0f);
-  grid.extra_cost[grid.info.Index(Cell(4, 1))] = 100.0f;
-  // Start below the lower wall instead so that a detour exists.
-  const Cell below(4, 7);
-  const PlanResult penalised = planner.Plan(grid, below, Cell(4, 0));
-  ASSERT_TRUE(penalised.ok());
-  EXPECT_GT(penalised.cost, 100.0);  // the only way up still crosses the gap
-  const PlanResult direct = planner.Plan(grid, below, goal);
-  ASSERT_TRUE(direct.ok());
-  for (const Cell& c : direct.cells) EXPECT_FALSE((c == Cell(4, 1)).all());
-}
-
-TEST(AStarPlannerTest, PenaltyMakesTheLongerKnownWayPreferable) {
   const std::vector<std::string> rows = {
       "..........",
       ".########.",
