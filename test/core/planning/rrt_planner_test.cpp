@@ -46,7 +46,9 @@ TEST(RrtPlannerTest, FindsAPathThroughTheDoor) {
   EXPECT_GT(r.expansions, 0);
   EXPECT_LE(r.expansions, 5000);
   // Tree edges are at most one step long.
-  for (std::size_t i = 1; i < r.cells.size(); ++i) EXPECT_LE((r.cells[i] - r.cells[i - 1]).abs().maxCoeff(), 6);
+  for (std::size_t i = 1; i < r.cells.size(); ++i) {
+    EXPECT_LE((r.cells[i] - r.cells[i - 1]).abs().maxCoeff(), 6);
+  }
   // The path must go through the door: every route passes y >= 1.5 m at the wall.
   bool through_door = false;
   for (const Vec2& p : r.path_m) through_door = through_door || p.y() > 1.0;
