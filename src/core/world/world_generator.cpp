@@ -221,7 +221,7 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
         walls.push_back({false, hs[k], lo, hi, room.min.x(), room.max.x(), (r - 1) * nx + i, corridor_node, true});
         walls.push_back({false, hs[k] + cw, lo, hi, room.min.x(), room.max.x(), r * nx + i, corridor_node, true});
       } else {
-        walls.push_back({false, hs[r], lo, hi, room.min.x(), room.max.x(), (r - 1) * nx + i, r * nx + i, false});
+        walls.push_back({false, row_bottom(r), lo, hi, room.min.x(), room.max.x(), (r - 1) * nx + i, r * nx + i, false});
       }
     }
   }

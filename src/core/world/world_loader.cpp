@@ -114,15 +114,18 @@ void ValidatePolygon(const World& w, size_t index, bool boundary_ok, const Conte
     }
   }
   if (degenerate) return;
-  double area2 = 0.0;
-  for (size_t j = 0; j < n; ++j) {
-    const Vec2& a = v[j];
-    const Vec2& b = v[(j + 1) % n];
-    area2 += a.x() * b.y() - a.y() * b.x();
+  // All vertices on one line (a bow tie has zero signed area too, so test collinearity).
+  size_t far = 0;
+  for (size_t j = 1; j < n; ++j) {
+    if ((v[j] - v[0]).norm() > (v[far] - v[0]).norm()) far = j;
   }
-  double extent = 0.0;
-  for (const Vec2& p : v) extent = std::max(extent, (p - v[0]).norm());
-  if (std::abs(area2) < 1e-12 * std::max(1.0, extent * extent)) {
+  const Vec2 axis = v[far] - v[0];
+  double off_line = 0.0;
+  for (const Vec2& p : v) {
+    const Vec2 d = p - v[0];
+    off_line = std::max(off_line, std::abs(axis.x() * d.y() - axis.y() * d.x()));
+  }
+  if (off_line <= 1e-12 * std::max(1.0, axis.squaredNorm())) {
     ctx.Add(entry, "polygon has zero area (all vertices on one line)");
     return;
   }
