@@ -25,10 +25,13 @@ struct BeaconMapperConfig {
   /// fastslam: squared Mahalanobis gate for association (chi-square, 2 dof; 9.21 = 99 %).
   double fastslam_gate_chi2 = 9.21;
   /// fastslam: a new landmark starts only when every landmark's squared Mahalanobis distance
-  /// exceeds this (>= the gate; 18.42 = 99.99 %). Observations between the two thresholds are
-  /// ambiguous and ignored by that particle. With a single gate (set equal to
-  /// fastslam_gate_chi2) ~1 % of a beacon's observations would each start a duplicate landmark.
-  double fastslam_new_landmark_chi2 = 18.42;
+  /// exceeds this (>= the gate); observations between the two thresholds are ambiguous and
+  /// ignored by that particle. Setting it equal to the gate gives the single-gate textbook rule,
+  /// which starts a duplicate landmark for every outlier look (>= 1 % of them); and a particle's
+  /// landmark EKFs ignore the jitter of its own sampled path, so they grow overconfident and
+  /// real innovations exceed the 99 % gate more often than 1 %. 40 (about 6.3 sigma) keeps the
+  /// map free of duplicates in the loop test (18.42, 99.99 %, still left 4 to 10 of them).
+  double fastslam_new_landmark_chi2 = 40.0;
   /// Master seed; the reservoir draws from DeriveSeed(seed, "beacon_reservoir").
   std::uint64_t seed = 0;
 
