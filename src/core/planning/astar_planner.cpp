@@ -126,58 +126,39 @@ void AStarPlanner::PrepareGrid(const PlanningGrid& grid) {
   }
 }
 
-void AStarPlanner::HeapPush(HeapKey key) {
-  std::size_t position = heap_.size();
-  heap_.push_back(key);
-  HeapKey* heap = heap_.data();
-  while (position > 0) {
-    const std::size_t parent = (position - 1) / 4;
-    if (heap[parent] <= key) break;
-    heap[position] = heap[parent];
-    position = parent;
-  }
-  heap[position] = key;
+void AStarPlanner::QueuePush(std::uint64_t key, std::uint32_t node) {
+  // A consistent heuristic never pushes below the last key popped; rounding may by an ulp, and
+  // such a node is a minimum anyway.
+  if (key < queue_last_) key = queue_last_;
+  const int bucket = key == queue_last_ ? 0 : 64 - __builtin_clzll(key ^ queue_last_);
+  buckets_[bucket].push_back({key, node});
+  ++queue_size_;
 }
 
-AStarPlanner::HeapKey AStarPlanner::HeapPop() {
-  HeapKey* heap = heap_.data();
-  const HeapKey top = heap[0];
-  const HeapKey last = heap_.back();
-  heap_.pop_back();
-  const std::size_t size = heap_.size();
-  if (size == 0) return top;
-  std::size_t position = 0;
-  while (true) {
-    const std::size_t first = 4 * position + 1;
-    if (first >= size) break;
-    std::size_t best = first;
-    if (first + 3 < size) {
-      const std::size_t a = heap[first + 1] < heap[first] ? first + 1 : first;
-      const std::size_t b = heap[first + 3] < heap[first + 2] ? first + 3 : first + 2;
-      best = heap[b] < heap[a] ? b : a;
-    } else {
-      for (std::size_t c = first + 1; c < size; ++c) {
-        if (heap[c] < heap[best]) best = c;
-      }
+std::uint32_t AStarPlanner::QueuePop() {
+  if (buckets_[0].empty()) {
+    int i = 1;
+    while (buckets_[i].empty()) ++i;
+    std::vector<QueueEntry>& from = buckets_[i];
+    std::uint64_t smallest = from.front().key;
+    for (const QueueEntry& e : from) smallest = std::min(smallest, e.key);
+    queue_last_ = smallest;
+    for (const QueueEntry& e : from) {
+      const int bucket = e.key == queue_last_ ? 0 : 64 - __builtin_clzll(e.key ^ queue_last_);
+      buckets_[bucket].push_back(e);
     }
-    if (heap[best] >= last) break;
-    heap[position] = heap[best];
-    position = best;
+    from.clear();
   }
-  heap[position] = last;
-  return top;
+  const std::uint32_t node = buckets_[0].back().node;
+  buckets_[0].pop_back();
+  --queue_size_;
+  return node;
 }
 
 namespace {
 
 std::uint64_t DoubleBits(double value) {
   std::uint64_t bits;
-  std::memcpy(&bits, &value, sizeof(bits));
-  return bits;
-}
-
-std::uint32_t FloatBits(float value) {
-  std::uint32_t bits;
   std::memcpy(&bits, &value, sizeof(bits));
   return bits;
 }
@@ -203,18 +184,15 @@ PlanResult AStarPlanner::Plan(const PlanningGrid& grid, const Cell& start, const
   const float* extra = extra_.data();
   double* g_of = g_.data();
   const double unreached = std::numeric_limits<double>::infinity();
-  const auto make_key = [](double f, double g, std::uint32_t node) {
-    const std::uint64_t low =
-        (static_cast<std::uint64_t>(~FloatBits(static_cast<float>(g))) << 32) | node;
-    return (static_cast<HeapKey>(DoubleBits(f)) << 64) | low;
-  };
 
-  heap_.clear();
+  for (std::vector<QueueEntry>& bucket : buckets_) bucket.clear();
+  queue_size_ = 0;
+  queue_last_ = 0;
   touched_.clear();
   g_of[start_node] = 0.0;
   touched_.push_back(start_node);
-  HeapPush(make_key(Octile(goal.x() - start.x(), goal.y() - start.y(), resolution), 0.0,
-                    start_node));
+  QueuePush(DoubleBits(Octile(goal.x() - start.x(), goal.y() - start.y(), resolution)),
+            start_node);
 
   // Orthogonal moves E, W, N, S, then diagonals NE, NW, SE, SW; a diagonal needs both of its
   // orthogonal neighbours passable (no corner cutting).
@@ -225,8 +203,8 @@ PlanResult AStarPlanner::Plan(const PlanningGrid& grid, const Cell& start, const
   bool found = false;
   bool limit = false;
   long expansions = 0;
-  while (!heap_.empty()) {
-    const std::uint32_t node = static_cast<std::uint32_t>(HeapPop());
+  while (queue_size_ > 0) {
+    const std::uint32_t node = QueuePop();
     const double g = g_of[node];
     if (std::signbit(g)) continue;  // stale entry of a node improved after it was pushed
     g_of[node] = -g;
@@ -257,7 +235,7 @@ PlanResult AStarPlanner::Plan(const PlanningGrid& grid, const Cell& start, const
       parent_direction_[next] = static_cast<std::uint8_t>(k);
       const double f =
           g_next + Octile(goal_x - x - step_x[k], goal_y - y - step_y[k], resolution);
-      HeapPush(make_key(f, g_next, next));
+      QueuePush(DoubleBits(f), next);
     }
   }
   result.expansions = expansions;

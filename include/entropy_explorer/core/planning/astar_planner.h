@@ -19,16 +19,15 @@ struct AStarConfig {
 /// A* on a PlanningGrid (SPEC section 6 "A*"): 8-connected, step cost resolution and
 /// sqrt(2) * resolution plus the extra cost of the cell entered, no corner cutting (a diagonal
 /// move needs both orthogonal neighbours free), octile heuristic (admissible and consistent
-/// because extra costs are >= 0). Ties in f are broken towards larger g, then smaller cell
-/// index, so results are deterministic.
+/// because extra costs are >= 0). Ties in f are broken deterministically: among equal f the
+/// node pushed last is expanded first (deepest first in open space).
 ///
 /// Speed: the planner keeps its per-cell arrays between queries (only the cells a query touched
 /// are reset, so nothing is cleared or allocated per query), plans on a copy
 /// of the grid with a blocked 1-cell border (no bounds checks in the inner loop), and uses a
-/// 4-ary heap of 16-byte integer keys with lazy deletion (an improved node is pushed again and
-/// its stale entry skipped when popped; with a consistent heuristic that is rare, and it saves
-/// the position bookkeeping of decrease-key). The copy is refreshed only when the grid's
-/// contents change. Not thread-safe.
+/// monotone radix heap with lazy deletion (an improved node is pushed again and its stale entry
+/// skipped when popped; that saves decrease-key bookkeeping). The copy is refreshed only when
+/// the grid's contents change. Not thread-safe.
 class AStarPlanner {
  public:
   /// Throws std::invalid_argument listing every problem when `config` is invalid.
@@ -43,15 +42,14 @@ class AStarPlanner {
   const AStarConfig& config() const { return config_; }
 
  private:
-  // Heap key, compared as one unsigned 128-bit number: high 64 bits = the bits of f (a
-  // non-negative double, so its bit pattern orders like its value), then the complemented bits
-  // of g as a float (ties in f go to larger g; the float only breaks ties, it never enters the
-  // cost), then the node index.
-  __extension__ typedef unsigned __int128 HeapKey;
+  struct QueueEntry {
+    std::uint64_t key;  ///< bits of f, a non-negative double: they order like its value
+    std::uint32_t node;
+  };
 
   void PrepareGrid(const PlanningGrid& grid);
-  void HeapPush(HeapKey key);
-  HeapKey HeapPop();
+  void QueuePush(std::uint64_t key, std::uint32_t node);
+  std::uint32_t QueuePop();
 
   AStarConfig config_;
 
@@ -71,7 +69,12 @@ class AStarPlanner {
   std::vector<double> g_;
   std::vector<std::uint32_t> touched_;
   std::vector<std::uint8_t> parent_direction_;  ///< move (0..7) that reached the node
-  std::vector<HeapKey> heap_;
+  // Radix heap (Ahuja, Mehlhorn, Orlin, Tarjan 1990) over the bits of f: A* with a consistent
+  // heuristic pops non-decreasing f, so an entry lives in bucket "highest bit where its key
+  // differs from the last key popped" and only moves down; bucket 0 holds keys equal to it.
+  std::vector<QueueEntry> buckets_[65];
+  std::uint64_t queue_last_ = 0;
+  std::size_t queue_size_ = 0;
 };
 
 /// Plain textbook A* with the same costs, rules and heuristic: std::priority_queue with lazy
