@@ -24,8 +24,9 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="max_sim_time" value="$(arg max_sim_time)"/>
     <arg name="publish_map_to_odom" value="true"/>
+    <arg name="min_status_subscribers" value="$(eval 1 if arg('record') != '' else 0)"/>
   </include>
-  <node pkg="nodelet" type="nodelet" name="route_follower" args="load entropy_explorer/RouteFollower manager"
+  <node pkg="nodelet" type="nodelet" name="route_follower" args="load entropy_explorer/RouteFollower manager --no-bond"
         required="true" output="screen">
     <rosparam file="$(arg route_file)" command="load"/>
     <param name="pose_source" value="$(arg pose_source)"/>

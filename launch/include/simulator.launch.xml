@@ -8,7 +8,8 @@
   <arg name="max_sim_time" default="0"/>
   <arg name="shutdown_at_end" default="true"/>
   <arg name="publish_map_to_odom" default="false"/>
-  <node pkg="nodelet" type="nodelet" name="simulator" args="load entropy_explorer/Simulator $(arg manager)"
+  <arg name="min_status_subscribers" default="0" doc="listeners on simulator/status to wait for before step 0 (1 per recorder)"/>
+  <node pkg="nodelet" type="nodelet" name="simulator" args="load entropy_explorer/Simulator $(arg manager) --no-bond"
         required="true" output="screen">
     <rosparam file="$(find entropy_explorer)/config/simulator.yaml" command="load"/>
     <param name="world_file" value="$(arg world_file)"/>
@@ -18,5 +19,6 @@
     <param name="max_sim_time_s" value="$(arg max_sim_time)"/>
     <param name="shutdown_at_end" value="$(arg shutdown_at_end)"/>
     <param name="publish_map_to_odom" value="$(arg publish_map_to_odom)"/>
+    <param name="min_status_subscribers" value="$(arg min_status_subscribers)"/>
   </node>
 </launch>

@@ -56,13 +56,13 @@ class SimulatorNodelet : public nodelet::Nodelet {
     gate_ = std::make_unique<sim::LockstepGate>(gate_config);
     stamps_ = ros_msgs::StepClock(config_.start_time_s, config_.sim.dt_s);
 
-    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
-    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
-    truth_pub_ = nh.advertise<nav_msgs::Odometry>("ground_truth", 10);
-    scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 10);
-    beacons_pub_ = nh.advertise<BeaconObservations>("beacons/observed", 10);
-    status_pub_ = nh.advertise<SimulatorStatus>("simulator/status", 10);
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
+    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 1000);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 100);
+    truth_pub_ = nh.advertise<nav_msgs::Odometry>("ground_truth", 100);
+    scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 100);
+    beacons_pub_ = nh.advertise<BeaconObservations>("beacons/observed", 100);
+    status_pub_ = nh.advertise<SimulatorStatus>("simulator/status", 100);
     world_pub_ = nh.advertise<visualization_msgs::MarkerArray>("world/markers", 1, true);
     world_pub_.publish(ros_msgs::MakeWorldMarkers(sim_->world(), config_.map_frame));
     cmd_sub_ = nh.subscribe("cmd_vel", 10, &SimulatorNodelet::OnTwist, this);
@@ -111,11 +111,21 @@ class SimulatorNodelet : public nodelet::Nodelet {
     return true;
   }
 
+  // Runs until the nodelet is destroyed or ROS shuts down. A publish racing with the manager's
+  // shutdown may throw; the loop then ends quietly, since nothing is listening any more.
   void Loop() {
+    try {
+      RunSteps();
+    } catch (const std::exception& e) {
+      if (!ros::isShuttingDown()) NODELET_ERROR("simulator: step loop stopped: %s", e.what());
+    }
+  }
+
+  void RunSteps() {
     WaitForPipeline();
     std::unique_lock<std::mutex> lock(mutex_);
     PublishStep();
-    while (running_ && ros::ok()) {
+    while (running_ && ros::ok() && !ros::isShuttingDown()) {
       if (reset_requested_) {
         reset_requested_ = false;
         sim_->Reset();
@@ -160,16 +170,24 @@ class SimulatorNodelet : public nodelet::Nodelet {
     }
   }
 
+  // Step 0 waits for a command publisher (lockstep) and for `min_status_subscribers` listeners
+  // on simulator/status (a recorder), so the first steps reach everyone who should see them.
   void WaitForPipeline() {
-    if (!config_.lockstep) return;
+    auto ready = [this] {
+      const bool commands = !config_.lockstep ||
+                            cmd_sub_.getNumPublishers() + cmd_stamped_sub_.getNumPublishers() > 0;
+      return commands &&
+             static_cast<int>(status_pub_.getNumSubscribers()) >= config_.min_status_subscribers;
+    };
     const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(config_.startup_timeout_s);
-    while (running_ && ros::ok() && ros::WallTime::now() < give_up &&
-           cmd_sub_.getNumPublishers() + cmd_stamped_sub_.getNumPublishers() == 0) {
+    while (running_ && ros::ok() && ros::WallTime::now() < give_up && !ready()) {
       ros::WallDuration(0.01).sleep();
     }
-    if (cmd_sub_.getNumPublishers() + cmd_stamped_sub_.getNumPublishers() == 0) {
-      NODELET_WARN("simulator: no cmd_vel publisher after %.1f s; starting anyway",
-                   config_.startup_timeout_s);
+    if (!ready()) {
+      NODELET_WARN("simulator: pipeline not ready after %.1f s (command publishers: %u, status "
+                   "subscribers: %u of %d); starting anyway", config_.startup_timeout_s,
+                   cmd_sub_.getNumPublishers() + cmd_stamped_sub_.getNumPublishers(),
+                   status_pub_.getNumSubscribers(), config_.min_status_subscribers);
     }
   }
 
