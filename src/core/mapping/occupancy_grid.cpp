@@ -41,8 +41,10 @@ double Solve(F f, double y, double lo, double hi, bool increasing) {
   return 0.5 * (lo + hi);
 }
 
-/// Exact count of ascending thresholds t with t <= x, accelerated by a table of counts at bin
-/// edges, so that a query costs one lookup and (rarely) a step or two.
+/// Exact count of ascending thresholds t with t <= x for x in [lo, hi], from a table of counts
+/// at bin edges: the bins (1/128 wide) are narrower than the gap between any two thresholds
+/// used here (>= 0.03 in L), so at most one threshold lies inside a bin and one comparison
+/// finishes the count.
 class StepLookup {
  public:
   StepLookup(std::vector<double> thresholds, double lo, double hi)
@@ -53,24 +55,23 @@ class StepLookup {
     for (int b = 0; b < bins; ++b) {
       const double edge = lo + b / kBinsPerUnit;
       while (count < static_cast<int>(thresholds_.size()) && thresholds_[count] <= edge) ++count;
-      base_[b] = static_cast<int16_t>(count);
+      base_[b] = static_cast<int8_t>(count);
     }
+    // A sentinel so that the one comparison never reads past the end.
+    thresholds_.push_back(std::numeric_limits<double>::infinity());
   }
 
   int Count(double x) const {
     int b = static_cast<int>((x - lo_) * kBinsPerUnit);
     b = std::clamp(b, 0, static_cast<int>(base_.size()) - 1);
-    int count = base_[b];
-    const int n = static_cast<int>(thresholds_.size());
-    while (count < n && thresholds_[count] <= x) ++count;
-    while (count > 0 && thresholds_[count - 1] > x) --count;
-    return count;
+    const int count = base_[b];
+    return count + (thresholds_[count] <= x ? 1 : 0);
   }
 
  private:
   std::vector<double> thresholds_;
   double lo_;
-  std::vector<int16_t> base_;
+  std::vector<int8_t> base_;
 };
 
 /// round(100 P(L)) = number of k in 0..99 with P(L) >= (k + 0.5) / 100.
@@ -118,6 +119,11 @@ uint64_t EntropyFixed(float l) {
   const size_t i = std::min(static_cast<size_t>(x), table.size() - 2);
   const double frac = x - static_cast<double>(i);
   return static_cast<uint64_t>(std::llround(table[i] + frac * (table[i + 1] - table[i])));
+}
+
+int8_t OccupancyLevel(float l) {
+  return l == 0.0f ? int8_t{-1}
+                   : static_cast<int8_t>(OccupancyLevels().Count(static_cast<double>(l)));
 }
 
 int8_t EntropyLevel(float l) {
@@ -174,6 +180,7 @@ OccupancyGrid::OccupancyGrid(const GridInfo& info, const OccupancyGridConfig& co
   const size_t n = static_cast<size_t>(info.NumCells());
   log_odds_.assign(n, 0.0f);
   entropy_level_.assign(n, EntropyLevel(0.0f));
+  occupancy_level_.assign(n, OccupancyLevel(0.0f));
   touch_mark_.assign(n, 0);
   entropy_sum_fixed_ = EntropyFixed(0.0f) * n;
 }
@@ -211,6 +218,7 @@ void OccupancyGrid::Write(int index, float value) {
   entropy_sum_fixed_ -= EntropyFixed(old);
   log_odds_[index] = value;
   entropy_level_[index] = EntropyLevel(value);
+  occupancy_level_[index] = OccupancyLevel(value);
 }
 
 ScanIntegrationStats OccupancyGrid::IntegrateScan(const ScanView& scan,
@@ -312,16 +320,19 @@ bool OccupancyGrid::GrowToContain(const Vec2& min, const Vec2& max, double slack
   const size_t n = static_cast<size_t>(grown.NumCells());
   std::vector<float> values(n, 0.0f);
   std::vector<int8_t> levels(n, EntropyLevel(0.0f));
+  std::vector<int8_t> occupancy(n, OccupancyLevel(0.0f));
   for (int y = 0; y < info_.height; ++y) {
     const size_t src = static_cast<size_t>(y) * info_.width;
     const size_t dst = static_cast<size_t>(y + dy) * grown.width + dx;
     std::copy_n(log_odds_.begin() + src, info_.width, values.begin() + dst);
     std::copy_n(entropy_level_.begin() + src, info_.width, levels.begin() + dst);
+    std::copy_n(occupancy_level_.begin() + src, info_.width, occupancy.begin() + dst);
   }
   entropy_sum_fixed_ += EntropyFixed(0.0f) * (n - log_odds_.size());
   info_ = grown;
   log_odds_ = std::move(values);
   entropy_level_ = std::move(levels);
+  occupancy_level_ = std::move(occupancy);
   touch_mark_.assign(n, 0);
   return true;
 }
@@ -344,14 +355,7 @@ double OccupancyGrid::NormalizedEntropy() const {
          static_cast<double>(log_odds_.size());
 }
 
-void OccupancyGrid::ToOccupancy(std::vector<int8_t>* data) const {
-  data->resize(log_odds_.size());
-  const StepLookup& levels = OccupancyLevels();
-  for (size_t i = 0; i < log_odds_.size(); ++i) {
-    const float l = log_odds_[i];
-    (*data)[i] = l == 0.0f ? int8_t{-1} : static_cast<int8_t>(levels.Count(l));
-  }
-}
+void OccupancyGrid::ToOccupancy(std::vector<int8_t>* data) const { *data = occupancy_level_; }
 
 void OccupancyGrid::EntropyLayer(std::vector<int8_t>* data) const { *data = entropy_level_; }
 
@@ -371,7 +375,7 @@ double OccupancyGrid::Coverage(const std::vector<uint8_t>& true_reachable_free) 
 
 size_t OccupancyGrid::MemoryUsage() const {
   return log_odds_.capacity() * sizeof(float) + entropy_level_.capacity() +
-         touch_mark_.capacity() + sizeof(*this);
+         occupancy_level_.capacity() + touch_mark_.capacity() + sizeof(*this);
 }
 
 }  // namespace entropy_explorer::mapping

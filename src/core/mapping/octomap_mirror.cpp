@@ -50,14 +50,23 @@ bool OctomapMirror::Compatible(const OccupancyGrid& grid) const {
 }
 
 bool OctomapMirror::WriteCell(const OccupancyGrid& grid, int index) {
+  const float value = grid.log_odds()[index];
+  octomap::OcTreeNode*& leaf = leaf_of_cell_[index];
+  if (value != 0.0f && leaf != nullptr) {
+    // The value lies within the clamp limits, so this is what setNodeValue would store.
+    leaf->setLogOdds(value);
+    inner_stale_ = true;
+    return true;
+  }
   const GridInfo& info = grid.info();
   const std::optional<octomap::OcTreeKey> key = KeyOf(info, info.CellOfIndex(index));
   if (!key) return true;
-  const float value = grid.log_odds()[index];
   if (value != 0.0f) {
-    tree_.setNodeValue(*key, value);
+    // Nothing is ever pruned, so the returned node is the leaf, valid until it is deleted.
+    leaf = tree_.setNodeValue(*key, value);
     return true;
   }
+  leaf = nullptr;
   if (tree_.search(*key) == nullptr) return true;
   // OcTree::deleteNode is only safe while the leaf has a sibling: removing a parent's last
   // child makes it delete that parent with its (empty) child array still allocated, which
@@ -70,9 +79,15 @@ bool OctomapMirror::WriteCell(const OccupancyGrid& grid, int index) {
   return true;
 }
 
+void OctomapMirror::Follow(const GridInfo& info) {
+  if (info == info_ && leaf_of_cell_.size() == static_cast<size_t>(info.NumCells())) return;
+  info_ = info;
+  leaf_of_cell_.assign(static_cast<size_t>(info.NumCells()), nullptr);
+}
+
 bool OctomapMirror::Update(const OccupancyGrid& grid, const std::vector<int>& touched_cells) {
   if (!Compatible(grid)) return false;
-  info_ = grid.info();
+  Follow(grid.info());
   const int n = info_.NumCells();
   bool rebuild = false;
   for (int index : touched_cells) {
@@ -88,7 +103,9 @@ bool OctomapMirror::Update(const OccupancyGrid& grid, const std::vector<int>& to
 bool OctomapMirror::UpdateAll(const OccupancyGrid& grid) {
   if (!Compatible(grid)) return false;
   tree_.clear();
+  inner_stale_ = false;
   info_ = grid.info();
+  leaf_of_cell_.assign(static_cast<size_t>(info_.NumCells()), nullptr);
   const int n = info_.NumCells();
   for (int index = 0; index < n; ++index) {
     if (grid.log_odds()[index] != 0.0f) WriteCell(grid, index);  // never a delete
@@ -152,10 +169,22 @@ std::vector<Vec2> OctomapMirror::OccupiedCellCentres(double occupied_thresh) con
   return centres;
 }
 
-bool OctomapMirror::WriteBinary(const std::string& path) const {
-  return tree_.writeBinaryConst(path);
+const octomap::OcTree& OctomapMirror::tree() const {
+  if (inner_stale_) {
+    tree_.updateInnerOccupancy();
+    inner_stale_ = false;
+  }
+  return tree_;
 }
 
-bool OctomapMirror::WriteFull(const std::string& path) const { return tree_.write(path); }
+bool OctomapMirror::WriteBinary(const std::string& path) const {
+  return tree().writeBinaryConst(path);
+}
+
+bool OctomapMirror::WriteFull(const std::string& path) const { return tree().write(path); }
+
+size_t OctomapMirror::MemoryUsage() const {
+  return tree_.memoryUsage() + leaf_of_cell_.capacity() * sizeof(octomap::OcTreeNode*);
+}
 
 }  // namespace entropy_explorer::mapping

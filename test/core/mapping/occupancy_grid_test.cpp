@@ -352,7 +352,8 @@ TEST(OccupancyGridTest, TouchedCellsAreExactlyTheChangedCells) {
   for (int scan = 0; scan < 30; ++scan) {
     for (float& r : ranges) r = static_cast<float>(0.2 + 4.0 * NormalSampler::Uniform(rng));
     ScanView v;
-    v.origin = Vec2(3.0 + 4.0 * NormalSampler::Uniform(rng), 3.0 + 4.0 * NormalSampler::Uniform(rng));
+    v.origin = Vec2(3.0 + 4.0 * NormalSampler::Uniform(rng),
+                    3.0 + 4.0 * NormalSampler::Uniform(rng));
     v.angle_min_rad = -M_PI;
     v.angle_increment_rad = 2 * M_PI / 90;
     v.ranges = ranges.data();

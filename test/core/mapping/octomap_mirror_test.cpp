@@ -117,6 +117,29 @@ TEST(OctomapMirrorTest, AgreesWithTheGridAfterManyRandomScans) {
     for (float l : grid.log_odds()) known += l != 0.0f;
     EXPECT_EQ(mirror.NumNodes(), known);
     EXPECT_GT(mirror.MemoryUsage(), 0u);
+
+    // Leaves are rewritten in place; tree() must bring every inner node (max of children) to
+    // what a tree built by setNodeValue alone holds.
+    octomap::OcTree reference(resolution);
+    reference.setClampingThresMin(mirror.tree().getClampingThresMin());
+    reference.setClampingThresMax(mirror.tree().getClampingThresMax());
+    for (int i = 0; i < info.NumCells(); ++i) {
+      if (grid.log_odds()[i] != 0.0f) {
+        reference.setNodeValue(*OctomapMirror::KeyOf(info, info.CellOfIndex(i)),
+                               grid.log_odds()[i]);
+      }
+    }
+    const octomap::OcTree& tree = mirror.tree();
+    ASSERT_EQ(tree.size(), reference.size());
+    auto a = tree.begin_tree();
+    auto b = reference.begin_tree();
+    size_t nodes = 0;
+    for (; a != tree.end_tree() && b != reference.end_tree(); ++a, ++b, ++nodes) {
+      ASSERT_EQ(a.getKey(), b.getKey());
+      ASSERT_EQ(a.getDepth(), b.getDepth());
+      ASSERT_EQ(a->getLogOdds(), b->getLogOdds()) << "depth " << a.getDepth();
+    }
+    EXPECT_EQ(nodes, reference.size());
   }
 }
 
@@ -269,9 +292,10 @@ TEST(OctomapMirrorTest, WritesBinaryTreeThatReadsBack) {
   EXPECT_TRUE(mirror.AgreesWith(grid, &mismatch)) << mismatch;
   size_t occupied = 0;
   size_t checked = 0;
+  const int k0x = 32768 + static_cast<int>(std::lround(grid.info().origin.x() / 0.1));
+  const int k0y = 32768 + static_cast<int>(std::lround(grid.info().origin.y() / 0.1));
   for (auto it = back.begin_leafs(); it != back.end_leafs(); ++it) {
-    const Cell c(static_cast<int>(it.getKey()[0]) - 32768 - static_cast<int>(std::lround(grid.info().origin.x() / 0.1)),
-                 static_cast<int>(it.getKey()[1]) - 32768 - static_cast<int>(std::lround(grid.info().origin.y() / 0.1)));
+    const Cell c(static_cast<int>(it.getKey()[0]) - k0x, static_cast<int>(it.getKey()[1]) - k0y);
     ASSERT_NE(grid.LogOdds(c), 0.0f);
     EXPECT_EQ(back.isNodeOccupied(*it), grid.LogOdds(c) > 0.0f);
     occupied += back.isNodeOccupied(*it);

@@ -64,8 +64,9 @@ struct ScanIntegrationStats {
 /// Values are stored as float; every update is a float add and clamp, so an OctoMap mirror
 /// storing float log-odds can agree bit for bit.
 ///
-/// Derived values are cached per cell on write (entropy level for the 0..100 entropy layer,
-/// running entropy sum), so EntropyLayer() and NormalizedEntropy() cost no exp/log.
+/// Derived values are cached per cell on write (the nav_msgs occupancy value, the 0..100
+/// entropy level, a running entropy sum), so ToOccupancy(), EntropyLayer() and
+/// NormalizedEntropy() cost no exp/log: a copy, or O(1). Memory: 7 bytes per cell.
 /// Not thread-safe.
 class OccupancyGrid {
  public:
@@ -143,6 +144,7 @@ class OccupancyGrid {
   float l_max_;
   std::vector<float> log_odds_;
   std::vector<int8_t> entropy_level_;
+  std::vector<int8_t> occupancy_level_;
   /// Sum over cells of H / ln 2 in units of 2^-32.
   uint64_t entropy_sum_fixed_ = 0;
   /// Per-cell "already listed in touched_cells" flags, all zero between calls.

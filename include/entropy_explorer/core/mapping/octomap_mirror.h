@@ -23,8 +23,11 @@ namespace entropy_explorer::mapping {
 /// OcTree's 16-bit key range (+-32768 cells from the map origin) are not mirrored.
 ///
 /// The tree's clamping thresholds are set to the grid's [l_min, l_max] so that setNodeValue
-/// never alters a value. Only leaves are written, one slice deep, so the tree never prunes.
-/// Not thread-safe.
+/// never alters a value. Only leaves are written, one slice deep, so the tree never prunes and
+/// leaf pointers stay valid: the mirror caches the leaf of every grid cell and rewrites an
+/// existing leaf in place instead of descending the tree again. Inner nodes (max of their
+/// children, used only by depth-limited OctoMap queries) are then refreshed lazily, in one
+/// pass, by tree() and the writers. Not thread-safe (also not its const methods).
 class OctomapMirror {
  public:
   /// A mirror for grids of `grid`'s resolution and clamp limits (empty until updated).
@@ -56,12 +59,13 @@ class OctomapMirror {
   /// Writes the tree as full `.ot` (log-odds kept). False when the file cannot be written.
   bool WriteFull(const std::string& path) const;
 
-  /// Bytes used by the tree (octomap::OcTree::memoryUsage()).
-  size_t MemoryUsage() const { return tree_.memoryUsage(); }
+  /// Bytes used: octomap::OcTree::memoryUsage() plus the leaf cache (one pointer per grid cell).
+  size_t MemoryUsage() const;
   /// Number of leaves (= observed cells when in agreement with the grid).
   size_t NumNodes() const { return tree_.getNumLeafNodes(); }
 
-  const octomap::OcTree& tree() const { return tree_; }
+  /// The tree, with inner nodes brought up to date (a pass over the tree if leaves changed).
+  const octomap::OcTree& tree() const;
   /// Number of full rebuilds Update() needed (see Update).
   size_t num_rebuilds() const { return num_rebuilds_; }
 
@@ -73,8 +77,13 @@ class OctomapMirror {
   bool Compatible(const OccupancyGrid& grid) const;
   /// Writes one cell; false when removing its node needs a rebuild instead.
   bool WriteCell(const OccupancyGrid& grid, int index);
+  /// Adopts the geometry of the grid being mirrored; a new geometry drops the leaf cache.
+  void Follow(const GridInfo& info);
 
-  octomap::OcTree tree_;
+  mutable octomap::OcTree tree_;
+  mutable bool inner_stale_ = false;
+  /// Leaf of each grid cell (row-major in info_), nullptr when not known yet.
+  std::vector<octomap::OcTreeNode*> leaf_of_cell_;
   float l_min_;
   float l_max_;
   /// Geometry of the grid last written, to turn keys back into map-frame cell centres.
