@@ -21,19 +21,25 @@ double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(
 
 // Distance along the unit ray o + t d (t >= 0) to the segment a + s e (s in [0, 1]); +inf when
 // missed. Shared by the index and the brute-force baseline so both give bit-identical answers.
+// The hit test is written without short-circuit branches: whether a nearby segment is hit is
+// unpredictable, and a mispredicted branch costs more than the division.
 inline double RaySegment(const Vec2& o, const Vec2& d, const Vec2& a, const Vec2& e) {
-  const Vec2 ao = a - o;
-  const double denom = Cross(d, e);
+  const double aox = a.x() - o.x();
+  const double aoy = a.y() - o.y();
+  const double denom = d.x() * e.y() - d.y() * e.x();
   if (denom != 0.0) {
-    const double t = Cross(ao, e) / denom;
-    const double s = Cross(ao, d) / denom;
-    if (t >= 0.0 && s >= 0.0 && s <= 1.0) return t;
-    return kInf;
+    const double sign = denom < 0.0 ? -1.0 : 1.0;
+    const double abs_denom = sign * denom;
+    const double num_t = sign * (aox * e.y() - aoy * e.x());
+    const double num_s = sign * (aox * d.y() - aoy * d.x());
+    const bool hit = (num_t >= 0.0) & (num_s >= 0.0) & (num_s <= abs_denom);
+    const double t = num_t / abs_denom;
+    return hit ? t : kInf;
   }
   // Parallel: a hit only when collinear, at the nearest point of the overlap.
-  if (Cross(ao, d) != 0.0) return kInf;
-  const double ta = ao.dot(d);
-  const double tb = (ao + e).dot(d);
+  if (aox * d.y() - aoy * d.x() != 0.0) return kInf;
+  const double ta = aox * d.x() + aoy * d.y();
+  const double tb = ta + e.dot(d);
   if (ta < 0.0 && tb < 0.0) return kInf;
   if (ta < 0.0 || tb < 0.0) return 0.0;  // origin lies on the segment
   return std::min(ta, tb);
@@ -154,6 +160,39 @@ SegmentIndex::SegmentIndex(std::vector<Segment> segments, double cell_size_m)
   for (size_t i = 0; i < segments_.size(); ++i) {
     for_each_cell(segments_[i], [&](size_t c) { cell_items_[counts[c]++] = static_cast<std::uint32_t>(i); });
   }
+  ComputeEmptyRadius();
+}
+
+// Chebyshev distance (in cells, capped at 255) from each cell to the nearest non-empty cell, by
+// the classic two-pass chamfer sweep, which is exact for the 8-neighbour (Chebyshev) metric.
+// Cells outside the grid count as empty: rays leave the grid there and no segment lies beyond.
+void SegmentIndex::ComputeEmptyRadius() {
+  const size_t n = static_cast<size_t>(nx_) * ny_;
+  std::vector<int> dist(n);
+  for (size_t c = 0; c < n; ++c) dist[c] = cell_begin_[c] == cell_begin_[c + 1] ? 255 : 0;
+  const auto relax = [&](int x, int y, int nxx, int nyy) {
+    if (nxx < 0 || nyy < 0 || nxx >= nx_ || nyy >= ny_) return;
+    int& here = dist[static_cast<size_t>(y) * nx_ + x];
+    here = std::min(here, dist[static_cast<size_t>(nyy) * nx_ + nxx] + 1);
+  };
+  for (int y = 0; y < ny_; ++y) {
+    for (int x = 0; x < nx_; ++x) {
+      relax(x, y, x - 1, y);
+      relax(x, y, x - 1, y - 1);
+      relax(x, y, x, y - 1);
+      relax(x, y, x + 1, y - 1);
+    }
+  }
+  for (int y = ny_ - 1; y >= 0; --y) {
+    for (int x = nx_ - 1; x >= 0; --x) {
+      relax(x, y, x + 1, y);
+      relax(x, y, x + 1, y + 1);
+      relax(x, y, x, y + 1);
+      relax(x, y, x - 1, y + 1);
+    }
+  }
+  empty_radius_.resize(n);
+  for (size_t c = 0; c < n; ++c) empty_radius_[c] = static_cast<std::uint8_t>(std::min(dist[c], 255));
 }
 
 void SegmentIndex::NextStamp() const {
@@ -163,53 +202,92 @@ void SegmentIndex::NextStamp() const {
   }
 }
 
-// Visits the cells pierced by the ray o + t d, t in [0, max_range], in order. visit(cell, t_out)
-// returns true to stop; t_out is the ray parameter where the ray leaves the cell.
+// Visits the cells pierced by the ray o + t d, t in [0, max_range], in order (Amanatides & Woo),
+// except that from an empty cell whose empty neighbourhood is a square of k >= 2 cells' radius
+// it jumps straight to where the ray leaves that square (every cell skipped is empty, so no hit
+// is missed). visit(cell, t_out) returns true to stop; t_out is the ray parameter where the ray
+// leaves the cell. Cell-border parameters are accumulated (error ~1e-15 m per cell, far below
+// the 1e-6 m cell padding that makes the visit order safe).
 template <typename Visitor>
 void SegmentIndex::Traverse(const Vec2& o, const Vec2& d, double max_range_m, Visitor&& visit) const {
-  double t0 = 0.0, t1 = max_range_m;
   const Vec2 glo = grid_origin_;
-  const Vec2 ghi = grid_origin_ + Vec2(nx_, ny_) * cell_size_m_;
-  for (int k = 0; k < 2; ++k) {
-    if (d[k] == 0.0) {
-      if (o[k] < glo[k] || o[k] > ghi[k]) return;
-      continue;
+  const double inv_dx = 1.0 / d.x();  // +-inf for an axis-parallel ray: handled below
+  const double inv_dy = 1.0 / d.y();
+  double t0 = 0.0, t1 = max_range_m;
+  const double gx1 = glo.x() + nx_ * cell_size_m_;
+  const double gy1 = glo.y() + ny_ * cell_size_m_;
+  if (!(o.x() >= glo.x() && o.x() < gx1 && o.y() >= glo.y() && o.y() < gy1)) {
+    // Origin outside the grid: clip the ray to the grid's box (slab method).
+    const double lo[2] = {glo.x(), glo.y()}, hi[2] = {gx1, gy1};
+    const double inv[2] = {inv_dx, inv_dy};
+    for (int k = 0; k < 2; ++k) {
+      if (d[k] == 0.0) {
+        if (o[k] < lo[k] || o[k] > hi[k]) return;
+        continue;
+      }
+      double ta = (lo[k] - o[k]) * inv[k];
+      double tb = (hi[k] - o[k]) * inv[k];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
     }
-    double ta = (glo[k] - o[k]) / d[k];
-    double tb = (ghi[k] - o[k]) / d[k];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
+    if (!(t0 <= t1)) return;
   }
-  if (!(t0 <= t1)) return;
-  const Vec2 p = o + t0 * d;
-  int ix = std::clamp(static_cast<int>(std::floor((p.x() - glo.x()) * inv_cell_size_)), 0, nx_ - 1);
-  int iy = std::clamp(static_cast<int>(std::floor((p.y() - glo.y()) * inv_cell_size_)), 0, ny_ - 1);
-  const int sx = d.x() > 0.0 ? 1 : (d.x() < 0.0 ? -1 : 0);
-  const int sy = d.y() > 0.0 ? 1 : (d.y() < 0.0 ? -1 : 0);
-  const double inv_dx = sx != 0 ? 1.0 / d.x() : 0.0;
-  const double inv_dy = sy != 0 ? 1.0 / d.y() : 0.0;
-  // Cell borders are computed from the grid origin each time (no accumulated drift).
-  const auto next_x = [&](int x) {
-    return sx == 0 ? kInf : (glo.x() + (x + (sx > 0 ? 1 : 0)) * cell_size_m_ - o.x()) * inv_dx;
+  // Positions here are >= -tiny, so truncation is floor (clamped for the rounding cases).
+  const auto cell_x = [&](double t) {
+    return std::clamp(static_cast<int>((o.x() + t * d.x() - glo.x()) * inv_cell_size_), 0, nx_ - 1);
   };
-  const auto next_y = [&](int y) {
-    return sy == 0 ? kInf : (glo.y() + (y + (sy > 0 ? 1 : 0)) * cell_size_m_ - o.y()) * inv_dy;
+  const auto cell_y = [&](double t) {
+    return std::clamp(static_cast<int>((o.y() + t * d.y() - glo.y()) * inv_cell_size_), 0, ny_ - 1);
   };
-  double tx = next_x(ix);
-  double ty = next_y(iy);
+  const int step_x = d.x() > 0.0 ? 1 : (d.x() < 0.0 ? -1 : 0);
+  const int step_y = d.y() > 0.0 ? 1 : (d.y() < 0.0 ? -1 : 0);
+  const int end_x = step_x > 0 ? nx_ : -1;
+  const int end_y = step_y > 0 ? ny_ : -1;
+  const double dtx = step_x != 0 ? cell_size_m_ * std::abs(inv_dx) : 0.0;
+  const double dty = step_y != 0 ? cell_size_m_ * std::abs(inv_dy) : 0.0;
+  // Ray parameter of the far border of cell column ix / row iy.
+  const auto border_x = [&](int ix) {
+    return step_x == 0 ? kInf : (glo.x() + (ix + (step_x > 0)) * cell_size_m_ - o.x()) * inv_dx;
+  };
+  const auto border_y = [&](int iy) {
+    return step_y == 0 ? kInf : (glo.y() + (iy + (step_y > 0)) * cell_size_m_ - o.y()) * inv_dy;
+  };
+  int ix = cell_x(t0);
+  int iy = cell_y(t0);
+  double tx = border_x(ix);
+  double ty = border_y(iy);
   while (true) {
+    const size_t cell = static_cast<size_t>(iy) * nx_ + ix;
     const double t_out = std::min(tx, ty);
-    if (visit(static_cast<size_t>(iy) * nx_ + ix, t_out)) return;
-    if (t_out > t1) return;
-    if (tx <= ty) {
-      ix += sx;
-      if (ix < 0 || ix >= nx_) return;
-      tx = next_x(ix);
+    if (visit(cell, t_out) || t_out > t1) return;
+    const int k = empty_radius_[cell];
+    if (k >= 2) {
+      const double jx = tx + (k - 1) * dtx;
+      const double jy = ty + (k - 1) * dty;
+      if (jx <= jy) {
+        if (jx > t1) return;
+        ix += k * step_x;
+        if (ix < 0 || ix >= nx_) return;
+        tx = jx + dtx;
+        iy = cell_y(jx);
+        ty = border_y(iy);
+      } else {
+        if (jy > t1) return;
+        iy += k * step_y;
+        if (iy < 0 || iy >= ny_) return;
+        ty = jy + dty;
+        ix = cell_x(jy);
+        tx = border_x(ix);
+      }
+    } else if (tx <= ty) {
+      ix += step_x;
+      if (ix == end_x) return;
+      tx += dtx;
     } else {
-      iy += sy;
-      if (iy < 0 || iy >= ny_) return;
-      ty = next_y(iy);
+      iy += step_y;
+      if (iy == end_y) return;
+      ty += dty;
     }
   }
 }

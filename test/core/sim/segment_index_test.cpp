@@ -133,6 +133,27 @@ TEST(SegmentIndexTest, RandomWorldMatchesBruteForceExactly) {
   }
 }
 
+TEST(SegmentIndexTest, SparseWorldMatchesBruteForceExactly) {
+  // Large empty areas: the traversal jumps over empty squares of cells most of the time.
+  const world::World w = RandomPolygonWorld(8, 12, 40.0);
+  const std::vector<Segment> segments = w.WallSegments();
+  std::mt19937_64 rng(8);
+  for (const double cell : {0.25, 1.0}) {
+    const SegmentIndex index(segments, cell);
+    for (int i = 0; i < 4000; ++i) {
+      const Vec2 o(40.0 * NormalSampler::Uniform(rng), 40.0 * NormalSampler::Uniform(rng));
+      const Vec2 d = Dir(2.0 * M_PI * NormalSampler::Uniform(rng));
+      const double range = i % 2 == 0 ? 8.0 : 80.0;
+      const double brute = BruteForceCastRay(segments, o, d, range);
+      const std::optional<double> fast = index.CastRay(o, d, range);
+      ASSERT_EQ(fast.has_value(), std::isfinite(brute)) << "ray " << i << " cell " << cell;
+      if (fast) {
+        ASSERT_NEAR(*fast, brute, 1e-9) << "ray " << i << " cell " << cell;
+      }
+    }
+  }
+}
+
 TEST(SegmentIndexTest, BlockedKnownAnswers) {
   world::World w = BoxWorld(10.0, 10.0);
   w.obstacles.push_back(Rect(4, 4, 6, 6));

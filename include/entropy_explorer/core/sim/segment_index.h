@@ -12,8 +12,10 @@ namespace entropy_explorer::sim {
 /// collision: a uniform grid of buckets over the segments' bounding box. A segment is listed in
 /// every cell it touches (cells padded by 1e-6 m, so a hit on a cell border is never missed).
 /// Rays walk the grid cell by cell (Amanatides & Woo 1987, "A fast voxel traversal algorithm"),
-/// test each segment at most once per query (visit stamps) and stop as soon as the nearest hit
-/// found lies within the cells already traversed, so the result equals BruteForceCastRay.
+/// jumping over squares of empty cells (a Chebyshev distance field over the cells, as in
+/// "proximity clouds", Cohen & Sheffer 1994), test each segment at most once per query (visit
+/// stamps) and stop as soon as the nearest hit found lies within the cells already traversed,
+/// so the result equals BruteForceCastRay.
 ///
 /// Not thread-safe: the const queries share mutable scratch (the visit stamps). Use one index
 /// per thread.
@@ -54,6 +56,7 @@ class SegmentIndex {
   template <typename Visitor>
   void Traverse(const Vec2& origin, const Vec2& dir, double max_range_m, Visitor&& visit) const;
   void NextStamp() const;
+  void ComputeEmptyRadius();
 
   std::vector<Segment> segments_;
   std::vector<SegmentData> data_;
@@ -64,6 +67,8 @@ class SegmentIndex {
   int ny_ = 0;
   std::vector<std::uint32_t> cell_begin_;   // CSR offsets, size nx * ny + 1
   std::vector<std::uint32_t> cell_items_;   // segment indices per cell
+  // Per cell: Chebyshev distance in cells to the nearest non-empty cell (0 = non-empty), capped.
+  std::vector<std::uint8_t> empty_radius_;
   mutable std::vector<std::uint32_t> stamp_;
   mutable std::uint32_t current_stamp_ = 0;
 };
