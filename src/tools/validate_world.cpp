@@ -12,7 +12,8 @@ namespace {
 void Usage(std::ostream& out) {
   out << "usage: validate_world FILE.yaml [FILE.yaml ...]\n"
          "Loads every world file (SPEC section 4 format) and prints 'FILE: ok (name, N obstacles,\n"
-         "M beacons, grid WxH)' or every problem found. The grid is the mapper's 0.1 m grid with a\n"
+         "M beacons, grid WxH)' or every problem found. The grid is the mapper's 0.1 m grid with "
+         "a\n"
          "1 m margin. Exit status: 0 all valid, 1 some file has errors, 2 usage error.\n";
 }
 

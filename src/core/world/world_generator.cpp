@@ -74,10 +74,12 @@ struct WallSpec {
 ValidationErrors WorldGeneratorConfig::Validate() const {
   ValidationErrors e;
   auto positive = [&](const char* name, double v) {
-    if (!(std::isfinite(v) && v > 0.0)) e.push_back(std::string(name) + " must be a finite number > 0, got " + Num(v));
+    if (!(std::isfinite(v) && v > 0.0))
+      e.push_back(std::string(name) + " must be a finite number > 0, got " + Num(v));
   };
   auto non_negative = [&](const char* name, double v) {
-    if (!(std::isfinite(v) && v >= 0.0)) e.push_back(std::string(name) + " must be a finite number >= 0, got " + Num(v));
+    if (!(std::isfinite(v) && v >= 0.0))
+      e.push_back(std::string(name) + " must be a finite number >= 0, got " + Num(v));
   };
   positive("width_m", width_m);
   positive("height_m", height_m);
@@ -89,16 +91,19 @@ ValidationErrors WorldGeneratorConfig::Validate() const {
   non_negative("clutter_clearance_m", clutter_clearance_m);
   non_negative("beacon_min_wall_distance_m", beacon_min_wall_distance_m);
   non_negative("start_clearance_m", start_clearance_m);
-  if (rooms_x < 1 || rooms_x > 20) e.push_back("rooms_x must lie in 1..20, got " + std::to_string(rooms_x));
-  if (rooms_y < 1 || rooms_y > 20) e.push_back("rooms_y must lie in 1..20, got " + std::to_string(rooms_y));
-  if (clutter_polygons < 0) e.push_back("clutter_polygons must be >= 0, got " + std::to_string(clutter_polygons));
+  if (rooms_x < 1 || rooms_x > 20)
+    e.push_back("rooms_x must lie in 1..20, got " + std::to_string(rooms_x));
+  if (rooms_y < 1 || rooms_y > 20)
+    e.push_back("rooms_y must lie in 1..20, got " + std::to_string(rooms_y));
+  if (clutter_polygons < 0)
+    e.push_back("clutter_polygons must be >= 0, got " + std::to_string(clutter_polygons));
   if (beacons < 0) e.push_back("beacons must be >= 0, got " + std::to_string(beacons));
   if (!(extra_door_probability >= 0.0 && extra_door_probability <= 1.0)) {
     e.push_back("extra_door_probability must lie in [0, 1], got " + Num(extra_door_probability));
   }
   if (clutter_min_radius_m > clutter_max_radius_m) {
-    e.push_back("clutter_min_radius_m " + Num(clutter_min_radius_m) + " exceeds clutter_max_radius_m " +
-                Num(clutter_max_radius_m));
+    e.push_back("clutter_min_radius_m " + Num(clutter_min_radius_m) +
+                " exceeds clutter_max_radius_m " + Num(clutter_max_radius_m));
   }
   if (!e.empty()) return e;
   // The loader's default grid (0.1 m, 1 m margin) must fit its 4,000,000-cell budget.
@@ -114,27 +119,30 @@ ValidationErrors WorldGeneratorConfig::Validate() const {
   // The smallest room (after jitter) must hold a doorway away from its corners.
   const double need = door_width_m + 2.0 * kDoorMargin + wall_thickness_m;
   const double min_w = (1.0 - 2.0 * kJitter) * width_m / rooms_x - wall_thickness_m;
-  const double min_h = (1.0 - 2.0 * kJitter) * (height_m - (corridor ? corridor_width_m : 0.0)) / rooms_y -
-                       wall_thickness_m;
+  const double min_h =
+      (1.0 - 2.0 * kJitter) * (height_m - (corridor ? corridor_width_m : 0.0)) / rooms_y -
+      wall_thickness_m;
   if (min_w < need) {
-    e.push_back("width_m / rooms_x = " + Num(width_m / rooms_x) + " m gives rooms too narrow for a " +
-                Num(door_width_m) + " m doorway (smallest room " + Num(min_w) + " m, need " + Num(need) + " m)");
+    e.push_back("width_m / rooms_x = " + Num(width_m / rooms_x) +
+                " m gives rooms too narrow for a " + Num(door_width_m) +
+                " m doorway (smallest room " + Num(min_w) + " m, need " + Num(need) + " m)");
   }
   if (min_h < need) {
-    e.push_back("height_m / rooms_y = " + Num(height_m / rooms_y) + " m (minus the corridor) gives rooms too short for a " +
-                Num(door_width_m) + " m doorway (smallest room " + Num(min_h) + " m, need " + Num(need) + " m)");
+    e.push_back("height_m / rooms_y = " + Num(height_m / rooms_y) +
+                " m (minus the corridor) gives rooms too short for a " + Num(door_width_m) +
+                " m doorway (smallest room " + Num(min_h) + " m, need " + Num(need) + " m)");
   }
   return e;
 }
 
-std::optional<std::vector<Vec2>> SampleFreePoints(const World& world, int count,
-                                                  std::uint64_t seed, double min_wall_distance_m,
-                                                  long max_attempts) {
+std::optional<std::vector<Vec2>> SampleFreePoints(const World& world, int count, std::uint64_t seed,
+                                                  double min_wall_distance_m, long max_attempts) {
   std::mt19937_64 rng(seed);
   const std::vector<Segment> walls = world.WallSegments();
   std::vector<Vec2> out;
   out.reserve(static_cast<size_t>(std::max(0, count)));
-  for (long attempt = 0; attempt < max_attempts && static_cast<int>(out.size()) < count; ++attempt) {
+  for (long attempt = 0; attempt < max_attempts && static_cast<int>(out.size()) < count;
+       ++attempt) {
     const Vec2 p(Range(rng, world.boundary_min.x(), world.boundary_max.x()),
                  Range(rng, world.boundary_min.y(), world.boundary_max.y()));
     if (!world.IsFree(p)) continue;
@@ -166,7 +174,8 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
   const bool has_corridor = ny >= 2 && c.corridor_width_m > 0.0;
   const double cw = has_corridor ? c.corridor_width_m : 0.0;
   // The corridor runs between room rows k - 1 and k.
-  const int k = has_corridor ? 1 + static_cast<int>(layout_rng() % static_cast<std::uint64_t>(ny - 1)) : -1;
+  const int k =
+      has_corridor ? 1 + static_cast<int>(layout_rng() % static_cast<std::uint64_t>(ny - 1)) : -1;
 
   std::vector<double> xs(nx + 1), hs(ny + 1);
   xs[0] = 0.0;
@@ -201,7 +210,9 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
     }
   }
   const int corridor_node = nx * ny;
-  if (has_corridor) out.corridor = GeneratedWorld::Room{Vec2(0.0, hs[k] + half_t), Vec2(c.width_m, hs[k] + cw - half_t)};
+  if (has_corridor)
+    out.corridor =
+        GeneratedWorld::Room{Vec2(0.0, hs[k] + half_t), Vec2(c.width_m, hs[k] + cw - half_t)};
 
   std::vector<WallSpec> walls;
   for (int r = 0; r < ny; ++r) {
@@ -209,7 +220,8 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
     const double hi = std::min(c.height_m, row_top(r) + (r < ny - 1 ? half_t : 0.0));
     for (int i = 1; i < nx; ++i) {
       const auto& room = out.rooms[r * nx + i];
-      walls.push_back({true, xs[i], lo, hi, room.min.y(), room.max.y(), r * nx + i - 1, r * nx + i, false});
+      walls.push_back(
+          {true, xs[i], lo, hi, room.min.y(), room.max.y(), r * nx + i - 1, r * nx + i, false});
     }
   }
   for (int r = 1; r < ny; ++r) {
@@ -218,10 +230,13 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
       const double hi = std::min(c.width_m, xs[i + 1] + half_t);
       const auto& room = out.rooms[r * nx + i];
       if (has_corridor && r == k) {
-        walls.push_back({false, hs[k], lo, hi, room.min.x(), room.max.x(), (r - 1) * nx + i, corridor_node, true});
-        walls.push_back({false, hs[k] + cw, lo, hi, room.min.x(), room.max.x(), r * nx + i, corridor_node, true});
+        walls.push_back({false, hs[k], lo, hi, room.min.x(), room.max.x(), (r - 1) * nx + i,
+                         corridor_node, true});
+        walls.push_back({false, hs[k] + cw, lo, hi, room.min.x(), room.max.x(), r * nx + i,
+                         corridor_node, true});
       } else {
-        walls.push_back({false, row_bottom(r), lo, hi, room.min.x(), room.max.x(), (r - 1) * nx + i, r * nx + i, false});
+        walls.push_back({false, row_bottom(r), lo, hi, room.min.x(), room.max.x(), (r - 1) * nx + i,
+                         r * nx + i, false});
       }
     }
   }
@@ -263,14 +278,17 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
       add_piece(ws, ws.lo, ws.hi);
       continue;
     }
-    const double centre = Range(layout_rng, ws.door_lo + kDoorMargin + half_door, ws.door_hi - kDoorMargin - half_door);
+    const double centre = Range(layout_rng, ws.door_lo + kDoorMargin + half_door,
+                                ws.door_hi - kDoorMargin - half_door);
     add_piece(ws, ws.lo, centre - half_door);
     add_piece(ws, centre + half_door, ws.hi);
     door_centres.push_back(ws.vertical ? Vec2(ws.pos, centre) : Vec2(centre, ws.pos));
   }
 
-  const auto start = SampleFreePoints(w, 1, DeriveSeed(c.seed, "world_generator_start"), c.start_clearance_m, 1000000);
-  if (!start) throw std::runtime_error("GenerateWorld: no start position with the required clearance");
+  const auto start = SampleFreePoints(w, 1, DeriveSeed(c.seed, "world_generator_start"),
+                                      c.start_clearance_m, 1000000);
+  if (!start)
+    throw std::runtime_error("GenerateWorld: no start position with the required clearance");
   w.start = (*start)[0];
 
   // Clutter: convex polygons (vertices on a circle) whose circumcircle keeps clutter_clearance_m
@@ -288,10 +306,12 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
         angles[j] = phase + 2.0 * kPi * (j + Range(clutter_rng, -0.3, 0.3)) / sides;
       }
       const double gap = radius + c.clutter_clearance_m;
-      if (room.max.x() - room.min.x() <= 2.0 * gap || room.max.y() - room.min.y() <= 2.0 * gap) continue;
+      if (room.max.x() - room.min.x() <= 2.0 * gap || room.max.y() - room.min.y() <= 2.0 * gap)
+        continue;
       const Vec2 centre(Range(clutter_rng, room.min.x() + gap, room.max.x() - gap),
                         Range(clutter_rng, room.min.y() + gap, room.max.y() - gap));
-      bool ok = (centre - w.start).norm() >= radius + std::max(c.clutter_clearance_m, c.start_clearance_m);
+      bool ok = (centre - w.start).norm() >=
+                radius + std::max(c.clutter_clearance_m, c.start_clearance_m);
       for (const Vec2& d : door_centres) ok = ok && (centre - d).norm() >= gap + half_door;
       if (ok) {
         for (const Segment& s : w.WallSegments()) {
@@ -303,7 +323,8 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
       }
       if (!ok) continue;
       Polygon poly;
-      for (double a : angles) poly.vertices.push_back(centre + radius * Vec2(std::cos(a), std::sin(a)));
+      for (double a : angles)
+        poly.vertices.push_back(centre + radius * Vec2(std::cos(a), std::sin(a)));
       w.obstacles.push_back(poly);
       break;
     }
@@ -316,18 +337,22 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
   return out;
 }
 
-World GenerateWorld(const WorldGeneratorConfig& config) { return GenerateWorldLayout(config).world; }
+World GenerateWorld(const WorldGeneratorConfig& config) {
+  return GenerateWorldLayout(config).world;
+}
 
 std::string WorldToYaml(const World& world, const std::string& image_file) {
   if (world.raster && image_file.empty()) {
-    throw std::invalid_argument("WorldToYaml: the world has an occupancy raster, an image_file is required");
+    throw std::invalid_argument(
+        "WorldToYaml: the world has an occupancy raster, an image_file is required");
   }
   auto pt = [](const Vec2& p) { return "[" + Exact(p.x()) + ", " + Exact(p.y()) + "]"; };
   auto quoted = [](const std::string& s) {
     const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char ch) {
       return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '.';
     });
-    if (plain && !std::isdigit(static_cast<unsigned char>(s[0])) && s[0] != '-' && s[0] != '.') return s;
+    if (plain && !std::isdigit(static_cast<unsigned char>(s[0])) && s[0] != '-' && s[0] != '.')
+      return s;
     std::string q = "\"";
     for (char ch : s) {
       if (ch == '"' || ch == '\\') q += '\\';

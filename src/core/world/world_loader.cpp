@@ -9,10 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <utility>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "entropy_explorer/core/common/random.h"
 #include "entropy_explorer/core/world/world_generator.h"
@@ -163,8 +162,8 @@ void ValidatePolygon(const World& w, size_t index, bool boundary_ok, const Conte
       const Vec2& p = v[j];
       if (p.x() < w.boundary_min.x() - tol || p.y() < w.boundary_min.y() - tol ||
           p.x() > w.boundary_max.x() + tol || p.y() > w.boundary_max.y() + tol) {
-        ctx.Add(entry, "vertex " + std::to_string(j) + " " + Pt(p) +
-                           " lies outside the boundary " + BoundaryText(w));
+        ctx.Add(entry, "vertex " + std::to_string(j) + " " + Pt(p) + " lies outside the boundary " +
+                           BoundaryText(w));
         break;
       }
     }
@@ -172,7 +171,8 @@ void ValidatePolygon(const World& w, size_t index, bool boundary_ok, const Conte
 }
 
 void ValidateInto(const World& w, const WorldLoaderConfig& config, const Context& ctx) {
-  for (const std::string& e : config.Validate()) ctx.errors->push_back(ctx.label + ": loader config: " + e);
+  for (const std::string& e : config.Validate())
+    ctx.errors->push_back(ctx.label + ": loader config: " + e);
 
   bool boundary_ok = ctx.have_boundary;
   if (ctx.have_boundary) {
@@ -189,8 +189,9 @@ void ValidateInto(const World& w, const WorldLoaderConfig& config, const Context
       for (int axis = 0; axis < 2; ++axis) {
         const char* name = axis == 0 ? "x" : "y";
         if (size[axis] < 0.0) {
-          ctx.Add("boundary", std::string("inverted: max.") + name + " " + Num(w.boundary_max[axis]) +
-                                  " is less than min." + name + " " + Num(w.boundary_min[axis]));
+          ctx.Add("boundary", std::string("inverted: max.") + name + " " +
+                                  Num(w.boundary_max[axis]) + " is less than min." + name + " " +
+                                  Num(w.boundary_min[axis]));
           boundary_ok = false;
         } else if (size[axis] == 0.0) {
           ctx.Add("boundary", std::string("empty: max.") + name + " equals min." + name + " (" +
@@ -204,10 +205,10 @@ void ValidateInto(const World& w, const WorldLoaderConfig& config, const Context
       const double cells = WorldGridCellCount(w, config.grid_resolution_m, config.grid_margin_m);
       if (cells > static_cast<double>(config.max_grid_cells)) {
         const Vec2 size = w.boundary_max - w.boundary_min;
-        ctx.Add("boundary", "world of " + Num(size.x()) + " x " + Num(size.y()) + " m needs a grid of " +
-                                Num(cells) + " cells at " + Num(config.grid_resolution_m) +
-                                " m resolution with a " + Num(config.grid_margin_m) +
-                                " m margin, over the budget of " +
+        ctx.Add("boundary", "world of " + Num(size.x()) + " x " + Num(size.y()) +
+                                " m needs a grid of " + Num(cells) + " cells at " +
+                                Num(config.grid_resolution_m) + " m resolution with a " +
+                                Num(config.grid_margin_m) + " m margin, over the budget of " +
                                 std::to_string(config.max_grid_cells) + " cells");
       }
     }
@@ -222,9 +223,11 @@ void ValidateInto(const World& w, const WorldLoaderConfig& config, const Context
     if (g.width <= 0 || g.height <= 0) {
       ctx.Add("image", "raster is empty (" + std::to_string(g.width) + " x " +
                            std::to_string(g.height) + " pixels)");
-    } else if (w.raster->solid.size() != static_cast<size_t>(g.width) * static_cast<size_t>(g.height)) {
-      ctx.Add("image", "raster has " + std::to_string(w.raster->solid.size()) + " cells, expected " +
-                           std::to_string(g.width) + " x " + std::to_string(g.height));
+    } else if (w.raster->solid.size() !=
+               static_cast<size_t>(g.width) * static_cast<size_t>(g.height)) {
+      ctx.Add("image", "raster has " + std::to_string(w.raster->solid.size()) +
+                           " cells, expected " + std::to_string(g.width) + " x " +
+                           std::to_string(g.height));
     }
   }
 
@@ -308,8 +311,9 @@ class Parser {
     if (!size_ok) {
       std::string got = TypeName(n);
       if (n.IsSequence()) got = "a list of " + std::to_string(n.size()) + " elements";
-      Error(entry, n, std::string("expected a point [x, y]") + (allow_yaw ? " or [x, y, yaw]" : "") +
-                          ", got " + got);
+      Error(entry, n,
+            std::string("expected a point [x, y]") + (allow_yaw ? " or [x, y, yaw]" : "") +
+                ", got " + got);
       return std::nullopt;
     }
     const auto x = Number(n[0], entry + "[0]");
@@ -333,16 +337,18 @@ class Parser {
 
   std::optional<std::uint64_t> Seed(const YAML::Node& n, const std::string& entry) {
     const std::string s = n.IsScalar() ? n.Scalar() : "";
-    const bool digits = !s.empty() && s.size() <= 20 &&
-                        std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+    const bool digits =
+        !s.empty() && s.size() <= 20 &&
+        std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
     if (digits) {
       try {
         return std::stoull(s);
       } catch (const std::exception&) {
       }
     }
-    Error(entry, n, "expected an unsigned 64-bit integer seed, got " +
-                        (n.IsScalar() ? "'" + s + "'" : std::string(TypeName(n))));
+    Error(entry, n,
+          "expected an unsigned 64-bit integer seed, got " +
+              (n.IsScalar() ? "'" + s + "'" : std::string(TypeName(n))));
     return std::nullopt;
   }
 
@@ -419,14 +425,16 @@ std::optional<GrayImage> ReadPgm(const std::string& data, std::string* error) {
   const size_t count = static_cast<size_t>(*w) * static_cast<size_t>(*h);
   img.pixels.resize(count);
   auto scale = [&](long v) {
-    return static_cast<std::uint8_t>(std::lround(static_cast<double>(std::min(v, *maxval)) * 255.0 / *maxval));
+    return static_cast<std::uint8_t>(
+        std::lround(static_cast<double>(std::min(v, *maxval)) * 255.0 / *maxval));
   };
   if (binary) {
     ++pos;  // exactly one whitespace byte after maxval
     const size_t bytes = *maxval < 256 ? 1 : 2;
     if (data.size() < pos + count * bytes) {
-      *error = "PGM data is truncated: " + std::to_string(data.size() - std::min(data.size(), pos)) +
-               " bytes for " + std::to_string(*w) + " x " + std::to_string(*h) + " pixels";
+      *error =
+          "PGM data is truncated: " + std::to_string(data.size() - std::min(data.size(), pos)) +
+          " bytes for " + std::to_string(*w) + " x " + std::to_string(*h) + " pixels";
       return std::nullopt;
     }
     for (size_t i = 0; i < count; ++i) {
@@ -472,17 +480,20 @@ std::optional<GrayImage> ReadImage(const std::string& path, long max_pixels, std
   } else {
     const cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
     if (m.empty() || m.type() != CV_8UC1) {
-      *error = "image file '" + path + "' is not a readable image (PGM P2/P5, or a format OpenCV reads)";
+      *error =
+          "image file '" + path + "' is not a readable image (PGM P2/P5, or a format OpenCV reads)";
       return std::nullopt;
     }
     img = GrayImage{m.cols, m.rows, {}};
     img->pixels.resize(static_cast<size_t>(m.cols) * m.rows);
-    for (int r = 0; r < m.rows; ++r) std::copy(m.ptr<std::uint8_t>(r), m.ptr<std::uint8_t>(r) + m.cols, img->pixels.begin() + static_cast<long>(r) * m.cols);
+    for (int r = 0; r < m.rows; ++r)
+      std::copy(m.ptr<std::uint8_t>(r), m.ptr<std::uint8_t>(r) + m.cols,
+                img->pixels.begin() + static_cast<long>(r) * m.cols);
   }
   if (img && static_cast<double>(img->width) * img->height > static_cast<double>(max_pixels)) {
     *error = "image file '" + path + "' has " + std::to_string(img->width) + " x " +
-             std::to_string(img->height) + " pixels, over the budget of " + std::to_string(max_pixels) +
-             " cells";
+             std::to_string(img->height) + " pixels, over the budget of " +
+             std::to_string(max_pixels) + " cells";
     return std::nullopt;
   }
   return img;
@@ -544,8 +555,9 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
-    const std::string where =
-        e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) : "";
+    const std::string where = e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) + ":" +
+                                                     std::to_string(e.mark.column + 1)
+                                               : "";
     result.errors.push_back(file_label + where + ": not valid YAML: " + e.msg);
     return result;
   } catch (const YAML::Exception& e) {
@@ -556,11 +568,13 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
   try {
     Parser parser(&ctx);
     if (!root.IsMap()) {
-      result.errors.push_back(file_label + ": top level must be a map with boundary, start, ... got " +
+      result.errors.push_back(file_label +
+                              ": top level must be a map with boundary, start, ... got " +
                               TypeName(root) + (root.IsNull() ? " (empty file?)" : ""));
       return result;
     }
-    parser.UnknownKeys(root, "", std::vector<std::string>(std::begin(kTopLevelKeys), std::end(kTopLevelKeys)));
+    parser.UnknownKeys(
+        root, "", std::vector<std::string>(std::begin(kTopLevelKeys), std::end(kTopLevelKeys)));
 
     World w;
     if (const YAML::Node n = root["name"]) {
@@ -571,18 +585,22 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
       }
     }
 
-    std::optional<ImageSpec> image;
     if (const YAML::Node n = root["image"]) {
-      if (parser.Map(n, "image", "{file, resolution, origin, occupied_thresh, free_thresh, negate}")) {
-        parser.UnknownKeys(n, "image.", {"file", "resolution", "origin", "occupied_thresh", "free_thresh", "negate", "mode"});
+      if (parser.Map(n, "image",
+                     "{file, resolution, origin, occupied_thresh, free_thresh, negate}")) {
+        parser.UnknownKeys(
+            n, "image.",
+            {"file", "resolution", "origin", "occupied_thresh", "free_thresh", "negate", "mode"});
         ImageSpec spec;
         bool ok = true;
         const YAML::Node file = n["file"];
         if (!file) {
-          parser.Error("image.file", n, "missing key (path of the occupancy image, relative to the world file)");
+          parser.Error("image.file", n,
+                       "missing key (path of the occupancy image, relative to the world file)");
           ok = false;
         } else if (!file.IsScalar() || file.Scalar().empty()) {
-          parser.Error("image.file", file, std::string("expected a file name, got ") + TypeName(file));
+          parser.Error("image.file", file,
+                       std::string("expected a file name, got ") + TypeName(file));
           ok = false;
         } else {
           spec.file = file.Scalar();
@@ -612,13 +630,15 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
               if (!yaw) {
                 ok = false;
               } else if (*yaw != 0.0) {
-                parser.Error("image.origin[2]", o[2], "rotated maps are not supported (yaw " + Num(*yaw) + ", must be 0)");
+                parser.Error("image.origin[2]", o[2],
+                             "rotated maps are not supported (yaw " + Num(*yaw) + ", must be 0)");
                 ok = false;
               }
             }
           }
         } else {
-          parser.Error("image.origin", n, "missing key (map position [x, y] of the lower-left pixel)");
+          parser.Error("image.origin", n,
+                       "missing key (map position [x, y] of the lower-left pixel)");
           ok = false;
         }
         auto thresh = [&](const char* key, double* out) {
@@ -650,7 +670,9 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
           } else if (s == "1" || s == "true") {
             spec.negate = true;
           } else {
-            parser.Error("image.negate", neg, "expected 0 or 1, got " + (neg.IsScalar() ? "'" + s + "'" : std::string(TypeName(neg))));
+            parser.Error("image.negate", neg,
+                         "expected 0 or 1, got " +
+                             (neg.IsScalar() ? "'" + s + "'" : std::string(TypeName(neg))));
             ok = false;
           }
         }
@@ -662,7 +684,8 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
         }
         if (!spec.file.empty()) {
           const fs::path p(spec.file);
-          const std::string full = p.is_absolute() || base_dir.empty() ? spec.file : (fs::path(base_dir) / p).string();
+          const std::string full =
+              p.is_absolute() || base_dir.empty() ? spec.file : (fs::path(base_dir) / p).string();
           std::string error;
           const auto img = ReadImage(full, config.max_grid_cells, &error);
           if (!img) {
@@ -672,7 +695,6 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
             w.raster = ToRaster(*img, spec);
           }
         }
-        if (ok) image = spec;
       }
     }
 
@@ -706,7 +728,8 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
     } else {
       ctx.have_boundary = false;
       if (!root["image"]) {
-        result.errors.push_back(file_label + ": boundary: missing key ({min: [x, y], max: [x, y]}, or an image)");
+        result.errors.push_back(
+            file_label + ": boundary: missing key ({min: [x, y], max: [x, y]}, or an image)");
       }
     }
 
@@ -732,7 +755,8 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
           bool ok = true;
           parser.Line(entry, poly);
           if (!poly.IsSequence()) {
-            parser.Error(entry, poly, std::string("expected a polygon [[x, y], ...], got ") + TypeName(poly));
+            parser.Error(entry, poly,
+                         std::string("expected a polygon [[x, y], ...], got ") + TypeName(poly));
             ok = false;
           } else {
             for (size_t j = 0; j < poly.size(); ++j) {
@@ -748,7 +772,8 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
           ctx.bad_obstacle.push_back(!ok);
         }
       } else if (!obs.IsNull()) {
-        parser.Error("obstacles", obs, std::string("expected a list of polygons, got ") + TypeName(obs));
+        parser.Error("obstacles", obs,
+                     std::string("expected a list of polygons, got ") + TypeName(obs));
       }
     }
 
@@ -760,7 +785,8 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
           ctx.bad_beacon.push_back(!p);
         }
       } else if (!bs.IsNull()) {
-        parser.Error("beacons", bs, std::string("expected a list of points [x, y], got ") + TypeName(bs));
+        parser.Error("beacons", bs,
+                     std::string("expected a list of points [x, y], got ") + TypeName(bs));
       }
     }
 
@@ -778,7 +804,8 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
         if (const YAML::Node c = rb["count"]) {
           const auto v = parser.Integer(c, "random_beacons.count");
           if (v && (*v < 1 || *v > 100000)) {
-            parser.Error("random_beacons.count", c, "count " + std::to_string(*v) + " must lie in 1..100000");
+            parser.Error("random_beacons.count", c,
+                         "count " + std::to_string(*v) + " must lie in 1..100000");
             ok = false;
           } else if (v) {
             spec.count = *v;
@@ -803,7 +830,8 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
         if (const YAML::Node d = rb["min_wall_distance"]) {
           const auto v = parser.Number(d, "random_beacons.min_wall_distance");
           if (v && *v < 0.0) {
-            parser.Error("random_beacons.min_wall_distance", d, "distance " + Num(*v) + " m must be >= 0");
+            parser.Error("random_beacons.min_wall_distance", d,
+                         "distance " + Num(*v) + " m must be >= 0");
             ok = false;
           } else if (v) {
             spec.min_wall_distance = *v;
@@ -823,11 +851,10 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
                                            DeriveSeed(random_beacons->seed, "random_beacons"),
                                            random_beacons->min_wall_distance, attempts);
       if (!points) {
-        ctx.Add("random_beacons", "could not place " + std::to_string(random_beacons->count) +
-                                      " beacons in free space at >= " +
-                                      Num(random_beacons->min_wall_distance) +
-                                      " m from every wall within " + std::to_string(attempts) +
-                                      " random draws");
+        ctx.Add("random_beacons",
+                "could not place " + std::to_string(random_beacons->count) +
+                    " beacons in free space at >= " + Num(random_beacons->min_wall_distance) +
+                    " m from every wall within " + std::to_string(attempts) + " random draws");
       } else {
         w.beacons.insert(w.beacons.end(), points->begin(), points->end());
       }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
 #include <opencv2/imgproc.hpp>
 
 namespace entropy_explorer::world {
@@ -25,8 +24,12 @@ void FillPolygon(const Polygon& poly, const GridInfo& g, std::vector<std::uint8_
   }
   const double res = g.resolution_m;
   // Cell c has its centre at origin + (c + 0.5) * res.
-  auto first_index = [&](double lo, double o) { return static_cast<int>(std::ceil((lo - o) / res - 0.5 - 1e-9)); };
-  auto last_index = [&](double hi, double o) { return static_cast<int>(std::floor((hi - o) / res - 0.5 + 1e-9)); };
+  auto first_index = [&](double lo, double o) {
+    return static_cast<int>(std::ceil((lo - o) / res - 0.5 - 1e-9));
+  };
+  auto last_index = [&](double hi, double o) {
+    return static_cast<int>(std::floor((hi - o) / res - 0.5 + 1e-9));
+  };
   const int y0 = std::max(0, first_index(min_y, g.origin.y()));
   const int y1 = std::min(g.height - 1, last_index(max_y, g.origin.y()));
   const int bx0 = std::max(0, first_index(min_x, g.origin.x()));
@@ -47,7 +50,8 @@ void FillPolygon(const Polygon& poly, const GridInfo& g, std::vector<std::uint8_
     crossings.clear();
     for (size_t i = 0, j = n - 1; i < n; j = i++) {
       if ((v[i].y() > yc) != (v[j].y() > yc)) {
-        crossings.push_back(v[j].x() + (yc - v[j].y()) * (v[i].x() - v[j].x()) / (v[i].y() - v[j].y()));
+        crossings.push_back(v[j].x() +
+                            (yc - v[j].y()) * (v[i].x() - v[j].x()) / (v[i].y() - v[j].y()));
       }
     }
     std::sort(crossings.begin(), crossings.end());

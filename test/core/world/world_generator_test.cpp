@@ -26,7 +26,8 @@ void ExpectSameWorld(const World& a, const World& b) {
   EXPECT_EQ(a.boundary_max, b.boundary_max);
   EXPECT_EQ(a.start, b.start);
   ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
-  for (size_t i = 0; i < a.obstacles.size(); ++i) EXPECT_EQ(a.obstacles[i].vertices, b.obstacles[i].vertices);
+  for (size_t i = 0; i < a.obstacles.size(); ++i)
+    EXPECT_EQ(a.obstacles[i].vertices, b.obstacles[i].vertices);
   EXPECT_EQ(a.beacons, b.beacons);
   ASSERT_EQ(a.raster.has_value(), b.raster.has_value());
   if (a.raster) {
@@ -60,7 +61,8 @@ TEST(WorldGeneratorTest, AlwaysValidAndEveryRoomReachable) {
       int cells = 0, reached = 0;
       for (int i = 0; i < g.NumCells(); ++i) {
         const Vec2 p = g.CellCenter(g.CellOfIndex(i));
-        if (p.x() > room.min.x() && p.x() < room.max.x() && p.y() > room.min.y() && p.y() < room.max.y()) {
+        if (p.x() > room.min.x() && p.x() < room.max.x() && p.y() > room.min.y() &&
+            p.y() < room.max.y()) {
           ++cells;
           reached += reach[i];
         }
@@ -171,7 +173,8 @@ TEST(WorldGeneratorTest, RasterWorldRoundTrip) {
   const fs::path dir = fs::path(testing::TempDir()) / "world_generator_raster";
   fs::create_directories(dir);
   ASSERT_TRUE(WriteRasterPgm(*office.world->raster, (dir / "copy.pgm").string()));
-  const auto back = LoadWorldFromYaml(WorldToYaml(*office.world, "copy.pgm"), "copy.yaml", dir.string());
+  const auto back =
+      LoadWorldFromYaml(WorldToYaml(*office.world, "copy.pgm"), "copy.yaml", dir.string());
   ASSERT_TRUE(back.ok()) << Join(back.errors);
   ExpectSameWorld(*office.world, *back.world);
 }

@@ -38,12 +38,12 @@ bool HasError(const WorldLoadResult& r, const std::vector<std::string>& parts) {
   });
 }
 
-#define EXPECT_ERROR(result, ...)                                                         \
-  do {                                                                                    \
-    const auto& r_ = (result);                                                            \
-    EXPECT_FALSE(r_.ok());                                                                \
-    EXPECT_FALSE(r_.world.has_value());                                                   \
-    EXPECT_TRUE(HasError(r_, {__VA_ARGS__})) << "errors were:" << Join(r_.errors);        \
+#define EXPECT_ERROR(result, ...)                                                  \
+  do {                                                                             \
+    const auto& r_ = (result);                                                     \
+    EXPECT_FALSE(r_.ok());                                                         \
+    EXPECT_FALSE(r_.world.has_value());                                            \
+    EXPECT_TRUE(HasError(r_, {__VA_ARGS__})) << "errors were:" << Join(r_.errors); \
   } while (0)
 
 const std::string kBoundary = "boundary: {min: [0.0, 0.0], max: [10.0, 8.0]}\n";
@@ -98,13 +98,17 @@ TEST(WorldLoaderTest, MissingKeys) {
 }
 
 TEST(WorldLoaderTest, MistypedKeys) {
-  EXPECT_ERROR(Load(kBoundary + "start: here\n"), kLabel + ":2:", "start", "expected a point [x, y]", "a scalar");
+  EXPECT_ERROR(Load(kBoundary + "start: here\n"), kLabel + ":2:", "start",
+               "expected a point [x, y]", "a scalar");
   EXPECT_ERROR(Load(kBoundary + "start: [1]\n"), kLabel, "start", "a list of 1 elements");
-  EXPECT_ERROR(Load("boundary: {min: [a, 0], max: [10, 8]}\nstart: [1, 1]\n"), kLabel, "boundary.min[0]",
-               "expected a number, got 'a'");
-  EXPECT_ERROR(Load("boundary: [0, 0, 10, 8]\nstart: [1, 1]\n"), kLabel, "boundary", "expected a map");
-  EXPECT_ERROR(Load(kValid + "obstacles: {a: 1}\n"), kLabel, "obstacles", "expected a list of polygons");
-  EXPECT_ERROR(Load(kValid + "obstacles:\n  - 5\n"), kLabel + ":4:", "obstacles[0]", "expected a polygon");
+  EXPECT_ERROR(Load("boundary: {min: [a, 0], max: [10, 8]}\nstart: [1, 1]\n"), kLabel,
+               "boundary.min[0]", "expected a number, got 'a'");
+  EXPECT_ERROR(Load("boundary: [0, 0, 10, 8]\nstart: [1, 1]\n"), kLabel, "boundary",
+               "expected a map");
+  EXPECT_ERROR(Load(kValid + "obstacles: {a: 1}\n"), kLabel, "obstacles",
+               "expected a list of polygons");
+  EXPECT_ERROR(Load(kValid + "obstacles:\n  - 5\n"), kLabel + ":4:", "obstacles[0]",
+               "expected a polygon");
   EXPECT_ERROR(Load(kValid + "beacons:\n  - [1, 2]\n  - [x, 2]\n"), kLabel + ":5:", "beacons[1][0]",
                "expected a number");
   EXPECT_ERROR(Load(kValid + "name: [a, b]\n"), kLabel, "name", "expected a string");
@@ -118,11 +122,12 @@ TEST(WorldLoaderTest, UnknownTopLevelKey) {
 }
 
 TEST(WorldLoaderTest, NonFiniteNumbers) {
-  EXPECT_ERROR(Load(kBoundary + "start: [.nan, 1.0]\n"), kLabel, "start[0]", "'.nan' is not a finite number");
-  EXPECT_ERROR(Load("boundary: {min: [0, 0], max: [.inf, 8]}\nstart: [1, 1]\n"), kLabel, "boundary.max[0]",
-               "not a finite number");
-  EXPECT_ERROR(Load(kValid + "obstacles:\n  - [[3, 3], [-.inf, 3], [4, 5]]\n"), kLabel, "obstacles[0][1][0]",
-               "not a finite number");
+  EXPECT_ERROR(Load(kBoundary + "start: [.nan, 1.0]\n"), kLabel, "start[0]",
+               "'.nan' is not a finite number");
+  EXPECT_ERROR(Load("boundary: {min: [0, 0], max: [.inf, 8]}\nstart: [1, 1]\n"), kLabel,
+               "boundary.max[0]", "not a finite number");
+  EXPECT_ERROR(Load(kValid + "obstacles:\n  - [[3, 3], [-.inf, 3], [4, 5]]\n"), kLabel,
+               "obstacles[0][1][0]", "not a finite number");
 
   World w;
   w.boundary_max = Vec2(10, 8);
@@ -151,44 +156,53 @@ TEST(WorldLoaderTest, PolygonWithTooFewVertices) {
 
 TEST(WorldLoaderTest, SelfIntersectingPolygon) {
   // A bow tie: edges 1 and 3 cross at (4, 4).
-  EXPECT_ERROR(Load(kValid + "obstacles:\n  - [[3, 3], [5, 3], [3, 5], [5, 5]]\n"), kLabel, "obstacles[0]",
-               "self-intersecting", "edge 1", "edge 3", "(5, 3)-(3, 5)");
+  EXPECT_ERROR(Load(kValid + "obstacles:\n  - [[3, 3], [5, 3], [3, 5], [5, 5]]\n"), kLabel,
+               "obstacles[0]", "self-intersecting", "edge 1", "edge 3", "(5, 3)-(3, 5)");
   // A spike folding back along its own edge.
-  EXPECT_ERROR(Load(kValid + "obstacles:\n  - [[3, 3], [6, 3], [4, 3], [4, 5]]\n"), kLabel, "obstacles[0]",
-               "self-intersecting");
-  EXPECT_ERROR(Load(kValid + "obstacles:\n  - [[3, 3], [4, 4], [5, 5]]\n"), kLabel, "obstacles[0]", "zero area");
-  EXPECT_ERROR(Load(kValid + "obstacles:\n  - [[3, 3], [3, 3], [5, 5], [3, 5]]\n"), kLabel, "obstacles[0]",
-               "zero-length edge");
+  EXPECT_ERROR(Load(kValid + "obstacles:\n  - [[3, 3], [6, 3], [4, 3], [4, 5]]\n"), kLabel,
+               "obstacles[0]", "self-intersecting");
+  EXPECT_ERROR(Load(kValid + "obstacles:\n  - [[3, 3], [4, 4], [5, 5]]\n"), kLabel, "obstacles[0]",
+               "zero area");
+  EXPECT_ERROR(Load(kValid + "obstacles:\n  - [[3, 3], [3, 3], [5, 5], [3, 5]]\n"), kLabel,
+               "obstacles[0]", "zero-length edge");
 }
 
 TEST(WorldLoaderTest, ObstacleOutsideBoundary) {
-  const auto r = Load(kValid + "obstacles:\n  - [[3, 3], [5, 3], [4, 5]]\n  - [[8, 6], [11, 6], [9, 7]]\n");
+  const auto r =
+      Load(kValid + "obstacles:\n  - [[3, 3], [5, 3], [4, 5]]\n  - [[8, 6], [11, 6], [9, 7]]\n");
   EXPECT_ERROR(r, kLabel + ":5:", "obstacles[1]", "vertex 1 (11, 6) lies outside the boundary");
   // Touching the boundary is allowed: walls lie on it.
   EXPECT_TRUE(Load(kValid + "obstacles:\n  - [[8, 0], [10, 0], [10, 2]]\n").ok());
 }
 
 TEST(WorldLoaderTest, StartInsideObstacle) {
-  const auto r = Load(kBoundary + "start: [4, 4]\nobstacles:\n  - [[1, 1], [2, 1], [2, 2]]\n  - [[3, 3], [5, 3], [4, 5]]\n");
+  const auto r = Load(
+      kBoundary +
+      "start: [4, 4]\nobstacles:\n  - [[1, 1], [2, 1], [2, 2]]\n  - [[3, 3], [5, 3], [4, 5]]\n");
   EXPECT_ERROR(r, kLabel + ":2:", "start", "(4, 4) is inside obstacles[1]");
 }
 
 TEST(WorldLoaderTest, StartOutsideBoundary) {
-  EXPECT_ERROR(Load(kBoundary + "start: [12, 4]\n"), kLabel, "start", "outside (or on) the boundary");
-  EXPECT_ERROR(Load(kBoundary + "start: [0, 4]\n"), kLabel, "start", "outside (or on) the boundary");
+  EXPECT_ERROR(Load(kBoundary + "start: [12, 4]\n"), kLabel, "start",
+               "outside (or on) the boundary");
+  EXPECT_ERROR(Load(kBoundary + "start: [0, 4]\n"), kLabel, "start",
+               "outside (or on) the boundary");
 }
 
 TEST(WorldLoaderTest, BeaconsInsideObstaclesOrOutside) {
-  const auto r = Load(kValid + "obstacles:\n  - [[3, 3], [5, 3], [4, 5]]\nbeacons:\n  - [9, 7]\n  - [4, 3.5]\n  - [-1, 2]\n");
+  const auto r = Load(kValid +
+                      "obstacles:\n  - [[3, 3], [5, 3], [4, 5]]\nbeacons:\n  - [9, 7]\n  - [4, "
+                      "3.5]\n  - [-1, 2]\n");
   EXPECT_ERROR(r, kLabel + ":7:", "beacons[1]", "is inside obstacles[0]");
   EXPECT_ERROR(r, kLabel + ":8:", "beacons[2]", "outside (or on) the boundary");
   EXPECT_EQ(r.errors.size(), 2u) << Join(r.errors);
 }
 
 TEST(WorldLoaderTest, ReportsEveryProblem) {
-  const auto r = Load("boundary: {min: [0, 0], max: [10, 8]}\nstart: [20, 1]\nfoo: 1\n"
-                      "obstacles:\n  - [[1, 1], [2, 2]]\n  - [[3, 3], [5, 3], [3, 5], [5, 5]]\n"
-                      "beacons:\n  - [.nan, 1]\n");
+  const auto r = Load(
+      "boundary: {min: [0, 0], max: [10, 8]}\nstart: [20, 1]\nfoo: 1\n"
+      "obstacles:\n  - [[1, 1], [2, 2]]\n  - [[3, 3], [5, 3], [3, 5], [5, 5]]\n"
+      "beacons:\n  - [.nan, 1]\n");
   EXPECT_ERROR(r, "start", "outside");
   EXPECT_ERROR(r, "foo", "unknown key");
   EXPECT_ERROR(r, "obstacles[0]", "2 vertices");
@@ -258,8 +272,8 @@ TEST(WorldLoaderTest, ImageNegateAndBinaryPgm) {
     f.write(reinterpret_cast<const char*>(px), 4);
   }
   auto yaml = [](int negate) {
-    return "image: {file: map.pgm, resolution: 0.5, origin: [1.0, 2.0], negate: " + std::to_string(negate) +
-           "}\nstart: [1.75, 2.25]\n";
+    return "image: {file: map.pgm, resolution: 0.5, origin: [1.0, 2.0], negate: " +
+           std::to_string(negate) + "}\nstart: [1.75, 2.25]\n";
   };
   const auto plain = LoadWorldFromYaml(yaml(0), "neg.yaml", dir.string());
   ASSERT_TRUE(plain.ok()) << Join(plain.errors);
@@ -274,7 +288,8 @@ TEST(WorldLoaderTest, ImageNegateAndBinaryPgm) {
 }
 
 TEST(WorldLoaderTest, ImageFileMissing) {
-  const auto r = Load("image: {file: no_such.pgm, resolution: 0.05, origin: [0, 0]}\nstart: [1, 1]\n");
+  const auto r =
+      Load("image: {file: no_such.pgm, resolution: 0.05, origin: [0, 0]}\nstart: [1, 1]\n");
   EXPECT_ERROR(r, kLabel + ":1:", "image.file", "no_such.pgm", "not found");
 }
 
@@ -283,32 +298,37 @@ TEST(WorldLoaderTest, ImageFileUnreadable) {
   std::ofstream(dir / "garbage.pgm") << "this is not an image";
   std::ofstream(dir / "short.pgm") << "P5\n10 10\n255\nabc";
   const std::string tail = ", resolution: 0.05, origin: [0, 0]}\nstart: [1, 1]\n";
-  EXPECT_ERROR(LoadWorldFromYaml("image: {file: garbage.pgm" + tail, "g.yaml", dir.string()), "g.yaml",
-               "image.file", "not a readable image");
-  EXPECT_ERROR(LoadWorldFromYaml("image: {file: short.pgm" + tail, "g.yaml", dir.string()), "g.yaml",
-               "image.file", "truncated");
+  EXPECT_ERROR(LoadWorldFromYaml("image: {file: garbage.pgm" + tail, "g.yaml", dir.string()),
+               "g.yaml", "image.file", "not a readable image");
+  EXPECT_ERROR(LoadWorldFromYaml("image: {file: short.pgm" + tail, "g.yaml", dir.string()),
+               "g.yaml", "image.file", "truncated");
 }
 
 TEST(WorldLoaderTest, ImageBadResolutionAndThresholds) {
   const std::string file = "image: {file: tiny_map.pgm, origin: [0, 0], ";
-  EXPECT_ERROR(Load(file + "resolution: 0}\nstart: [1.5, 1.5]\n"), kLabel, "image.resolution", "must be > 0");
-  EXPECT_ERROR(Load(file + "resolution: -1}\nstart: [1.5, 1.5]\n"), kLabel, "image.resolution", "must be > 0");
+  EXPECT_ERROR(Load(file + "resolution: 0}\nstart: [1.5, 1.5]\n"), kLabel, "image.resolution",
+               "must be > 0");
+  EXPECT_ERROR(Load(file + "resolution: -1}\nstart: [1.5, 1.5]\n"), kLabel, "image.resolution",
+               "must be > 0");
   EXPECT_ERROR(Load("image: {file: tiny_map.pgm, origin: [0, 0]}\nstart: [1.5, 1.5]\n"), kLabel,
                "image.resolution", "missing key");
   EXPECT_ERROR(Load(file + "resolution: 1, occupied_thresh: 1.5}\nstart: [1.5, 1.5]\n"), kLabel,
                "image.occupied_thresh", "must lie in [0, 1]");
-  EXPECT_ERROR(Load(file + "resolution: 1, occupied_thresh: 0.3, free_thresh: 0.5}\nstart: [1.5, 1.5]\n"),
-               kLabel, "image.free_thresh", "exceeds occupied_thresh");
-  EXPECT_ERROR(Load(file + "resolution: 1, negate: 2}\nstart: [1.5, 1.5]\n"), kLabel, "image.negate",
-               "expected 0 or 1");
-  EXPECT_ERROR(Load("image: {file: tiny_map.pgm, resolution: 1, origin: [0, 0, 0.5]}\nstart: [1.5, 1.5]\n"),
-               kLabel, "image.origin[2]", "rotated maps are not supported");
+  EXPECT_ERROR(
+      Load(file + "resolution: 1, occupied_thresh: 0.3, free_thresh: 0.5}\nstart: [1.5, 1.5]\n"),
+      kLabel, "image.free_thresh", "exceeds occupied_thresh");
+  EXPECT_ERROR(Load(file + "resolution: 1, negate: 2}\nstart: [1.5, 1.5]\n"), kLabel,
+               "image.negate", "expected 0 or 1");
+  EXPECT_ERROR(
+      Load("image: {file: tiny_map.pgm, resolution: 1, origin: [0, 0, 0.5]}\nstart: [1.5, 1.5]\n"),
+      kLabel, "image.origin[2]", "rotated maps are not supported");
 }
 
 TEST(WorldLoaderTest, ImageOverPixelBudget) {
   WorldLoaderConfig small;
   small.max_grid_cells = 10;  // tiny_map.pgm has 12 pixels
-  const auto r = Load("image: {file: tiny_map.pgm, resolution: 1, origin: [0, 0]}\nstart: [1.5, 1.5]\n", small);
+  const auto r = Load(
+      "image: {file: tiny_map.pgm, resolution: 1, origin: [0, 0]}\nstart: [1.5, 1.5]\n", small);
   EXPECT_ERROR(r, kLabel, "image.file", "4 x 3 pixels, over the budget of 10");
 }
 
@@ -319,7 +339,8 @@ const std::string kRandomWorld = kValid +
                                  "beacons:\n  - [9, 7]\n";
 
 TEST(WorldLoaderTest, RandomBeaconsDeterministicAndClear) {
-  const std::string yaml = kRandomWorld + "random_beacons: {count: 25, seed: 42, min_wall_distance: 0.7}\n";
+  const std::string yaml =
+      kRandomWorld + "random_beacons: {count: 25, seed: 42, min_wall_distance: 0.7}\n";
   const auto a = Load(yaml);
   const auto b = Load(yaml);
   ASSERT_TRUE(a.ok()) << Join(a.errors);
@@ -331,23 +352,26 @@ TEST(WorldLoaderTest, RandomBeaconsDeterministicAndClear) {
     EXPECT_TRUE(a.world->IsFree(p));
     EXPECT_GE(a.world->DistanceToWalls(p), 0.7) << p.transpose();
   }
-  const auto c = Load(kRandomWorld + "random_beacons: {count: 25, seed: 43, min_wall_distance: 0.7}\n");
+  const auto c =
+      Load(kRandomWorld + "random_beacons: {count: 25, seed: 43, min_wall_distance: 0.7}\n");
   ASSERT_TRUE(c.ok());
   EXPECT_NE(a.world->beacons, c.world->beacons);
 }
 
 TEST(WorldLoaderTest, RandomBeaconsErrors) {
-  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {seed: 1}\n"), kLabel, "random_beacons.count", "missing key");
-  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {count: 2}\n"), kLabel, "random_beacons.seed", "missing key");
-  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {count: 2.5, seed: 1}\n"), kLabel, "random_beacons.count",
-               "expected an integer");
-  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {count: 2, seed: -1}\n"), kLabel, "random_beacons.seed",
-               "unsigned 64-bit integer");
-  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {count: 2, seed: 1, min_wall_distance: -1}\n"), kLabel,
-               "random_beacons.min_wall_distance", "must be >= 0");
+  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {seed: 1}\n"), kLabel, "random_beacons.count",
+               "missing key");
+  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {count: 2}\n"), kLabel, "random_beacons.seed",
+               "missing key");
+  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {count: 2.5, seed: 1}\n"), kLabel,
+               "random_beacons.count", "expected an integer");
+  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {count: 2, seed: -1}\n"), kLabel,
+               "random_beacons.seed", "unsigned 64-bit integer");
+  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {count: 2, seed: 1, min_wall_distance: -1}\n"),
+               kLabel, "random_beacons.min_wall_distance", "must be >= 0");
   // No point of a 10 x 8 room is 5 m from every wall.
-  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {count: 2, seed: 1, min_wall_distance: 5}\n"), kLabel,
-               "random_beacons", "could not place 2 beacons");
+  EXPECT_ERROR(Load(kRandomWorld + "random_beacons: {count: 2, seed: 1, min_wall_distance: 5}\n"),
+               kLabel, "random_beacons", "could not place 2 beacons");
 }
 
 // ---- Shipped worlds ---------------------------------------------------------------------------

@@ -100,7 +100,7 @@ TEST(WorldRasterTest, RasterizeBoundaryAndRaster) {
   // 0.5 m cells over [-1, 5] x [-1, 4].
   const GridInfo g = Grid(12, 10, 0.5, Vec2(-1, -1));
   const auto occ = RasterizeOccupied(*r.world, g);
-  EXPECT_EQ(occ[g.Index(g.WorldToCell(Vec2(-0.5, 1.5)))], 1);  // outside the boundary
+  EXPECT_EQ(occ[g.Index(g.WorldToCell(Vec2(-0.5, 1.5)))], 1);   // outside the boundary
   EXPECT_EQ(occ[g.Index(g.WorldToCell(Vec2(0.25, 0.25)))], 1);  // solid pixel (0, 0)
   EXPECT_EQ(occ[g.Index(g.WorldToCell(Vec2(3.75, 2.75)))], 1);  // solid pixel (3, 2)
   EXPECT_EQ(occ[g.Index(g.WorldToCell(Vec2(1.25, 1.25)))], 0);

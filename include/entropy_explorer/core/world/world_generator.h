@@ -65,9 +65,8 @@ World GenerateWorld(const WorldGeneratorConfig& config);
 /// `count` points drawn uniformly (rejection sampling) in the boundary rectangle that are free
 /// and at least `min_wall_distance_m` from every wall segment, from a std::mt19937_64 seeded
 /// with `seed`. Gives up after `max_attempts` draws and returns std::nullopt.
-std::optional<std::vector<Vec2>> SampleFreePoints(const World& world, int count,
-                                                  std::uint64_t seed, double min_wall_distance_m,
-                                                  long max_attempts);
+std::optional<std::vector<Vec2>> SampleFreePoints(const World& world, int count, std::uint64_t seed,
+                                                  double min_wall_distance_m, long max_attempts);
 
 /// The world in the SPEC section 4 YAML format, numbers with 17 significant digits so
 /// LoadWorldFromYaml() reads back exactly the same doubles. A world with a raster needs

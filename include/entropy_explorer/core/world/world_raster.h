@@ -30,7 +30,10 @@ std::vector<std::uint8_t> RasterizeOccupied(const World& world, const GridInfo& 
 /// The wall distance comes from a Euclidean distance transform of RasterizeOccupied(): the
 /// distance from a free cell centre to the nearest occupied cell centre, minus half a cell
 /// (the wall lies between the two centres). It is exact for axis-aligned walls on cell edges
-/// and within half a cell otherwise. Cells outside `grid` count as occupied.
+/// and within about one cell otherwise; a wall thinner than a cell can slip between cell
+/// centres and be missed entirely. Cells outside `grid` count as occupied. O(cells + edges *
+/// rows): about 9 ms CPU for a 400 x 400 grid with 500 edges, some 200 times faster than
+/// testing the distance to every segment per cell (bench/world_raster_bench.cpp).
 std::vector<std::uint8_t> ReachableFreeCells(const World& world, const GridInfo& grid,
                                              double robot_radius_m);
 
