@@ -79,8 +79,9 @@ void BM_Lidar_IndexedScan(benchmark::State& state) {
     benchmark::DoNotOptimize(ranges.data());
   }
   state.counters["edges"] = static_cast<double>(index.segments().size());
-  state.counters["rays_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * lidar.directions().size(), benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * lidar.directions().size(),
+                         benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Lidar_IndexedScan);
 
@@ -100,7 +101,8 @@ void BM_Lidar_BruteForceScan(benchmark::State& state) {
     const Vec2& pos = positions[k++ % positions.size()];
     for (size_t i = 0; i < ranges.size(); ++i) {
       const double noise = c.range_noise_std_m * normal(rng);
-      const double hit = sim::BruteForceCastRay(segments, pos, lidar.directions()[i], c.max_range_m);
+      const double hit =
+          sim::BruteForceCastRay(segments, pos, lidar.directions()[i], c.max_range_m);
       if (!std::isfinite(hit)) {
         ranges[i] = INFINITY;
       } else {
@@ -116,27 +118,32 @@ void BM_Lidar_BruteForceScan(benchmark::State& state) {
 }
 BENCHMARK(BM_Lidar_BruteForceScan);
 
-// One simulator step as the nodelet runs it: Step + Scan + ObserveBeacons (10 beacons).
+// One simulator step as the nodelet runs it: Step + Scan + ObserveBeacons (10 beacons). The
+// robot drives at 1 m/s and turns by a fixed angle whenever it collides, so it keeps exploring
+// the world instead of pressing against one wall.
 void BM_Simulator_Step(benchmark::State& state) {
   sim::SimulatorConfig config;
   config.seed = 5;
   sim::Simulator simulator(BenchWorld(), config);
   std::vector<float> ranges;
   std::vector<Vec2> observed;
-  std::int64_t k = 0;
+  double heading = 0.3;
+  std::int64_t steps = 0;
   size_t observations = 0;
   for (auto _ : state) {
-    const double a = 0.01 * static_cast<double>(k++);
-    simulator.Step(Vec2(std::cos(a), std::sin(0.7 * a)));
+    if (simulator.Step(Vec2(std::cos(heading), std::sin(heading))).collided) heading += 2.0;
     simulator.Scan(&ranges);
     simulator.ObserveBeacons(&observed);
     observations += observed.size();
+    ++steps;
     benchmark::DoNotOptimize(ranges.data());
     benchmark::DoNotOptimize(observed.data());
   }
   state.counters["beacons_seen"] =
-      static_cast<double>(observations) / static_cast<double>(std::max<std::int64_t>(1, k));
-  state.counters["collisions"] = simulator.collisions();
+      static_cast<double>(observations) / static_cast<double>(std::max<std::int64_t>(1, steps));
+  state.counters["collision_share"] = static_cast<double>(simulator.collisions()) /
+                                      static_cast<double>(std::max<std::int64_t>(1, steps));
+  state.counters["path_m"] = simulator.path_length_m();
 }
 BENCHMARK(BM_Simulator_Step);
 

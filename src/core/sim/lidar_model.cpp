@@ -19,7 +19,8 @@ std::string Num(double v) {
 ValidationErrors LidarConfig::Validate() const {
   ValidationErrors errors;
   if (num_rays < 1) errors.push_back("num_rays must be >= 1, got " + std::to_string(num_rays));
-  if (!std::isfinite(angle_min_rad)) errors.push_back("angle_min_rad must be finite, got " + Num(angle_min_rad));
+  if (!std::isfinite(angle_min_rad))
+    errors.push_back("angle_min_rad must be finite, got " + Num(angle_min_rad));
   if (!std::isfinite(angle_increment_rad) || angle_increment_rad < 0.0) {
     errors.push_back("angle_increment_rad must be >= 0 and finite (0 = 2 pi / num_rays), got " +
                      Num(angle_increment_rad));

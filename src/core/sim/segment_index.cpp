@@ -141,10 +141,14 @@ SegmentIndex::SegmentIndex(std::vector<Segment> segments, double cell_size_m)
   const auto for_each_cell = [&](const Segment& s, auto&& fn) {
     const Vec2 smin = s.a.cwiseMin(s.b) - Vec2::Constant(kCellPadM);
     const Vec2 smax = s.a.cwiseMax(s.b) + Vec2::Constant(kCellPadM);
-    const int x0 = std::clamp(static_cast<int>(std::floor((smin.x() - lo.x()) * inv_cell_size_)), 0, nx_ - 1);
-    const int x1 = std::clamp(static_cast<int>(std::floor((smax.x() - lo.x()) * inv_cell_size_)), 0, nx_ - 1);
-    const int y0 = std::clamp(static_cast<int>(std::floor((smin.y() - lo.y()) * inv_cell_size_)), 0, ny_ - 1);
-    const int y1 = std::clamp(static_cast<int>(std::floor((smax.y() - lo.y()) * inv_cell_size_)), 0, ny_ - 1);
+    const int x0 =
+        std::clamp(static_cast<int>(std::floor((smin.x() - lo.x()) * inv_cell_size_)), 0, nx_ - 1);
+    const int x1 =
+        std::clamp(static_cast<int>(std::floor((smax.x() - lo.x()) * inv_cell_size_)), 0, nx_ - 1);
+    const int y0 =
+        std::clamp(static_cast<int>(std::floor((smin.y() - lo.y()) * inv_cell_size_)), 0, ny_ - 1);
+    const int y1 =
+        std::clamp(static_cast<int>(std::floor((smax.y() - lo.y()) * inv_cell_size_)), 0, ny_ - 1);
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         const Vec2 clo = lo + Vec2(x, y) * cell_size_m_ - Vec2::Constant(kCellPadM);
@@ -158,7 +162,8 @@ SegmentIndex::SegmentIndex(std::vector<Segment> segments, double cell_size_m)
   cell_begin_ = counts;
   cell_items_.resize(cell_begin_.back());
   for (size_t i = 0; i < segments_.size(); ++i) {
-    for_each_cell(segments_[i], [&](size_t c) { cell_items_[counts[c]++] = static_cast<std::uint32_t>(i); });
+    for_each_cell(segments_[i],
+                  [&](size_t c) { cell_items_[counts[c]++] = static_cast<std::uint32_t>(i); });
   }
   ComputeEmptyRadius();
 }
@@ -192,7 +197,8 @@ void SegmentIndex::ComputeEmptyRadius() {
     }
   }
   empty_radius_.resize(n);
-  for (size_t c = 0; c < n; ++c) empty_radius_[c] = static_cast<std::uint8_t>(std::min(dist[c], 255));
+  for (size_t c = 0; c < n; ++c)
+    empty_radius_[c] = static_cast<std::uint8_t>(std::min(dist[c], 255));
 }
 
 void SegmentIndex::NextStamp() const {
@@ -209,7 +215,8 @@ void SegmentIndex::NextStamp() const {
 // leaves the cell. Cell-border parameters are accumulated (error ~1e-15 m per cell, far below
 // the 1e-6 m cell padding that makes the visit order safe).
 template <typename Visitor>
-void SegmentIndex::Traverse(const Vec2& o, const Vec2& d, double max_range_m, Visitor&& visit) const {
+void SegmentIndex::Traverse(const Vec2& o, const Vec2& d, double max_range_m,
+                            Visitor&& visit) const {
   const Vec2 glo = grid_origin_;
   const double inv_dx = 1.0 / d.x();  // +-inf for an axis-parallel ray: handled below
   const double inv_dy = 1.0 / d.y();
@@ -270,14 +277,19 @@ void SegmentIndex::Traverse(const Vec2& o, const Vec2& d, double max_range_m, Vi
         ix += k * step_x;
         if (ix < 0 || ix >= nx_) return;
         tx = jx + dtx;
-        iy = cell_y(jx);
+        // The empty square may reach past the grid: a ray that left the grid can hit nothing.
+        const double row = (o.y() + jx * d.y() - glo.y()) * inv_cell_size_;
+        if (!(row >= 0.0 && row < ny_)) return;
+        iy = static_cast<int>(row);
         ty = border_y(iy);
       } else {
         if (jy > t1) return;
         iy += k * step_y;
         if (iy < 0 || iy >= ny_) return;
         ty = jy + dty;
-        ix = cell_x(jy);
+        const double column = (o.x() + jy * d.x() - glo.x()) * inv_cell_size_;
+        if (!(column >= 0.0 && column < nx_)) return;
+        ix = static_cast<int>(column);
         tx = border_x(ix);
       }
     } else if (tx <= ty) {
@@ -344,8 +356,10 @@ double SegmentIndex::SweepDisc(const Vec2& from, const Vec2& to, double radius_m
   const auto cell_of = [&](double v, double g, int n) {
     return std::clamp(static_cast<int>(std::floor((v - g) * inv_cell_size_)), 0, n - 1);
   };
-  const int x0 = cell_of(lo.x(), grid_origin_.x(), nx_), x1 = cell_of(hi.x(), grid_origin_.x(), nx_);
-  const int y0 = cell_of(lo.y(), grid_origin_.y(), ny_), y1 = cell_of(hi.y(), grid_origin_.y(), ny_);
+  const int x0 = cell_of(lo.x(), grid_origin_.x(), nx_),
+            x1 = cell_of(hi.x(), grid_origin_.x(), nx_);
+  const int y0 = cell_of(lo.y(), grid_origin_.y(), ny_),
+            y1 = cell_of(hi.y(), grid_origin_.y(), ny_);
   NextStamp();
   double first = kInf;
   for (int y = y0; y <= y1; ++y) {

@@ -27,15 +27,18 @@ const SimulatorConfig& CheckedConfig(const SimulatorConfig& config) {
 
 ValidationErrors SimulatorConfig::Validate() const {
   ValidationErrors errors;
-  if (!std::isfinite(dt_s) || dt_s <= 0.0) errors.push_back("dt_s must be > 0 and finite, got " + Num(dt_s));
+  if (!std::isfinite(dt_s) || dt_s <= 0.0)
+    errors.push_back("dt_s must be > 0 and finite, got " + Num(dt_s));
   if (!std::isfinite(control_noise_std_mps) || control_noise_std_mps < 0.0) {
-    errors.push_back("control_noise_std_mps must be >= 0 and finite, got " + Num(control_noise_std_mps));
+    errors.push_back("control_noise_std_mps must be >= 0 and finite, got " +
+                     Num(control_noise_std_mps));
   }
   if (!std::isfinite(robot_radius_m) || robot_radius_m < 0.0) {
     errors.push_back("robot_radius_m must be >= 0 and finite, got " + Num(robot_radius_m));
   }
   if (!std::isfinite(max_command_speed_mps) || max_command_speed_mps <= 0.0) {
-    errors.push_back("max_command_speed_mps must be > 0 and finite, got " + Num(max_command_speed_mps));
+    errors.push_back("max_command_speed_mps must be > 0 and finite, got " +
+                     Num(max_command_speed_mps));
   }
   for (const std::string& e : lidar.Validate()) errors.push_back("lidar." + e);
   for (const std::string& e : camera.Validate()) errors.push_back("camera." + e);

@@ -81,7 +81,8 @@ TEST(CameraModelTest, NoiseHasTheConfiguredMeanAndStdPerAxis) {
   for (int k = 0; k < 2; ++k) {
     const double mean = sum[k] / n;
     EXPECT_LT(std::abs(mean), 4.0 * sigma / std::sqrt(n));
-    EXPECT_LT(std::abs(std::sqrt(sum2[k] / n - mean * mean) - sigma), 4.0 * sigma / std::sqrt(2.0 * n));
+    EXPECT_LT(std::abs(std::sqrt(sum2[k] / n - mean * mean) - sigma),
+              4.0 * sigma / std::sqrt(2.0 * n));
   }
   EXPECT_LT(std::abs(sum_xy / n), 4.0 * sigma * sigma / std::sqrt(n));
   EXPECT_TRUE(camera.Covariance().isApprox(sigma * sigma * Mat2::Identity()));

@@ -68,7 +68,7 @@ TEST(LidarModelTest, Rep117SpecialValues) {
   std::vector<float> ranges;
   // 0.05 m from the left wall, 10 m from the others.
   lidar.Scan(index, Vec2(0.05, 10), rng, normal, &ranges);
-  EXPECT_EQ(ranges[0], std::numeric_limits<float>::infinity());   // no return within 5 m
+  EXPECT_EQ(ranges[0], std::numeric_limits<float>::infinity());  // no return within 5 m
   EXPECT_EQ(ranges[1], std::numeric_limits<float>::infinity());
   EXPECT_EQ(ranges[2], -std::numeric_limits<float>::infinity());  // too close
   EXPECT_EQ(ranges[3], std::numeric_limits<float>::infinity());

@@ -70,8 +70,8 @@ TEST(SegmentIndexTest, RayParallelToAWallIgnoresIt) {
 TEST(SegmentIndexTest, NoHitGivesNulloptAndBruteForceInfinity) {
   const world::World w = BoxWorld(10.0, 10.0);
   const SegmentIndex index(w.WallSegments());
-  EXPECT_FALSE(index.CastRay(Vec2(5, 5), Vec2(1, 0), 4.0).has_value());   // wall at 5 > 4
-  EXPECT_TRUE(index.CastRay(Vec2(5, 5), Vec2(1, 0), 5.0).has_value());    // exactly at range
+  EXPECT_FALSE(index.CastRay(Vec2(5, 5), Vec2(1, 0), 4.0).has_value());      // wall at 5 > 4
+  EXPECT_TRUE(index.CastRay(Vec2(5, 5), Vec2(1, 0), 5.0).has_value());       // exactly at range
   EXPECT_FALSE(index.CastRay(Vec2(-3, 5), Vec2(-1, 0), 100.0).has_value());  // outside, away
   EXPECT_EQ(BruteForceCastRay(w.WallSegments(), Vec2(5, 5), Vec2(1, 0), 4.0), kInf);
   EXPECT_EQ(BruteForceCastRay(w.WallSegments(), Vec2(-3, 5), Vec2(-1, 0), 100.0), kInf);
@@ -95,13 +95,13 @@ TEST(SegmentIndexTest, RasterWorldOutlineIsHit) {
   r.info.resolution_m = 0.5;
   r.info.origin = Vec2(0, 0);
   r.solid.assign(100, 0);
-  for (int x = 0; x < 10; ++x) r.solid[r.info.Index(Cell(x, 0))] = 1;        // bottom row
-  for (int y = 2; y <= 7; ++y) r.solid[r.info.Index(Cell(6, y))] = 1;        // a wall at x in [3, 3.5]
+  for (int x = 0; x < 10; ++x) r.solid[r.info.Index(Cell(x, 0))] = 1;  // bottom row
+  for (int y = 2; y <= 7; ++y) r.solid[r.info.Index(Cell(6, y))] = 1;  // a wall at x in [3, 3.5]
   w.raster = r;
   w.boundary_min = Vec2(0, 0);
   w.boundary_max = Vec2(5, 5);
   const SegmentIndex index(w.WallSegments(), 0.3);
-  const Vec2 o = r.info.CellCenter(Cell(2, 4));  // (1.25, 2.25)
+  const Vec2 o = r.info.CellCenter(Cell(2, 4));                  // (1.25, 2.25)
   EXPECT_DOUBLE_EQ(*index.CastRay(o, Vec2(1, 0), 10.0), 1.75);   // left face of column 6
   EXPECT_DOUBLE_EQ(*index.CastRay(o, Vec2(0, -1), 10.0), 1.75);  // top face of row 0
   EXPECT_DOUBLE_EQ(*index.CastRay(o, Vec2(-1, 0), 10.0), 1.25);  // boundary x = 0
@@ -118,7 +118,8 @@ TEST(SegmentIndexTest, RandomWorldMatchesBruteForceExactly) {
     const SegmentIndex index(segments, cell);
     int hits = 0;
     for (int i = 0; i < 4000; ++i) {
-      const Vec2 o(-2.0 + 24.0 * NormalSampler::Uniform(rng), -2.0 + 24.0 * NormalSampler::Uniform(rng));
+      const Vec2 o(-2.0 + 24.0 * NormalSampler::Uniform(rng),
+                   -2.0 + 24.0 * NormalSampler::Uniform(rng));
       const Vec2 d = Dir(2.0 * M_PI * NormalSampler::Uniform(rng));
       const double range = i % 2 == 0 ? 5.0 : 40.0;
       const double brute = BruteForceCastRay(segments, o, d, range);
@@ -158,13 +159,13 @@ TEST(SegmentIndexTest, BlockedKnownAnswers) {
   world::World w = BoxWorld(10.0, 10.0);
   w.obstacles.push_back(Rect(4, 4, 6, 6));
   const SegmentIndex index(w.WallSegments());
-  EXPECT_TRUE(index.Blocked(Vec2(2, 5), Vec2(8, 5)));    // through the obstacle
-  EXPECT_FALSE(index.Blocked(Vec2(2, 2), Vec2(8, 2)));   // below it
-  EXPECT_FALSE(index.Blocked(Vec2(2, 5), Vec2(4, 5)));   // ends on its face: open segment
-  EXPECT_TRUE(index.Blocked(Vec2(3, 3), Vec2(7, 7)));    // through two corners
-  EXPECT_TRUE(index.Blocked(Vec2(2, 6), Vec2(8, 6)));    // along the top face (collinear)
-  EXPECT_FALSE(index.Blocked(Vec2(2, 2), Vec2(2, 2)));   // zero length
-  EXPECT_TRUE(index.Blocked(Vec2(5, 1), Vec2(5, 12)));   // obstacle and the boundary
+  EXPECT_TRUE(index.Blocked(Vec2(2, 5), Vec2(8, 5)));   // through the obstacle
+  EXPECT_FALSE(index.Blocked(Vec2(2, 2), Vec2(8, 2)));  // below it
+  EXPECT_FALSE(index.Blocked(Vec2(2, 5), Vec2(4, 5)));  // ends on its face: open segment
+  EXPECT_TRUE(index.Blocked(Vec2(3, 3), Vec2(7, 7)));   // through two corners
+  EXPECT_TRUE(index.Blocked(Vec2(2, 6), Vec2(8, 6)));   // along the top face (collinear)
+  EXPECT_FALSE(index.Blocked(Vec2(2, 2), Vec2(2, 2)));  // zero length
+  EXPECT_TRUE(index.Blocked(Vec2(5, 1), Vec2(5, 12)));  // obstacle and the boundary
   EXPECT_FALSE(index.Blocked(Vec2(1, 1), Vec2(9, 1)));
 }
 
@@ -175,10 +176,13 @@ TEST(SegmentIndexTest, BlockedAgreesWithSegmentIntersectionOnRandomPairs) {
   std::mt19937_64 rng(11);
   int blocked = 0;
   for (int i = 0; i < 2000; ++i) {
-    const Vec2 a(0.5 + 19.0 * NormalSampler::Uniform(rng), 0.5 + 19.0 * NormalSampler::Uniform(rng));
-    const Vec2 b = a + 6.0 * NormalSampler::Uniform(rng) * Dir(2.0 * M_PI * NormalSampler::Uniform(rng));
+    const Vec2 a(0.5 + 19.0 * NormalSampler::Uniform(rng),
+                 0.5 + 19.0 * NormalSampler::Uniform(rng));
+    const Vec2 b =
+        a + 6.0 * NormalSampler::Uniform(rng) * Dir(2.0 * M_PI * NormalSampler::Uniform(rng));
     bool expected = false;
-    for (const Segment& s : segments) expected = expected || world::SegmentsIntersect(a, b, s.a, s.b);
+    for (const Segment& s : segments)
+      expected = expected || world::SegmentsIntersect(a, b, s.a, s.b);
     ASSERT_EQ(index.Blocked(a, b), expected) << "pair " << i;
     blocked += expected;
   }
@@ -213,10 +217,10 @@ TEST(SegmentIndexTest, SweepDiscAgainstACornerUsesTheEndPointCircle) {
 
 TEST(SegmentIndexTest, SweepDiscInContactOnlyMovesAway) {
   const SegmentIndex index(BoxWorld(10.0, 10.0).WallSegments());
-  const Vec2 touching(9.95, 5);  // 0.05 from the wall, radius 0.1
-  EXPECT_EQ(index.SweepDisc(touching, Vec2(9.99, 5), 0.1), 0.0);   // further in
-  EXPECT_EQ(index.SweepDisc(touching, Vec2(9.95, 6), 0.1), 0.0);   // sliding along
-  EXPECT_EQ(index.SweepDisc(touching, Vec2(9.0, 5), 0.1), 1.0);    // backing out
+  const Vec2 touching(9.95, 5);                                   // 0.05 from the wall, radius 0.1
+  EXPECT_EQ(index.SweepDisc(touching, Vec2(9.99, 5), 0.1), 0.0);  // further in
+  EXPECT_EQ(index.SweepDisc(touching, Vec2(9.95, 6), 0.1), 0.0);  // sliding along
+  EXPECT_EQ(index.SweepDisc(touching, Vec2(9.0, 5), 0.1), 1.0);   // backing out
 }
 
 TEST(SegmentIndexTest, SweepDiscOnRandomSweepsNeverEndsInsideAWall) {
@@ -233,7 +237,8 @@ TEST(SegmentIndexTest, SweepDiscOnRandomSweepsNeverEndsInsideAWall) {
   int cut = 0;
   for (int i = 0; i < 1500; ++i) {
     const Vec2 from = testing::RandomFreePoint(w, rng, r + 1e-3);
-    const Vec2 to = from + 3.0 * NormalSampler::Uniform(rng) * Dir(2.0 * M_PI * NormalSampler::Uniform(rng));
+    const Vec2 to =
+        from + 3.0 * NormalSampler::Uniform(rng) * Dir(2.0 * M_PI * NormalSampler::Uniform(rng));
     const double t = index.SweepDisc(from, to, r);
     ASSERT_GE(t, 0.0);
     ASSERT_LE(t, 1.0);

@@ -75,7 +75,8 @@ TEST(SimulatorTest, MotionNoiseHasTheConfiguredMeanAndStd) {
   for (int k = 0; k < 2; ++k) {
     const double mean = sum[k] / n;
     EXPECT_LT(std::abs(mean), 4.0 * sigma / std::sqrt(n));
-    EXPECT_LT(std::abs(std::sqrt(sum2[k] / n - mean * mean) - sigma), 4.0 * sigma / std::sqrt(2.0 * n));
+    EXPECT_LT(std::abs(std::sqrt(sum2[k] / n - mean * mean) - sigma),
+              4.0 * sigma / std::sqrt(2.0 * n));
   }
   // Odometry knows only the commands.
   EXPECT_NEAR(sim.odom_position().x(), 100.0, 1e-9);
@@ -120,7 +121,8 @@ TEST(SimulatorTest, NeverInsideAWallOverManyRandomSteps) {
     const Vec2& p = sim.true_position();
     ASSERT_TRUE(w.IsFree(p)) << "step " << k;
     double clearance = 1e9;
-    for (const Segment& s : walls) clearance = std::min(clearance, world::PointSegmentDistance(p, s));
+    for (const Segment& s : walls)
+      clearance = std::min(clearance, world::PointSegmentDistance(p, s));
     ASSERT_GT(clearance, c.robot_radius_m) << "step " << k;
   }
   EXPECT_GT(sim.collisions(), 0);  // the walk did meet walls

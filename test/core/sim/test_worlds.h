@@ -12,7 +12,9 @@ namespace entropy_explorer::sim::testing {
 /// 0.2..0.8 m, possibly overlapping), a fixed function of `seed`.
 inline world::World RandomPolygonWorld(std::uint64_t seed, int num_polygons, double size_m = 20.0) {
   std::mt19937_64 rng(seed);
-  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * NormalSampler::Uniform(rng); };
+  const auto uniform = [&](double lo, double hi) {
+    return lo + (hi - lo) * NormalSampler::Uniform(rng);
+  };
   world::World w;
   w.name = "random_polygons";
   w.boundary_min = Vec2(0.0, 0.0);
@@ -37,8 +39,10 @@ inline size_t NumWallSegments(const world::World& w) { return w.WallSegments().s
 /// A free point at least `clearance_m` from every wall, drawn from `rng`.
 inline Vec2 RandomFreePoint(const world::World& w, std::mt19937_64& rng, double clearance_m) {
   while (true) {
-    const Vec2 p(w.boundary_min.x() + (w.boundary_max.x() - w.boundary_min.x()) * NormalSampler::Uniform(rng),
-                 w.boundary_min.y() + (w.boundary_max.y() - w.boundary_min.y()) * NormalSampler::Uniform(rng));
+    const Vec2 p(w.boundary_min.x() +
+                     (w.boundary_max.x() - w.boundary_min.x()) * NormalSampler::Uniform(rng),
+                 w.boundary_min.y() +
+                     (w.boundary_max.y() - w.boundary_min.y()) * NormalSampler::Uniform(rng));
     if (w.IsFree(p) && w.DistanceToWalls(p) > clearance_m) return p;
   }
 }

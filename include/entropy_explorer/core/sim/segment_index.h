@@ -65,8 +65,8 @@ class SegmentIndex {
   Vec2 grid_origin_ = Vec2::Zero();
   int nx_ = 0;
   int ny_ = 0;
-  std::vector<std::uint32_t> cell_begin_;   // CSR offsets, size nx * ny + 1
-  std::vector<std::uint32_t> cell_items_;   // segment indices per cell
+  std::vector<std::uint32_t> cell_begin_;  // CSR offsets, size nx * ny + 1
+  std::vector<std::uint32_t> cell_items_;  // segment indices per cell
   // Per cell: Chebyshev distance in cells to the nearest non-empty cell (0 = non-empty), capped.
   std::vector<std::uint8_t> empty_radius_;
   mutable std::vector<std::uint32_t> stamp_;
