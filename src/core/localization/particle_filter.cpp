@@ -1,5 +1,6 @@
 #include "entropy_explorer/core/localization/particle_filter.h"
 
+#include <Eigen/Core>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -134,48 +135,83 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
       ++stats.new_beacon_observations;
       continue;
     }
-    const int m = static_cast<int>(candidates.size());
-    bx.resize(m);
-    by.resize(m);
-    sa.resize(m);
-    sb.resize(m);
-    sc.resize(m);
-    for (int c = 0; c < m; ++c) {
-      const BeaconEstimate& b = mapped_beacons[candidates[c]];
-      bx[c] = b.position.x();
-      by[c] = b.position.y();
+    // Shorten the list with the triangle inequality: every q_i lies within `rho` of the cloud
+    // centre's prediction qc, so beacon b can be some particle's nearest only when
+    // |qc - b| <= d1 + 2 rho (d1: distance from qc to the nearest beacon), and can associate only
+    // when |qc - b| <= r_b + rho. Usually one beacon is left, which takes the branch-free path.
+    const Vec2 qc = 0.5 * (lo + hi) + z;
+    const double rho = 0.5 * (hi - lo).norm();
+    double d1 = std::numeric_limits<double>::infinity();
+    for (int j : candidates) d1 = std::min(d1, (mapped_beacons[j].position - qc).norm());
+    const double keep = std::min(d1 + 2.0 * rho, config_.association_radius_m + rho);
+    bx.clear();
+    by.clear();
+    sa.clear();
+    sb.clear();
+    sc.clear();
+    for (int j : candidates) {
+      const BeaconEstimate& b = mapped_beacons[j];
+      if ((b.position - qc).norm() > keep) continue;
+      bx.push_back(b.position.x());
+      by.push_back(b.position.y());
       const Mat2 s_inv = (b.covariance + camera_cov).inverse();
-      sa[c] = s_inv(0, 0);
-      sb[c] = 0.5 * (s_inv(0, 1) + s_inv(1, 0));
-      sc[c] = s_inv(1, 1);
+      sa.push_back(s_inv(0, 0));
+      sb.push_back(0.5 * (s_inv(0, 1) + s_inv(1, 0)));
+      sc.push_back(s_inv(1, 1));
+    }
+    const int m = static_cast<int>(bx.size());
+    if (m == 0) {
+      ++stats.new_beacon_observations;
+      continue;
     }
     double* ll = weights_.data();
     int associated = 0;
     const double zx = z.x();
     const double zy = z.y();
-    for (int i = 0; i < n; ++i) {
-      const double qx = x_[i] + zx;
-      const double qy = y_[i] + zy;
-      int best = -1;
-      double best_d2 = r2;
-      double best_dx = 0.0, best_dy = 0.0;
-      for (int c = 0; c < m; ++c) {
-        const double dx = qx - bx[c];
-        const double dy = qy - by[c];
-        const double d2 = dx * dx + dy * dy;
-        if (d2 <= best_d2) {
-          best_d2 = d2;
-          best = c;
-          best_dx = dx;
-          best_dy = dy;
+    if (m == 1) {
+      // The common case, one candidate: two vectorised passes (Eigen packets, at any -O level),
+      // and a scalar pass only when some particle is out of reach.
+      const Eigen::Map<const Eigen::ArrayXd> px(x_.data(), n);
+      const Eigen::Map<const Eigen::ArrayXd> py(y_.data(), n);
+      Eigen::Map<Eigen::ArrayXd> out(ll, n);
+      const double cx = bx[0] - zx;
+      const double cy = by[0] - zy;
+      out = (-0.5 * sa[0]) * (px - cx).square() - sb[0] * ((px - cx) * (py - cy)) +
+            (-0.5 * sc[0]) * (py - cy).square();
+      const double max_d2 = ((px - cx).square() + (py - cy).square()).maxCoeff();
+      if (max_d2 <= r2) {
+        associated = n;
+      } else {
+        for (int i = 0; i < n; ++i) {
+          const double dx = x_[i] - cx;
+          const double dy = y_[i] - cy;
+          if (dx * dx + dy * dy <= r2) {
+            ++associated;
+          } else {
+            ll[i] = kNegInf;
+          }
         }
       }
-      if (best < 0) {
-        ll[i] = kNegInf;
-      } else {
-        ll[i] = -0.5 * (sa[best] * best_dx * best_dx + 2.0 * sb[best] * best_dx * best_dy +
-                        sc[best] * best_dy * best_dy);
-        ++associated;
+    } else {
+      for (int i = 0; i < n; ++i) {
+        const double qx = x_[i] + zx;
+        const double qy = y_[i] + zy;
+        int best = 0;
+        double best_d2 = std::numeric_limits<double>::infinity();
+        for (int c = 0; c < m; ++c) {
+          const double dx = qx - bx[c];
+          const double dy = qy - by[c];
+          const double d2 = dx * dx + dy * dy;
+          best = d2 < best_d2 ? c : best;
+          best_d2 = std::min(d2, best_d2);
+        }
+        const double dx = qx - bx[best];
+        const double dy = qy - by[best];
+        const bool inside = best_d2 <= r2;
+        const double maha =
+            sa[best] * dx * dx + 2.0 * sb[best] * dx * dy + sc[best] * dy * dy;
+        ll[i] = inside ? -0.5 * maha : kNegInf;
+        associated += inside;
       }
     }
     if (associated == 0) {
@@ -183,7 +219,7 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
       continue;
     }
     ++stats.associated_observations;
-    for (int i = 0; i < n; ++i) obs_ll_[i] += ll[i];
+    Eigen::Map<Eigen::ArrayXd>(obs_ll_.data(), n) += Eigen::Map<const Eigen::ArrayXd>(ll, n);
   }
 
   if (stats.associated_observations == 0) {

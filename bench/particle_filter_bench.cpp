@@ -1,0 +1,215 @@
+#include <benchmark/benchmark.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/localization/fast_slam.h"
+#include "entropy_explorer/core/localization/particle_filter.h"
+#include "entropy_explorer/core/localization/slam.h"
+
+namespace entropy_explorer::localization {
+namespace {
+
+constexpr int kParticles = 1000;
+constexpr int kFrames = 64;
+const Mat2 kCameraCov = 0.01 * Mat2::Identity();
+
+/// Beacons on a ring of radius 3 m around the robot at the origin; `frames` of noisy relative
+/// observations of the first `visible` of them (camera sigma 0.1 m), cycled by the benchmarks.
+struct Scene {
+  BeaconSet beacons;
+  std::vector<std::vector<Vec2>> frames;
+};
+
+Scene MakeScene(int mapped, int visible) {
+  Scene s;
+  std::mt19937_64 rng(42);
+  NormalSampler normal;
+  for (int j = 0; j < mapped; ++j) {
+    const double a = 2.0 * M_PI * j / mapped;
+    BeaconEstimate b;
+    b.id = j;
+    b.position = Vec2(3.0 * std::cos(a), 3.0 * std::sin(a)) * (1.0 + 0.5 * (j % 3));
+    b.covariance = 0.004 * Mat2::Identity();
+    b.observation_count = 10;
+    s.beacons.push_back(b);
+  }
+  for (int f = 0; f < kFrames; ++f) {
+    std::vector<Vec2> obs;
+    for (int j = 0; j < visible; ++j) {
+      const int b = (j * mapped / visible + f) % mapped;
+      obs.push_back(s.beacons[b].position + 0.1 * Vec2(normal(rng), normal(rng)));
+    }
+    s.frames.push_back(obs);
+  }
+  return s;
+}
+
+ParticleFilterConfig BenchConfig() {
+  ParticleFilterConfig c;
+  c.num_particles = kParticles;
+  c.resample = ParticleFilterConfig::Resample::kAlways;  // every update pays for resampling
+  c.seed = 1;
+  return c;
+}
+
+void BM_ParticleFilter_Update(benchmark::State& state) {
+  const Scene scene = MakeScene(10, 10);
+  ParticleFilter pf(BenchConfig());
+  pf.Initialize(Vec2::Zero());
+  int f = 0;
+  for (auto _ : state) {
+    pf.Predict(Vec2::Zero());
+    const CorrectionStats s = pf.Correct(scene.frames[f], scene.beacons, kCameraCov);
+    benchmark::DoNotOptimize(s);
+    f = (f + 1) % kFrames;
+  }
+  state.counters["particle_updates_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * kParticles,
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ParticleFilter_Update)->Unit(benchmark::kMicrosecond);
+
+/// The straightforward array-of-structs filter the SoA one is measured against: same model, same
+/// noise generator, same systematic resampling; per particle and observation it scans every
+/// beacon and inverts S, normalises with exp, copies the particle structs on resampling.
+class NaiveParticleFilter {
+ public:
+  struct Particle {
+    Vec2 p;
+    double log_w;
+  };
+
+  explicit NaiveParticleFilter(const ParticleFilterConfig& c) : config_(c), rng_(c.seed) {
+    particles_.resize(c.num_particles);
+    for (Particle& q : particles_) {
+      q.p = c.init_std_m * Vec2(normal_(rng_), normal_(rng_));
+      q.log_w = -std::log(static_cast<double>(c.num_particles));
+    }
+  }
+
+  void Predict(const Vec2& u) {
+    for (Particle& q : particles_) {
+      q.p += u + config_.process_noise_std_m * Vec2(normal_(rng_), normal_(rng_));
+    }
+  }
+
+  void Correct(const std::vector<Vec2>& obs, const BeaconSet& beacons, const Mat2& r) {
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<int> associated(obs.size(), 0);
+    std::vector<std::vector<double>> ll(obs.size(), std::vector<double>(particles_.size()));
+    for (size_t i = 0; i < particles_.size(); ++i) {
+      for (size_t o = 0; o < obs.size(); ++o) {
+        const Vec2 q = particles_[i].p + obs[o];
+        int best = -1;
+        double best_d = config_.association_radius_m;
+        for (size_t j = 0; j < beacons.size(); ++j) {
+          const double d = (q - beacons[j].position).norm();
+          if (d <= best_d) {
+            best_d = d;
+            best = static_cast<int>(j);
+          }
+        }
+        if (best < 0) {
+          ll[o][i] = -inf;
+          continue;
+        }
+        const Vec2 d = q - beacons[best].position;
+        ll[o][i] = -0.5 * d.dot((beacons[best].covariance + r).inverse() * d);
+        ++associated[o];
+      }
+    }
+    std::vector<double> log_w(particles_.size());
+    for (size_t i = 0; i < particles_.size(); ++i) {
+      log_w[i] = particles_[i].log_w;
+      for (size_t o = 0; o < obs.size(); ++o) {
+        if (associated[o] > 0) log_w[i] += ll[o][i];
+      }
+    }
+    const double lse = LogSumExp(log_w);
+    if (!std::isfinite(lse)) return;
+    std::vector<double> w(particles_.size());
+    for (size_t i = 0; i < w.size(); ++i) w[i] = std::exp(log_w[i] - lse);
+    const std::vector<int> idx = SystematicResample(w, NormalSampler::Uniform(rng_));
+    std::vector<Particle> next;
+    for (int k : idx) next.push_back({particles_[k].p, -std::log(static_cast<double>(w.size()))});
+    particles_ = next;
+  }
+
+  const std::vector<Particle>& particles() const { return particles_; }
+
+ private:
+  ParticleFilterConfig config_;
+  std::mt19937_64 rng_;
+  NormalSampler normal_;
+  std::vector<Particle> particles_;
+};
+
+void BM_ParticleFilter_UpdateNaiveAoS(benchmark::State& state) {
+  const Scene scene = MakeScene(10, 10);
+  NaiveParticleFilter pf(BenchConfig());
+  int f = 0;
+  for (auto _ : state) {
+    pf.Predict(Vec2::Zero());
+    pf.Correct(scene.frames[f], scene.beacons, kCameraCov);
+    benchmark::DoNotOptimize(pf.particles().data());
+    f = (f + 1) % kFrames;
+  }
+  state.counters["particle_updates_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * kParticles,
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ParticleFilter_UpdateNaiveAoS)->Unit(benchmark::kMicrosecond);
+
+/// FastSLAM 1.0 full filter: predict + per-particle association/EKF over 30 mapped landmarks
+/// with 10 of them in view + weights + resampling.
+void BM_FastSlam_Update(benchmark::State& state) {
+  const Scene scene = MakeScene(30, 10);
+  BeaconMapperConfig mc;
+  mc.type = "fastslam";
+  FastSlam fs(BenchConfig(), mc);
+  fs.Initialize(Vec2::Zero());
+  std::vector<Vec2> all;
+  for (const BeaconEstimate& b : scene.beacons) all.push_back(b.position);
+  for (int k = 0; k < 5; ++k) fs.Correct(all, kCameraCov);  // every particle maps all 30
+  if (fs.Beacons().size() != 30u) state.SkipWithError("warm-up did not map 30 landmarks");
+  int f = 0;
+  for (auto _ : state) {
+    fs.Predict(Vec2::Zero());
+    const CorrectionStats s = fs.Correct(scene.frames[f], kCameraCov);
+    benchmark::DoNotOptimize(s);
+    f = (f + 1) % kFrames;
+  }
+  state.counters["particle_updates_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * kParticles,
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FastSlam_Update)->Unit(benchmark::kMicrosecond);
+
+/// One full Slam::Step (predict, correct, mapper update) per mapper, 10 beacons in view, after
+/// the map has been built: the per-step cost the localization nodelet pays.
+void BM_Slam_Step(benchmark::State& state, const std::string& type) {
+  const Scene scene = MakeScene(10, 10);
+  SlamConfig c;
+  c.mapper.type = type;
+  Slam slam(c, Vec2::Zero());
+  for (int k = 0; k < 30; ++k) slam.Step(Vec2::Zero(), scene.frames[k % kFrames], kCameraCov);
+  int f = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(slam.Step(Vec2::Zero(), scene.frames[f], kCameraCov));
+    f = (f + 1) % kFrames;
+  }
+}
+BENCHMARK_CAPTURE(BM_Slam_Step, kalman, std::string("kalman"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Slam_Step, particle, std::string("particle"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Slam_Step, hybrid, std::string("hybrid"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Slam_Step, fastslam, std::string("fastslam"))->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace entropy_explorer::localization
+
+BENCHMARK_MAIN();
