@@ -161,7 +161,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
       last_command_ = u;
       if (config_.max_sim_time_s > 0.0 && sim_->time_s() >= config_.max_sim_time_s - 1e-9) {
         PublishStep();
-        NODELET_INFO("simulator: reached max_sim_time_s %.1f at step %ld (%u collisions)",
+        NODELET_INFO("simulator: reached max_sim_time_s %.1f at step %ld (%d collisions)",
                      config_.max_sim_time_s, static_cast<long>(sim_->step()), sim_->collisions());
         if (config_.shutdown_at_end) ros::requestShutdown();
         return;

@@ -7,6 +7,7 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -15,6 +16,8 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "entropy_explorer/BeaconObservations.h"
 #include "entropy_explorer/SimulatorStatus.h"
@@ -144,6 +147,55 @@ TEST(Simulator, LockstepPublishesEveryTopicOncePerStepAndIgnoresBadCommands) {
   EXPECT_TRUE(tf_buffer.canTransform("map", "base_link", t, ros::Duration(0), &error)) << error;
   EXPECT_TRUE(tf_buffer.canTransform("map", "base_link_truth", t, ros::Duration(0), &error)) << error;
   EXPECT_TRUE(tf_buffer.canTransform("odom", "base_link", t, ros::Duration(0), &error)) << error;
+}
+
+// Drives `steps` steps with a step-dependent command and returns the true positions, bit for bit.
+std::vector<std::pair<double, double>> DriveFromReset(ros::NodeHandle& nh, int steps) {
+  std::vector<std::pair<double, double>> truth;
+  std::int64_t last_answered = -1;
+  ros::Publisher pub = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", 10);
+  auto truth_sub = nh.subscribe<nav_msgs::Odometry>("ground_truth", 1000, [&](const nav_msgs::Odometry::ConstPtr& m) {
+    const std::int64_t k = (static_cast<std::int64_t>(m->header.stamp.toNSec()) - 1000000000LL) / 100000000LL;
+    if (k == static_cast<std::int64_t>(truth.size())) truth.emplace_back(m->pose.pose.position.x, m->pose.pose.position.y);
+  });
+  auto status_sub = nh.subscribe<entropy_explorer::SimulatorStatus>(
+      "simulator/status", 1000, [&](const entropy_explorer::SimulatorStatus::ConstPtr& m) {
+        const auto k = static_cast<std::int64_t>(m->step);
+        if (k <= last_answered || k >= steps) return;
+        last_answered = k;
+        geometry_msgs::TwistStamped u;
+        u.header.stamp = m->header.stamp;
+        u.twist.linear.x = 0.6 * std::cos(0.05 * k);
+        u.twist.linear.y = 0.6 * std::sin(0.05 * k);
+        pub.publish(u);
+      });
+  while (pub.getNumSubscribers() == 0 && ros::ok()) ros::WallDuration(0.01).sleep();
+  ros::ServiceClient reset = nh.serviceClient<std_srvs::Trigger>("simulator/reset");
+  std_srvs::Trigger call;
+  EXPECT_TRUE(reset.waitForExistence(ros::Duration(10.0)));
+  EXPECT_TRUE(reset.call(call) && call.response.success);
+  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(60.0);
+  while (ros::ok() && static_cast<int>(truth.size()) < steps && ros::WallTime::now() < give_up) {
+    ros::spinOnce();
+    ros::WallDuration(0.0005).sleep();
+  }
+  return truth;
+}
+
+TEST(Simulator, ResetAndTheSameCommandsReproduceTheTrajectoryBitForBit) {
+  ros::NodeHandle nh;
+  const int steps = 80;
+  const auto first = DriveFromReset(nh, steps);
+  const auto second = DriveFromReset(nh, steps);
+  ASSERT_EQ(first.size(), static_cast<size_t>(steps));
+  ASSERT_EQ(second.size(), static_cast<size_t>(steps));
+  int moved = 0;
+  for (int k = 0; k < steps; ++k) {
+    EXPECT_EQ(first[k].first, second[k].first) << "step " << k;
+    EXPECT_EQ(first[k].second, second[k].second) << "step " << k;
+    if (k > 0 && first[k] != first[k - 1]) ++moved;
+  }
+  EXPECT_GT(moved, steps / 2) << "the robot must actually have moved";
 }
 
 }  // namespace
