@@ -68,9 +68,8 @@ void BM_ParticleFilter_Update(benchmark::State& state) {
     benchmark::DoNotOptimize(s);
     f = (f + 1) % kFrames;
   }
-  state.counters["particle_updates_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * kParticles,
-                         benchmark::Counter::kIsRate);
+  state.counters["particle_updates_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kParticles, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ParticleFilter_Update)->Unit(benchmark::kMicrosecond);
 
@@ -159,9 +158,8 @@ void BM_ParticleFilter_UpdateNaiveAoS(benchmark::State& state) {
     benchmark::DoNotOptimize(pf.particles().data());
     f = (f + 1) % kFrames;
   }
-  state.counters["particle_updates_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * kParticles,
-                         benchmark::Counter::kIsRate);
+  state.counters["particle_updates_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kParticles, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ParticleFilter_UpdateNaiveAoS)->Unit(benchmark::kMicrosecond);
 
@@ -184,9 +182,8 @@ void BM_FastSlam_Update(benchmark::State& state) {
     benchmark::DoNotOptimize(s);
     f = (f + 1) % kFrames;
   }
-  state.counters["particle_updates_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * kParticles,
-                         benchmark::Counter::kIsRate);
+  state.counters["particle_updates_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kParticles, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_FastSlam_Update)->Unit(benchmark::kMicrosecond);
 

@@ -77,7 +77,8 @@ std::vector<int> SystematicResample(const std::vector<double>& weights, double u
 ParticleFilter::ParticleFilter(const ParticleFilterConfig& config)
     : config_(config), rng_(DeriveSeed(config.seed, "particle_filter")) {
   const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) throw std::invalid_argument("invalid ParticleFilterConfig: " + Joined(errors));
+  if (!errors.empty())
+    throw std::invalid_argument("invalid ParticleFilterConfig: " + Joined(errors));
   Initialize(Vec2::Zero());
 }
 
@@ -208,8 +209,7 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
         const double dx = qx - bx[best];
         const double dy = qy - by[best];
         const bool inside = best_d2 <= r2;
-        const double maha =
-            sa[best] * dx * dx + 2.0 * sb[best] * dx * dy + sc[best] * dy * dy;
+        const double maha = sa[best] * dx * dx + 2.0 * sb[best] * dx * dy + sc[best] * dy * dy;
         ll[i] = inside ? -0.5 * maha : kNegInf;
         associated += inside;
       }

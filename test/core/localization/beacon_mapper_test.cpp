@@ -1,10 +1,11 @@
-#include <Eigen/LU>
+#include "entropy_explorer/core/localization/beacon_mapper.h"
+
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 
-#include "entropy_explorer/core/localization/beacon_mapper.h"
 #include "entropy_explorer/core/localization/fast_slam.h"
 #include "entropy_explorer/core/localization/hybrid_beacon_mapper.h"
 #include "entropy_explorer/core/localization/kalman_beacon_mapper.h"
@@ -177,8 +178,8 @@ TEST(HybridBeaconMapperTest, SwitchesToKalmanFusionAfterNSwitchObservations) {
   mapper.Update({Vec2(2.3, 0.1)}, pf, r);  // fourth: Kalman fusion from the cluster estimate
   Vec2 p;
   Mat2 cov;
-  FuseGaussians(frozen.position, frozen.covariance, pf.Mean() + Vec2(2.3, 0.1),
-                pf.Covariance() + r, &p, &cov);
+  FuseGaussians(frozen.position, frozen.covariance, pf.Mean() + Vec2(2.3, 0.1), pf.Covariance() + r,
+                &p, &cov);
   const BeaconEstimate fused = mapper.Beacons()[0];
   EXPECT_TRUE(fused.position.isApprox(p, 1e-12));
   EXPECT_TRUE(fused.covariance.isApprox(cov, 1e-12));

@@ -1,8 +1,8 @@
 #include "entropy_explorer/core/localization/fast_slam.h"
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <memory>
 
@@ -80,8 +80,8 @@ TEST(FastSlamTest, BetweenTheGateAndTheNewLandmarkThresholdIsIgnored) {
   for (const auto& [offset, expect_created] : {std::pair{0.5, 0}, std::pair{0.61, 1}}) {
     int associated = 0, created = 0;
     auto map = std::make_shared<FastSlam::LandmarkMap>(OneLandmark(Vec2(5.0, 0.0), 0.01));
-    const double ll = fs.UpdateMap(Vec2::Zero(), {Vec2(5.0 + offset, 0.0)}, r, &map, &associated,
-                                   &created);
+    const double ll =
+        fs.UpdateMap(Vec2::Zero(), {Vec2(5.0 + offset, 0.0)}, r, &map, &associated, &created);
     EXPECT_EQ(associated, 0) << offset;
     EXPECT_EQ(created, expect_created) << offset;
     EXPECT_EQ(static_cast<int>(map->size()), 1 + expect_created) << offset;

@@ -1,8 +1,8 @@
 #include "entropy_explorer/core/localization/particle_filter.h"
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <random>

@@ -110,10 +110,11 @@ TEST_P(SlamEndToEndTest, ErrorStaysBoundedAndEndsWellBelowOdometry) {
     EXPECT_LE(e.beacons, 18) << "seed " << seed;
     slam_sum += e.slam_last_lap_mean;
     odom_sum += e.odom_final;
-    std::printf("[ %s seed %d ] slam last-lap mean %.3f m, max %.3f m; odometry final %.3f m; "
-                "%d beacons\n",
-                GetParam().c_str(), static_cast<int>(seed), e.slam_last_lap_mean, e.slam_max,
-                e.odom_final, e.beacons);
+    std::printf(
+        "[ %s seed %d ] slam last-lap mean %.3f m, max %.3f m; odometry final %.3f m; "
+        "%d beacons\n",
+        GetParam().c_str(), static_cast<int>(seed), e.slam_last_lap_mean, e.slam_max, e.odom_final,
+        e.beacons);
   }
   const double slam_mean = slam_sum / seeds.size();
   const double odom_mean = odom_sum / seeds.size();

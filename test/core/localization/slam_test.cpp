@@ -114,8 +114,8 @@ TEST(SlamTest, WithNothingInViewTheCovarianceGrowsAsARandomWalk) {
     c.pf.init_std_m = 0.05;
     c.pf.process_noise_std_m = 0.01;
     Slam slam(c, Vec2::Zero());
-    for (int k = 0; k < 100; ++k) ASSERT_EQ(slam.Step(Vec2(0.05, 0.0), {}, 0.01 * Mat2::Identity()),
-                                            StepStatus::kOk);
+    for (int k = 0; k < 100; ++k)
+      ASSERT_EQ(slam.Step(Vec2(0.05, 0.0), {}, 0.01 * Mat2::Identity()), StepStatus::kOk);
     // Per axis: 0.05^2 + 100 * 0.01^2 = 0.0125 m^2; a sample variance of 1000 particles has
     // relative std sqrt(2 / 1000) = 4.5 %; allow 5 of them.
     const Mat2 cov = slam.Covariance();
@@ -145,7 +145,8 @@ struct TinyWorld {
   std::vector<Vec2> Observe() {
     std::vector<Vec2> out;
     for (const Vec2& b : beacons) {
-      if ((b - truth).norm() <= range_m) out.push_back(b - truth + sigma_c * Vec2(normal(rng), normal(rng)));
+      if ((b - truth).norm() <= range_m)
+        out.push_back(b - truth + sigma_c * Vec2(normal(rng), normal(rng)));
     }
     return out;
   }
