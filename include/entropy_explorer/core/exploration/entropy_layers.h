@@ -1,0 +1,50 @@
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "entropy_explorer/core/common/grid_info.h"
+#include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/mapping/occupancy_grid.h"
+
+namespace entropy_explorer::exploration {
+
+struct EntropyLayersConfig {
+  /// Raw Sobel magnitudes below this (nats per cell) are set to 0 before scaling. A 3x3 box
+  /// filter in float sums with rounding drift, so a uniform map has gradients of ~1e-7 that
+  /// scaling by the maximum would blow up to 1; a known/unknown edge gives ~0.9. >= 0.
+  double gradient_floor = 1e-4;
+
+  ValidationErrors Validate() const;
+};
+
+/// The per-cell layers of the report's entropy goal selection (SPEC section 6, steps 1-3), as
+/// single-channel CV_32F images of the map's size: row = cell y, column = cell x, so the
+/// element order is GridInfo's row-major index. Borders are mirrored (OpenCV's
+/// BORDER_REFLECT_101): the grid edge itself creates no gradient.
+struct EntropyLayers {
+  GridInfo info;
+  cv::Mat entropy;   ///< H = -P ln P - (1-P) ln(1-P), nats, in [0, ln 2]
+  cv::Mat smoothed;  ///< Hs = 3x3 mean of H
+  cv::Mat gradient;  ///< G = sqrt(Gx^2 + Gy^2) / max, in [0, 1], Gx, Gy = 3x3 Sobel of Hs;
+                     ///< all 0 when every raw magnitude is below the floor
+  double gradient_max = 0.0;  ///< max raw magnitude (nats per cell) that G was divided by
+};
+
+/// H of a log-odds value, nats, from a lookup table over |L| (bins of 1/256, linear
+/// interpolation: |error| < 1e-6 against the exact formula). |L| beyond 50 reads as 50.
+float EntropyOfLogOdds(float log_odds);
+
+/// Computes all layers of `map` into `layers`, reusing its buffers when the size is unchanged.
+/// Cost is linear in the cell count (about 1 ms for 400 x 400 on one core, see
+/// bench/goal_selector_bench.cpp). Throws std::invalid_argument on an invalid config.
+void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* layers,
+                          const EntropyLayersConfig& config = EntropyLayersConfig());
+
+/// A layer as nav_msgs/OccupancyGrid data: round(100 v / full_scale) clamped to [0, 100]
+/// (NaN -> -1), row-major. For publishing the layers (full_scale ln 2 for H, 1 for G and V).
+/// An empty or non-CV_32FC1 layer gives empty data.
+void LayerToPercent(const cv::Mat& layer, double full_scale, std::vector<int8_t>* data);
+
+}  // namespace entropy_explorer::exploration

@@ -1,0 +1,154 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "entropy_explorer/core/common/grid_info.h"
+#include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/mapping/occupancy_grid.h"
+#include "entropy_explorer/core/planning/astar_planner.h"
+#include "entropy_explorer/core/planning/plan_result.h"
+#include "entropy_explorer/core/planning/planning_grid.h"
+
+namespace entropy_explorer::exploration {
+
+/// Why exploration ended (SPEC section 6, step 7); the strings go into results JSON and the
+/// ExplorationStatus message.
+enum class StopReason { kNone, kNoCandidates, kCoverageReached, kTimeLimit, kStoppedByUser };
+
+/// "", "no_candidates", "coverage_reached", "time_limit", "stopped_by_user".
+const char* ToString(StopReason reason);
+
+/// Outcome of one selection cycle.
+enum class SelectionStatus {
+  kOk,                    ///< a goal was chosen and A* reached it (result.plan is ok)
+  kNoCandidates,          ///< no cell passed the candidate filters: nothing left to explore
+  kNoReachableCandidate,  ///< candidates exist, but none tried within the A* budget was
+                          ///< reachable (they are blacklisted; the next cycle tries others)
+  kRobotOutsideMap,       ///< the robot position is not finite or not inside the grid
+  kRobotBlocked,          ///< no free planning cell within start_search_radius_m of the robot
+};
+
+/// "ok", "no_candidates", "no_reachable_candidate", "robot_outside_map", "robot_blocked".
+const char* ToString(SelectionStatus status);
+
+/// The terms a goal was scored with (entropy selector: SPEC section 6 step 6; frontier
+/// selector: gradient = 0, visit = 0, beacon_term = 0, score = -path length).
+struct GoalScore {
+  double gradient = 0.0;     ///< G_c in [0, 1]
+  double distance_m = 0.0;   ///< d = |p_c - p| (frontier: A* path length), metres
+  double visit = 0.0;        ///< V_c in [0, 1]
+  double beacon_term = 0.0;  ///< Omega = sum_i 1 / |b_i - p_c|, 1/m
+  double score = 0.0;        ///< s
+};
+
+/// Result of GoalSelector::Select.
+struct SelectionResult {
+  SelectionStatus status = SelectionStatus::kNoCandidates;
+  /// kNoCandidates when status is kNoCandidates, else kNone (the selector's view; the
+  /// ExplorationState decides when to actually stop).
+  StopReason stop_reason = StopReason::kNone;
+  Cell goal_cell = Cell::Zero();  ///< valid when status == kOk
+  Vec2 goal = Vec2::Zero();       ///< goal cell centre, map frame, m
+  GoalScore terms;
+  /// A* from the robot's (possibly snapped) start cell to the goal cell (smoothed when the
+  /// A* config says so); the planner stage may reuse it or replan.
+  planning::PlanResult plan;
+  int candidates = 0;          ///< cells scored this cycle (entropy) / clusters kept (frontier)
+  int plans_tried = 0;         ///< A* calls this cycle
+  int blacklisted = 0;         ///< goals blacklisted this cycle
+  int cluster_size = 0;        ///< frontier selector: cells of the chosen cluster
+
+  bool ok() const { return status == SelectionStatus::kOk; }
+};
+
+/// Settings shared by the goal selectors for the reachability check and blacklist.
+struct GoalSearchConfig {
+  /// A* calls per selection cycle at most; candidates are tried in score order.
+  int max_plans_per_cycle = 8;
+  /// Before scoring, drop candidates that are blocked in the planning grid or not connected
+  /// to the robot (one flood fill with A*'s moves, so it is exact for A* without an iteration
+  /// limit). Off: the report's way, every unreachable candidate costs a failed A* and is
+  /// blacklisted.
+  bool reachability_prefilter = true;
+  int blacklist_duration_cycles = 20;  ///< selection cycles a blacklisted goal stays out; >= 1
+  double blacklist_radius_m = 0.5;     ///< candidates this close to a blacklisted goal are out
+  /// When the robot's own cell is blocked (inside the inflation), plans start from the
+  /// nearest free cell within this radius.
+  double start_search_radius_m = 0.5;
+  planning::AStarConfig astar;
+
+  /// Every problem, field names prefixed with `prefix` (e.g. "search.").
+  ValidationErrors Validate(const std::string& prefix = "search.") const;
+};
+
+/// A goal-selection strategy (SPEC section 6): the entropy-gradient selector of the report or
+/// the nearest-frontier baseline. Selectors keep state between cycles (cycle counter, blacklist,
+/// entropy: visit memory); each Select call is one selection cycle. Not thread-safe.
+class GoalSelector {
+ public:
+  virtual ~GoalSelector() = default;
+
+  /// One selection cycle. `planning_grid` must have `map`'s GridInfo (e.g. PlanningGridFromMap;
+  /// otherwise std::invalid_argument: a broken contract). `robot` is the estimated position
+  /// (map frame, m), `beacons` the mapped beacon positions. Deterministic: ties are broken by
+  /// the lower cell index.
+  virtual SelectionResult Select(const mapping::OccupancyGrid& map,
+                                 const planning::PlanningGrid& planning_grid, const Vec2& robot,
+                                 const std::vector<Vec2>& beacons) = 0;
+
+  /// Keeps goals near `goal` out for the configured number of cycles, counted from the current
+  /// one (e.g. the planner stage could not reach it).
+  virtual void Blacklist(const Vec2& goal) = 0;
+
+  /// Selection cycles run so far.
+  virtual int cycle() const = 0;
+  virtual const char* name() const = 0;
+};
+
+/// Goals kept out of selection for a number of cycles, by position (survives grid growth).
+/// Not thread-safe.
+class GoalBlacklist {
+ public:
+  void Add(const Vec2& position, int current_cycle, int duration_cycles);
+  /// Drops entries whose time is up (expire at cycle added + duration).
+  void Expire(int current_cycle);
+  /// True when `p` is within `radius_m` of an active entry.
+  bool Contains(const Vec2& p, double radius_m) const;
+  /// Marks (sets to 1) every cell of `mask` (row-major over `info`) whose centre lies within
+  /// `radius_m` of an active entry; `mask` must have info.NumCells() entries.
+  void Rasterize(const GridInfo& info, double radius_m, std::vector<std::uint8_t>* mask) const;
+  int size() const { return static_cast<int>(entries_.size()); }
+
+ private:
+  struct Entry {
+    Vec2 position;
+    int expires_at_cycle;
+  };
+  std::vector<Entry> entries_;
+};
+
+/// The planning grid of an occupancy grid: P per cell, unknown = never observed (L == 0), then
+/// planning::BuildPlanningGrid with `inflation` (throws as that does).
+planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
+                                           const planning::InflationConfig& inflation);
+
+/// Cells connected to `start` by A*'s moves (8-connected, a diagonal needs both orthogonal
+/// neighbours free): `reachable` gets info.NumCells() entries, 1 = reachable (start included).
+/// All zero when start is blocked or outside.
+void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
+                    std::vector<std::uint8_t>* reachable);
+
+/// The free cell nearest to `cell` (Euclidean between centres, ties by lower index) within
+/// `radius_cells`; `cell` itself when free; nullopt when none.
+std::optional<Cell> NearestFreeCell(const planning::PlanningGrid& grid, const Cell& cell,
+                                    int radius_cells);
+
+/// The cell plans start from: the robot's cell when free, else NearestFreeCell within
+/// radius_m. Returns kOk and sets `start`, or kRobotOutsideMap / kRobotBlocked.
+SelectionStatus ResolveStart(const planning::PlanningGrid& grid, const Vec2& robot,
+                             double radius_m, Cell* start);
+
+}  // namespace entropy_explorer::exploration

@@ -1,0 +1,274 @@
+#include "entropy_explorer/core/exploration/entropy_goal_selector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace entropy_explorer::exploration {
+namespace {
+
+template <typename T>
+std::string Describe(const char* field, const T& value, const char* requirement) {
+  std::ostringstream out;
+  out << field << " = " << value << " must be " << requirement;
+  return out.str();
+}
+
+bool FiniteAtLeast(double v, double lo) { return std::isfinite(v) && v >= lo; }
+
+void CheckGrids(const mapping::OccupancyGrid& map, const planning::PlanningGrid& planning_grid) {
+  if (!(planning_grid.info == map.info()) ||
+      planning_grid.blocked.size() != static_cast<size_t>(map.info().NumCells())) {
+    throw std::invalid_argument(
+        "goal selector: the planning grid does not match the map's GridInfo (build it with "
+        "PlanningGridFromMap from the same map)");
+  }
+}
+
+/// Orders candidates best first: higher key, then lower cell index.
+template <typename Key>
+bool Better(Key a, int ia, Key b, int ib) {
+  return a > b || (a == b && ia < ib);
+}
+
+}  // namespace
+
+ValidationErrors EntropyGoalSelectorConfig::Validate() const {
+  ValidationErrors errors;
+  for (const std::string& e : layers.Validate()) errors.push_back("layers." + e);
+  if (!(visit_decay > 0.0 && visit_decay <= 1.0)) {
+    errors.push_back(Describe("visit_decay", visit_decay, "in (0, 1]"));
+  }
+  if (!FiniteAtLeast(visit_radius_m, 0.0)) {
+    errors.push_back(Describe("visit_radius_m", visit_radius_m, "finite and >= 0"));
+  }
+  if (top_k < 0) errors.push_back(Describe("top_k", top_k, ">= 0 (0 = no limit)"));
+  if (!(g_min >= 0.0 && g_min <= 1.0)) errors.push_back(Describe("g_min", g_min, "in [0, 1]"));
+  if (!(max_occupancy >= 0.0 && max_occupancy <= 1.0)) {
+    errors.push_back(Describe("max_occupancy", max_occupancy, "in [0, 1]"));
+  }
+  if (!FiniteAtLeast(min_distance_m, 0.0)) {
+    errors.push_back(Describe("min_distance_m", min_distance_m, "finite and >= 0"));
+  }
+  if (!std::isfinite(max_distance_m) || !(max_distance_m > min_distance_m)) {
+    std::ostringstream s;
+    s << "max_distance_m = " << max_distance_m << " must be finite and > min_distance_m = "
+      << min_distance_m;
+    errors.push_back(s.str());
+  }
+  if (!FiniteAtLeast(w_info, 0.0)) errors.push_back(Describe("w_info", w_info, "finite and >= 0"));
+  if (!(w_visit >= 0.0 && w_visit <= 1.0)) {
+    errors.push_back(Describe("w_visit", w_visit, "in [0, 1]"));
+  }
+  if (!FiniteAtLeast(w_beacon, 0.0)) {
+    errors.push_back(Describe("w_beacon", w_beacon, "finite and >= 0"));
+  }
+  if (!std::isfinite(beacon_distance_floor_m) || beacon_distance_floor_m <= 0.0) {
+    errors.push_back(
+        Describe("beacon_distance_floor_m", beacon_distance_floor_m, "finite and > 0"));
+  }
+  for (const std::string& e : search.Validate("search.")) errors.push_back(e);
+  return errors;
+}
+
+namespace {
+
+const EntropyGoalSelectorConfig& Checked(const EntropyGoalSelectorConfig& config) {
+  const ValidationErrors errors = config.Validate();
+  if (!errors.empty()) {
+    std::string message = "EntropyGoalSelectorConfig is invalid:";
+    for (const std::string& e : errors) message += "\n  " + e;
+    throw std::invalid_argument(message);
+  }
+  return config;
+}
+
+}  // namespace
+
+EntropyGoalSelector::EntropyGoalSelector(const EntropyGoalSelectorConfig& config)
+    : config_(Checked(config)), planner_(config.search.astar) {}
+
+void EntropyGoalSelector::Blacklist(const Vec2& goal) {
+  blacklist_.Add(goal, cycle_, config_.search.blacklist_duration_cycles);
+}
+
+GoalScore EntropyGoalSelector::Score(double gradient, double visit, const Vec2& cell_center,
+                                     const Vec2& robot, const std::vector<Vec2>& beacons) const {
+  GoalScore t;
+  t.gradient = gradient;
+  t.visit = visit;
+  t.distance_m = (cell_center - robot).norm();
+  for (const Vec2& b : beacons) {
+    t.beacon_term += 1.0 / std::max((b - cell_center).norm(), config_.beacon_distance_floor_m);
+  }
+  t.score = config_.w_info * (gradient / t.distance_m) * (1.0 - config_.w_visit * visit) +
+            config_.w_beacon * t.beacon_term;
+  return t;
+}
+
+void EntropyGoalSelector::UpdateVisits(const GridInfo& info, const Vec2& robot) {
+  if (!(visit_info_ == info)) {
+    cv::Mat aligned = cv::Mat::zeros(info.height, info.width, CV_32FC1);
+    if (!visits_.empty() && visit_info_.resolution_m == info.resolution_m) {
+      // Grids of one resolution share cell boundaries (OccupancyGrid::GrowToContain), so the
+      // old grid sits at a whole-cell offset in the new one.
+      const int ox = static_cast<int>(
+          std::lround((visit_info_.origin.x() - info.origin.x()) / info.resolution_m));
+      const int oy = static_cast<int>(
+          std::lround((visit_info_.origin.y() - info.origin.y()) / info.resolution_m));
+      const cv::Rect old_in_new(ox, oy, visit_info_.width, visit_info_.height);
+      const cv::Rect overlap = old_in_new & cv::Rect(0, 0, info.width, info.height);
+      if (overlap.area() > 0) {
+        visits_(cv::Rect(overlap.x - ox, overlap.y - oy, overlap.width, overlap.height))
+            .copyTo(aligned(overlap));
+      }
+    }
+    visits_ = aligned;
+    visit_info_ = info;
+  }
+  if (config_.visit_decay != 1.0) visits_ *= config_.visit_decay;
+  if (!robot.allFinite()) return;
+  const double r = config_.visit_radius_m;
+  const double r2 = r * r;
+  const double res = info.resolution_m;
+  const double cx = (robot.x() - info.origin.x()) / res;
+  const double cy = (robot.y() - info.origin.y()) / res;
+  const double reach = r / res + 1.0;
+  const int x0 = static_cast<int>(std::max(0.0, std::floor(cx - reach)));
+  const int y0 = static_cast<int>(std::max(0.0, std::floor(cy - reach)));
+  const int x1 = static_cast<int>(std::min(info.width - 1.0, std::ceil(cx + reach)));
+  const int y1 = static_cast<int>(std::min(info.height - 1.0, std::ceil(cy + reach)));
+  for (int y = y0; y <= y1; ++y) {
+    float* v = visits_.ptr<float>(y);
+    for (int x = x0; x <= x1; ++x) {
+      if ((info.CellCenter(Cell(x, y)) - robot).squaredNorm() <= r2) v[x] = 1.0f;
+    }
+  }
+}
+
+EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
+                                         const planning::PlanningGrid& planning_grid,
+                                         const Vec2& robot, const std::vector<Vec2>& beacons) {
+  CheckGrids(map, planning_grid);
+  const GridInfo& info = map.info();
+  ComputeEntropyLayers(map, &layers_, config_.layers);
+  scores_.create(info.height, info.width, CV_32FC1);
+  scores_.setTo(std::numeric_limits<float>::quiet_NaN());
+  max_score_ = 0.0;
+
+  EntropyRanking ranking;
+  ranking.status =
+      ResolveStart(planning_grid, robot, config_.search.start_search_radius_m, &ranking.start);
+  if (ranking.status != SelectionStatus::kOk) return ranking;
+  const bool prefilter = config_.search.reachability_prefilter;
+  if (prefilter) ReachableCells(planning_grid, ranking.start, &reachable_);
+  blacklisted_.assign(static_cast<size_t>(info.NumCells()), 0);
+  blacklist_.Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
+  const bool have_visits = visit_info_ == info;
+
+  // The distance filter bounds the scan to a box around the robot.
+  const double res = info.resolution_m;
+  const double reach = config_.max_distance_m / res + 1.0;
+  const double cx = (robot.x() - info.origin.x()) / res;
+  const double cy = (robot.y() - info.origin.y()) / res;
+  const int x0 = static_cast<int>(std::max(0.0, std::floor(cx - reach)));
+  const int y0 = static_cast<int>(std::max(0.0, std::floor(cy - reach)));
+  const int x1 = static_cast<int>(std::min(info.width - 1.0, std::ceil(cx + reach)));
+  const int y1 = static_cast<int>(std::min(info.height - 1.0, std::ceil(cy + reach)));
+  const float g_min = static_cast<float>(config_.g_min);
+  const double min_d2 = config_.min_distance_m * config_.min_distance_m;
+  const double max_d2 = config_.max_distance_m * config_.max_distance_m;
+  const std::vector<float>& log_odds = map.log_odds();
+
+  struct Eligible {
+    float gradient;
+    int index;
+  };
+  std::vector<Eligible> eligible;
+  for (int y = y0; y <= y1; ++y) {
+    const float* g = layers_.gradient.ptr<float>(y);
+    for (int x = x0; x <= x1; ++x) {
+      if (!(g[x] > 0.0f) || g[x] < g_min) continue;
+      const int index = y * info.width + x;
+      if (blacklisted_[index] || (prefilter && !reachable_[index])) continue;
+      const double d2 = (info.CellCenter(Cell(x, y)) - robot).squaredNorm();
+      if (d2 < min_d2 || d2 > max_d2) continue;
+      const double p = 1.0 - 1.0 / (1.0 + std::exp(double{log_odds[index]}));
+      if (p > config_.max_occupancy) continue;
+      eligible.push_back({g[x], index});
+    }
+  }
+  auto by_gradient = [](const Eligible& a, const Eligible& b) {
+    return Better(a.gradient, a.index, b.gradient, b.index);
+  };
+  if (config_.top_k > 0 && eligible.size() > static_cast<size_t>(config_.top_k)) {
+    std::nth_element(eligible.begin(), eligible.begin() + config_.top_k, eligible.end(),
+                     by_gradient);
+    eligible.resize(static_cast<size_t>(config_.top_k));
+  }
+
+  ranking.candidates.reserve(eligible.size());
+  for (const Eligible& e : eligible) {
+    EntropyCandidate c;
+    c.index = e.index;
+    c.cell = info.CellOfIndex(e.index);
+    const double visit = have_visits ? visits_.at<float>(c.cell.y(), c.cell.x()) : 0.0;
+    c.terms = Score(e.gradient, visit, info.CellCenter(c.cell), robot, beacons);
+    scores_.at<float>(c.cell.y(), c.cell.x()) = static_cast<float>(c.terms.score);
+    max_score_ = std::max(max_score_, c.terms.score);
+    ranking.candidates.push_back(c);
+  }
+  std::sort(ranking.candidates.begin(), ranking.candidates.end(),
+            [](const EntropyCandidate& a, const EntropyCandidate& b) {
+              return Better(a.terms.score, a.index, b.terms.score, b.index);
+            });
+  ranking.status = ranking.candidates.empty() ? SelectionStatus::kNoCandidates
+                                              : SelectionStatus::kOk;
+  return ranking;
+}
+
+SelectionResult EntropyGoalSelector::Select(const mapping::OccupancyGrid& map,
+                                            const planning::PlanningGrid& planning_grid,
+                                            const Vec2& robot, const std::vector<Vec2>& beacons) {
+  CheckGrids(map, planning_grid);
+  blacklist_.Expire(cycle_);
+  UpdateVisits(map.info(), robot);
+  const EntropyRanking ranking = Rank(map, planning_grid, robot, beacons);
+  ++cycle_;
+
+  SelectionResult result;
+  result.status = ranking.status;
+  result.candidates = static_cast<int>(ranking.candidates.size());
+  if (ranking.status == SelectionStatus::kNoCandidates) {
+    result.stop_reason = StopReason::kNoCandidates;
+    return result;
+  }
+  if (ranking.status != SelectionStatus::kOk) return result;
+
+  const GridInfo& info = map.info();
+  const double radius = config_.search.blacklist_radius_m;
+  result.status = SelectionStatus::kNoReachableCandidate;
+  for (const EntropyCandidate& c : ranking.candidates) {
+    if (result.plans_tried >= config_.search.max_plans_per_cycle) break;
+    const Vec2 center = info.CellCenter(c.cell);
+    if (result.blacklisted > 0 && blacklist_.Contains(center, radius)) continue;
+    ++result.plans_tried;
+    planning::PlanResult plan = planner_.Plan(planning_grid, ranking.start, c.cell);
+    if (!plan.ok()) {
+      blacklist_.Add(center, cycle_, config_.search.blacklist_duration_cycles);
+      ++result.blacklisted;
+      continue;
+    }
+    result.status = SelectionStatus::kOk;
+    result.goal_cell = c.cell;
+    result.goal = center;
+    result.terms = c.terms;
+    result.plan = std::move(plan);
+    break;
+  }
+  return result;
+}
+
+}  // namespace entropy_explorer::exploration

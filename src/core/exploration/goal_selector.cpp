@@ -1,0 +1,202 @@
+#include "entropy_explorer/core/exploration/goal_selector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace entropy_explorer::exploration {
+namespace {
+
+template <typename T>
+std::string Describe(const std::string& field, const T& value, const char* requirement) {
+  std::ostringstream out;
+  out << field << " = " << value << " must be " << requirement;
+  return out.str();
+}
+
+}  // namespace
+
+const char* ToString(StopReason reason) {
+  switch (reason) {
+    case StopReason::kNone:
+      return "";
+    case StopReason::kNoCandidates:
+      return "no_candidates";
+    case StopReason::kCoverageReached:
+      return "coverage_reached";
+    case StopReason::kTimeLimit:
+      return "time_limit";
+    case StopReason::kStoppedByUser:
+      return "stopped_by_user";
+  }
+  return "";
+}
+
+const char* ToString(SelectionStatus status) {
+  switch (status) {
+    case SelectionStatus::kOk:
+      return "ok";
+    case SelectionStatus::kNoCandidates:
+      return "no_candidates";
+    case SelectionStatus::kNoReachableCandidate:
+      return "no_reachable_candidate";
+    case SelectionStatus::kRobotOutsideMap:
+      return "robot_outside_map";
+    case SelectionStatus::kRobotBlocked:
+      return "robot_blocked";
+  }
+  return "";
+}
+
+ValidationErrors GoalSearchConfig::Validate(const std::string& prefix) const {
+  ValidationErrors errors;
+  if (max_plans_per_cycle < 1) {
+    errors.push_back(Describe(prefix + "max_plans_per_cycle", max_plans_per_cycle, ">= 1"));
+  }
+  if (blacklist_duration_cycles < 1) {
+    errors.push_back(
+        Describe(prefix + "blacklist_duration_cycles", blacklist_duration_cycles, ">= 1"));
+  }
+  if (!std::isfinite(blacklist_radius_m) || blacklist_radius_m < 0.0) {
+    errors.push_back(
+        Describe(prefix + "blacklist_radius_m", blacklist_radius_m, "finite and >= 0"));
+  }
+  if (!std::isfinite(start_search_radius_m) || start_search_radius_m < 0.0) {
+    errors.push_back(
+        Describe(prefix + "start_search_radius_m", start_search_radius_m, "finite and >= 0"));
+  }
+  for (const std::string& e : astar.Validate()) errors.push_back(prefix + "astar." + e);
+  return errors;
+}
+
+void GoalBlacklist::Add(const Vec2& position, int current_cycle, int duration_cycles) {
+  entries_.push_back({position, current_cycle + duration_cycles});
+}
+
+void GoalBlacklist::Expire(int current_cycle) {
+  entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
+                                [current_cycle](const Entry& e) {
+                                  return e.expires_at_cycle <= current_cycle;
+                                }),
+                 entries_.end());
+}
+
+bool GoalBlacklist::Contains(const Vec2& p, double radius_m) const {
+  const double r2 = radius_m * radius_m;
+  for (const Entry& e : entries_) {
+    if ((e.position - p).squaredNorm() <= r2) return true;
+  }
+  return false;
+}
+
+void GoalBlacklist::Rasterize(const GridInfo& info, double radius_m,
+                              std::vector<std::uint8_t>* mask) const {
+  const double r2 = radius_m * radius_m;
+  const int reach = static_cast<int>(std::ceil(radius_m / info.resolution_m)) + 1;
+  for (const Entry& e : entries_) {
+    const Cell c = info.WorldToCell(e.position);
+    const int x0 = std::max(0, c.x() - reach);
+    const int x1 = std::min(info.width - 1, c.x() + reach);
+    const int y0 = std::max(0, c.y() - reach);
+    const int y1 = std::min(info.height - 1, c.y() + reach);
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        if ((info.CellCenter(Cell(x, y)) - e.position).squaredNorm() <= r2) {
+          (*mask)[static_cast<size_t>(y) * info.width + x] = 1;
+        }
+      }
+    }
+  }
+}
+
+planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
+                                           const planning::InflationConfig& inflation) {
+  const std::vector<float>& log_odds = map.log_odds();
+  std::vector<float> probability(log_odds.size());
+  std::vector<std::uint8_t> known(log_odds.size());
+  for (size_t i = 0; i < log_odds.size(); ++i) {
+    probability[i] = static_cast<float>(1.0 - 1.0 / (1.0 + std::exp(double{log_odds[i]})));
+    known[i] = log_odds[i] != 0.0f ? 1 : 0;
+  }
+  return planning::BuildPlanningGrid(map.info(), probability, known, inflation);
+}
+
+void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
+                    std::vector<std::uint8_t>* reachable) {
+  const GridInfo& info = grid.info;
+  reachable->assign(static_cast<size_t>(info.NumCells()), 0);
+  if (grid.IsBlocked(start)) return;
+  const int w = info.width;
+  const int h = info.height;
+  auto free = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < w && y < h && grid.blocked[static_cast<size_t>(y) * w + x] == 0;
+  };
+  std::vector<int> stack;
+  stack.reserve(1024);
+  const int s = info.Index(start);
+  (*reachable)[s] = 1;
+  stack.push_back(s);
+  while (!stack.empty()) {
+    const int i = stack.back();
+    stack.pop_back();
+    const int x = i % w;
+    const int y = i / w;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const int nx = x + dx;
+        const int ny = y + dy;
+        if (!free(nx, ny)) continue;
+        if (dx != 0 && dy != 0 && (!free(x + dx, y) || !free(x, y + dy))) continue;
+        const int n = ny * w + nx;
+        if ((*reachable)[n]) continue;
+        (*reachable)[n] = 1;
+        stack.push_back(n);
+      }
+    }
+  }
+}
+
+std::optional<Cell> NearestFreeCell(const planning::PlanningGrid& grid, const Cell& cell,
+                                    int radius_cells) {
+  if (!grid.IsBlocked(cell)) return cell;
+  std::optional<Cell> best;
+  long best_d2 = 0;
+  int best_index = 0;
+  const long r2 = static_cast<long>(radius_cells) * radius_cells;
+  for (int dy = -radius_cells; dy <= radius_cells; ++dy) {
+    for (int dx = -radius_cells; dx <= radius_cells; ++dx) {
+      const long d2 = static_cast<long>(dx) * dx + static_cast<long>(dy) * dy;
+      if (d2 > r2) continue;
+      const Cell c(cell.x() + dx, cell.y() + dy);
+      if (grid.IsBlocked(c)) continue;
+      const int index = grid.info.Index(c);
+      if (!best || d2 < best_d2 || (d2 == best_d2 && index < best_index)) {
+        best = c;
+        best_d2 = d2;
+        best_index = index;
+      }
+    }
+  }
+  return best;
+}
+
+SelectionStatus ResolveStart(const planning::PlanningGrid& grid, const Vec2& robot,
+                             double radius_m, Cell* start) {
+  const GridInfo& info = grid.info;
+  const double fx = (robot.x() - info.origin.x()) / info.resolution_m;
+  const double fy = (robot.y() - info.origin.y()) / info.resolution_m;
+  // Checked in doubles first: casting a huge or NaN coordinate to int is undefined.
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < info.width && fy < info.height)) {
+    return SelectionStatus::kRobotOutsideMap;
+  }
+  const Cell cell = grid.info.WorldToCell(robot);
+  if (!grid.info.Contains(cell)) return SelectionStatus::kRobotOutsideMap;
+  const std::optional<Cell> free =
+      NearestFreeCell(grid, cell, static_cast<int>(std::floor(radius_m / grid.info.resolution_m)));
+  if (!free) return SelectionStatus::kRobotBlocked;
+  *start = *free;
+  return SelectionStatus::kOk;
+}
+
+}  // namespace entropy_explorer::exploration
