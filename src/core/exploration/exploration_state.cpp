@@ -1,0 +1,204 @@
+#include "entropy_explorer/core/exploration/exploration_state.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace entropy_explorer::exploration {
+namespace {
+
+template <typename T>
+std::string Describe(const char* field, const T& value, const char* requirement) {
+  std::ostringstream out;
+  out << field << " = " << value << " must be " << requirement;
+  return out.str();
+}
+
+}  // namespace
+
+ValidationErrors ExplorationConfig::Validate() const {
+  ValidationErrors errors;
+  if (!std::isfinite(reached_tolerance_m) || reached_tolerance_m <= 0.0) {
+    errors.push_back(Describe("reached_tolerance_m", reached_tolerance_m, "finite and > 0"));
+  }
+  if (!std::isfinite(goal_timeout_s) || goal_timeout_s <= 0.0) {
+    errors.push_back(Describe("goal_timeout_s", goal_timeout_s, "finite and > 0"));
+  }
+  if (!std::isfinite(goal_known_radius_m) || goal_known_radius_m < 0.0) {
+    errors.push_back(Describe("goal_known_radius_m", goal_known_radius_m, "finite and >= 0"));
+  }
+  if (!(coverage_target >= 0.0 && coverage_target <= 1.0)) {
+    errors.push_back(Describe("coverage_target", coverage_target, "in [0, 1] (0 = off)"));
+  }
+  if (!std::isfinite(time_limit_s) || time_limit_s < 0.0) {
+    errors.push_back(Describe("time_limit_s", time_limit_s, "finite and >= 0 (0 = off)"));
+  }
+  if (empty_cycles_to_stop < 1) {
+    errors.push_back(Describe("empty_cycles_to_stop", empty_cycles_to_stop, ">= 1"));
+  }
+  if (!std::isfinite(retry_period_s) || retry_period_s < 0.0) {
+    errors.push_back(Describe("retry_period_s", retry_period_s, "finite and >= 0"));
+  }
+  for (const std::string& e : inflation.Validate()) errors.push_back("inflation: " + e);
+  return errors;
+}
+
+const char* ToString(ExplorationPhase phase) {
+  switch (phase) {
+    case ExplorationPhase::kExploring:
+      return "exploring";
+    case ExplorationPhase::kPaused:
+      return "paused";
+    case ExplorationPhase::kStopped:
+      return "stopped";
+  }
+  return "";
+}
+
+const char* ToString(ReselectReason reason) {
+  switch (reason) {
+    case ReselectReason::kNone:
+      return "";
+    case ReselectReason::kNoGoal:
+      return "no_goal";
+    case ReselectReason::kReached:
+      return "reached";
+    case ReselectReason::kGoalKnown:
+      return "goal_known";
+    case ReselectReason::kUnreachable:
+      return "unreachable";
+    case ReselectReason::kTimeout:
+      return "timeout";
+  }
+  return "";
+}
+
+ExplorationState::ExplorationState(std::unique_ptr<GoalSelector> selector,
+                                   const ExplorationConfig& config)
+    : selector_(std::move(selector)), config_(config) {
+  ValidationErrors errors = config_.Validate();
+  if (!selector_) errors.push_back("selector must not be null");
+  if (!errors.empty()) {
+    std::string message = "ExplorationState: invalid arguments:";
+    for (const std::string& e : errors) message += "\n  " + e;
+    throw std::invalid_argument(message);
+  }
+}
+
+void ExplorationState::ReportUnreachable() {
+  if (has_goal_) unreachable_reported_ = true;
+}
+
+void ExplorationState::Pause() {
+  if (phase_ == ExplorationPhase::kExploring) phase_ = ExplorationPhase::kPaused;
+}
+
+void ExplorationState::Resume() {
+  if (phase_ == ExplorationPhase::kPaused) phase_ = ExplorationPhase::kExploring;
+}
+
+void ExplorationState::Stop() { StopWith(StopReason::kStoppedByUser); }
+
+void ExplorationState::StopWith(StopReason reason) {
+  if (phase_ == ExplorationPhase::kStopped) return;
+  phase_ = ExplorationPhase::kStopped;
+  stop_reason_ = reason;
+  has_goal_ = false;
+}
+
+ExplorationStep ExplorationState::Snapshot() const {
+  ExplorationStep s;
+  s.phase = phase_;
+  s.stop_reason = stop_reason_;
+  s.has_goal = has_goal_;
+  s.goal = goal_;
+  s.terms = terms_;
+  return s;
+}
+
+int ExplorationState::UnknownCellsNearGoal(const mapping::OccupancyGrid& map) const {
+  const GridInfo& info = map.info();
+  const double r = config_.goal_known_radius_m;
+  const int reach = static_cast<int>(std::ceil(r / info.resolution_m)) + 1;
+  const Cell c = info.WorldToCell(goal_);
+  int unknown = 0;
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const Cell n(c.x() + dx, c.y() + dy);
+      if (!info.Contains(n) || (info.CellCenter(n) - goal_).norm() > r) continue;
+      if (map.LogOdds(n) == 0.0f) ++unknown;
+    }
+  }
+  // The goal's own cell counts even when the radius is below half a cell.
+  if (unknown == 0 && info.Contains(c) && map.LogOdds(c) == 0.0f) unknown = 1;
+  return unknown;
+}
+
+ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGrid& map,
+                                       const Vec2& robot, const std::vector<Vec2>& beacons,
+                                       double coverage) {
+  if (phase_ == ExplorationPhase::kStopped) return Snapshot();
+  if (!started_) {
+    started_ = true;
+    start_time_s_ = time_s;
+  }
+  if (config_.time_limit_s > 0.0 && time_s - start_time_s_ >= config_.time_limit_s) {
+    StopWith(StopReason::kTimeLimit);
+    return Snapshot();
+  }
+  if (config_.coverage_target > 0.0 && coverage >= config_.coverage_target) {
+    StopWith(StopReason::kCoverageReached);
+    return Snapshot();
+  }
+  if (phase_ == ExplorationPhase::kPaused) return Snapshot();
+
+  ReselectReason reason = ReselectReason::kNone;
+  if (!has_goal_) {
+    if (time_s >= next_try_time_s_) reason = ReselectReason::kNoGoal;
+  } else if (unreachable_reported_) {
+    reason = ReselectReason::kUnreachable;
+  } else if ((robot - goal_).norm() <= config_.reached_tolerance_m) {
+    reason = ReselectReason::kReached;
+  } else if (goal_had_unknown_ && UnknownCellsNearGoal(map) == 0) {
+    reason = ReselectReason::kGoalKnown;
+  } else if (time_s - goal_time_s_ >= config_.goal_timeout_s) {
+    reason = ReselectReason::kTimeout;
+  }
+  unreachable_reported_ = false;
+  if (reason == ReselectReason::kNone) return Snapshot();
+
+  if (reason == ReselectReason::kUnreachable || reason == ReselectReason::kTimeout) {
+    selector_->Blacklist(goal_);
+    ++goals_blacklisted_;
+  }
+  const planning::PlanningGrid planning_grid = PlanningGridFromMap(map, config_.inflation);
+  SelectionResult selection = selector_->Select(map, planning_grid, robot, beacons);
+  goals_blacklisted_ += selection.blacklisted;
+
+  if (selection.ok()) {
+    has_goal_ = true;
+    goal_ = selection.goal;
+    terms_ = selection.terms;
+    goal_time_s_ = time_s;
+    goal_had_unknown_ = UnknownCellsNearGoal(map) > 0;
+    empty_cycles_ = 0;
+    ++goals_selected_;
+  } else {
+    has_goal_ = false;
+    terms_ = GoalScore();
+    next_try_time_s_ = time_s + config_.retry_period_s;
+    if (selection.status == SelectionStatus::kNoCandidates) {
+      if (++empty_cycles_ >= config_.empty_cycles_to_stop) StopWith(StopReason::kNoCandidates);
+    } else {
+      empty_cycles_ = 0;
+    }
+  }
+  ExplorationStep step = Snapshot();
+  step.selection_ran = true;
+  step.reason = reason;
+  step.goal_changed = selection.ok();
+  step.selection = std::move(selection);
+  return step;
+}
+
+}  // namespace entropy_explorer::exploration
