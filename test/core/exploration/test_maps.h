@@ -1,0 +1,50 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "entropy_explorer/core/mapping/occupancy_grid.h"
+
+namespace entropy_explorer::exploration::testing {
+
+constexpr float kOccupied = 10.0f;  // the default clamp limits: a converged map
+constexpr float kFree = -10.0f;
+
+/// Map from rows of '#' (occupied), '.' (free), '?' (unknown); rows[0] is y = 0, origin (0, 0).
+inline mapping::OccupancyGrid MapFromRows(const std::vector<std::string>& rows,
+                                          double resolution = 0.1) {
+  GridInfo info;
+  info.width = static_cast<int>(rows.front().size());
+  info.height = static_cast<int>(rows.size());
+  info.resolution_m = resolution;
+  mapping::OccupancyGrid map(info);
+  for (int y = 0; y < info.height; ++y) {
+    for (int x = 0; x < info.width; ++x) {
+      const char ch = rows[y][x];
+      if (ch == '#') map.SetLogOdds(Cell(x, y), kOccupied);
+      if (ch == '.') map.SetLogOdds(Cell(x, y), kFree);
+    }
+  }
+  return map;
+}
+
+/// Sets every cell of the box [x0, x1] x [y0, y1] (inclusive, clipped) to `log_odds`.
+inline void FillBox(mapping::OccupancyGrid* map, int x0, int y0, int x1, int y1,
+                    float log_odds) {
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      if (map->info().Contains(Cell(x, y))) map->SetLogOdds(Cell(x, y), log_odds);
+    }
+  }
+}
+
+/// A width x height map, every cell unknown, resolution 0.1 m, origin (0, 0).
+inline mapping::OccupancyGrid UnknownMap(int width, int height, double resolution = 0.1) {
+  GridInfo info;
+  info.width = width;
+  info.height = height;
+  info.resolution_m = resolution;
+  return mapping::OccupancyGrid(info);
+}
+
+}  // namespace entropy_explorer::exploration::testing
