@@ -1,0 +1,241 @@
+#include "entropy_explorer/core/planning/replanner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "entropy_explorer/core/planning/path_smoothing.h"
+
+namespace entropy_explorer::planning {
+
+namespace {
+
+// "RrtConfig.step_m = 0 ..." -> "rrt/step_m = 0 ...": the nested field as a parameter path.
+void AddPrefixed(const std::string& prefix, const ValidationErrors& from, ValidationErrors* to) {
+  for (const std::string& e : from) {
+    const std::size_t dot = e.find("Config.");
+    const std::size_t space = e.find(' ');
+    const bool named = dot != std::string::npos && (space == std::string::npos || dot < space);
+    to->push_back(prefix + (named ? e.substr(dot + 7) : e));
+  }
+}
+
+const ReplannerConfig& CheckedConfig(const ReplannerConfig& config) {
+  const ValidationErrors errors = config.Validate();
+  if (!errors.empty()) {
+    std::string message = "invalid ReplannerConfig:";
+    for (const std::string& e : errors) message += "\n  " + e;
+    throw std::invalid_argument(message);
+  }
+  return config;
+}
+
+/// Closest point to `p` on segment ab.
+Vec2 ClosestOnSegment(const Vec2& a, const Vec2& b, const Vec2& p) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  if (len2 <= 0.0) return a;
+  const double t = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
+  return a + t * ab;
+}
+
+}  // namespace
+
+const char* ToString(PlannerType type) {
+  switch (type) {
+    case PlannerType::kAStar:
+      return "astar";
+    case PlannerType::kRrt:
+      return "rrt";
+  }
+  return "unknown";
+}
+
+std::optional<PlannerType> ParsePlannerType(const std::string& name) {
+  if (name == "astar") return PlannerType::kAStar;
+  if (name == "rrt") return PlannerType::kRrt;
+  return std::nullopt;
+}
+
+const char* ToString(ReplanReason reason) {
+  switch (reason) {
+    case ReplanReason::kNone:
+      return "none";
+    case ReplanReason::kNewGoal:
+      return "new goal";
+    case ReplanReason::kPathBlocked:
+      return "path blocked";
+    case ReplanReason::kPeriodic:
+      return "periodic";
+  }
+  return "unknown";
+}
+
+ValidationErrors ReplannerConfig::Validate() const {
+  ValidationErrors errors;
+  AddPrefixed("astar/", astar.Validate(), &errors);
+  AddPrefixed("rrt/", rrt.Validate(), &errors);
+  AddPrefixed("inflation/", inflation.Validate(), &errors);
+  if (replan_every_n_steps < 0) {
+    errors.push_back("replan_every_n_steps = " + std::to_string(replan_every_n_steps) +
+                     " must be >= 0 (0 = only on events)");
+  }
+  if (!std::isfinite(goal_tolerance_m) || goal_tolerance_m < 0.0) {
+    std::ostringstream out;
+    out << "goal_tolerance_m = " << goal_tolerance_m << " must be finite and >= 0";
+    errors.push_back(out.str());
+  }
+  if (!std::isfinite(start_escape_radius_m) || start_escape_radius_m < 0.0) {
+    std::ostringstream out;
+    out << "start_escape_radius_m = " << start_escape_radius_m << " must be finite and >= 0";
+    errors.push_back(out.str());
+  }
+  return errors;
+}
+
+Replanner::Replanner(const ReplannerConfig& config)
+    : config_(CheckedConfig(config)), astar_(config.astar), rrt_(config.rrt) {}
+
+void Replanner::SetMap(const GridInfo& info, const std::vector<float>& probability,
+                       const std::vector<std::uint8_t>& known) {
+  grid_ = BuildPlanningGrid(info, probability, known, config_.inflation);
+  has_map_ = true;
+  map_changed_ = true;
+}
+
+ReplanOutcome Replanner::Step(const Vec2& position, const std::optional<Vec2>& goal) {
+  ReplanOutcome outcome;
+  if (!position.allFinite() || (goal && !goal->allFinite())) return outcome;
+  if (!goal) {
+    goal_.reset();
+    planned_for_goal_ = false;
+    if (!path_.empty()) SetPath({});
+    return outcome;
+  }
+  if (!goal_ || (*goal - *goal_).norm() >= config_.goal_tolerance_m) {
+    goal_ = goal;
+    planned_for_goal_ = false;
+  }
+  ++steps_since_plan_;
+  if (!has_map_) return outcome;
+
+  if (!planned_for_goal_) {
+    outcome.reason = ReplanReason::kNewGoal;
+  } else if (map_changed_ && !path_.empty() && RemainingPathBlocked(position)) {
+    outcome.reason = ReplanReason::kPathBlocked;
+  } else if (config_.replan_every_n_steps > 0 &&
+             steps_since_plan_ >= config_.replan_every_n_steps) {
+    outcome.reason = ReplanReason::kPeriodic;
+  }
+  map_changed_ = false;
+  if (outcome.reason == ReplanReason::kNone) return outcome;
+
+  outcome.result = Plan(position, *goal_);
+  planned_for_goal_ = true;
+  steps_since_plan_ = 0;
+  ++plans_;
+  last_status_ = outcome.result.status;
+  if (outcome.result.ok()) {
+    SetPath(outcome.result.path_m);
+  } else {
+    ++failures_;
+    ++failures_by_status_[outcome.result.status];
+    SetPath({});
+  }
+  return outcome;
+}
+
+PlanResult Replanner::Plan(const Vec2& position, const Vec2& goal) {
+  Vec2 from = position;
+  bool escaped = false;
+  const Cell start_cell = grid_.info.WorldToCell(position);
+  if (grid_.info.Contains(start_cell) && grid_.IsBlocked(start_cell)) {
+    if (const std::optional<Vec2> escape = EscapePoint(position)) {
+      from = *escape;
+      escaped = true;
+    }
+  }
+  PlanResult result = config_.planner == PlannerType::kAStar
+                          ? astar_.PlanWorld(grid_, from, goal)
+                          : rrt_.PlanWorld(grid_, from, goal);
+  if (!result.ok()) return result;
+
+  // Join the exact endpoints: replace the planner's first / last point where the shortcut is
+  // clear, else add them where the short join to it is.
+  std::vector<Vec2>& path = result.path_m;
+  if (escaped) {
+    path.insert(path.begin(), position);
+  } else if (path.size() >= 2 && SegmentClear(grid_, position, path[1])) {
+    path.front() = position;
+  } else if (path.front() != position && SegmentClear(grid_, position, path.front())) {
+    path.insert(path.begin(), position);
+  }
+  if (path.back() != goal) {
+    if (path.size() >= 2 && SegmentClear(grid_, path[path.size() - 2], goal)) {
+      path.back() = goal;
+    } else if (SegmentClear(grid_, path.back(), goal)) {
+      path.push_back(goal);
+    }
+  }
+  result.length_m = PolylineLength(path);
+  return result;
+}
+
+bool Replanner::RemainingPathBlocked(const Vec2& position) const {
+  if (path_.size() == 1) return grid_.IsBlocked(grid_.info.WorldToCell(path_.front()));
+  std::size_t nearest = 0;
+  Vec2 projection = path_.front();
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < path_.size(); ++i) {
+    const Vec2 q = ClosestOnSegment(path_[i], path_[i + 1], position);
+    const double d = (q - position).squaredNorm();
+    if (d < best) {
+      best = d;
+      nearest = i;
+      projection = q;
+    }
+  }
+  // The part between the robot and its projection is not checked: a robot that drifted into the
+  // inflation margin would otherwise trigger a replan on every new map.
+  if (!grid_.IsBlocked(grid_.info.WorldToCell(projection)) &&
+      !SegmentClear(grid_, projection, path_[nearest + 1])) {
+    return true;
+  }
+  for (std::size_t j = nearest + 1; j + 1 < path_.size(); ++j) {
+    if (!SegmentClear(grid_, path_[j], path_[j + 1])) return true;
+  }
+  return false;
+}
+
+std::optional<Vec2> Replanner::EscapePoint(const Vec2& position) const {
+  const double radius = config_.start_escape_radius_m;
+  if (radius <= 0.0) return std::nullopt;
+  const GridInfo& info = grid_.info;
+  const Cell centre = info.WorldToCell(position);
+  const int reach = static_cast<int>(std::ceil(radius / info.resolution_m));
+  std::optional<Vec2> best;
+  double best_d2 = radius * radius;
+  for (int y = centre.y() - reach; y <= centre.y() + reach; ++y) {
+    for (int x = centre.x() - reach; x <= centre.x() + reach; ++x) {
+      const Cell c(x, y);
+      if (grid_.IsBlocked(c)) continue;
+      const Vec2 p = info.CellCenter(c);
+      const double d2 = (p - position).squaredNorm();
+      if (d2 <= best_d2 && (!best || d2 < (*best - position).squaredNorm())) {
+        best = p;
+        best_d2 = d2;
+      }
+    }
+  }
+  return best;
+}
+
+void Replanner::SetPath(std::vector<Vec2> path) {
+  path_ = std::move(path);
+  ++path_version_;
+}
+
+}  // namespace entropy_explorer::planning
