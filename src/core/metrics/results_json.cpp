@@ -59,8 +59,8 @@ std::string JsonNumber(double value) {
     std::istringstream is(text);
     is.imbue(std::locale::classic());
     double back = 0.0;
-    is >> back;
-    if (back == value) break;
+    // Overflow (a rounded-up DBL_MAX) fails the read: take more digits.
+    if ((is >> back) && back == value) break;
   }
   return text;
 }

@@ -67,9 +67,6 @@ RunMetrics::RunMetrics(std::vector<Vec2> true_beacons, const RunMetricsConfig& c
     throw std::invalid_argument(message);
   }
   beacons_ = EvaluateBeacons(true_beacons_, {}, config_.beacon_association_radius_m);
-  for (std::size_t i = 0; i < kCoverageThresholds.size(); ++i) {
-    milestones_[i].threshold = kCoverageThresholds[i];
-  }
 }
 
 std::optional<StepMetrics> RunMetrics::AddStep(const StepRecord& r) {

@@ -7,18 +7,19 @@
 
 namespace entropy_explorer::metrics {
 
-StepAssembler::StepAssembler(double dt_s) : dt_s_(dt_s) {
-  if (!std::isfinite(dt_s) || dt_s <= 0.0) {
+StepAssembler::StepAssembler(double dt_s) {
+  if (!std::isfinite(dt_s) || !(std::llround(dt_s * 1e9) > 0) || dt_s > 1e6) {
     throw std::invalid_argument("StepAssembler: dt_s must be finite and > 0, got " +
                                 std::to_string(dt_s));
   }
+  dt_ns_ = std::llround(dt_s * 1e9);
 }
 
 std::optional<StepRecord> StepAssembler::Open(std::int64_t step, const StepRecord& part) {
   std::optional<StepRecord> done = std::move(open_);
   open_ = StepRecord();
   open_->step = step;
-  open_->time_s = static_cast<double>(step) * dt_s_;
+  open_->time_s = static_cast<double>(step * dt_ns_) / 1e9;
   if (pending_state_) {
     open_->MergeFrom(*pending_state_);
     pending_state_.reset();

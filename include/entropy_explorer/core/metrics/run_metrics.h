@@ -84,6 +84,15 @@ struct CoverageMilestone {
   std::optional<double> path_length_m;  ///< true path length at that step (when reported)
 };
 
+/// One milestone per kCoverageThresholds entry, none reached.
+inline std::array<CoverageMilestone, kCoverageThresholds.size()> UnreachedMilestones() {
+  std::array<CoverageMilestone, kCoverageThresholds.size()> milestones;
+  for (std::size_t i = 0; i < milestones.size(); ++i) {
+    milestones[i].threshold = kCoverageThresholds[i];
+  }
+  return milestones;
+}
+
 /// Summary of a run: what ResultsJson() writes (SPEC section 7). RunMetrics::Summarize fills
 /// everything except the run's identity and wall-clock fields, which the caller sets.
 struct RunSummary {
@@ -103,7 +112,8 @@ struct RunSummary {
   std::int64_t split_step = 20;
   double sim_time_s = kNaN;  ///< time_s of the last step
   double coverage = kNaN;    ///< of the latest map
-  std::array<CoverageMilestone, kCoverageThresholds.size()> coverage_milestones;
+  std::array<CoverageMilestone, kCoverageThresholds.size()> coverage_milestones =
+      UnreachedMilestones();
   double path_length_m = kNaN;
   double entropy_start = kNaN;  ///< first reported normalized entropy
   double entropy_final = kNaN;  ///< last reported
@@ -159,7 +169,7 @@ class RunMetrics {
   std::vector<Vec2> plan_;
   BeaconMetrics beacons_;
   std::optional<std::string> stop_reason_;
-  std::array<CoverageMilestone, kCoverageThresholds.size()> milestones_;
+  std::array<CoverageMilestone, kCoverageThresholds.size()> milestones_ = UnreachedMilestones();
 };
 
 }  // namespace entropy_explorer::metrics

@@ -16,7 +16,9 @@ namespace entropy_explorer::metrics {
 /// simulator's watchdog merges into the same record again (later values win). Not thread-safe.
 class StepAssembler {
  public:
-  /// `dt_s` (> 0, finite; throws std::invalid_argument otherwise) gives time_s = step * dt_s.
+  /// `dt_s` (at least 1 ns and at most 1e6 s; throws std::invalid_argument otherwise) gives
+  /// time_s = step * dt in integer nanoseconds, divided by 1e9 once (as the simulator's stamps
+  /// are computed), so step 38 at 0.1 s is 3.8 s, not 3.8000000000000003.
   explicit StepAssembler(double dt_s);
 
   /// A sample of step `step` (ground truth, odometry, pose, simulator status). Merged into the
@@ -41,7 +43,7 @@ class StepAssembler {
  private:
   std::optional<StepRecord> Open(std::int64_t step, const StepRecord& part);
 
-  double dt_s_;
+  std::int64_t dt_ns_ = 0;
   std::optional<StepRecord> open_;
   std::optional<StepRecord> pending_state_;
   int dropped_ = 0;
