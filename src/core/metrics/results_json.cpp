@@ -1,7 +1,10 @@
 #include "entropy_explorer/core/metrics/results_json.h"
 
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <iomanip>
 #include <locale>
 #include <sstream>
@@ -88,6 +91,24 @@ std::string JsonString(const std::string& text) {
     }
   }
   return out + "\"";
+}
+
+std::string WriteFileAtomically(const std::string& path, const std::string& text) {
+  if (path.empty()) return "results path is empty";
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return "cannot open '" + tmp + "' for writing: " + std::strerror(errno);
+    out << text;
+    out.flush();
+    if (!out) return "cannot write '" + tmp + "': " + std::strerror(errno);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(tmp.c_str());
+    return "cannot rename '" + tmp + "' to '" + path + "': " + reason;
+  }
+  return "";
 }
 
 std::string ResultsJson(const RunSummary& s, const ResultsJsonOptions& options) {

@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <limits>
 
 namespace entropy_explorer::metrics {
@@ -178,6 +181,23 @@ TEST(ResultsJson, IdenticalRunsGiveByteIdenticalJson) {
   EXPECT_NE(a.find("\"time_to_coverage_s\": {\"0.9\": 3.6, \"0.95\": 3.8, \"0.99\": null}"),
             std::string::npos)
       << a;
+}
+
+TEST(WriteFileAtomically, WritesCompletelyAndReportsErrors) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ee_metrics_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "results.json").string();
+  ASSERT_EQ(WriteFileAtomically(path, "first"), "");
+  ASSERT_EQ(WriteFileAtomically(path, ResultsJson(SmallSummary())), "");
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), ResultsJson(SmallSummary()));
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  const std::string error = WriteFileAtomically((dir / "missing" / "r.json").string(), "x");
+  EXPECT_NE(error.find("missing/r.json.tmp"), std::string::npos) << error;
+  EXPECT_NE(WriteFileAtomically("", "x"), "");
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -32,6 +32,11 @@ struct ResultsJsonOptions {
 /// bytes, e.g. UTF-8, are copied.
 std::string ResultsJson(const RunSummary& summary, const ResultsJsonOptions& options = {});
 
+/// Writes `text` to `path` completely or not at all: into "<path>.tmp" first, then renamed
+/// over `path`, so a reader never sees a half-written file (also when the process is being shut
+/// down). Returns "" on success, else a message naming the path and the reason.
+std::string WriteFileAtomically(const std::string& path, const std::string& text);
+
 /// A JSON number for `value` as ResultsJson writes it ("null" when not finite).
 std::string JsonNumber(double value);
 /// `text` as a quoted, escaped JSON string.
