@@ -15,4 +15,20 @@
          base_class_type="nodelet::Nodelet">
     <description>Drives a fixed waypoint route in the lockstep ring (demo and experiments).</description>
   </class>
+  <class name="entropy_explorer/Planner" type="entropy_explorer::PlannerNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>A* / RRT planning on the inflated map, replanned on new goals, blocked paths or every N steps; publishes plan every step.</description>
+  </class>
+  <class name="entropy_explorer/Controller" type="entropy_explorer::ControllerNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>PD or open-loop path following of plan; answers each step with cmd_vel_stamped + cmd_vel.</description>
+  </class>
+  <class name="entropy_explorer/Exploration" type="entropy_explorer::ExplorationNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Entropy-gradient (or nearest-frontier) goal selection with visit memory, blacklist and stop reasons.</description>
+  </class>
+  <class name="entropy_explorer/Metrics" type="entropy_explorer::MetricsNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Off-ring evaluation against ground truth: per-step metrics and the results JSON.</description>
+  </class>
 </library>

@@ -1,0 +1,34 @@
+# Exploration defaults (SPEC section 6, "Entropy goal selection"); units in the names.
+goal_selector: entropy        # entropy | frontier (the launch argument goal_selector)
+publish_layers: true          # exploration/{entropy,gradient,visit,score} grids, when subscribed
+entropy:
+  visit_decay: 0.995          # V *= this per selection cycle
+  visit_radius_m: 1.0         # cells this close to the robot get V = 1
+  top_k: 500                  # candidates: the top K cells by gradient G
+  g_min: 0.0
+  max_occupancy: 0.7          # skip candidates with P > this
+  min_distance_m: 0.5
+  max_distance_m: 12.0
+  w_info: 1.0                 # s = w_info (G/d)(1 - w_visit V) + w_beacon Omega
+  w_visit: 0.8
+  w_beacon: 0.05
+frontier:
+  min_cluster_size: 5         # cells (explore_lite's min_frontier_size)
+  min_distance_m: 0.5
+search:
+  max_plans_per_cycle: 8      # A* reachability checks per selection cycle
+  reachability_prefilter: true
+  blacklist_duration_cycles: 20
+  blacklist_radius_m: 0.5
+  start_search_radius_m: 0.5
+reached_tolerance_m: 0.3      # goal reached when this close
+goal_timeout_s: 30.0          # sim seconds before an unreached goal is blacklisted
+goal_known_radius_m: 0.2
+time_limit_s: 0.0             # 0 = none (the simulator's max_sim_time still ends the run)
+empty_cycles_to_stop: 3       # selection cycles without candidates before stopping
+retry_period_s: 1.0
+inflation:                    # the planner's inflation (config/planner.yaml) should match
+  robot_radius_m: 0.1
+  margin_m: 0.2
+  occupied_threshold: 0.5
+  unknown_penalty: 0.0

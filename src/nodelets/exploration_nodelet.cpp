@@ -1,0 +1,189 @@
+// Exploration nodelet: one step of the goal-selection state machine per ring step (SPEC 6, step
+// 7). Triggered by the pose and the mapping stage's per-step output of the same stamp.
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <message_filters/subscriber.h>
+#include <message_filters/time_synchronizer.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include "entropy_explorer/BeaconMap.h"
+#include "entropy_explorer/ExplorationStatus.h"
+#include "entropy_explorer/MapStep.h"
+#include "entropy_explorer/core/exploration/exploration_state.h"
+#include "entropy_explorer/ros/conversions.h"
+#include "entropy_explorer/ros/exploration_params.h"
+#include "entropy_explorer/ros/grid_messages.h"
+
+namespace entropy_explorer {
+
+class ExplorationNodelet : public nodelet::Nodelet {
+  using PoseMsg = geometry_msgs::PoseWithCovarianceStamped;
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    try {
+      config_ = ros_params::LoadExplorationNodeConfig(pnh);
+      state_ = std::make_unique<exploration::ExplorationState>(
+          exploration::MakeGoalSelector(*exploration::ParseGoalSelectorType(config_.goal_selector),
+                                        config_.entropy, config_.frontier),
+          config_.exploration);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("%s", e.what());
+      throw;
+    }
+    goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("exploration/goal", 10);
+    status_pub_ = nh.advertise<ExplorationStatus>("exploration/status", 10, true);
+    for (const char* layer : {"entropy", "gradient", "visit", "score"}) {
+      layer_pubs_.push_back(nh.advertise<nav_msgs::OccupancyGrid>(
+          std::string("exploration/") + layer, 1, true));
+    }
+    map_sub_ = nh.subscribe("map", 2, &ExplorationNodelet::OnMap, this);
+    beacons_sub_ = nh.subscribe("beacons/map", 10, &ExplorationNodelet::OnBeacons, this);
+    pose_sub_.subscribe(nh, "pose", 20);
+    step_sub_.subscribe(nh, "mapping/step", 20);
+    sync_ = std::make_unique<message_filters::TimeSynchronizer<PoseMsg, MapStep>>(pose_sub_, step_sub_, 20);
+    sync_->registerCallback(&ExplorationNodelet::OnStep, this);
+    pause_srv_ = nh.advertiseService("exploration/pause", &ExplorationNodelet::OnPause, this);
+    resume_srv_ = nh.advertiseService("exploration/resume", &ExplorationNodelet::OnResume, this);
+    stop_srv_ = nh.advertiseService("exploration/stop", &ExplorationNodelet::OnStop, this);
+    NODELET_INFO("exploration: %s goal selector", config_.goal_selector.c_str());
+  }
+
+  void OnMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+    if (ros_conv::FromOccupancyGridMsg(*msg, &map_)) {
+      known_fraction_ = ros_conv::KnownFraction(*msg);
+    } else {
+      ++rejected_maps_;
+      NODELET_WARN_THROTTLE(5.0, "exploration: map rejected (rotated origin or size mismatch), %u so far",
+                            rejected_maps_);
+    }
+  }
+
+  void OnBeacons(const BeaconMap::ConstPtr& msg) {
+    beacons_.clear();
+    for (const auto& b : msg->beacons) beacons_.push_back(ros_conv::ToEigen(b.position));
+  }
+
+  void OnStep(const PoseMsg::ConstPtr& pose, const MapStep::ConstPtr& step) {
+    const ros::Time& stamp = pose->header.stamp;
+    if (has_last_ && stamp <= last_stamp_) {
+      if (stamp == last_stamp_) Publish(stamp);
+      return;
+    }
+    has_last_ = true;
+    last_stamp_ = stamp;
+    (void)step;
+    const Vec2 robot = ros_conv::ToEigen(pose->pose.pose.position);
+    if (!map_ || !ros_conv::AllFinite(robot.x(), robot.y())) {
+      Publish(stamp);  // nothing to decide on yet: re-emit "no goal"
+      return;
+    }
+    last_ = state_->Step(stamp.toSec(), *map_, robot, beacons_);
+    if (last_.selection_ran && !last_.selection.ok()) {
+      NODELET_DEBUG("exploration: selection %s", exploration::ToString(last_.selection.status));
+    }
+    if (last_.phase == exploration::ExplorationPhase::kStopped && !stop_logged_) {
+      stop_logged_ = true;
+      NODELET_INFO("exploration: stopped at t = %.1f s: %s (%d goals, %d blacklisted)",
+                   stamp.toSec(), exploration::ToString(last_.stop_reason),
+                   state_->goals_selected(), state_->goals_blacklisted());
+    }
+    Publish(stamp);
+    if (last_.selection_ran && config_.publish_layers) PublishLayers(stamp);
+  }
+
+  void Publish(const ros::Time& stamp) {
+    geometry_msgs::PoseStampedPtr goal(new geometry_msgs::PoseStamped);
+    goal->header.stamp = stamp;
+    goal->header.frame_id = config_.map_frame;
+    goal->pose.orientation.w = 1.0;
+    const bool has_goal = last_.has_goal && last_.phase == exploration::ExplorationPhase::kExploring;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    goal->pose.position.x = has_goal ? last_.goal.x() : nan;  // NaN = no goal (README)
+    goal->pose.position.y = has_goal ? last_.goal.y() : nan;
+    goal_pub_.publish(goal);
+
+    ExplorationStatusPtr status(new ExplorationStatus);
+    status->header = goal->header;
+    status->state = exploration::ToString(last_.phase);
+    status->stop_reason = exploration::ToString(last_.stop_reason);
+    status->coverage = known_fraction_;  // share of map cells observed (truth-free)
+    status->normalized_entropy = map_ ? map_->NormalizedEntropy() : 1.0;
+    status->has_goal = has_goal;
+    status->goal = ros_conv::ToPoint(last_.goal);
+    status->goal_score = last_.terms.score;
+    status->goal_gradient = last_.terms.gradient;
+    status->goal_distance_m = last_.terms.distance_m;
+    status->goal_visit = last_.terms.visit;
+    status->goal_beacon_term = last_.terms.beacon_term;
+    status->goals_selected = state_->goals_selected();
+    status->goals_blacklisted = state_->goals_blacklisted();
+    status_pub_.publish(status);
+  }
+
+  void PublishLayers(const ros::Time& stamp) {
+    const auto* entropy = dynamic_cast<const exploration::EntropyGoalSelector*>(&state_->selector());
+    if (entropy == nullptr || !map_) return;
+    const GridInfo& info = map_->info();
+    const cv::Mat* layers[] = {&entropy->layers().entropy, &entropy->layers().gradient,
+                               &entropy->visits(), &entropy->scores()};
+    const double scale[] = {std::log(2.0), 1.0, 1.0, entropy->max_score()};
+    for (size_t i = 0; i < layer_pubs_.size(); ++i) {
+      if (layer_pubs_[i].getNumSubscribers() == 0) continue;
+      const GridInfo& layer_info = i == 2 ? entropy->visit_info() : info;
+      layer_pubs_[i].publish(ros_conv::LayerToGridMsg(*layers[i], scale[i], layer_info,
+                                                      config_.map_frame, stamp));
+    }
+  }
+
+  bool OnPause(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    state_->Pause();
+    res.success = true;
+    res.message = "exploration paused";
+    return true;
+  }
+  bool OnResume(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    res.success = state_->phase() != exploration::ExplorationPhase::kStopped;
+    if (res.success) state_->Resume();
+    res.message = res.success ? "exploration resumed" : "exploration has stopped and cannot resume";
+    return true;
+  }
+  bool OnStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    state_->Stop();
+    res.success = true;
+    res.message = "exploration stopped by the user";
+    return true;
+  }
+
+  ros_params::ExplorationNodeConfig config_;
+  std::unique_ptr<exploration::ExplorationState> state_;
+  std::optional<mapping::OccupancyGrid> map_;
+  std::vector<Vec2> beacons_;
+  exploration::ExplorationStep last_;
+  ros::Publisher goal_pub_, status_pub_;
+  std::vector<ros::Publisher> layer_pubs_;
+  ros::Subscriber map_sub_, beacons_sub_;
+  message_filters::Subscriber<PoseMsg> pose_sub_;
+  message_filters::Subscriber<MapStep> step_sub_;
+  std::unique_ptr<message_filters::TimeSynchronizer<PoseMsg, MapStep>> sync_;
+  ros::ServiceServer pause_srv_, resume_srv_, stop_srv_;
+  ros::Time last_stamp_;
+  bool has_last_ = false;
+  bool stop_logged_ = false;
+  unsigned rejected_maps_ = 0;
+  double known_fraction_ = 0.0;
+};
+
+}  // namespace entropy_explorer
+
+PLUGINLIB_EXPORT_CLASS(entropy_explorer::ExplorationNodelet, nodelet::Nodelet)
