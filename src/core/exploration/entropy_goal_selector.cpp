@@ -130,19 +130,11 @@ void EntropyGoalSelector::UpdateVisits(const GridInfo& info, const Vec2& robot) 
   }
   if (config_.visit_decay != 1.0) visits_ *= config_.visit_decay;
   if (!robot.allFinite()) return;
-  const double r = config_.visit_radius_m;
-  const double r2 = r * r;
-  const double res = info.resolution_m;
-  const double cx = (robot.x() - info.origin.x()) / res;
-  const double cy = (robot.y() - info.origin.y()) / res;
-  const double reach = r / res + 1.0;
-  const int x0 = static_cast<int>(std::max(0.0, std::floor(cx - reach)));
-  const int y0 = static_cast<int>(std::max(0.0, std::floor(cy - reach)));
-  const int x1 = static_cast<int>(std::min(info.width - 1.0, std::ceil(cx + reach)));
-  const int y1 = static_cast<int>(std::min(info.height - 1.0, std::ceil(cy + reach)));
-  for (int y = y0; y <= y1; ++y) {
+  const double r2 = config_.visit_radius_m * config_.visit_radius_m;
+  const CellRange box = CellsAround(info, robot, config_.visit_radius_m);
+  for (int y = box.y0; y <= box.y1; ++y) {
     float* v = visits_.ptr<float>(y);
-    for (int x = x0; x <= x1; ++x) {
+    for (int x = box.x0; x <= box.x1; ++x) {
       if ((info.CellCenter(Cell(x, y)) - robot).squaredNorm() <= r2) v[x] = 1.0f;
     }
   }
@@ -169,14 +161,7 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   const bool have_visits = visit_info_ == info;
 
   // The distance filter bounds the scan to a box around the robot.
-  const double res = info.resolution_m;
-  const double reach = config_.max_distance_m / res + 1.0;
-  const double cx = (robot.x() - info.origin.x()) / res;
-  const double cy = (robot.y() - info.origin.y()) / res;
-  const int x0 = static_cast<int>(std::max(0.0, std::floor(cx - reach)));
-  const int y0 = static_cast<int>(std::max(0.0, std::floor(cy - reach)));
-  const int x1 = static_cast<int>(std::min(info.width - 1.0, std::ceil(cx + reach)));
-  const int y1 = static_cast<int>(std::min(info.height - 1.0, std::ceil(cy + reach)));
+  const CellRange box = CellsAround(info, robot, config_.max_distance_m);
   const float g_min = static_cast<float>(config_.g_min);
   const double min_d2 = config_.min_distance_m * config_.min_distance_m;
   const double max_d2 = config_.max_distance_m * config_.max_distance_m;
@@ -187,9 +172,9 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     int index;
   };
   std::vector<Eligible> eligible;
-  for (int y = y0; y <= y1; ++y) {
+  for (int y = box.y0; y <= box.y1; ++y) {
     const float* g = layers_.gradient.ptr<float>(y);
-    for (int x = x0; x <= x1; ++x) {
+    for (int x = box.x0; x <= box.x1; ++x) {
       if (!(g[x] > 0.0f) || g[x] < g_min) continue;
       const int index = y * info.width + x;
       if (blacklisted_[index] || (prefilter && !reachable_[index])) continue;

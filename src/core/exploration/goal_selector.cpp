@@ -65,11 +65,35 @@ ValidationErrors GoalSearchConfig::Validate(const std::string& prefix) const {
     errors.push_back(
         Describe(prefix + "start_search_radius_m", start_search_radius_m, "finite and >= 0"));
   }
-  for (const std::string& e : astar.Validate()) errors.push_back(prefix + "astar." + e);
+  for (std::string e : astar.Validate()) {
+    const std::string own = "AStarConfig.";
+    if (e.rfind(own, 0) == 0) e = e.substr(own.size());
+    errors.push_back(prefix + "astar." + e);
+  }
   return errors;
 }
 
+CellRange CellsAround(const GridInfo& info, const Vec2& p, double radius_m) {
+  CellRange range;
+  const double reach = radius_m / info.resolution_m + 1.0;
+  const double cx = (p.x() - info.origin.x()) / info.resolution_m;
+  const double cy = (p.y() - info.origin.y()) / info.resolution_m;
+  const double lo_x = std::floor(cx - reach);
+  const double hi_x = std::ceil(cx + reach);
+  const double lo_y = std::floor(cy - reach);
+  const double hi_y = std::ceil(cy + reach);
+  if (!(hi_x >= 0.0 && lo_x <= info.width - 1.0 && hi_y >= 0.0 && lo_y <= info.height - 1.0)) {
+    return range;
+  }
+  range.x0 = static_cast<int>(std::max(0.0, lo_x));
+  range.y0 = static_cast<int>(std::max(0.0, lo_y));
+  range.x1 = static_cast<int>(std::min(info.width - 1.0, hi_x));
+  range.y1 = static_cast<int>(std::min(info.height - 1.0, hi_y));
+  return range;
+}
+
 void GoalBlacklist::Add(const Vec2& position, int current_cycle, int duration_cycles) {
+  if (!position.allFinite()) return;
   entries_.push_back({position, current_cycle + duration_cycles});
 }
 
@@ -92,15 +116,10 @@ bool GoalBlacklist::Contains(const Vec2& p, double radius_m) const {
 void GoalBlacklist::Rasterize(const GridInfo& info, double radius_m,
                               std::vector<std::uint8_t>* mask) const {
   const double r2 = radius_m * radius_m;
-  const int reach = static_cast<int>(std::ceil(radius_m / info.resolution_m)) + 1;
   for (const Entry& e : entries_) {
-    const Cell c = info.WorldToCell(e.position);
-    const int x0 = std::max(0, c.x() - reach);
-    const int x1 = std::min(info.width - 1, c.x() + reach);
-    const int y0 = std::max(0, c.y() - reach);
-    const int y1 = std::min(info.height - 1, c.y() + reach);
-    for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) {
+    const CellRange range = CellsAround(info, e.position, radius_m);
+    for (int y = range.y0; y <= range.y1; ++y) {
+      for (int x = range.x0; x <= range.x1; ++x) {
         if ((info.CellCenter(Cell(x, y)) - e.position).squaredNorm() <= r2) {
           (*mask)[static_cast<size_t>(y) * info.width + x] = 1;
         }

@@ -112,6 +112,8 @@ class GoalSelector {
 /// Not thread-safe.
 class GoalBlacklist {
  public:
+  /// Keeps `position` out until cycle current_cycle + duration_cycles; non-finite positions
+  /// are ignored.
   void Add(const Vec2& position, int current_cycle, int duration_cycles);
   /// Drops entries whose time is up (expire at cycle added + duration).
   void Expire(int current_cycle);
@@ -145,6 +147,19 @@ void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
 /// `radius_cells`; `cell` itself when free; nullopt when none.
 std::optional<Cell> NearestFreeCell(const planning::PlanningGrid& grid, const Cell& cell,
                                     int radius_cells);
+
+/// Inclusive cell range x0..x1, y0..y1; empty when x0 > x1.
+struct CellRange {
+  int x0 = 0;
+  int y0 = 0;
+  int x1 = -1;
+  int y1 = -1;
+};
+
+/// The cells of the square circumscribing the disc of `radius_m` around `p` (plus one cell),
+/// clipped to the grid; empty when it misses the grid or `p` is not finite. Clipped in
+/// doubles, so huge coordinates are safe.
+CellRange CellsAround(const GridInfo& info, const Vec2& p, double radius_m);
 
 /// The cell plans start from: the robot's cell when free, else NearestFreeCell within
 /// radius_m. Returns kOk and sets `start`, or kRobotOutsideMap / kRobotBlocked.
