@@ -1,0 +1,208 @@
+#include "entropy_explorer/ros/map_from_bag.h"
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sys/stat.h>
+#include <tf2/buffer_core.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "entropy_explorer/ros/map_builder.h"
+#include "entropy_explorer/ros/mapping_conversions.h"
+
+namespace entropy_explorer::ros_mapping {
+namespace {
+
+std::string StripSlash(const std::string& s) {
+  return !s.empty() && s.front() == '/' ? s.substr(1) : s;
+}
+
+MapFromBagReport Fail(MapFromBagReport report, MapFromBagStatus status, const std::string& error) {
+  report.status = status;
+  report.error = error;
+  return report;
+}
+
+}  // namespace
+
+ValidationErrors MapFromBagOptions::Validate() const {
+  ValidationErrors e = grid.Validate();
+  if (bag_path.empty()) e.push_back("no bag file given");
+  if (out_prefix.empty()) e.push_back("no output prefix given (--out PREFIX)");
+  if (StripSlash(scan_topic).empty()) e.push_back("the scan topic must not be empty");
+  if (fixed_frame.empty()) e.push_back("the fixed frame must not be empty");
+  if (base_frame.empty()) e.push_back("the base frame must not be empty");
+  if (!(std::isfinite(resolution_m) && resolution_m > 0.0)) {
+    e.push_back("resolution must be > 0 m, got " + std::to_string(resolution_m));
+  }
+  if (!(std::isfinite(margin_m) && margin_m >= 0.0)) {
+    e.push_back("margin must be >= 0 m, got " + std::to_string(margin_m));
+  }
+  if (!(std::isfinite(max_range_m) && max_range_m >= 0.0)) {
+    e.push_back("max range must be >= 0 m (0 = the scans' range_max), got " +
+                std::to_string(max_range_m));
+  }
+  return e;
+}
+
+std::size_t MapFromBagReport::scans_skipped() const {
+  std::size_t n = 0;
+  for (const auto& [reason, count] : skipped) n += count;
+  return n;
+}
+
+MapFromBagReport MapFromBag(const MapFromBagOptions& options,
+                            const std::function<void(std::size_t, std::size_t)>& progress) {
+  MapFromBagReport report;
+  const ValidationErrors errors = options.Validate();
+  if (!errors.empty()) {
+    std::string message;
+    for (const std::string& e : errors) message += (message.empty() ? "" : "; ") + e;
+    return Fail(report, MapFromBagStatus::kBadOptions, message);
+  }
+  struct stat st {};
+  if (stat(options.bag_path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
+    return Fail(report, MapFromBagStatus::kBagUnreadable,
+                options.bag_path + ": no such bag file");
+  }
+  rosbag::Bag bag;
+  try {
+    bag.open(options.bag_path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagException& e) {
+    return Fail(report, MapFromBagStatus::kBagUnreadable,
+                options.bag_path + ": cannot read the bag: " + e.what());
+  }
+
+  try {
+    // Find the scan topic among the bag's connections, with or without a leading slash.
+    const std::string wanted = StripSlash(options.scan_topic);
+    std::set<std::string> scan_topics;
+    std::string wrong_type;
+    rosbag::View everything(bag);
+    for (const rosbag::ConnectionInfo* c : everything.getConnections()) {
+      const bool is_scan = c->datatype == "sensor_msgs/LaserScan";
+      if (is_scan) scan_topics.insert(c->topic);
+      if (StripSlash(c->topic) == wanted) {
+        if (is_scan) {
+          report.scan_topic = c->topic;
+        } else {
+          wrong_type = c->datatype;
+        }
+      }
+    }
+    if (report.scan_topic.empty()) {
+      std::string listed;
+      for (const std::string& t : scan_topics) listed += (listed.empty() ? "" : ", ") + t;
+      std::string message = "no sensor_msgs/LaserScan messages on topic '" + options.scan_topic +
+                            "' in " + options.bag_path;
+      if (!wrong_type.empty()) message += " (the topic has type " + wrong_type + ")";
+      message += "; LaserScan topics in the bag: " + (listed.empty() ? "none" : listed);
+      return Fail(report, MapFromBagStatus::kNoScans, message);
+    }
+
+    // All of the bag's tf first, so that every scan's pose can be interpolated.
+    const double duration_s = std::max(0.0, (everything.getEndTime() - everything.getBeginTime()).toSec());
+    tf2::BufferCore tf(ros::Duration(std::max(10.0, duration_s + 10.0)));
+    rosbag::View tf_view(bag, rosbag::TopicQuery({"/tf", "/tf_static", "tf", "tf_static"}));
+    for (const rosbag::MessageInstance& m : tf_view) {
+      const tf2_msgs::TFMessage::ConstPtr msg = m.instantiate<tf2_msgs::TFMessage>();
+      if (!msg) continue;
+      const bool is_static = StripSlash(m.getTopic()) == "tf_static";
+      for (const geometry_msgs::TransformStamped& t : msg->transforms) {
+        if (tf.setTransform(t, "bag", is_static)) ++report.tf_transforms;
+      }
+    }
+
+    MapBuilderConfig builder_config;
+    builder_config.resolution_m = options.resolution_m;
+    builder_config.margin_m = options.margin_m;
+    builder_config.grid = options.grid;
+    builder_config.mirror_every_scan = false;
+    MapBuilder builder(builder_config);
+    const std::string mount =
+        options.laser_mount_frame.empty() ? options.base_frame : options.laser_mount_frame;
+
+    rosbag::View scans(bag, rosbag::TopicQuery(report.scan_topic));
+    const std::size_t total = scans.size();
+    const std::size_t every = std::max<std::size_t>(1, total / 100);
+    for (const rosbag::MessageInstance& m : scans) {
+      ++report.scans_total;
+      const sensor_msgs::LaserScan::ConstPtr scan = m.instantiate<sensor_msgs::LaserScan>();
+      std::string reason;
+      if (!scan) {
+        reason = "not a sensor_msgs/LaserScan";
+      } else if (const std::string problem = ros_conv::LaserScanProblem(*scan); !problem.empty()) {
+        reason = "invalid scan: " + problem;
+      } else {
+        const ros_conv::LaserPoseLookup pose =
+            ros_conv::LookupLaserPose(tf, options.fixed_frame, options.base_frame, mount,
+                                      scan->header.frame_id, scan->header.stamp);
+        if (!pose.pose) {
+          reason = pose.reason;
+        } else {
+          const IntegrateResult result =
+              builder.Integrate(ros_conv::ToScanView(*scan, *pose.pose, options.max_range_m));
+          if (result != IntegrateResult::kIntegrated) reason = ToString(result);
+        }
+      }
+      if (reason.empty()) {
+        ++report.scans_used;
+      } else {
+        ++report.skipped[reason];
+      }
+      if (progress && (report.scans_total % every == 0 || report.scans_total == total)) {
+        progress(report.scans_total, total);
+      }
+    }
+    bag.close();
+
+    if (report.scans_used == 0) {
+      std::string message = "none of the " + std::to_string(report.scans_total) +
+                            " scans on " + report.scan_topic + " could be used";
+      for (const auto& [why, count] : report.skipped) {
+        message += "; " + std::to_string(count) + " x " + why;
+      }
+      if (report.tf_transforms == 0) message += "; the bag has no /tf or /tf_static transforms";
+      std::string frames = tf.allFramesAsString();
+      if (!frames.empty()) message += "\nframes in the bag's tf:\n" + frames;
+      return Fail(report, MapFromBagStatus::kNoScanUsed, message);
+    }
+    report.grid = builder.grid()->info();
+    report.normalized_entropy = builder.NormalizedEntropy();
+    std::string error;
+    if (!builder.Save(options.out_prefix, &report.files, &error)) {
+      return Fail(report, MapFromBagStatus::kWriteFailed, error);
+    }
+  } catch (const rosbag::BagException& e) {
+    return Fail(report, MapFromBagStatus::kBagUnreadable,
+                options.bag_path + ": error while reading the bag: " + e.what());
+  }
+  return report;
+}
+
+std::string FormatReport(const MapFromBagReport& report) {
+  std::ostringstream s;
+  if (report.scans_total > 0) {
+    s << "scans on " << report.scan_topic << ": " << report.scans_total << ", used "
+      << report.scans_used << ", skipped " << report.scans_skipped() << "\n";
+    for (const auto& [why, count] : report.skipped) {
+      s << "  skipped " << count << ": " << why << "\n";
+    }
+    s << "tf transforms loaded: " << report.tf_transforms << "\n";
+  }
+  if (report.grid.width > 0) {
+    s << "map: " << report.grid.width << " x " << report.grid.height << " cells of "
+      << report.grid.resolution_m << " m, origin [" << report.grid.origin.x() << ", "
+      << report.grid.origin.y() << "], normalised entropy " << report.normalized_entropy << "\n";
+  }
+  for (const std::string& f : report.files) s << "wrote " << f << "\n";
+  if (report.status != MapFromBagStatus::kOk) s << "error: " << report.error << "\n";
+  return s.str();
+}
+
+}  // namespace entropy_explorer::ros_mapping

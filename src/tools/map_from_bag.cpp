@@ -1,0 +1,103 @@
+// map_from_bag: builds the occupancy grid (PGM + YAML + OctoMap .bt) from the LaserScan and tf
+// messages of a bag, offline, with the same mapping as the mapping nodelet.
+#include <ros/time.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "entropy_explorer/ros/map_from_bag.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: rosrun entropy_explorer map_from_bag BAG --out PREFIX [options]\n"
+    "  Builds a map from the sensor_msgs/LaserScan and /tf, /tf_static messages of BAG (poses\n"
+    "  interpolated at each scan's stamp; the map grows to fit the data) and writes\n"
+    "  PREFIX.pgm + PREFIX.yaml (map_server, trinary 0.65 / 0.196) and PREFIX.bt (OctoMap).\n"
+    "options:\n"
+    "  --out PREFIX            output path without extension (required)\n"
+    "  --scan-topic T          LaserScan topic (default scan; with or without leading '/')\n"
+    "  --fixed-frame F         map frame of the poses (default map)\n"
+    "  --base-frame B          robot frame whose pose is used (default base_link)\n"
+    "  --laser-mount-frame M   frame the laser is mounted on (default: the base frame)\n"
+    "  --resolution R          cell size in m (default 0.1)\n"
+    "  --margin M              free room around the data in m (default 1.0)\n"
+    "  --max-range R           integrate returns up to R m (default: each scan's range_max)\n"
+    "  -h, --help              this text\n"
+    "exit status: 0 ok, 2 bad arguments, 3 bag unreadable, 4 no scans on the topic,\n"
+    "  5 no scan usable (no pose at their stamps / bad scans), 6 output not writable\n";
+
+bool ParseNumber(const std::string& text, double* out) {
+  char* end = nullptr;
+  *out = std::strtod(text.c_str(), &end);
+  return !text.empty() && end != nullptr && *end == '\0';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  entropy_explorer::ros_mapping::MapFromBagOptions options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (arg.rfind("--", 0) == 0) {
+      if (i + 1 >= argc) {
+        std::cerr << "map_from_bag: " << arg << " needs a value\n" << kUsage;
+        return 2;
+      }
+      const std::string value = argv[++i];
+      double number = 0.0;
+      const bool numeric = ParseNumber(value, &number);
+      if (arg == "--out") {
+        options.out_prefix = value;
+      } else if (arg == "--scan-topic") {
+        options.scan_topic = value;
+      } else if (arg == "--fixed-frame") {
+        options.fixed_frame = value;
+      } else if (arg == "--base-frame") {
+        options.base_frame = value;
+      } else if (arg == "--laser-mount-frame") {
+        options.laser_mount_frame = value;
+      } else if ((arg == "--resolution" || arg == "--margin" || arg == "--max-range") && !numeric) {
+        std::cerr << "map_from_bag: " << arg << " needs a number, got '" << value << "'\n";
+        return 2;
+      } else if (arg == "--resolution") {
+        options.resolution_m = number;
+      } else if (arg == "--margin") {
+        options.margin_m = number;
+      } else if (arg == "--max-range") {
+        options.max_range_m = number;
+      } else {
+        std::cerr << "map_from_bag: unknown option " << arg << "\n" << kUsage;
+        return 2;
+      }
+    } else if (options.bag_path.empty()) {
+      options.bag_path = arg;
+    } else {
+      std::cerr << "map_from_bag: more than one bag given ('" << options.bag_path << "', '" << arg
+                << "')\n";
+      return 2;
+    }
+  }
+  if (options.bag_path.empty() || options.out_prefix.empty()) {
+    std::cerr << "map_from_bag: " << (options.bag_path.empty() ? "no bag given" : "--out is required")
+              << "\n" << kUsage;
+    return 2;
+  }
+
+  ros::Time::init();
+  const auto report = entropy_explorer::ros_mapping::MapFromBag(
+      options, [](std::size_t done, std::size_t total) {
+        std::fprintf(stderr, "\rmap_from_bag: %zu / %zu scans (%3.0f %%)", done, total,
+                     total ? 100.0 * done / total : 100.0);
+        if (done == total) std::fputc('\n', stderr);
+      });
+  const std::string summary = entropy_explorer::ros_mapping::FormatReport(report);
+  (report.ExitCode() == 0 ? std::cout : std::cerr) << summary;
+  return report.ExitCode();
+}
