@@ -129,18 +129,29 @@ SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
 
     FrontierCluster cluster;
     cluster.size = static_cast<int>(members.size());
-    Vec2 sum = Vec2::Zero();
-    for (int i : members) sum += info.CellCenter(info.CellOfIndex(i));
-    cluster.centroid = sum / static_cast<double>(members.size());
-    double best_d2 = std::numeric_limits<double>::infinity();
+    // The centroid in integer cell sums, so that equidistant cells tie exactly and the lower
+    // index wins: |n c - sum|^2 orders cells like their distance to the centroid.
+    const long n = static_cast<long>(members.size());
+    long sx = 0;
+    long sy = 0;
+    for (int i : members) {
+      sx += i % w;
+      sy += i / w;
+    }
+    cluster.centroid = info.origin + Vec2((static_cast<double>(sx) / n + 0.5) * info.resolution_m,
+                                          (static_cast<double>(sy) / n + 0.5) * info.resolution_m);
+    long best_d2 = std::numeric_limits<long>::max();
     int best_index = -1;
     for (int i : members) {
       if (blacklisted_[i] || (prefilter && !reachable_[i])) continue;
-      const Vec2 c = info.CellCenter(info.CellOfIndex(i));
-      if ((c - robot).squaredNorm() < min_d2) continue;
-      const double d2 = (c - cluster.centroid).squaredNorm();
-      if (d2 < best_d2 || (d2 == best_d2 && i < best_index)) {
+      if ((info.CellCenter(info.CellOfIndex(i)) - robot).squaredNorm() < min_d2) continue;
+      const long ex = n * (i % w) - sx;
+      const long ey = n * (i / w) - sy;
+      const long d2 = ex * ex + ey * ey;
+      if (d2 < best_d2) {  // members come in no index order: ties need the index check
         best_d2 = d2;
+        best_index = i;
+      } else if (d2 == best_d2 && i < best_index) {
         best_index = i;
       }
     }
