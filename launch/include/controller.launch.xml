@@ -1,0 +1,10 @@
+<!-- The controller nodelet in manager $(arg manager): pose + plan -> cmd_vel_stamped + cmd_vel. -->
+<launch>
+  <arg name="manager"/>
+  <arg name="controller" default="pd" doc="pd | open_loop"/>
+  <node pkg="nodelet" type="nodelet" name="controller" args="load entropy_explorer/Controller $(arg manager) --no-bond"
+        required="true" output="screen">
+    <rosparam file="$(find entropy_explorer)/config/controller.yaml" command="load"/>
+    <param name="controller" value="$(arg controller)"/>
+  </node>
+</launch>

@@ -1,0 +1,17 @@
+# Per-step report of the planner nodelet, stamped t_k like `plan` (topic planner/status).
+Header header
+bool has_map
+bool has_goal
+# Why the planner planned at this step: "none" (kept the last plan), "new goal",
+# "path blocked", "periodic".
+string replan_reason
+# Status of the last planning query, ToString(PlanStatus): "ok", "start blocked",
+# "goal blocked", "start outside the grid", "goal outside the grid", "no path",
+# "iteration limit"; "" before the first query.
+string last_status
+uint32 plans                   # planning queries so far
+uint32 failures                # of which failed (any status but "ok")
+uint32 path_poses              # poses in the current plan; 0 = the robot is told to stop
+float64 path_length_m
+float64 last_planning_time_ms  # wall clock of the last query: reporting only, never decisions
+uint32 rejected_messages       # map / pose / goal messages refused (NaN, wrong frame, bad grid)

@@ -1,0 +1,55 @@
+#include "entropy_explorer/ros/controller_params.h"
+
+#include <cmath>
+
+#include "entropy_explorer/ros/params.h"
+
+namespace entropy_explorer::ros_params {
+
+ValidationErrors ControllerNodeConfig::Validate() const {
+  ValidationErrors e;
+  const auto type = control::ParseControllerType(controller);
+  if (!type) {
+    e.push_back("controller must be one of pd, open_loop; got '" + controller + "'");
+  } else {
+    control::PathFollowerConfig selected = follower;
+    selected.controller = *type;
+    const ValidationErrors inner = selected.Validate();
+    e.insert(e.end(), inner.begin(), inner.end());
+  }
+  if (!std::isfinite(first_step_dt_s) || first_step_dt_s <= 0.0) {
+    e.push_back("first_step_dt_s must be finite and > 0, got " + std::to_string(first_step_dt_s));
+  }
+  if (map_frame.empty()) e.push_back("map_frame must not be empty");
+  if (base_frame.empty()) e.push_back("base_frame must not be empty");
+  if (sync_queue_size < 1) {
+    e.push_back("sync_queue_size must be >= 1, got " + std::to_string(sync_queue_size));
+  }
+  return e;
+}
+
+ControllerNodeConfig LoadControllerNodeConfig(const ros::NodeHandle& pnh) {
+  ControllerNodeConfig c;
+  control::PathFollowerConfig& f = c.follower;
+  ValidationErrors e;
+  Read(pnh, "controller", &c.controller, &e);
+  Read(pnh, "pd/kp", &f.pd.kp, &e);
+  Read(pnh, "pd/kd", &f.pd.kd, &e);
+  Read(pnh, "pd/max_speed_mps", &f.pd.max_speed_mps, &e);
+  Read(pnh, "pd/waypoint_tolerance_m", &f.pd.waypoint_tolerance_m, &e);
+  Read(pnh, "open_loop/nominal_speed_mps", &f.open_loop.nominal_speed_mps, &e);
+  Read(pnh, "first_step_dt_s", &c.first_step_dt_s, &e);
+  Read(pnh, "map_frame", &c.map_frame, &e);
+  Read(pnh, "base_frame", &c.base_frame, &e);
+  Read(pnh, "sync_queue_size", &c.sync_queue_size, &e);
+  for (const std::string& problem : c.Validate()) {
+    e.push_back(problem.rfind("controller must", 0) == 0
+                    ? "parameter '" + pnh.resolveName("controller") + "': " + problem
+                    : problem);
+  }
+  ThrowIfInvalid("controller (" + pnh.getNamespace() + ")", e);
+  if (const auto type = control::ParseControllerType(c.controller)) f.controller = *type;
+  return c;
+}
+
+}  // namespace entropy_explorer::ros_params

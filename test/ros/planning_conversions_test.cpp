@@ -1,0 +1,143 @@
+#include "entropy_explorer/ros/planning_conversions.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "entropy_explorer/ros/controller_params.h"
+#include "entropy_explorer/ros/planner_params.h"
+
+namespace entropy_explorer::ros_conv {
+namespace {
+
+nav_msgs::OccupancyGrid SmallGrid() {
+  nav_msgs::OccupancyGrid msg;
+  msg.header.frame_id = "map";
+  msg.info.width = 3;
+  msg.info.height = 2;
+  msg.info.resolution = 0.5f;
+  msg.info.origin.position.x = -1.0;
+  msg.info.origin.position.y = 2.0;
+  msg.info.origin.orientation.w = 1.0;
+  msg.data = {0, 100, -1, 50, 101, -128};
+  return msg;
+}
+
+TEST(PlanningConversionsTest, OccupancyValuesBecomeProbabilitiesAndUnknownFlags) {
+  const nav_msgs::OccupancyGrid msg = SmallGrid();
+  ASSERT_EQ(OccupancyGridProblem(msg, "map"), "");
+  GridInfo info;
+  std::vector<float> p;
+  std::vector<std::uint8_t> known;
+  FromOccupancyGridMsg(msg, &info, &p, &known);
+  EXPECT_EQ(info.width, 3);
+  EXPECT_EQ(info.height, 2);
+  EXPECT_DOUBLE_EQ(info.resolution_m, 0.5);
+  EXPECT_EQ(info.origin, Vec2(-1.0, 2.0));
+  // Row-major as OccupancyGrid: data[1] is cell (1, 0), whose centre is at (-0.25, 2.25).
+  EXPECT_EQ(info.Index(info.WorldToCell(Vec2(-0.25, 2.25))), 1);
+  const std::vector<float> expected_p = {0.0f, 1.0f, 0.5f, 0.5f, 0.5f, 0.5f};
+  const std::vector<std::uint8_t> expected_known = {1, 1, 0, 1, 0, 0};
+  EXPECT_EQ(p, expected_p);
+  EXPECT_EQ(known, expected_known) << "-1 and values outside 0..100 are unknown";
+}
+
+TEST(PlanningConversionsTest, UnusableGridsAreNamed) {
+  nav_msgs::OccupancyGrid msg = SmallGrid();
+  EXPECT_NE(OccupancyGridProblem(msg, "odom").find("frame 'map', expected 'odom'"),
+            std::string::npos);
+  msg.data.pop_back();
+  EXPECT_NE(OccupancyGridProblem(msg, "map").find("data has 5 cells, expected width * height = 6"),
+            std::string::npos);
+  msg = SmallGrid();
+  msg.info.width = 0;
+  EXPECT_NE(OccupancyGridProblem(msg, "map").find("empty grid"), std::string::npos);
+  msg = SmallGrid();
+  msg.info.resolution = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_NE(OccupancyGridProblem(msg, "map").find("resolution"), std::string::npos);
+  msg = SmallGrid();
+  msg.info.origin.position.x = std::numeric_limits<double>::infinity();
+  EXPECT_NE(OccupancyGridProblem(msg, "map").find("origin is not finite"), std::string::npos);
+  msg = SmallGrid();
+  msg.info.origin.orientation.z = std::sin(0.25);
+  msg.info.origin.orientation.w = std::cos(0.25);
+  EXPECT_NE(OccupancyGridProblem(msg, "map").find("rotated origin"), std::string::npos);
+}
+
+TEST(PlanningConversionsTest, PathRoundTripsAndCarriesStamps) {
+  const std::vector<Vec2> path = {Vec2(0.5, 1.25), Vec2(-3.0, 4.0), Vec2(1e3, -1e-3)};
+  const ros::Time stamp(12, 300000000), plan_stamp(11, 0);
+  const nav_msgs::PathPtr msg = ToPathMsg(path, "map", stamp, plan_stamp);
+  EXPECT_EQ(msg->header.frame_id, "map");
+  EXPECT_EQ(msg->header.stamp, stamp);
+  ASSERT_EQ(msg->poses.size(), 3u);
+  for (const auto& pose : msg->poses) {
+    EXPECT_EQ(pose.header.stamp, plan_stamp);
+    EXPECT_EQ(pose.header.frame_id, "map");
+    EXPECT_EQ(pose.pose.orientation.w, 1.0);
+  }
+  const auto back = FromPathMsg(*msg);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(*back, path);
+
+  EXPECT_TRUE(FromPathMsg(*ToPathMsg({}, "map", stamp, stamp))->empty());
+  msg->poses[1].pose.position.y = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(FromPathMsg(*msg)) << "a non-finite pose refuses the whole path";
+}
+
+TEST(PlanningConversionsTest, NoGoalIsAnEmptyFrameOrANanPosition) {
+  geometry_msgs::PoseStamped goal;
+  goal.header.frame_id = "map";
+  goal.pose.position.x = 3.0;
+  EXPECT_FALSE(IsNoGoal(goal));
+  goal.pose.position.y = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(IsNoGoal(goal));
+  goal.pose.position.y = 0.0;
+  goal.header.frame_id = "";
+  EXPECT_TRUE(IsNoGoal(goal));
+  const geometry_msgs::PoseStamped none = MakeNoGoal(ros::Time(5, 0));
+  EXPECT_TRUE(IsNoGoal(none));
+  EXPECT_EQ(none.header.stamp, ros::Time(5, 0));
+}
+
+TEST(PlannerParamsTest, DefaultsAreValidAndUnknownPlannerNamesTheAllowedValues) {
+  ros_params::PlannerNodeConfig config;
+  EXPECT_TRUE(config.Validate().empty());
+  config.planner = "rrt";
+  EXPECT_TRUE(config.Validate().empty());
+  config.planner = "dijkstra";
+  config.sync_queue_size = 0;
+  config.replanner.inflation.margin_m = -1.0;
+  const ValidationErrors errors = config.Validate();
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_EQ(errors[0], "planner must be one of astar, rrt; got 'dijkstra'");
+  EXPECT_EQ(errors[1].rfind("inflation/", 0), 0u) << errors[1];
+  EXPECT_NE(errors[2].find("sync_queue_size"), std::string::npos);
+}
+
+TEST(ControllerParamsTest, DefaultsAreValidAndUnknownControllerNamesTheAllowedValues) {
+  ros_params::ControllerNodeConfig config;
+  EXPECT_TRUE(config.Validate().empty());
+  config.controller = "open_loop";
+  EXPECT_TRUE(config.Validate().empty());
+  config.controller = "pid";
+  config.first_step_dt_s = 0.0;
+  ValidationErrors errors = config.Validate();
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0], "controller must be one of pd, open_loop; got 'pid'");
+  EXPECT_NE(errors[1].find("first_step_dt_s"), std::string::npos);
+
+  // Only the selected controller's gains are checked, with its prefix.
+  config = ros_params::ControllerNodeConfig();
+  config.follower.open_loop.nominal_speed_mps = -1.0;
+  EXPECT_TRUE(config.Validate().empty());
+  config.controller = "open_loop";
+  errors = config.Validate();
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].rfind("open_loop/nominal_speed_mps", 0), 0u) << errors[0];
+}
+
+}  // namespace
+}  // namespace entropy_explorer::ros_conv
