@@ -1,0 +1,212 @@
+// Metrics nodelet: off the lockstep ring, evaluates the run against ground truth every step
+// (SPEC section 6, "Metrics"), publishes `metrics` and writes the results JSON (SPEC section 7).
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <pluginlib/class_list_macros.hpp>
+
+#include "entropy_explorer/BeaconMap.h"
+#include "entropy_explorer/ExplorationStatus.h"
+#include "entropy_explorer/MapStep.h"
+#include "entropy_explorer/SimulatorStatus.h"
+#include "entropy_explorer/core/metrics/coverage.h"
+#include "entropy_explorer/core/metrics/results_json.h"
+#include "entropy_explorer/core/metrics/run_metrics.h"
+#include "entropy_explorer/core/metrics/step_assembler.h"
+#include "entropy_explorer/ros/conversions.h"
+#include "entropy_explorer/ros/metrics_conversions.h"
+#include "entropy_explorer/ros/metrics_params.h"
+#include "entropy_explorer/ros/simulator_messages.h"
+#include "entropy_explorer/ros/simulator_params.h"
+
+namespace entropy_explorer {
+
+class MetricsNodelet : public nodelet::Nodelet {
+ public:
+  // The manager unloads nodelets when it shuts down, also when the simulator ends the launch
+  // at max_sim_time: the final results are written here unless a stop already wrote them.
+  ~MetricsNodelet() override {
+    for (ros::Subscriber* s : {&truth_sub_, &odom_sub_, &pose_sub_, &beacons_sub_, &map_sub_,
+                               &entropy_sub_, &plan_sub_, &exploration_sub_, &status_sub_}) {
+      s->shutdown();
+    }
+    if (run_) WriteFinal("shutdown");
+  }
+
+ private:
+  using Part = metrics::StepRecord;
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    try {
+      config_ = ros_params::LoadMetricsNodeConfig(getPrivateNodeHandle());
+      world::World world = ros_params::LoadWorldOrThrow(config_.world_file);
+      world_name_ = world.name;
+      run_ = std::make_unique<metrics::RunMetrics>(world.beacons, config_.run);
+      coverage_ =
+          std::make_unique<metrics::CoverageEvaluator>(std::move(world), config_.robot_radius_m);
+      steps_ = std::make_unique<metrics::StepAssembler>(config_.dt_s);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("%s", e.what());
+      throw;
+    }
+    clock_ = ros_msgs::StepClock(config_.start_time_s, config_.dt_s);
+    const int q = config_.queue_size;
+    metrics_pub_ = nh.advertise<Metrics>("metrics", q);
+    truth_sub_ = nh.subscribe<nav_msgs::Odometry>("ground_truth", q, [this](const auto& m) {
+      Measure(m->header.stamp,
+              [&](Part* p) { p->true_position = ros_conv::ToEigen(m->pose.pose.position); });
+    });
+    odom_sub_ = nh.subscribe<nav_msgs::Odometry>("odom", q, [this](const auto& m) {
+      Measure(m->header.stamp,
+              [&](Part* p) { p->odom_position = ros_conv::ToEigen(m->pose.pose.position); });
+    });
+    pose_sub_ =
+        nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>("pose", q, [this](const auto& m) {
+          Measure(m->header.stamp, [&](Part* p) {
+            p->estimated_position = ros_conv::ToEigen(m->pose.pose.position);
+          });
+        });
+    status_sub_ = nh.subscribe<SimulatorStatus>("simulator/status", q, [this](const auto& m) {
+      if (clock_.StepOf(m->header.stamp) != static_cast<std::int64_t>(m->step)) {
+        NODELET_WARN_ONCE(
+            "metrics: simulator step %lu is not at stamp %.3f: dt_s / start_time_s "
+            "differ from the simulator's",
+            static_cast<unsigned long>(m->step), m->header.stamp.toSec());
+      }
+      Measure(m->header.stamp, [&](Part* p) {
+        p->collisions = m->collisions;
+        p->path_length_m = m->path_length_m;
+      });
+    });
+    beacons_sub_ = nh.subscribe<BeaconMap>("beacons/map", q, [this](const auto& m) {
+      State(m->header.stamp, [&](Part* p) { p->mapped_beacons = ros_conv::ToBeaconPositions(*m); });
+    });
+    entropy_sub_ = nh.subscribe<MapStep>("mapping/step", q, [this](const auto& m) {
+      State(m->header.stamp, [&](Part* p) { p->normalized_entropy = m->normalized_entropy; });
+    });
+    plan_sub_ = nh.subscribe<nav_msgs::Path>("plan", q, [this](const auto& m) {
+      State(m->header.stamp, [&](Part* p) { p->plan = ros_conv::ToPolyline(*m); });
+    });
+    map_sub_ = nh.subscribe<nav_msgs::OccupancyGrid>("map", q, [this](const auto& m) {
+      State(m->header.stamp, [&](Part* p) {
+        p->coverage = coverage_->Coverage(ros_conv::ToGridInfo(m->info), m->data);
+      });
+    });
+    exploration_sub_ =
+        nh.subscribe<ExplorationStatus>("exploration/status", q, [this](const auto& m) {
+          if (m->stop_reason.empty()) return;
+          State(m->header.stamp, [&](Part* p) { p->stop_reason = m->stop_reason; });
+          if (config_.shutdown_on_stop) {
+            WriteFinal(m->stop_reason);
+            ros::requestShutdown();
+          }
+        });
+    write_srv_ =
+        getPrivateNodeHandle().advertiseService("write_results", &MetricsNodelet::OnWrite, this);
+    NODELET_INFO("metrics: world '%s', %d true beacons, results %s", world_name_.c_str(),
+                 run_->Summarize().beacons.true_count,
+                 config_.results.empty() ? "not written" : config_.results.c_str());
+  }
+
+  template <typename Fill>
+  void Measure(const ros::Time& stamp, Fill fill) {
+    Part part;
+    fill(&part);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (final_written_) return;
+    if (!wall_start_) wall_start_ = ros::WallTime::now();
+    Record(steps_->AddMeasurement(clock_.StepOf(stamp), part));
+  }
+
+  template <typename Fill>
+  void State(const ros::Time& stamp, Fill fill) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (final_written_) return;
+    Part part;
+    fill(&part);  // under the lock: the coverage evaluator is not thread-safe
+    Record(steps_->AddState(clock_.StepOf(stamp), part));
+  }
+
+  // Called with mutex_ held.
+  void Record(const std::optional<metrics::StepRecord>& done) {
+    wall_last_ = ros::WallTime::now();
+    if (!done) return;
+    const std::optional<metrics::StepMetrics> m = run_->AddStep(*done);
+    if (m && m->step % config_.publish_every_n_steps == 0) {
+      metrics_pub_.publish(ros_conv::ToMetricsMsg(*m, clock_.StampOf(m->step)));
+    }
+  }
+
+  // Called with mutex_ held.
+  metrics::RunSummary Summary() const {
+    metrics::RunSummary s = run_->Summarize();
+    s.world = world_name_;
+    s.seed = config_.seed;
+    s.config = config_.config;
+    if (wall_start_ && wall_last_) {
+      s.wall_time_s = (*wall_last_ - *wall_start_).toSec();
+      if (s.wall_time_s > 0.0) s.real_time_factor = s.sim_time_s / s.wall_time_s;
+    }
+    return s;
+  }
+
+  // The final results, exactly once: the open step is completed first.
+  void WriteFinal(const std::string& why) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (final_written_) return;
+    final_written_ = true;
+    Record(steps_->Flush());
+    if (config_.results.empty()) return;
+    const std::string error =
+        metrics::WriteFileAtomically(config_.results, metrics::ResultsJson(Summary()));
+    if (error.empty()) {
+      NODELET_INFO("metrics: results of %ld steps written to %s (%s)",
+                   static_cast<long>(run_->steps()), config_.results.c_str(), why.c_str());
+    } else {
+      NODELET_ERROR("metrics: %s", error.c_str());
+    }
+  }
+
+  // A snapshot of the steps completed so far (the final write still happens once at the end).
+  bool OnWrite(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (config_.results.empty() || final_written_) {
+      res.success = final_written_ && !config_.results.empty();
+      res.message =
+          config_.results.empty() ? "no results path set" : "final results already written";
+      return true;
+    }
+    const std::string error =
+        metrics::WriteFileAtomically(config_.results, metrics::ResultsJson(Summary()));
+    res.success = error.empty();
+    res.message = error.empty() ? config_.results : error;
+    return true;
+  }
+
+  ros_params::MetricsNodeConfig config_;
+  std::string world_name_;
+  std::unique_ptr<metrics::RunMetrics> run_;
+  std::unique_ptr<metrics::CoverageEvaluator> coverage_;
+  std::unique_ptr<metrics::StepAssembler> steps_;
+  ros_msgs::StepClock clock_;
+  ros::Publisher metrics_pub_;
+  ros::Subscriber truth_sub_, odom_sub_, pose_sub_, beacons_sub_, map_sub_, entropy_sub_, plan_sub_,
+      exploration_sub_, status_sub_;
+  ros::ServiceServer write_srv_;
+  std::mutex mutex_;
+  bool final_written_ = false;
+  std::optional<ros::WallTime> wall_start_, wall_last_;
+};
+
+}  // namespace entropy_explorer
+
+PLUGINLIB_EXPORT_CLASS(entropy_explorer::MetricsNodelet, nodelet::Nodelet)
