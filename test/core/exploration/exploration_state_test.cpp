@@ -1,0 +1,288 @@
+#include "entropy_explorer/core/exploration/exploration_state.h"
+
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <limits>
+#include <stdexcept>
+
+#include "entropy_explorer/core/exploration/goal_selector_factory.h"
+#include "test_maps.h"
+
+namespace entropy_explorer::exploration {
+namespace {
+
+using testing::FillBox;
+using testing::kFree;
+using testing::kOccupied;
+using testing::UnknownMap;
+
+/// Returns scripted results in order (kNoCandidates when the script is used up) and records
+/// the calls it gets.
+class ScriptedSelector : public GoalSelector {
+ public:
+  struct Log {
+    int selects = 0;
+    std::vector<Vec2> blacklisted;
+  };
+
+  ScriptedSelector(std::deque<SelectionResult> script, Log* log)
+      : script_(std::move(script)), log_(log) {}
+
+  SelectionResult Select(const mapping::OccupancyGrid&, const planning::PlanningGrid&,
+                         const Vec2&, const std::vector<Vec2>&) override {
+    ++log_->selects;
+    ++cycle_;
+    if (script_.empty()) {
+      SelectionResult none;
+      none.status = SelectionStatus::kNoCandidates;
+      none.stop_reason = StopReason::kNoCandidates;
+      return none;
+    }
+    SelectionResult r = script_.front();
+    script_.pop_front();
+    return r;
+  }
+  void Blacklist(const Vec2& goal) override { log_->blacklisted.push_back(goal); }
+  int cycle() const override { return cycle_; }
+  const char* name() const override { return "scripted"; }
+
+ private:
+  std::deque<SelectionResult> script_;
+  Log* log_;
+  int cycle_ = 0;
+};
+
+SelectionResult Goal(double x, double y) {
+  SelectionResult r;
+  r.status = SelectionStatus::kOk;
+  r.goal = Vec2(x, y);
+  r.terms.score = x + y;
+  return r;
+}
+
+SelectionResult Status(SelectionStatus status) {
+  SelectionResult r;
+  r.status = status;
+  if (status == SelectionStatus::kNoCandidates) r.stop_reason = StopReason::kNoCandidates;
+  return r;
+}
+
+// 4 m x 4 m, all known free: goals there have no unknown cell around them.
+mapping::OccupancyGrid KnownMap() {
+  mapping::OccupancyGrid map = UnknownMap(40, 40);
+  FillBox(&map, 0, 0, 39, 39, kFree);
+  return map;
+}
+
+class ExplorationStateTest : public ::testing::Test {
+ protected:
+  ExplorationState Make(std::deque<SelectionResult> script,
+                        const ExplorationConfig& config = ExplorationConfig()) {
+    return ExplorationState(std::make_unique<ScriptedSelector>(std::move(script), &log_),
+                            config);
+  }
+  ScriptedSelector::Log log_;
+  mapping::OccupancyGrid map_ = KnownMap();
+  Vec2 far_ = Vec2(0.5, 0.5);
+};
+
+TEST_F(ExplorationStateTest, SelectsFirstThenHoldsUntilReached) {
+  ExplorationState state = Make({Goal(3.0, 3.0), Goal(1.0, 3.0)});
+  ExplorationStep s = state.Step(1.0, map_, far_, {});
+  EXPECT_TRUE(s.selection_ran);
+  EXPECT_EQ(s.reason, ReselectReason::kNoGoal);
+  EXPECT_TRUE(s.goal_changed);
+  ASSERT_TRUE(s.has_goal);
+  EXPECT_EQ(s.goal, Vec2(3.0, 3.0));
+  EXPECT_EQ(s.terms.score, 6.0);
+  EXPECT_EQ(s.phase, ExplorationPhase::kExploring);
+  for (int k = 1; k < 50; ++k) {
+    s = state.Step(1.0 + 0.25 * k, map_, far_, {});
+    ASSERT_FALSE(s.selection_ran) << k;
+    ASSERT_FALSE(s.goal_changed);
+    EXPECT_EQ(s.goal, Vec2(3.0, 3.0));
+  }
+  s = state.Step(14.0, map_, Vec2(3.0, 2.75), {});  // within 0.3 m
+  EXPECT_TRUE(s.selection_ran);
+  EXPECT_EQ(s.reason, ReselectReason::kReached);
+  EXPECT_EQ(s.goal, Vec2(1.0, 3.0));
+  EXPECT_EQ(state.goals_selected(), 2);
+  EXPECT_EQ(log_.selects, 2);
+  EXPECT_TRUE(log_.blacklisted.empty());
+}
+
+TEST_F(ExplorationStateTest, TimeoutBlacklistsTheGoal) {
+  ExplorationConfig config;
+  config.goal_timeout_s = 10.0;
+  ExplorationState state = Make({Goal(3.0, 3.0), Goal(1.0, 3.0)}, config);
+  state.Step(1.0, map_, far_, {});
+  EXPECT_FALSE(state.Step(10.75, map_, far_, {}).selection_ran);
+  const ExplorationStep s = state.Step(11.0, map_, far_, {});
+  EXPECT_TRUE(s.selection_ran);
+  EXPECT_EQ(s.reason, ReselectReason::kTimeout);
+  ASSERT_EQ(log_.blacklisted.size(), 1u);
+  EXPECT_EQ(log_.blacklisted[0], Vec2(3.0, 3.0));
+  EXPECT_EQ(state.goals_blacklisted(), 1);
+  EXPECT_EQ(s.goal, Vec2(1.0, 3.0));
+}
+
+TEST_F(ExplorationStateTest, ReportedUnreachableGoalIsReplaced) {
+  ExplorationState state = Make({Goal(3.0, 3.0), Goal(1.0, 3.0)});
+  state.ReportUnreachable();  // no goal yet: ignored
+  state.Step(1.0, map_, far_, {});
+  state.ReportUnreachable();
+  const ExplorationStep s = state.Step(1.25, map_, far_, {});
+  EXPECT_EQ(s.reason, ReselectReason::kUnreachable);
+  ASSERT_EQ(log_.blacklisted.size(), 1u);
+  EXPECT_EQ(s.goal, Vec2(1.0, 3.0));
+  EXPECT_FALSE(state.Step(1.5, map_, far_, {}).selection_ran);  // the report was consumed
+}
+
+TEST_F(ExplorationStateTest, GoalThatBecameKnownIsReplaced) {
+  mapping::OccupancyGrid map = UnknownMap(40, 40);
+  FillBox(&map, 0, 0, 19, 39, kFree);
+  ExplorationState state = Make({Goal(2.05, 2.05), Goal(1.0, 1.0), Goal(1.5, 1.5)});
+  state.Step(1.0, map, far_, {});  // goal in unknown space
+  EXPECT_FALSE(state.Step(1.25, map, far_, {}).selection_ran);
+  FillBox(&map, 18, 18, 22, 22, kFree);  // observed around the goal (radius 0.2 m)
+  ExplorationStep s = state.Step(1.5, map, far_, {});
+  EXPECT_EQ(s.reason, ReselectReason::kGoalKnown);
+  EXPECT_TRUE(log_.blacklisted.empty());
+  // (1.0, 1.0) was known when chosen: the rule does not apply to it, only reaching or timing
+  // out does.
+  for (int k = 0; k < 20; ++k) {
+    ASSERT_FALSE(state.Step(1.75 + 0.25 * k, map, far_, {}).selection_ran);
+  }
+}
+
+TEST_F(ExplorationStateTest, StopsOnTheTimeLimit) {
+  ExplorationConfig config;
+  config.time_limit_s = 5.0;
+  ExplorationState state = Make({Goal(3.0, 3.0)}, config);
+  state.Step(1.0, map_, far_, {});
+  EXPECT_EQ(state.Step(5.75, map_, far_, {}).phase, ExplorationPhase::kExploring);
+  const ExplorationStep s = state.Step(6.0, map_, far_, {});
+  EXPECT_EQ(s.phase, ExplorationPhase::kStopped);
+  EXPECT_EQ(s.stop_reason, StopReason::kTimeLimit);
+  EXPECT_FALSE(s.has_goal);
+  state.Stop();  // the first reason stays
+  EXPECT_EQ(state.stop_reason(), StopReason::kTimeLimit);
+}
+
+TEST_F(ExplorationStateTest, StopsOnTheCoverageTarget) {
+  ExplorationConfig config;
+  config.coverage_target = 0.9;
+  ExplorationState state = Make({Goal(3.0, 3.0)}, config);
+  state.Step(1.0, map_, far_, {}, 0.5);
+  EXPECT_EQ(state.Step(1.25, map_, far_, {}, std::numeric_limits<double>::quiet_NaN()).phase,
+            ExplorationPhase::kExploring);
+  EXPECT_EQ(state.Step(1.5, map_, far_, {}, 0.899).phase, ExplorationPhase::kExploring);
+  const ExplorationStep s = state.Step(1.75, map_, far_, {}, 0.9);
+  EXPECT_EQ(s.stop_reason, StopReason::kCoverageReached);
+  EXPECT_STREQ(ToString(s.stop_reason), "coverage_reached");
+}
+
+TEST_F(ExplorationStateTest, StopsAfterEmptyCyclesSpacedByTheRetryPeriod) {
+  ExplorationConfig config;
+  config.empty_cycles_to_stop = 3;
+  config.retry_period_s = 1.0;
+  ExplorationState state = Make({Status(SelectionStatus::kNoCandidates),
+                                 Status(SelectionStatus::kNoReachableCandidate)},
+                                config);
+  std::vector<double> selection_times;
+  double stop_time = 0.0;
+  for (int k = 0; k < 100 && state.phase() != ExplorationPhase::kStopped; ++k) {
+    const double t = 1.0 + 0.25 * k;
+    const ExplorationStep s = state.Step(t, map_, far_, {});
+    if (s.selection_ran) selection_times.push_back(t);
+    EXPECT_FALSE(s.has_goal);
+    stop_time = t;
+  }
+  // Empty, not reachable (resets the count), then three empty cycles one second apart.
+  EXPECT_EQ(selection_times, std::vector<double>({1.0, 2.0, 3.0, 4.0, 5.0}));
+  EXPECT_EQ(stop_time, 5.0);
+  EXPECT_EQ(state.stop_reason(), StopReason::kNoCandidates);
+}
+
+TEST_F(ExplorationStateTest, PauseResumeAndStopByUser) {
+  ExplorationState state = Make({Goal(3.0, 3.0), Goal(1.0, 3.0)});
+  state.Step(1.0, map_, far_, {});
+  state.Pause();
+  ExplorationStep s = state.Step(1.25, map_, Vec2(3.0, 3.0), {});  // reached, but paused
+  EXPECT_EQ(s.phase, ExplorationPhase::kPaused);
+  EXPECT_FALSE(s.selection_ran);
+  EXPECT_TRUE(s.has_goal);
+  EXPECT_STREQ(ToString(s.phase), "paused");
+  state.Resume();
+  s = state.Step(1.5, map_, Vec2(3.0, 3.0), {});
+  EXPECT_EQ(s.reason, ReselectReason::kReached);
+  state.Stop();
+  s = state.Step(1.75, map_, far_, {});
+  EXPECT_EQ(s.phase, ExplorationPhase::kStopped);
+  EXPECT_EQ(s.stop_reason, StopReason::kStoppedByUser);
+  EXPECT_FALSE(s.selection_ran);
+  EXPECT_FALSE(s.has_goal);
+  state.Resume();
+  EXPECT_EQ(state.phase(), ExplorationPhase::kStopped);
+  EXPECT_EQ(log_.selects, 2);
+}
+
+TEST(ExplorationStateStringsTest, Names) {
+  EXPECT_STREQ(ToString(ExplorationPhase::kExploring), "exploring");
+  EXPECT_STREQ(ToString(ExplorationPhase::kStopped), "stopped");
+  EXPECT_STREQ(ToString(ReselectReason::kNone), "");
+  EXPECT_STREQ(ToString(ReselectReason::kNoGoal), "no_goal");
+  EXPECT_STREQ(ToString(ReselectReason::kReached), "reached");
+  EXPECT_STREQ(ToString(ReselectReason::kGoalKnown), "goal_known");
+  EXPECT_STREQ(ToString(ReselectReason::kUnreachable), "unreachable");
+  EXPECT_STREQ(ToString(ReselectReason::kTimeout), "timeout");
+}
+
+TEST(ExplorationStateConfigTest, BadConfigsAndNullSelectorAreNamed) {
+  ExplorationConfig config;
+  EXPECT_TRUE(config.Validate().empty());
+  config.reached_tolerance_m = 0.0;
+  config.goal_timeout_s = -1.0;
+  config.goal_known_radius_m = std::numeric_limits<double>::quiet_NaN();
+  config.coverage_target = 1.5;
+  config.time_limit_s = -2.0;
+  config.empty_cycles_to_stop = 0;
+  config.retry_period_s = std::numeric_limits<double>::infinity();
+  config.inflation.robot_radius_m = -1.0;
+  const ValidationErrors errors = config.Validate();
+  const std::vector<std::string> fields = {
+      "reached_tolerance_m", "goal_timeout_s", "goal_known_radius_m", "coverage_target",
+      "time_limit_s", "empty_cycles_to_stop", "retry_period_s", "inflation: "};
+  ASSERT_EQ(errors.size(), fields.size());
+  for (size_t i = 0; i < fields.size(); ++i) {
+    EXPECT_EQ(errors[i].rfind(fields[i], 0), 0u) << errors[i];
+  }
+  EXPECT_THROW(ExplorationState(MakeGoalSelector(GoalSelectorType::kEntropy), config),
+               std::invalid_argument);
+  try {
+    ExplorationState state(nullptr, ExplorationConfig());
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("selector"), std::string::npos);
+  }
+}
+
+TEST(ExplorationStateIntegrationTest, EntropySelectorInTheLoop) {
+  // The corridor of the selector tests: known up to x = 4 m, unknown beyond.
+  mapping::OccupancyGrid map = UnknownMap(60, 40);
+  FillBox(&map, 0, 0, 39, 39, kOccupied);
+  FillBox(&map, 1, 1, 39, 38, kFree);
+  for (GoalSelectorType type : {GoalSelectorType::kEntropy, GoalSelectorType::kFrontier}) {
+    ExplorationState state(MakeGoalSelector(type), ExplorationConfig());
+    const ExplorationStep s = state.Step(1.0, map, Vec2(1.0, 2.0), {});
+    ASSERT_TRUE(s.selection_ran) << ToString(type);
+    ASSERT_TRUE(s.has_goal) << ToString(s.selection.status);
+    EXPECT_NEAR(s.goal.x(), 4.0, 0.15) << ToString(type);
+    EXPECT_TRUE(s.selection.plan.ok());
+    EXPECT_EQ(state.selector().cycle(), 1);
+  }
+}
+
+}  // namespace
+}  // namespace entropy_explorer::exploration
