@@ -1,0 +1,128 @@
+#include "entropy_explorer/ros/localization_params.h"
+
+#include <XmlRpcValue.h>
+
+#include <cmath>
+
+#include "entropy_explorer/core/world/world_loader.h"
+#include "entropy_explorer/ros/params.h"
+
+namespace entropy_explorer::ros_params {
+namespace {
+
+using localization::ParticleFilterConfig;
+
+bool ToDouble(const XmlRpc::XmlRpcValue& v, double* out) {
+  auto& value = const_cast<XmlRpc::XmlRpcValue&>(v);
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+    *out = static_cast<double>(value);
+    return true;
+  }
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) {
+    *out = static_cast<int>(value);
+    return true;
+  }
+  return false;
+}
+
+// ~start: [x, y]. Returns true when the parameter is set (valid or not).
+bool ReadStart(const ros::NodeHandle& pnh, Vec2* start, ValidationErrors* errors) {
+  XmlRpc::XmlRpcValue v;
+  if (!pnh.getParam("start", v)) return false;
+  double x = 0.0, y = 0.0;
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeArray || v.size() != 2 || !ToDouble(v[0], &x) ||
+      !ToDouble(v[1], &y) || !std::isfinite(x) || !std::isfinite(y)) {
+    errors->push_back("parameter '" + pnh.resolveName("start") +
+                      "' must be a pair of finite numbers [x, y] (metres, map frame)");
+    return true;
+  }
+  *start = Vec2(x, y);
+  return true;
+}
+
+}  // namespace
+
+ValidationErrors LocalizationNodeConfig::Validate() const {
+  ValidationErrors errors;
+  auto check = [&errors](bool ok, const std::string& message) {
+    if (!ok) errors.push_back(message);
+  };
+  check(localization::ParseLocalizationMode(mode_name).has_value(),
+        "parameter 'mode' must be one of pf, odometry, ground_truth; got '" + mode_name + "'");
+  check(resample_name == "adaptive" || resample_name == "always",
+        "parameter 'resample' must be one of adaptive, always; got '" + resample_name + "'");
+  for (const std::string& e : localizer.Validate()) errors.push_back(e);
+  check(has_start || !world_file.empty(),
+        "the start is unknown: set 'world_file' (a world YAML) or 'start' [x, y]");
+  check(start.allFinite(), "start must be finite");
+  check(particles_every_n_steps >= 1,
+        "particles_every_n_steps must be >= 1, got " + std::to_string(particles_every_n_steps));
+  check(markers_every_n_steps >= 1,
+        "markers_every_n_steps must be >= 1, got " + std::to_string(markers_every_n_steps));
+  check(std::isfinite(markers_sigma_scale) && markers_sigma_scale > 0.0,
+        "markers_sigma_scale must be > 0, got " + std::to_string(markers_sigma_scale));
+  check(sync_queue_size >= 1, "sync_queue_size must be >= 1, got " + std::to_string(sync_queue_size));
+  for (const std::string* f : {&map_frame, &odom_frame, &base_frame}) {
+    check(!f->empty(), "frame names (map_frame, odom_frame, base_frame) must not be empty");
+  }
+  return errors;
+}
+
+LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
+  LocalizationNodeConfig c;
+  localization::SlamConfig& s = c.localizer.slam;
+  ValidationErrors e;
+  Read(pnh, "mode", &c.mode_name, &e);
+  Read(pnh, "beacon_mapper", &s.mapper.type, &e);
+  std::uint64_t seed = 0;
+  Read(pnh, "seed", &seed, &e);
+  s.pf.seed = seed;
+  s.mapper.seed = seed;
+  Read(pnh, "num_particles", &s.pf.num_particles, &e);
+  Read(pnh, "init_std_m", &s.pf.init_std_m, &e);
+  Read(pnh, "process_noise_std_m", &s.pf.process_noise_std_m, &e);
+  double radius = s.pf.association_radius_m;
+  Read(pnh, "association_radius_m", &radius, &e);
+  s.pf.association_radius_m = radius;
+  s.mapper.association_radius_m = radius;
+  Read(pnh, "resample", &c.resample_name, &e);
+  s.pf.resample = c.resample_name == "always" ? ParticleFilterConfig::Resample::kAlways
+                                              : ParticleFilterConfig::Resample::kAdaptive;
+  Read(pnh, "resample_threshold", &s.pf.resample_threshold, &e);
+  Read(pnh, "mapper/reservoir_size", &s.mapper.reservoir_size, &e);
+  Read(pnh, "mapper/vote_fraction", &s.mapper.vote_fraction, &e);
+  Read(pnh, "mapper/hybrid_switch_count", &s.mapper.hybrid_switch_count, &e);
+  Read(pnh, "mapper/fastslam_gate_chi2", &s.mapper.fastslam_gate_chi2, &e);
+  Read(pnh, "mapper/fastslam_new_landmark_chi2", &s.mapper.fastslam_new_landmark_chi2, &e);
+  Read(pnh, "ground_truth_std_m", &c.localizer.ground_truth_std_m, &e);
+  Read(pnh, "world_file", &c.world_file, &e);
+  c.has_start = ReadStart(pnh, &c.start, &e);
+  Read(pnh, "map_frame", &c.map_frame, &e);
+  Read(pnh, "odom_frame", &c.odom_frame, &e);
+  Read(pnh, "base_frame", &c.base_frame, &e);
+  Read(pnh, "particles_every_n_steps", &c.particles_every_n_steps, &e);
+  Read(pnh, "markers_every_n_steps", &c.markers_every_n_steps, &e);
+  Read(pnh, "markers_sigma_scale", &c.markers_sigma_scale, &e);
+  Read(pnh, "sync_queue_size", &c.sync_queue_size, &e);
+  if (const auto mode = localization::ParseLocalizationMode(c.mode_name)) c.localizer.mode = *mode;
+
+  if (!c.has_start && !c.world_file.empty()) {
+    const world::WorldLoadResult w = world::LoadWorldFile(c.world_file);
+    if (w.ok()) {
+      c.start = w.world->start;
+      c.has_start = true;
+    } else {
+      for (const std::string& we : w.errors) e.push_back("world_file: " + we);
+      if (w.errors.empty()) e.push_back("world_file '" + c.world_file + "' could not be loaded");
+    }
+  }
+  const ValidationErrors v = c.Validate();
+  // A world that failed to load already explained why the start is unknown.
+  for (const std::string& msg : v) {
+    if (c.has_start || msg.rfind("the start is unknown", 0) != 0 || e.empty()) e.push_back(msg);
+  }
+  ThrowIfInvalid("localization (" + pnh.getNamespace() + ")", e);
+  return c;
+}
+
+}  // namespace entropy_explorer::ros_params
