@@ -9,10 +9,10 @@
 #include <message_filters/time_synchronizer.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 
 #include <memory>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "entropy_explorer/core/control/path_follower.h"
 #include "entropy_explorer/ros/controller_params.h"

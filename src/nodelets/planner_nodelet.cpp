@@ -8,10 +8,10 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 
 #include <memory>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "entropy_explorer/PlannerStatus.h"
 #include "entropy_explorer/core/planning/path_smoothing.h"
@@ -117,7 +117,8 @@ class PlannerNodelet : public nodelet::Nodelet {
     status->has_map = replanner_->has_map();
     status->has_goal = replanner_->goal().has_value();
     status->replan_reason = planning::ToString(last_outcome_.reason);
-    status->last_status = replanner_->plans() > 0 ? planning::ToString(replanner_->last_status()) : "";
+    status->last_status =
+        replanner_->plans() > 0 ? planning::ToString(replanner_->last_status()) : "";
     status->plans = static_cast<std::uint32_t>(replanner_->plans());
     status->failures = static_cast<std::uint32_t>(replanner_->failures());
     status->path_poses = static_cast<std::uint32_t>(replanner_->path().size());

@@ -29,8 +29,8 @@ namespace entropy_explorer {
 namespace {
 
 // Controller defaults (config/controller.yaml) the time bound is derived from.
-constexpr double kMaxSpeed = 1.0;        // pd/max_speed_mps
-constexpr double kReachTolerance = 0.35; // pd/waypoint_tolerance_m 0.2 + control noise slack
+constexpr double kMaxSpeed = 1.0;         // pd/max_speed_mps
+constexpr double kReachTolerance = 0.35;  // pd/waypoint_tolerance_m 0.2 + control noise slack
 constexpr int kBlockedGoalSteps = 30;
 
 struct Ring {
@@ -109,14 +109,15 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
   ring.goal = Vec2(gx, gy);
   ring.pose_pub = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 100);
   ring.goal_pub = nh.advertise<geometry_msgs::PoseStamped>("exploration/goal", 100);
-  auto plan_sub = nh.subscribe<nav_msgs::Path>("plan", 1000, [&](const nav_msgs::Path::ConstPtr& m) {
-    const auto path = ros_conv::FromPathMsg(*m);
-    ASSERT_TRUE(path);
-    EXPECT_EQ(m->header.frame_id, "map");
-    if (ring.plans.empty() || ring.plans.back().second != *path) {
-      ring.plans.emplace_back(m->header.stamp, *path);
-    }
-  });
+  auto plan_sub =
+      nh.subscribe<nav_msgs::Path>("plan", 1000, [&](const nav_msgs::Path::ConstPtr& m) {
+        const auto path = ros_conv::FromPathMsg(*m);
+        ASSERT_TRUE(path);
+        EXPECT_EQ(m->header.frame_id, "map");
+        if (ring.plans.empty() || ring.plans.back().second != *path) {
+          ring.plans.emplace_back(m->header.stamp, *path);
+        }
+      });
   auto cmd_sub = nh.subscribe<geometry_msgs::TwistStamped>(
       "cmd_vel_stamped", 1000, [&](const geometry_msgs::TwistStamped::ConstPtr& m) {
         ring.commands[m->header.stamp.toNSec()] = Vec2(m->twist.linear.x, m->twist.linear.y);
@@ -147,8 +148,8 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
   ASSERT_TRUE(ring.truth);
   ASSERT_TRUE(ok) << "goal (" << gx << ", " << gy << ") not reached by t = " << bound_s
                   << " s (plan " << length_m << " m at t = " << plan_time_s << " s); robot at ("
-                  << ring.Position().x() << ", " << ring.Position().y() << ") at t = "
-                  << ring.truth->header.stamp.toSec();
+                  << ring.Position().x() << ", " << ring.Position().y()
+                  << ") at t = " << ring.truth->header.stamp.toSec();
   ROS_INFO("plan_control: goal reached at t = %.1f s (bound %.1f s, plan %.2f m, %zu plans)",
            ring.truth->header.stamp.toSec(), bound_s, length_m, ring.plans.size());
 
@@ -185,9 +186,8 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
   for (const auto& [stamp, path] : ring.plans) {
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       EXPECT_TRUE(planning::SegmentClear(truth_grid, path[i], path[i + 1]))
-          << "plan of t = " << stamp.toSec() << " crosses an occupied cell between ("
-          << path[i].x() << ", " << path[i].y() << ") and (" << path[i + 1].x() << ", "
-          << path[i + 1].y() << ")";
+          << "plan of t = " << stamp.toSec() << " crosses an occupied cell between (" << path[i].x()
+          << ", " << path[i].y() << ") and (" << path[i + 1].x() << ", " << path[i + 1].y() << ")";
     }
   }
 }

@@ -10,13 +10,13 @@ namespace entropy_explorer::ros_params {
 
 /// The controller nodelet's private parameters (config/controller.yaml documents the defaults).
 struct ControllerNodeConfig {
-  std::string controller = "pd";           // ~controller: pd | open_loop
-  control::PathFollowerConfig follower;    // ~pd/kp, ~pd/kd, ~pd/max_speed_mps,
-                                           // ~pd/waypoint_tolerance_m, ~open_loop/nominal_speed_mps
-  double first_step_dt_s = 0.1;            // dt of the first command (no previous stamp), s
-  std::string map_frame = "map";           // frame of pose and plan
-  std::string base_frame = "base_link";    // frame_id of cmd_vel_stamped
-  int sync_queue_size = 10;                // ExactTime synchroniser queue (pose + plan)
+  std::string controller = "pd";         // ~controller: pd | open_loop
+  control::PathFollowerConfig follower;  // ~pd/kp, ~pd/kd, ~pd/max_speed_mps,
+                                         // ~pd/waypoint_tolerance_m, ~open_loop/nominal_speed_mps
+  double first_step_dt_s = 0.1;          // dt of the first command (no previous stamp), s
+  std::string map_frame = "map";         // frame of pose and plan
+  std::string base_frame = "base_link";  // frame_id of cmd_vel_stamped
+  int sync_queue_size = 10;              // ExactTime synchroniser queue (pose + plan)
 
   /// Every problem; an unknown controller names the parameter and the allowed values.
   ValidationErrors Validate() const;

@@ -10,12 +10,12 @@ namespace entropy_explorer::ros_params {
 
 /// The planner nodelet's private parameters (config/planner.yaml documents the defaults).
 struct PlannerNodeConfig {
-  std::string planner = "astar";         // ~planner: astar | rrt
-  planning::ReplannerConfig replanner;   // ~replan_every_n_steps, ~goal_tolerance_m,
-                                         // ~start_escape_radius_m, ~inflation/..., ~astar/...,
-                                         // ~rrt/...; ~seed -> rrt.seed
-  std::string map_frame = "map";         // frame of map, pose, goal and plan
-  int sync_queue_size = 10;              // ExactTime synchroniser queue (pose + goal)
+  std::string planner = "astar";        // ~planner: astar | rrt
+  planning::ReplannerConfig replanner;  // ~replan_every_n_steps, ~goal_tolerance_m,
+                                        // ~start_escape_radius_m, ~inflation/..., ~astar/...,
+                                        // ~rrt/...; ~seed -> rrt.seed
+  std::string map_frame = "map";        // frame of map, pose, goal and plan
+  int sync_queue_size = 10;             // ExactTime synchroniser queue (pose + goal)
 
   /// Every problem; an unknown planner names the parameter and the allowed values.
   ValidationErrors Validate() const;

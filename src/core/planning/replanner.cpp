@@ -158,9 +158,8 @@ PlanResult Replanner::Plan(const Vec2& position, const Vec2& goal) {
       escaped = true;
     }
   }
-  PlanResult result = config_.planner == PlannerType::kAStar
-                          ? astar_.PlanWorld(grid_, from, goal)
-                          : rrt_.PlanWorld(grid_, from, goal);
+  PlanResult result = config_.planner == PlannerType::kAStar ? astar_.PlanWorld(grid_, from, goal)
+                                                             : rrt_.PlanWorld(grid_, from, goal);
   if (!result.ok()) return result;
 
   // Join the exact endpoints: replace the planner's first / last point where the shortcut is

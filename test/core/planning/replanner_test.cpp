@@ -83,9 +83,9 @@ TEST(ReplannerTest, BadConfigListsEveryProblemWithItsPrefix) {
   ASSERT_EQ(errors.size(), 6u);
   std::string all;
   for (const std::string& e : errors) all += e + "\n";
-  for (const char* expected : {"replan_every_n_steps = -1", "goal_tolerance_m = nan",
-                               "start_escape_radius_m = -0.5", "inflation/robot_radius_m = -0.1",
-                               "astar/max_expansions = 0", "rrt/step_m = 0"}) {
+  for (const char* expected :
+       {"replan_every_n_steps = -1", "goal_tolerance_m = nan", "start_escape_radius_m = -0.5",
+        "inflation/robot_radius_m = -0.1", "astar/max_expansions = 0", "rrt/step_m = 0"}) {
     EXPECT_NE(all.find(expected), std::string::npos) << expected << " missing in:\n" << all;
   }
   EXPECT_THROW(Replanner{config}, std::invalid_argument);
@@ -147,7 +147,8 @@ TEST(ReplannerTest, AGoalMovedWithinTheToleranceIsTheSameGoal) {
   EXPECT_EQ(moved.reason, ReplanReason::kNewGoal);
   EXPECT_EQ(replanner.path().back(), kGoal + Vec2(0.0, 0.3));
   // replan_every_n_steps = 0: never periodic.
-  for (int k = 0; k < 50; ++k) EXPECT_EQ(replanner.Step(kStart, kGoal + Vec2(0.0, 0.3)).reason, ReplanReason::kNone);
+  for (int k = 0; k < 50; ++k)
+    EXPECT_EQ(replanner.Step(kStart, kGoal + Vec2(0.0, 0.3)).reason, ReplanReason::kNone);
 }
 
 TEST(ReplannerTest, ANewMapThatBlocksTheRemainingPathTriggersAReplan) {

@@ -68,8 +68,8 @@ struct ReplanOutcome {
 /// A successful plan runs from the robot's position to the goal exactly whenever a straight join
 /// is clear: the planner's first (last) point is replaced by it when the segment to the second
 /// (second-last) point is clear, else the point is added when the segment to the first (last)
-/// point is; otherwise the A* path starts (ends) at the cell centre. A failed plan clears the path (the robot stops) and is counted by
-/// status. Not thread-safe.
+/// point is; otherwise the A* path starts (ends) at the cell centre. A failed plan clears the path
+/// (the robot stops) and is counted by status. Not thread-safe.
 class Replanner {
  public:
   /// Throws std::invalid_argument listing every problem when `config` is invalid.
