@@ -166,6 +166,11 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   const double min_d2 = config_.min_distance_m * config_.min_distance_m;
   const double max_d2 = config_.max_distance_m * config_.max_distance_m;
   const std::vector<float>& log_odds = map.log_odds();
+  // P > max_occupancy  <=>  L > logit(max_occupancy): no exp per cell.
+  const double t = config_.max_occupancy;
+  const double max_log_odds = t >= 1.0   ? std::numeric_limits<double>::infinity()
+                              : t <= 0.0 ? -std::numeric_limits<double>::infinity()
+                                         : std::log(t / (1.0 - t));
 
   struct Eligible {
     float gradient;
@@ -178,10 +183,9 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
       if (!(g[x] > 0.0f) || g[x] < g_min) continue;
       const int index = y * info.width + x;
       if (blacklisted_[index] || (prefilter && !reachable_[index])) continue;
+      if (double{log_odds[index]} > max_log_odds) continue;
       const double d2 = (info.CellCenter(Cell(x, y)) - robot).squaredNorm();
       if (d2 < min_d2 || d2 > max_d2) continue;
-      const double p = 1.0 - 1.0 / (1.0 + std::exp(double{log_odds[index]}));
-      if (p > config_.max_occupancy) continue;
       eligible.push_back({g[x], index});
     }
   }

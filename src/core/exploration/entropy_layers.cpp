@@ -78,18 +78,12 @@ void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* laye
   cv::Sobel(layers->smoothed, gx, CV_32F, 1, 0, 3, 1.0, 0.0, cv::BORDER_REFLECT_101);
   cv::Sobel(layers->smoothed, gy, CV_32F, 0, 1, 3, 1.0, 0.0, cv::BORDER_REFLECT_101);
   cv::magnitude(gx, gy, layers->gradient);
-
-  const float floor = static_cast<float>(config.gradient_floor);
-  float max_value = 0.0f;
-  for (int y = 0; y < info.height; ++y) {
-    float* g = layers->gradient.ptr<float>(y);
-    for (int x = 0; x < info.width; ++x) {
-      if (g[x] < floor) g[x] = 0.0f;
-      max_value = std::max(max_value, g[x]);
-    }
-  }
+  cv::threshold(layers->gradient, layers->gradient, config.gradient_floor, 0.0,
+                cv::THRESH_TOZERO);
+  double max_value = 0.0;
+  cv::minMaxLoc(layers->gradient, nullptr, &max_value);
   layers->gradient_max = max_value;
-  if (max_value > 0.0f) layers->gradient *= 1.0 / static_cast<double>(max_value);
+  if (max_value > 0.0) layers->gradient.convertTo(layers->gradient, CV_32F, 1.0 / max_value);
 }
 
 void LayerToPercent(const cv::Mat& layer, double full_scale, std::vector<int8_t>* data) {

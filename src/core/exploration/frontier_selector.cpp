@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,28 +39,22 @@ ValidationErrors FrontierSelectorConfig::Validate() const {
 void FrontierMask(const mapping::OccupancyGrid& map, std::vector<std::uint8_t>* mask) {
   const GridInfo& info = map.info();
   const std::vector<float>& l = map.log_odds();
-  const int w = info.width;
-  const int h = info.height;
-  mask->assign(static_cast<size_t>(info.NumCells()), 0);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const int i = y * w + x;
-      if (!(l[i] < 0.0f)) continue;
-      bool next_to_unknown = false;
-      for (int dy = -1; dy <= 1 && !next_to_unknown; ++dy) {
-        const int ny = y + dy;
-        if (ny < 0 || ny >= h) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = x + dx;
-          if (nx < 0 || nx >= w || (dx == 0 && dy == 0)) continue;
-          if (l[ny * w + nx] == 0.0f) {
-            next_to_unknown = true;
-            break;
-          }
-        }
-      }
-      (*mask)[i] = next_to_unknown ? 1 : 0;
-    }
+  cv::Mat unknown(info.height, info.width, CV_8UC1);
+  for (int y = 0; y < info.height; ++y) {
+    const float* row = l.data() + static_cast<size_t>(y) * info.width;
+    std::uint8_t* u = unknown.ptr<std::uint8_t>(y);
+    for (int x = 0; x < info.width; ++x) u[x] = row[x] == 0.0f ? 1 : 0;
+  }
+  // 3x3 dilation = "some 8-neighbour (or the cell) is unknown"; the constant border of
+  // cv::dilate is the minimum, so outside the grid counts as not unknown.
+  cv::Mat near_unknown;
+  cv::dilate(unknown, near_unknown, cv::Mat());
+  mask->resize(static_cast<size_t>(info.NumCells()));
+  for (int y = 0; y < info.height; ++y) {
+    const float* row = l.data() + static_cast<size_t>(y) * info.width;
+    const std::uint8_t* n = near_unknown.ptr<std::uint8_t>(y);
+    std::uint8_t* out = mask->data() + static_cast<size_t>(y) * info.width;
+    for (int x = 0; x < info.width; ++x) out[x] = (row[x] < 0.0f && n[x]) ? 1 : 0;
   }
 }
 

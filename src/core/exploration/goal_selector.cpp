@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 namespace entropy_explorer::exploration {
@@ -130,11 +132,16 @@ void GoalBlacklist::Rasterize(const GridInfo& info, double radius_m,
 
 planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
                                            const planning::InflationConfig& inflation) {
+  // BuildPlanningGrid only compares P with occupied_threshold, so the comparison is done here
+  // on log-odds (no exp per cell) and the vector carries 1 or 0.
+  const double t = inflation.occupied_threshold;
+  const double logit = t <= 0.0 ? -std::numeric_limits<double>::infinity()
+                                : std::log(t / (1.0 - t));
   const std::vector<float>& log_odds = map.log_odds();
   std::vector<float> probability(log_odds.size());
   std::vector<std::uint8_t> known(log_odds.size());
   for (size_t i = 0; i < log_odds.size(); ++i) {
-    probability[i] = static_cast<float>(1.0 - 1.0 / (1.0 + std::exp(double{log_odds[i]})));
+    probability[i] = double{log_odds[i]} > logit ? 1.0f : 0.0f;
     known[i] = log_odds[i] != 0.0f ? 1 : 0;
   }
   return planning::BuildPlanningGrid(map.info(), probability, known, inflation);
@@ -145,34 +152,17 @@ void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
   const GridInfo& info = grid.info;
   reachable->assign(static_cast<size_t>(info.NumCells()), 0);
   if (grid.IsBlocked(start)) return;
-  const int w = info.width;
-  const int h = info.height;
-  auto free = [&](int x, int y) {
-    return x >= 0 && y >= 0 && x < w && y < h && grid.blocked[static_cast<size_t>(y) * w + x] == 0;
-  };
-  std::vector<int> stack;
-  stack.reserve(1024);
-  const int s = info.Index(start);
-  (*reachable)[s] = 1;
-  stack.push_back(s);
-  while (!stack.empty()) {
-    const int i = stack.back();
-    stack.pop_back();
-    const int x = i % w;
-    const int y = i / w;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const int nx = x + dx;
-        const int ny = y + dy;
-        if (!free(nx, ny)) continue;
-        if (dx != 0 && dy != 0 && (!free(x + dx, y) || !free(x, y + dy))) continue;
-        const int n = ny * w + nx;
-        if ((*reachable)[n]) continue;
-        (*reachable)[n] = 1;
-        stack.push_back(n);
-      }
-    }
+  // A diagonal move that needs both orthogonal neighbours free can always be replaced by those
+  // two orthogonal moves, so A*'s reachable set is exactly the 4-connected component: OpenCV's
+  // scanline flood fill finds it without a per-neighbour loop.
+  cv::Mat blocked(info.height, info.width, CV_8UC1);
+  std::copy(grid.blocked.begin(), grid.blocked.end(), blocked.ptr<std::uint8_t>(0));
+  cv::Mat mask = cv::Mat::zeros(info.height + 2, info.width + 2, CV_8UC1);
+  cv::floodFill(blocked, mask, cv::Point(start.x(), start.y()), cv::Scalar(), nullptr,
+                cv::Scalar(0), cv::Scalar(0), 4 | cv::FLOODFILL_MASK_ONLY | (1 << 8));
+  for (int y = 0; y < info.height; ++y) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y + 1) + 1;
+    std::copy(m, m + info.width, reachable->data() + static_cast<size_t>(y) * info.width);
   }
 }
 

@@ -68,10 +68,12 @@ SelectionResult Status(SelectionStatus status) {
   return r;
 }
 
-// 4 m x 4 m, all known free: goals there have no unknown cell around them.
+// 4 m x 4 m, known free for x < 3.5 m, unknown beyond (a reachable frontier is left, so
+// nothing outside the scripted selector decides that exploration is over). Goals at x < 3.3 m
+// have no unknown cell within 0.2 m.
 mapping::OccupancyGrid KnownMap() {
   mapping::OccupancyGrid map = UnknownMap(40, 40);
-  FillBox(&map, 0, 0, 39, 39, kFree);
+  FillBox(&map, 0, 0, 34, 39, kFree);
   return map;
 }
 
@@ -88,22 +90,22 @@ class ExplorationStateTest : public ::testing::Test {
 };
 
 TEST_F(ExplorationStateTest, SelectsFirstThenHoldsUntilReached) {
-  ExplorationState state = Make({Goal(3.0, 3.0), Goal(1.0, 3.0)});
+  ExplorationState state = Make({Goal(3.0, 2.0), Goal(1.0, 3.0)});
   ExplorationStep s = state.Step(1.0, map_, far_, {});
   EXPECT_TRUE(s.selection_ran);
   EXPECT_EQ(s.reason, ReselectReason::kNoGoal);
   EXPECT_TRUE(s.goal_changed);
   ASSERT_TRUE(s.has_goal);
-  EXPECT_EQ(s.goal, Vec2(3.0, 3.0));
-  EXPECT_EQ(s.terms.score, 6.0);
+  EXPECT_EQ(s.goal, Vec2(3.0, 2.0));
+  EXPECT_EQ(s.terms.score, 5.0);
   EXPECT_EQ(s.phase, ExplorationPhase::kExploring);
   for (int k = 1; k < 50; ++k) {
     s = state.Step(1.0 + 0.25 * k, map_, far_, {});
     ASSERT_FALSE(s.selection_ran) << k;
     ASSERT_FALSE(s.goal_changed);
-    EXPECT_EQ(s.goal, Vec2(3.0, 3.0));
+    EXPECT_EQ(s.goal, Vec2(3.0, 2.0));
   }
-  s = state.Step(14.0, map_, Vec2(3.0, 2.75), {});  // within 0.3 m
+  s = state.Step(14.0, map_, Vec2(3.0, 1.75), {});  // within 0.3 m
   EXPECT_TRUE(s.selection_ran);
   EXPECT_EQ(s.reason, ReselectReason::kReached);
   EXPECT_EQ(s.goal, Vec2(1.0, 3.0));
@@ -115,20 +117,20 @@ TEST_F(ExplorationStateTest, SelectsFirstThenHoldsUntilReached) {
 TEST_F(ExplorationStateTest, TimeoutBlacklistsTheGoal) {
   ExplorationConfig config;
   config.goal_timeout_s = 10.0;
-  ExplorationState state = Make({Goal(3.0, 3.0), Goal(1.0, 3.0)}, config);
+  ExplorationState state = Make({Goal(3.0, 2.0), Goal(1.0, 3.0)}, config);
   state.Step(1.0, map_, far_, {});
   EXPECT_FALSE(state.Step(10.75, map_, far_, {}).selection_ran);
   const ExplorationStep s = state.Step(11.0, map_, far_, {});
   EXPECT_TRUE(s.selection_ran);
   EXPECT_EQ(s.reason, ReselectReason::kTimeout);
   ASSERT_EQ(log_.blacklisted.size(), 1u);
-  EXPECT_EQ(log_.blacklisted[0], Vec2(3.0, 3.0));
+  EXPECT_EQ(log_.blacklisted[0], Vec2(3.0, 2.0));
   EXPECT_EQ(state.goals_blacklisted(), 1);
   EXPECT_EQ(s.goal, Vec2(1.0, 3.0));
 }
 
 TEST_F(ExplorationStateTest, ReportedUnreachableGoalIsReplaced) {
-  ExplorationState state = Make({Goal(3.0, 3.0), Goal(1.0, 3.0)});
+  ExplorationState state = Make({Goal(3.0, 2.0), Goal(1.0, 3.0)});
   state.ReportUnreachable();  // no goal yet: ignored
   state.Step(1.0, map_, far_, {});
   state.ReportUnreachable();
@@ -159,7 +161,7 @@ TEST_F(ExplorationStateTest, GoalThatBecameKnownIsReplaced) {
 TEST_F(ExplorationStateTest, StopsOnTheTimeLimit) {
   ExplorationConfig config;
   config.time_limit_s = 5.0;
-  ExplorationState state = Make({Goal(3.0, 3.0)}, config);
+  ExplorationState state = Make({Goal(3.0, 2.0)}, config);
   state.Step(1.0, map_, far_, {});
   EXPECT_EQ(state.Step(5.75, map_, far_, {}).phase, ExplorationPhase::kExploring);
   const ExplorationStep s = state.Step(6.0, map_, far_, {});
@@ -173,7 +175,7 @@ TEST_F(ExplorationStateTest, StopsOnTheTimeLimit) {
 TEST_F(ExplorationStateTest, StopsOnTheCoverageTarget) {
   ExplorationConfig config;
   config.coverage_target = 0.9;
-  ExplorationState state = Make({Goal(3.0, 3.0)}, config);
+  ExplorationState state = Make({Goal(3.0, 2.0)}, config);
   state.Step(1.0, map_, far_, {}, 0.5);
   EXPECT_EQ(state.Step(1.25, map_, far_, {}, std::numeric_limits<double>::quiet_NaN()).phase,
             ExplorationPhase::kExploring);
@@ -206,16 +208,16 @@ TEST_F(ExplorationStateTest, StopsAfterEmptyCyclesSpacedByTheRetryPeriod) {
 }
 
 TEST_F(ExplorationStateTest, PauseResumeAndStopByUser) {
-  ExplorationState state = Make({Goal(3.0, 3.0), Goal(1.0, 3.0)});
+  ExplorationState state = Make({Goal(3.0, 2.0), Goal(1.0, 3.0)});
   state.Step(1.0, map_, far_, {});
   state.Pause();
-  ExplorationStep s = state.Step(1.25, map_, Vec2(3.0, 3.0), {});  // reached, but paused
+  ExplorationStep s = state.Step(1.25, map_, Vec2(3.0, 2.0), {});  // reached, but paused
   EXPECT_EQ(s.phase, ExplorationPhase::kPaused);
   EXPECT_FALSE(s.selection_ran);
   EXPECT_TRUE(s.has_goal);
   EXPECT_STREQ(ToString(s.phase), "paused");
   state.Resume();
-  s = state.Step(1.5, map_, Vec2(3.0, 3.0), {});
+  s = state.Step(1.5, map_, Vec2(3.0, 2.0), {});
   EXPECT_EQ(s.reason, ReselectReason::kReached);
   state.Stop();
   s = state.Step(1.75, map_, far_, {});

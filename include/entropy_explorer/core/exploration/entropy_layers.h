@@ -11,7 +11,7 @@
 namespace entropy_explorer::exploration {
 
 struct EntropyLayersConfig {
-  /// Raw Sobel magnitudes below this (nats per cell) are set to 0 before scaling. A 3x3 box
+  /// Raw Sobel magnitudes at or below this (nats per cell) are set to 0 before scaling. A 3x3 box
   /// filter in float sums with rounding drift, so a uniform map has gradients of ~1e-7 that
   /// scaling by the maximum would blow up to 1; a known/unknown edge gives ~0.9. >= 0.
   double gradient_floor = 1e-4;

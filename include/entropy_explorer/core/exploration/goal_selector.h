@@ -132,8 +132,9 @@ class GoalBlacklist {
   std::vector<Entry> entries_;
 };
 
-/// The planning grid of an occupancy grid: P per cell, unknown = never observed (L == 0), then
-/// planning::BuildPlanningGrid with `inflation` (throws as that does).
+/// The planning grid of an occupancy grid: planning::BuildPlanningGrid with `inflation` (throws
+/// as that does), obstacles where P > occupied_threshold (compared on log-odds, no exp per
+/// cell), unknown = never observed (L == 0).
 planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
                                            const planning::InflationConfig& inflation);
 

@@ -1,0 +1,222 @@
+// Goal selection on a realistic half-explored 400 x 400 map (38 m x 38 m room with boxes and
+// interior walls plus the 1 m margin, at 0.1 m; 300 simulated 120-ray scans from poses in the
+// left half): the entropy layers alone, layers + candidate scoring (with and without the
+// reachability flood fill), the A*-checked full cycle, the pieces it is built from, and the
+// nearest-frontier baseline on the same map and robot position.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/exploration/entropy_goal_selector.h"
+#include "entropy_explorer/core/exploration/entropy_layers.h"
+#include "entropy_explorer/core/exploration/frontier_selector.h"
+#include "entropy_explorer/core/exploration/goal_selector.h"
+#include "entropy_explorer/core/mapping/occupancy_grid.h"
+#include "entropy_explorer/core/sim/segment_index.h"
+#include "entropy_explorer/core/world/world.h"
+
+namespace {
+
+using entropy_explorer::Cell;
+using entropy_explorer::GridInfo;
+using entropy_explorer::NormalSampler;
+using entropy_explorer::Vec2;
+namespace exploration = entropy_explorer::exploration;
+namespace mapping = entropy_explorer::mapping;
+namespace planning = entropy_explorer::planning;
+namespace sim = entropy_explorer::sim;
+namespace world = entropy_explorer::world;
+
+constexpr int kRays = 120;
+constexpr double kRangeMax = 5.0;
+constexpr int kNumScans = 300;
+
+world::World Room() {
+  world::World w;
+  w.boundary_min = Vec2(0, 0);
+  w.boundary_max = Vec2(38, 38);
+  const double boxes[][4] = {{3, 3, 5, 4},     {8, 2, 9, 7},      {12, 10, 16, 11},
+                             {4, 12, 6, 15},   {10, 14, 11, 16},  {14, 3, 15.5, 5},
+                             {2, 24, 8, 24.3}, {11, 20, 11.3, 30}, {16, 30, 18, 33},
+                             {22, 5, 24, 8},   {26, 15, 34, 15.3}, {28, 25, 30, 28}};
+  for (const auto& b : boxes) {
+    world::Polygon p;
+    p.vertices = {Vec2(b[0], b[1]), Vec2(b[2], b[1]), Vec2(b[2], b[3]), Vec2(b[0], b[3])};
+    w.obstacles.push_back(p);
+  }
+  return w;
+}
+
+struct Fixture {
+  mapping::OccupancyGrid map;
+  planning::PlanningGrid planning_grid;
+  Vec2 robot = Vec2(9.5, 18.5);
+  std::vector<Vec2> beacons = {Vec2(5, 5), Vec2(15, 20), Vec2(8, 33), Vec2(30, 30)};
+
+  Fixture() : map(mapping::OccupancyGrid::GridForBounds(Vec2(0, 0), Vec2(38, 38), 1.0, 0.1)) {
+    const world::World room = Room();
+    const sim::SegmentIndex index(room.WallSegments());
+    std::mt19937_64 rng(entropy_explorer::DeriveSeed(1, "goal_selector_bench"));
+    int scans = 0;
+    while (scans < kNumScans) {
+      const Vec2 p(0.3 + 18.7 * NormalSampler::Uniform(rng),
+                   0.3 + 37.4 * NormalSampler::Uniform(rng));
+      if (!room.IsFree(p) || room.DistanceToWalls(p) < 0.3) continue;
+      std::vector<float> ranges;
+      for (int i = 0; i < kRays; ++i) {
+        const double a = -M_PI + i * (2 * M_PI / kRays);
+        const std::optional<double> r =
+            index.CastRay(p, Vec2(std::cos(a), std::sin(a)), kRangeMax);
+        ranges.push_back(r && *r < kRangeMax ? static_cast<float>(*r)
+                                             : std::numeric_limits<float>::infinity());
+      }
+      mapping::ScanView v;
+      v.origin = p;
+      v.angle_min_rad = -M_PI;
+      v.angle_increment_rad = 2 * M_PI / kRays;
+      v.ranges = ranges.data();
+      v.count = kRays;
+      v.range_min_m = 0.1;
+      v.range_max_m = kRangeMax;
+      map.IntegrateScan(v);
+      ++scans;
+    }
+    planning_grid = exploration::PlanningGridFromMap(map, planning::InflationConfig());
+  }
+};
+
+const Fixture& GetFixture() {
+  static const Fixture fixture;
+  return fixture;
+}
+
+void KnownShare(benchmark::State& state, const mapping::OccupancyGrid& map) {
+  int known = 0;
+  for (float l : map.log_odds()) known += l != 0.0f ? 1 : 0;
+  state.counters["known_share"] = static_cast<double>(known) / map.info().NumCells();
+}
+
+void BM_EntropyLayers_Compute(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  exploration::EntropyLayers layers;
+  for (auto _ : state) {
+    exploration::ComputeEntropyLayers(f.map, &layers);
+    benchmark::DoNotOptimize(layers.gradient.data);
+  }
+  state.SetItemsProcessed(state.iterations() * f.map.info().NumCells());
+  KnownShare(state, f.map);
+}
+BENCHMARK(BM_EntropyLayers_Compute)->Unit(benchmark::kMicrosecond);
+
+// Steps 1-6 without A*: layers, candidate filters, top-k, scores, sort. prefilter = 0 is the
+// report's pipeline; 1 adds the reachability flood fill from the robot.
+void BM_EntropySelector_LayersAndScoring(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  exploration::EntropyGoalSelectorConfig config;
+  config.search.reachability_prefilter = state.range(0) != 0;
+  exploration::EntropyGoalSelector selector(config);
+  selector.UpdateVisits(f.map.info(), f.robot);
+  size_t candidates = 0;
+  for (auto _ : state) {
+    const exploration::EntropyRanking r =
+        selector.Rank(f.map, f.planning_grid, f.robot, f.beacons);
+    candidates = r.candidates.size();
+    benchmark::DoNotOptimize(candidates);
+  }
+  state.counters["candidates"] = static_cast<double>(candidates);
+}
+BENCHMARK(BM_EntropySelector_LayersAndScoring)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// A full selection cycle: visit update, ranking, A* to candidates in score order.
+void BM_EntropySelector_Select(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  exploration::EntropyGoalSelectorConfig config;
+  config.search.reachability_prefilter = state.range(0) != 0;
+  exploration::EntropyGoalSelector selector(config);
+  exploration::SelectionResult r;
+  for (auto _ : state) {
+    r = selector.Select(f.map, f.planning_grid, f.robot, f.beacons);
+    benchmark::DoNotOptimize(r.goal);
+  }
+  state.counters["plans"] = r.plans_tried;
+  state.counters["expansions"] = static_cast<double>(r.plan.expansions);
+  state.counters["ok"] = r.ok() ? 1 : 0;
+}
+BENCHMARK(BM_EntropySelector_Select)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The A* call that checks the chosen goal, alone.
+void BM_EntropySelector_GoalAStar(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  exploration::EntropyGoalSelector selector;
+  const exploration::SelectionResult r =
+      selector.Select(f.map, f.planning_grid, f.robot, f.beacons);
+  if (!r.ok()) {
+    state.SkipWithError("no goal");
+    return;
+  }
+  planning::AStarPlanner planner;
+  const Cell start = f.map.info().WorldToCell(f.robot);
+  for (auto _ : state) {
+    const planning::PlanResult plan = planner.Plan(f.planning_grid, start, r.goal_cell);
+    benchmark::DoNotOptimize(plan.length_m);
+  }
+  state.counters["path_m"] = r.plan.length_m;
+}
+BENCHMARK(BM_EntropySelector_GoalAStar)->Unit(benchmark::kMicrosecond);
+
+void BM_ReachableCells(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  std::vector<std::uint8_t> reachable;
+  const Cell start = f.map.info().WorldToCell(f.robot);
+  for (auto _ : state) {
+    exploration::ReachableCells(f.planning_grid, start, &reachable);
+    benchmark::DoNotOptimize(reachable.data());
+  }
+}
+BENCHMARK(BM_ReachableCells)->Unit(benchmark::kMicrosecond);
+
+// Building the inflated planning grid from the map (done once per selection cycle by
+// ExplorationState, shared by the selectors).
+void BM_PlanningGridFromMap(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  for (auto _ : state) {
+    const planning::PlanningGrid g =
+        exploration::PlanningGridFromMap(f.map, planning::InflationConfig());
+    benchmark::DoNotOptimize(g.blocked.data());
+  }
+}
+BENCHMARK(BM_PlanningGridFromMap)->Unit(benchmark::kMicrosecond);
+
+void BM_FrontierSelector_Mask(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  std::vector<std::uint8_t> mask;
+  for (auto _ : state) {
+    exploration::FrontierMask(f.map, &mask);
+    benchmark::DoNotOptimize(mask.data());
+  }
+}
+BENCHMARK(BM_FrontierSelector_Mask)->Unit(benchmark::kMicrosecond);
+
+void BM_FrontierSelector_Select(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  exploration::FrontierSelectorConfig config;
+  config.search.reachability_prefilter = state.range(0) != 0;
+  exploration::FrontierSelector selector(config);
+  exploration::SelectionResult r;
+  for (auto _ : state) {
+    r = selector.Select(f.map, f.planning_grid, f.robot, f.beacons);
+    benchmark::DoNotOptimize(r.goal);
+  }
+  state.counters["clusters"] = static_cast<double>(selector.clusters().size());
+  state.counters["plans"] = r.plans_tried;
+  state.counters["ok"] = r.ok() ? 1 : 0;
+}
+BENCHMARK(BM_FrontierSelector_Select)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
