@@ -38,11 +38,17 @@ class MetricsNodelet : public nodelet::Nodelet {
                                &entropy_sub_, &plan_sub_, &exploration_sub_, &status_sub_}) {
       s->shutdown();
     }
-    if (run_) WriteFinal("shutdown");
+    if (run_) WriteFinal(Ending::kShutdown);
   }
 
  private:
   using Part = metrics::StepRecord;
+  // How the run ended, which decides what the final results contain.
+  enum class Ending {
+    kShutdown,      // from outside (Ctrl-C, another node): the open step counts as it is
+    kSimTimeLimit,  // the simulator's last step: only its own fields are certain to be here
+    kStopped,       // exploration stopped at a step that is now complete
+  };
 
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -76,7 +82,8 @@ class MetricsNodelet : public nodelet::Nodelet {
           });
         });
     status_sub_ = nh.subscribe<SimulatorStatus>("simulator/status", q, [this](const auto& m) {
-      if (clock_.StepOf(m->header.stamp) != static_cast<std::int64_t>(m->step)) {
+      const std::int64_t step = clock_.StepOf(m->header.stamp);
+      if (step != static_cast<std::int64_t>(m->step)) {
         NODELET_WARN_ONCE(
             "metrics: simulator step %lu is not at stamp %.3f: dt_s / start_time_s "
             "differ from the simulator's",
@@ -86,6 +93,11 @@ class MetricsNodelet : public nodelet::Nodelet {
         p->collisions = m->collisions;
         p->path_length_m = m->path_length_m;
       });
+      // The simulator's status is the last message of its step; at max_sim_time it stops
+      // without waiting for the ring, so the run ends here.
+      if (metrics::ReachesSimTimeLimit(step, config_.dt_s, config_.run.max_sim_time_s)) {
+        WriteFinal(Ending::kSimTimeLimit);
+      }
     });
     beacons_sub_ = nh.subscribe<BeaconMap>("beacons/map", q, [this](const auto& m) {
       State(m->header.stamp, [&](Part* p) { p->mapped_beacons = ros_conv::ToBeaconPositions(*m); });
@@ -105,10 +117,9 @@ class MetricsNodelet : public nodelet::Nodelet {
         nh.subscribe<ExplorationStatus>("exploration/status", q, [this](const auto& m) {
           if (m->stop_reason.empty()) return;
           State(m->header.stamp, [&](Part* p) { p->stop_reason = m->stop_reason; });
-          if (config_.shutdown_on_stop) {
-            WriteFinal(m->stop_reason);
-            ros::requestShutdown();
-          }
+          std::lock_guard<std::mutex> lock(mutex_);
+          // Written once the stop step is complete (the next step began), see Record().
+          if (config_.shutdown_on_stop && stop_step_ < 0) stop_step_ = steps_->open_step();
         });
     write_srv_ =
         getPrivateNodeHandle().advertiseService("write_results", &MetricsNodelet::OnWrite, this);
@@ -144,6 +155,10 @@ class MetricsNodelet : public nodelet::Nodelet {
     if (m && m->step % config_.publish_every_n_steps == 0) {
       metrics_pub_.publish(ros_conv::ToMetricsMsg(*m, clock_.StampOf(m->step)));
     }
+    if (stop_step_ >= 0 && done->step >= stop_step_) {
+      WriteFinalLocked(Ending::kStopped);
+      ros::requestShutdown();
+    }
   }
 
   // Called with mutex_ held.
@@ -159,36 +174,47 @@ class MetricsNodelet : public nodelet::Nodelet {
     return s;
   }
 
-  // The final results, exactly once: the open step is completed first.
-  void WriteFinal(const std::string& why) {
+  // The final results, exactly once.
+  void WriteFinal(Ending ending) {
     std::lock_guard<std::mutex> lock(mutex_);
+    WriteFinalLocked(ending);
+  }
+
+  void WriteFinalLocked(Ending ending) {
     if (final_written_) return;
     final_written_ = true;
-    Record(steps_->Flush());
+    if (ending != Ending::kStopped) {
+      std::optional<metrics::StepRecord> last = steps_->Flush();
+      if (last && ending == Ending::kSimTimeLimit) last = metrics::KeepSimulatorFields(*last);
+      Record(last);
+    }
     if (config_.results.empty()) return;
     const std::string error =
         metrics::WriteFileAtomically(config_.results, metrics::ResultsJson(Summary()));
+    static const char* const kWhy[] = {"shutdown", "max_sim_time", "exploration stopped"};
     if (error.empty()) {
       NODELET_INFO("metrics: results of %ld steps written to %s (%s)",
-                   static_cast<long>(run_->steps()), config_.results.c_str(), why.c_str());
+                   static_cast<long>(run_->steps()), config_.results.c_str(),
+                   kWhy[static_cast<int>(ending)]);
     } else {
       NODELET_ERROR("metrics: %s", error.c_str());
     }
   }
 
-  // A snapshot of the steps completed so far (the final write still happens once at the end).
+  // ~write_results: writes a snapshot of the steps completed so far to the results path and
+  // returns the JSON as the message (the final write still happens once, at the end; after it,
+  // the service changes nothing and fails).
   bool OnWrite(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (config_.results.empty() || final_written_) {
-      res.success = final_written_ && !config_.results.empty();
-      res.message =
-          config_.results.empty() ? "no results path set" : "final results already written";
+      res.success = false;
+      res.message = config_.results.empty() ? "no results path set" : "final results written";
       return true;
     }
-    const std::string error =
-        metrics::WriteFileAtomically(config_.results, metrics::ResultsJson(Summary()));
+    const std::string json = metrics::ResultsJson(Summary());
+    const std::string error = metrics::WriteFileAtomically(config_.results, json);
     res.success = error.empty();
-    res.message = error.empty() ? config_.results : error;
+    res.message = error.empty() ? json : error;
     return true;
   }
 
@@ -204,6 +230,7 @@ class MetricsNodelet : public nodelet::Nodelet {
   ros::ServiceServer write_srv_;
   std::mutex mutex_;
   bool final_written_ = false;
+  std::int64_t stop_step_ = -1;  // with shutdown_on_stop: the step exploration stopped at
   std::optional<ros::WallTime> wall_start_, wall_last_;
 };
 

@@ -58,6 +58,21 @@ void StepRecord::MergeFrom(const StepRecord& other) {
   Take(other.stop_reason, &stop_reason);
 }
 
+StepRecord KeepSimulatorFields(const StepRecord& record) {
+  StepRecord out;
+  out.step = record.step;
+  out.time_s = record.time_s;
+  out.true_position = record.true_position;
+  out.odom_position = record.odom_position;
+  out.path_length_m = record.path_length_m;
+  out.collisions = record.collisions;
+  return out;
+}
+
+bool ReachesSimTimeLimit(std::int64_t step, double dt_s, double max_sim_time_s) {
+  return max_sim_time_s > 0.0 && static_cast<double>(step) * dt_s >= max_sim_time_s - 1e-9;
+}
+
 RunMetrics::RunMetrics(std::vector<Vec2> true_beacons, const RunMetricsConfig& config)
     : true_beacons_(std::move(true_beacons)), config_(config) {
   const ValidationErrors errors = config_.Validate();

@@ -221,5 +221,37 @@ TEST(StepRecord, MergeFromOverwritesOnlySetFields) {
   EXPECT_DOUBLE_EQ(*a.coverage, 0.4);
 }
 
+TEST(RunMetrics, SimTimeLimitMatchesTheSimulatorsTest) {
+  EXPECT_FALSE(ReachesSimTimeLimit(299, 0.1, 30.0));
+  EXPECT_TRUE(ReachesSimTimeLimit(300, 0.1, 30.0));  // 300 * 0.1 = 30.000000000000004
+  EXPECT_TRUE(ReachesSimTimeLimit(7, 0.1, 0.7));     // 7 * 0.1 = 0.7000000000000001
+  EXPECT_TRUE(ReachesSimTimeLimit(3, 0.1, 0.3));     // 3 * 0.1 = 0.30000000000000004
+  EXPECT_FALSE(ReachesSimTimeLimit(1000000, 0.1, 0.0));  // no limit
+}
+
+TEST(StepRecord, KeepSimulatorFieldsDropsTheRingOutputs) {
+  StepRecord r = At(300);
+  r.true_position = Vec2(1.0, 2.0);
+  r.odom_position = Vec2(1.5, 2.0);
+  r.path_length_m = 12.0;
+  r.collisions = 1;
+  r.estimated_position = Vec2(1.0, 2.1);
+  r.coverage = 0.5;
+  r.normalized_entropy = 0.4;
+  r.mapped_beacons = std::vector<Vec2>{};
+  r.plan = std::vector<Vec2>{};
+  r.planning_time_ms = 1.0;
+  r.stop_reason = "no_candidates";
+  const StepRecord k = KeepSimulatorFields(r);
+  EXPECT_EQ(k.step, 300);
+  EXPECT_DOUBLE_EQ(k.time_s, 30.0);
+  EXPECT_EQ(*k.true_position, Vec2(1.0, 2.0));
+  EXPECT_EQ(*k.odom_position, Vec2(1.5, 2.0));
+  EXPECT_DOUBLE_EQ(*k.path_length_m, 12.0);
+  EXPECT_EQ(*k.collisions, 1u);
+  EXPECT_FALSE(k.estimated_position || k.coverage || k.normalized_entropy || k.mapped_beacons ||
+               k.plan || k.planning_time_ms || k.stop_reason);
+}
+
 }  // namespace
 }  // namespace entropy_explorer::metrics

@@ -54,6 +54,16 @@ struct StepRecord {
   void MergeFrom(const StepRecord& other);
 };
 
+/// Only the fields the simulator itself publishes (true and odometry positions, path length,
+/// collisions). For sealing the run's last step at max_sim_time: the simulator stops without
+/// waiting for the ring, so whether the ring's outputs for that step (pose, maps, plan) arrive
+/// before the end is a race; dropping them keeps the results reproducible.
+StepRecord KeepSimulatorFields(const StepRecord& record);
+
+/// True when step `step` is the one at which the simulator stops for `max_sim_time_s` (> 0):
+/// the simulator's own test, step * dt_s >= max_sim_time_s - 1e-9. False when there is no limit.
+bool ReachesSimTimeLimit(std::int64_t step, double dt_s, double max_sim_time_s);
+
 /// The metrics of one step (what the `metrics` topic carries). NaN = not available.
 struct StepMetrics {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
