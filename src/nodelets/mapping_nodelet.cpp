@@ -1,0 +1,207 @@
+// Mapping nodelet: integrates each scan at the laser's tf pose into the occupancy grid and its
+// OctoMap mirror, emits one mapping/step per step of the ring, publishes the map every few steps
+// and saves it on request or when unloaded.
+#include <message_filters/subscriber.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "entropy_explorer/MapStep.h"
+#include "entropy_explorer/SaveMap.h"
+#include "entropy_explorer/ros/map_builder.h"
+#include "entropy_explorer/ros/mapping_conversions.h"
+#include "entropy_explorer/ros/mapping_params.h"
+
+namespace entropy_explorer {
+
+class MappingNodelet : public nodelet::Nodelet {
+ public:
+  ~MappingNodelet() override {
+    if (!builder_) return;
+    NODELET_INFO("mapping: %u scans integrated, %u skipped, %.3f ms per integrated scan",
+                 integrated_, skipped_, integrated_ ? integrate_ms_ / integrated_ : 0.0);
+    if (config_.save_on_shutdown) Save(config_.save_prefix);
+  }
+
+ private:
+  using Scan = sensor_msgs::LaserScan;
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    try {
+      config_ = ros_params::LoadMappingNodeConfig(getPrivateNodeHandle());
+      builder_ = std::make_unique<ros_mapping::MapBuilder>(ros_params::ToMapBuilderConfig(config_));
+    } catch (const std::exception& e) {
+      NODELET_FATAL("%s", e.what());
+      throw;
+    }
+    marker_style_.height_colour = config_.markers_height_colour;
+    marker_style_.colour.r = config_.marker_colour[0];
+    marker_style_.colour.g = config_.marker_colour[1];
+    marker_style_.colour.b = config_.marker_colour[2];
+    marker_style_.colour.a = config_.marker_colour[3];
+    map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 5, true);
+    entropy_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map_entropy", 5, true);
+    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("octomap/occupied_cells", 1);
+
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
+    filter_ = std::make_unique<tf2_ros::MessageFilter<Scan>>(
+        scan_sub_, *tf_buffer_, config_.fixed_frame, config_.scan_queue_size, nh);
+    // Waiting for the scan frame in each of these frames waits for every transform the pose
+    // lookup needs (the tree connects them).
+    std::vector<std::string> targets{config_.fixed_frame, config_.base_frame, config_.MountFrame()};
+    std::sort(targets.begin(), targets.end());
+    targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+    filter_->setTargetFrames(targets);
+    filter_->registerCallback(&MappingNodelet::OnScan, this);
+    filter_->registerFailureCallback(
+        [this](const Scan::ConstPtr& scan, tf2_ros::FilterFailureReason reason) {
+          OnScanDropped(scan, reason);
+        });
+    scan_sub_.subscribe(nh, "scan", config_.scan_queue_size);
+    // Advertised last: a listener that sees mapping/step knows the scans are subscribed.
+    step_pub_ = nh.advertise<MapStep>("mapping/step", 100);
+    save_srv_ = getPrivateNodeHandle().advertiseService("save_map", &MappingNodelet::OnSave, this);
+    NODELET_INFO("mapping: %s, pose %s <- %s, laser mounted on %s",
+                 builder_->HasGrid() ? "grid bounded by the world / bounds" : "grid grows to fit",
+                 config_.fixed_frame.c_str(), config_.base_frame.c_str(),
+                 config_.MountFrame().c_str());
+  }
+
+  void OnScan(const Scan::ConstPtr& scan) {
+    const ros::Time stamp = scan->header.stamp;
+    // A re-sent step (lockstep watchdog) gets the same answer again, not a new computation.
+    if (has_last_ && stamp <= last_stamp_) {
+      if (stamp == last_stamp_) {
+        step_pub_.publish(last_step_);
+      } else {
+        Skipped("scan older than the last one");
+      }
+      return;
+    }
+    std::string problem = ros_conv::LaserScanProblem(*scan);
+    if (problem.empty()) {
+      const ros_conv::LaserPoseLookup pose = ros_conv::LookupLaserPose(
+          *tf_buffer_, config_.fixed_frame, config_.base_frame, config_.MountFrame(),
+          scan->header.frame_id, stamp);
+      if (pose.pose) {
+        const auto start = std::chrono::steady_clock::now();
+        const ros_mapping::IntegrateResult result =
+            builder_->Integrate(ros_conv::ToScanView(*scan, *pose.pose, config_.max_range_m));
+        integrate_ms_ += std::chrono::duration<double, std::milli>(
+                             std::chrono::steady_clock::now() - start).count();
+        if (result != ros_mapping::IntegrateResult::kIntegrated) problem = ToString(result);
+      } else {
+        problem = pose.reason + ": " + pose.detail;
+      }
+    }
+    if (problem.empty()) {
+      ++integrated_;
+    } else {
+      Skipped(problem);
+    }
+    EndStep(stamp);
+  }
+
+  void OnScanDropped(const Scan::ConstPtr& scan, tf2_ros::FilterFailureReason reason) {
+    Skipped(reason == tf2_ros::filter_failure_reasons::EmptyFrameID
+                ? "empty frame_id"
+                : "no transform to " + config_.fixed_frame + " at the scan's stamp");
+    // The ring still gets its step when the scan was the step's only one.
+    if (!has_last_ || scan->header.stamp > last_stamp_) EndStep(scan->header.stamp);
+  }
+
+  void Skipped(const std::string& why) {
+    ++skipped_;
+    NODELET_WARN_THROTTLE(2.0, "mapping: scan skipped: %s (%u skipped so far)", why.c_str(),
+                          skipped_);
+  }
+
+  void EndStep(const ros::Time& stamp) {
+    MapStep::Ptr step(new MapStep);
+    step->map_published = builder_->HasGrid() && steps_ % config_.publish_every_n_steps == 0;
+    // The map goes out before the step, so a stage woken by the step already has it.
+    if (step->map_published) {
+      nav_msgs::OccupancyGrid::Ptr map(new nav_msgs::OccupancyGrid);
+      ros_conv::ToOccupancyGridMsg(*builder_->grid(), config_.fixed_frame, stamp, map.get());
+      map_pub_.publish(map);
+      nav_msgs::OccupancyGrid::Ptr entropy(new nav_msgs::OccupancyGrid);
+      ros_conv::ToEntropyGridMsg(*builder_->grid(), config_.fixed_frame, stamp, entropy.get());
+      entropy_pub_.publish(entropy);
+    }
+    if (builder_->HasGrid() && steps_ % config_.markers_every_n_steps == 0 &&
+        markers_pub_.getNumSubscribers() > 0) {
+      markers_pub_.publish(boost::make_shared<visualization_msgs::MarkerArray>(
+          ros_conv::MakeOccupiedCellMarkers(
+              builder_->mirror()->OccupiedCellCentres(config_.marker_occupied_thresh),
+              builder_->grid()->info().resolution_m, config_.fixed_frame, stamp, marker_style_)));
+    }
+    step->header.stamp = stamp;
+    step->header.frame_id = config_.fixed_frame;
+    step->scans_integrated = integrated_;
+    step->scans_skipped = skipped_;
+    step->normalized_entropy = builder_->NormalizedEntropy();
+    step_pub_.publish(step);
+    last_step_ = step;
+    last_stamp_ = stamp;
+    has_last_ = true;
+    ++steps_;
+  }
+
+  bool OnSave(SaveMap::Request& req, SaveMap::Response& res) {
+    res.success = Save(req.prefix.empty() ? config_.save_prefix : req.prefix, &res.message,
+                       &res.files);
+    return true;
+  }
+
+  bool Save(const std::string& prefix, std::string* message = nullptr,
+            std::vector<std::string>* files = nullptr) {
+    std::string error = "no prefix given and ~save_prefix is not set";
+    std::vector<std::string> written;
+    const bool ok = !prefix.empty() && builder_->Save(prefix, &written, &error);
+    const std::string text = ok ? "saved " + written[0] + ", " + written[1] + ", " + written[2]
+                                : "map not saved: " + error;
+    if (files != nullptr) *files = written;
+    if (ok) {
+      NODELET_INFO("mapping: %s (%u scans integrated, %u skipped, %.3f ms per integrated scan)",
+                   text.c_str(), integrated_, skipped_, integrated_ ? integrate_ms_ / integrated_ : 0.0);
+    } else {
+      NODELET_ERROR("mapping: %s", text.c_str());
+    }
+    if (message != nullptr) *message = text;
+    return ok;
+  }
+
+  ros_params::MappingNodeConfig config_;
+  std::unique_ptr<ros_mapping::MapBuilder> builder_;
+  ros_conv::OccupiedMarkerStyle marker_style_;
+  ros::Publisher map_pub_, entropy_pub_, markers_pub_, step_pub_;
+  ros::ServiceServer save_srv_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  message_filters::Subscriber<Scan> scan_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<Scan>> filter_;
+  MapStep::ConstPtr last_step_;
+  ros::Time last_stamp_;
+  bool has_last_ = false;
+  unsigned steps_ = 0;
+  unsigned integrated_ = 0;
+  unsigned skipped_ = 0;
+  double integrate_ms_ = 0.0;
+};
+
+}  // namespace entropy_explorer
+
+PLUGINLIB_EXPORT_CLASS(entropy_explorer::MappingNodelet, nodelet::Nodelet)
