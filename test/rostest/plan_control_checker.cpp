@@ -126,7 +126,19 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
       "planner/status", 1000, [&](const PlannerStatus::ConstPtr& m) { ring.planner_status = m; });
   auto truth_sub = nh.subscribe<nav_msgs::Odometry>(
       "ground_truth", 1000, [&](const nav_msgs::Odometry::ConstPtr& m) { ring.Answer(m); });
-  // Subscribing to simulator/status last releases step 0 (min_status_subscribers = 1).
+  // At rtf 0 the whole drive takes about a wall second, so every connection must be up before
+  // step 0: subscribing to simulator/status last releases it (min_status_subscribers = 1).
+  const ros::WallTime connect_by = ros::WallTime::now() + ros::WallDuration(30.0);
+  while (ros::ok() && ros::WallTime::now() < connect_by &&
+         !(plan_sub.getNumPublishers() > 0 && cmd_sub.getNumPublishers() > 0 &&
+           planner_sub.getNumPublishers() > 0 && truth_sub.getNumPublishers() > 0 &&
+           ring.pose_pub.getNumSubscribers() >= 1 && ring.goal_pub.getNumSubscribers() >= 1 &&
+           map_pub.getNumSubscribers() >= 1)) {
+    ros::WallDuration(0.01).sleep();
+  }
+  // One link per process: planner and controller share the manager's.
+  ASSERT_GE(ring.pose_pub.getNumSubscribers(), 1u) << "nobody listens to pose";
+  ASSERT_GT(plan_sub.getNumPublishers(), 0u) << "no planner publishing plan";
   auto status_sub = nh.subscribe<SimulatorStatus>(
       "simulator/status", 1000, [&](const SimulatorStatus::ConstPtr& m) { ring.sim_status = m; });
 
@@ -142,7 +154,11 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
   })) << "no plan within 100 s sim";
   const double plan_time_s = ring.plans.back().first.toSec();
   const double length_m = planning::PolylineLength(ring.plans.back().second);
-  ASSERT_GT(length_m, (Vec2(world.start.x(), world.start.y()) - ring.goal).norm() - 1e-6);
+  const std::vector<Vec2>& first_plan = ring.plans.back().second;
+  ASSERT_GT(length_m, (Vec2(world.start.x(), world.start.y()) - ring.goal).norm() - 1e-6)
+      << "first plan from (" << first_plan.front().x() << ", " << first_plan.front().y()
+      << ") to (" << first_plan.back().x() << ", " << first_plan.back().y() << "), "
+      << first_plan.size() << " poses, at t = " << plan_time_s;
   const double bound_s = plan_time_s + 1.5 * length_m / kMaxSpeed + 5.0;
   const bool ok = SpinUntil(ring, bound_s, reached);
   ASSERT_TRUE(ring.truth);
