@@ -27,6 +27,7 @@ goal_known_radius_m: 0.2
 time_limit_s: 0.0             # 0 = none (the simulator's max_sim_time still ends the run)
 empty_cycles_to_stop: 3       # selection cycles without candidates before stopping
 retry_period_s: 1.0
+min_reachable_frontier_cells: 5  # fewer reachable frontier cells = nothing left to explore (0 = off)
 inflation:                    # the planner's inflation (config/planner.yaml) should match
   robot_radius_m: 0.1
   margin_m: 0.2

@@ -17,6 +17,7 @@
 #include "entropy_explorer/BeaconMap.h"
 #include "entropy_explorer/ExplorationStatus.h"
 #include "entropy_explorer/MapStep.h"
+#include "entropy_explorer/PlannerStatus.h"
 #include "entropy_explorer/core/exploration/exploration_state.h"
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/exploration_params.h"
@@ -49,6 +50,7 @@ class ExplorationNodelet : public nodelet::Nodelet {
     }
     map_sub_ = nh.subscribe("map", 2, &ExplorationNodelet::OnMap, this);
     beacons_sub_ = nh.subscribe("beacons/map", 10, &ExplorationNodelet::OnBeacons, this);
+    planner_sub_ = nh.subscribe("planner/status", 10, &ExplorationNodelet::OnPlannerStatus, this);
     pose_sub_.subscribe(nh, "pose", 20);
     step_sub_.subscribe(nh, "mapping/step", 20);
     sync_ = std::make_unique<message_filters::TimeSynchronizer<PoseMsg, MapStep>>(pose_sub_, step_sub_, 20);
@@ -72,6 +74,16 @@ class ExplorationNodelet : public nodelet::Nodelet {
   void OnBeacons(const BeaconMap::ConstPtr& msg) {
     beacons_.clear();
     for (const auto& b : msg->beacons) beacons_.push_back(ros_conv::ToEigen(b.position));
+  }
+
+  // A failed planning query that left the robot without a path means the planner cannot reach
+  // the current goal: the state machine blacklists it and selects another on the next step.
+  void OnPlannerStatus(const PlannerStatus::ConstPtr& msg) {
+    const bool new_failure = msg->failures > planner_failures_;
+    planner_failures_ = msg->failures;
+    if (new_failure && msg->has_goal && msg->path_poses == 0 && state_->has_goal()) {
+      state_->ReportUnreachable();
+    }
   }
 
   void OnStep(const PoseMsg::ConstPtr& pose, const MapStep::ConstPtr& step) {
@@ -172,7 +184,8 @@ class ExplorationNodelet : public nodelet::Nodelet {
   exploration::ExplorationStep last_;
   ros::Publisher goal_pub_, status_pub_;
   std::vector<ros::Publisher> layer_pubs_;
-  ros::Subscriber map_sub_, beacons_sub_;
+  ros::Subscriber map_sub_, beacons_sub_, planner_sub_;
+  std::uint32_t planner_failures_ = 0;
   message_filters::Subscriber<PoseMsg> pose_sub_;
   message_filters::Subscriber<MapStep> step_sub_;
   std::unique_ptr<message_filters::TimeSynchronizer<PoseMsg, MapStep>> sync_;

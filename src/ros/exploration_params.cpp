@@ -59,6 +59,7 @@ ExplorationNodeConfig LoadExplorationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "time_limit_s", &ex.time_limit_s, &e);
   Read(pnh, "empty_cycles_to_stop", &ex.empty_cycles_to_stop, &e);
   Read(pnh, "retry_period_s", &ex.retry_period_s, &e);
+  Read(pnh, "min_reachable_frontier_cells", &ex.min_reachable_frontier_cells, &e);
   Read(pnh, "inflation/robot_radius_m", &ex.inflation.robot_radius_m, &e);
   Read(pnh, "inflation/margin_m", &ex.inflation.margin_m, &e);
   Read(pnh, "inflation/occupied_threshold", &ex.inflation.occupied_threshold, &e);

@@ -1,5 +1,7 @@
 #include "entropy_explorer/core/exploration/exploration_state.h"
 
+#include "entropy_explorer/core/exploration/frontier_selector.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -32,6 +34,9 @@ ValidationErrors ExplorationConfig::Validate() const {
   }
   if (!std::isfinite(time_limit_s) || time_limit_s < 0.0) {
     errors.push_back(Describe("time_limit_s", time_limit_s, "finite and >= 0 (0 = off)"));
+  }
+  if (min_reachable_frontier_cells < 0) {
+    errors.push_back(Describe("min_reachable_frontier_cells", min_reachable_frontier_cells, ">= 0"));
   }
   if (empty_cycles_to_stop < 1) {
     errors.push_back(Describe("empty_cycles_to_stop", empty_cycles_to_stop, ">= 1"));
@@ -134,6 +139,20 @@ int ExplorationState::UnknownCellsNearGoal(const mapping::OccupancyGrid& map) co
   return unknown;
 }
 
+int ExplorationState::ReachableFrontierCells(const mapping::OccupancyGrid& map,
+                                             const planning::PlanningGrid& planning_grid,
+                                             const Vec2& robot) {
+  Cell start;
+  if (ResolveStart(planning_grid, robot, kFrontierStartSearchRadiusM, &start) != SelectionStatus::kOk) {
+    return 0;
+  }
+  FrontierMask(map, &frontier_);
+  ReachableCells(planning_grid, start, &reachable_);
+  int count = 0;
+  for (size_t i = 0; i < frontier_.size(); ++i) count += (frontier_[i] != 0 && reachable_[i] != 0);
+  return count;
+}
+
 ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGrid& map,
                                        const Vec2& robot, const std::vector<Vec2>& beacons,
                                        double coverage) {
@@ -172,7 +191,14 @@ ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGr
     ++goals_blacklisted_;
   }
   const planning::PlanningGrid planning_grid = PlanningGridFromMap(map, config_.inflation);
-  SelectionResult selection = selector_->Select(map, planning_grid, robot, beacons);
+  SelectionResult selection;
+  if (config_.min_reachable_frontier_cells > 0 &&
+      ReachableFrontierCells(map, planning_grid, robot) < config_.min_reachable_frontier_cells) {
+    selection.status = SelectionStatus::kNoCandidates;
+    selection.stop_reason = StopReason::kNoCandidates;
+  } else {
+    selection = selector_->Select(map, planning_grid, robot, beacons);
+  }
   goals_blacklisted_ += selection.blacklisted;
 
   if (selection.ok()) {

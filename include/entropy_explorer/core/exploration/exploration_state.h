@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -26,6 +27,11 @@ struct ExplorationConfig {
   /// Consecutive selection cycles without candidates before stopping with kNoCandidates
   /// (one empty cycle can be a map that is still filling in); >= 1.
   int empty_cycles_to_stop = 3;
+  /// A selection cycle counts as empty (no candidates) when fewer than this many frontier
+  /// cells (FrontierMask) are reachable from the robot in the planning grid: every gradient
+  /// left is then a pocket behind walls (obstacle interiors, the margin outside the boundary)
+  /// that no sensor can ever observe. Truth-free, so it also ends real runs. 0 = off; >= 0.
+  int min_reachable_frontier_cells = 5;
   /// After a cycle that produced no goal, the next attempt waits this long; >= 0.
   double retry_period_s = 1.0;
   /// Inflation of the planning grid the selector checks reachability on (use the planner's).
@@ -96,6 +102,12 @@ class ExplorationState {
 
  private:
   int UnknownCellsNearGoal(const mapping::OccupancyGrid& map) const;
+  /// Frontier cells reachable from the robot with A*'s moves in `planning_grid`.
+  int ReachableFrontierCells(const mapping::OccupancyGrid& map,
+                             const planning::PlanningGrid& planning_grid, const Vec2& robot);
+  static constexpr double kFrontierStartSearchRadiusM = 0.5;
+  std::vector<std::uint8_t> frontier_;
+  std::vector<std::uint8_t> reachable_;
   ExplorationStep Snapshot() const;
   void StopWith(StopReason reason);
 

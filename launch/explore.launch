@@ -1,0 +1,86 @@
+<!-- The full system in one nodelet manager: simulator, localization, mapping, exploration,
+     planner, controller and metrics, in lockstep. The robot explores the world by itself,
+     stops with a stated reason, writes the results JSON and the launch ends.
+     roslaunch entropy_explorer explore.launch world:=default seed:=7 results:=/tmp/run.json -->
+<launch>
+  <arg name="world" default="default" doc="world name in config/worlds/ or a path to a world YAML"/>
+  <arg name="seed" default="0" doc="master seed of every random stream"/>
+  <arg name="rviz" default="false" doc="start RViz (needs a display)"/>
+  <arg name="record" default="" doc="bag path to record to; empty = no recording"/>
+  <arg name="results" default="" doc="path of the results JSON; empty = none"/>
+  <arg name="real_time_factor" default="0" doc="sim s per wall s; 0 = as fast as possible"/>
+  <arg name="max_sim_time" default="900" doc="time limit of the run, sim seconds"/>
+  <arg name="beacon_mapper" default="kalman" doc="kalman | particle | hybrid | fastslam"/>
+  <arg name="goal_selector" default="entropy" doc="entropy | frontier"/>
+  <arg name="planner" default="astar" doc="astar | rrt"/>
+  <arg name="controller" default="pd" doc="pd | open_loop | waypoints (a fixed route, no exploration)"/>
+  <arg name="localization" default="pf" doc="pf | odometry | ground_truth"/>
+  <arg name="route" default="$(arg world)" doc="route for controller:=waypoints (config/routes/NAME.yaml or a path)"/>
+  <arg name="world_file" value="$(eval arg('world') if '/' in arg('world') else find('entropy_explorer') + '/config/worlds/' + arg('world') + '.yaml')"/>
+  <arg name="save_map" default="" doc="prefix to save the map to at the end (PREFIX.pgm/.yaml/.bt); empty = no save"/>
+  <arg name="route_file" value="$(eval arg('route') if '/' in arg('route') else find('entropy_explorer') + '/config/routes/' + arg('route') + '.yaml')"/>
+  <arg name="explore" value="$(eval arg('controller') != 'waypoints')"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="nodelet" type="nodelet" name="manager" args="manager" required="true" output="screen">
+    <param name="num_worker_threads" value="4"/>
+  </node>
+  <include file="$(find entropy_explorer)/launch/include/simulator.launch.xml">
+    <arg name="manager" value="manager"/>
+    <arg name="world_file" value="$(arg world_file)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="max_sim_time" value="$(arg max_sim_time)"/>
+    <arg name="min_status_subscribers" value="$(eval 1 if arg('record') != '' else 0)"/>
+  </include>
+  <include file="$(find entropy_explorer)/launch/include/localization.launch.xml">
+    <arg name="manager" value="manager"/>
+    <arg name="world_file" value="$(arg world_file)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="mode" value="$(arg localization)"/>
+    <arg name="beacon_mapper" value="$(arg beacon_mapper)"/>
+  </include>
+  <include file="$(find entropy_explorer)/launch/include/mapping.launch.xml">
+    <arg name="manager" value="manager"/>
+    <arg name="world_file" value="$(arg world_file)"/>
+    <arg name="save_prefix" value="$(arg save_map)"/>
+    <arg name="save_on_shutdown" value="$(eval arg('save_map') != '')"/>
+  </include>
+  <group if="$(arg explore)">
+    <include file="$(find entropy_explorer)/launch/include/exploration.launch.xml">
+      <arg name="manager" value="manager"/>
+      <arg name="goal_selector" value="$(arg goal_selector)"/>
+    </include>
+    <include file="$(find entropy_explorer)/launch/include/planner.launch.xml">
+      <arg name="manager" value="manager"/>
+      <arg name="planner" value="$(arg planner)"/>
+      <arg name="seed" value="$(arg seed)"/>
+    </include>
+    <include file="$(find entropy_explorer)/launch/include/controller.launch.xml">
+      <arg name="manager" value="manager"/>
+      <arg name="controller" value="$(arg controller)"/>
+    </include>
+  </group>
+  <node unless="$(arg explore)" pkg="nodelet" type="nodelet" name="route_follower"
+        args="load entropy_explorer/RouteFollower manager --no-bond" required="true" output="screen">
+    <rosparam file="$(arg route_file)" command="load"/>
+    <param name="pose_source" value="pose"/>
+    <param name="shutdown_when_done" value="true"/>
+  </node>
+  <include file="$(find entropy_explorer)/launch/include/metrics.launch.xml">
+    <arg name="manager" value="manager"/>
+    <arg name="world_file" value="$(arg world_file)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="results" value="$(arg results)"/>
+    <arg name="max_sim_time" value="$(arg max_sim_time)"/>
+    <arg name="shutdown_on_stop" value="true"/>
+    <arg name="beacon_mapper" value="$(arg beacon_mapper)"/>
+    <arg name="goal_selector" value="$(arg goal_selector)"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="controller" value="$(arg controller)"/>
+    <arg name="localization" value="$(arg localization)"/>
+  </include>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find entropy_explorer)/rviz/explore.rviz"/>
+  <node if="$(eval arg('record') != '')" pkg="rosbag" type="record" name="record"
+        args="--lz4 -O $(arg record) /clock /tf /tf_static scan beacons/observed odom ground_truth pose particles beacons/map map plan exploration/goal exploration/status metrics simulator/status cmd_vel"/>
+</launch>

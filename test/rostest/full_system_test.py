@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""The full system end to end, each run a separate `roslaunch explore.launch` on its own master:
+
+- on `default` the robot explores by itself to >= 95 % coverage of the reachable free area with
+  zero collisions, within the sim-time bound below;
+- the same seed twice gives the same results JSON (all keys but the wall-clock ones);
+- bad launch arguments (unknown world, unknown variant name) fail fast, naming the argument.
+
+Sim-time bound: the default world has ~240 m^2 of reachable floor; the LiDAR sweeps a 10 m wide
+band, so covering it needs ~25-40 m of travel plus the detours through doorways between rooms,
+about 150 m at worst. At the 1 m/s speed limit that is 150 s; the bound is 4x that (600 s) for
+goal timeouts, blacklisting and the PD controller slowing down at waypoints.
+"""
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import unittest
+
+MAX_SIM_TIME_S = 600.0
+WALL_KEYS = {"wall_time_s", "real_time_factor"}
+
+
+def free_port():
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def launch(args, timeout_s):
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port, ROS_HOSTNAME="localhost")
+    env.pop("ROS_IP", None)
+    cmd = ["roslaunch", "-p", str(port), "--wait", "entropy_explorer", "explore.launch"] + args
+    try:
+        p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           timeout=timeout_s)
+        return p.returncode, p.stdout.decode(errors="replace")
+    except subprocess.TimeoutExpired as e:
+        return -1, (e.stdout or b"").decode(errors="replace") + "\n[timed out]"
+
+
+def strip_wall(d):
+    return {k: v for k, v in d.items() if k not in WALL_KEYS}
+
+
+class FullSystem(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="ee_full_system_")
+        cls.results = []
+        for run in ("a", "b"):
+            path = os.path.join(cls.tmp, "%s.json" % run)
+            code, out = launch(["world:=default", "seed:=1", "results:=" + path,
+                                "max_sim_time:=%g" % MAX_SIM_TIME_S], timeout_s=900)
+            with open(os.path.join(cls.tmp, "%s.log" % run), "w") as f:
+                f.write(out)
+            data = None
+            if os.path.exists(path):
+                with open(path) as f:
+                    data = json.load(f)
+            cls.results.append((code, out, data))
+
+    def test_explores_default_to_95_percent_without_collisions(self):
+        code, out, data = self.results[0]
+        self.assertIsNotNone(data, "no results JSON was written; launch output tail:\n" + out[-3000:])
+        print("results: %s" % json.dumps(data, sort_keys=True))
+        self.assertGreaterEqual(data["coverage"], 0.95, data)
+        self.assertEqual(data["collisions"], 0, data)
+        self.assertTrue(data["stop_reason"], data)
+        self.assertLessEqual(data["sim_time_s"], MAX_SIM_TIME_S + 1.0)
+        t95 = data["time_to_coverage_s"]["0.95"]
+        self.assertIsNotNone(t95)
+        self.assertLessEqual(t95, MAX_SIM_TIME_S)
+
+    def test_same_seed_gives_the_same_results(self):
+        (_, _, a), (_, _, b) = self.results
+        self.assertIsNotNone(a)
+        self.assertIsNotNone(b)
+        self.assertEqual(strip_wall(a), strip_wall(b))
+
+    def test_unknown_world_fails_fast_naming_it(self):
+        code, out = launch(["world:=no_such_world", "max_sim_time:=5"], timeout_s=120)
+        self.assertNotEqual(code, -1, "a bad world must not hang the launch")
+        self.assertIn("no_such_world", out)
+
+    def test_unknown_variant_fails_fast_naming_the_argument(self):
+        code, out = launch(["goal_selector:=bogus", "max_sim_time:=5"], timeout_s=120)
+        self.assertNotEqual(code, -1, "a bad variant must not hang the launch")
+        self.assertIn("goal_selector", out)
+        self.assertIn("bogus", out)
+
+
+if __name__ == "__main__":
+    import rosunit
+    rosunit.unitrun("entropy_explorer", "full_system", FullSystem)
