@@ -6,6 +6,7 @@
 // steps of a run, averaged over the seeds (and RMSE for the localization errors).
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -194,6 +195,36 @@ void PrintTables(const std::string& world, int seeds,
       std::printf("\n");
     }
   }
+  auto max_of = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  auto worst = [](const std::vector<Run>& rs, auto f) {
+    double w = 0.0;
+    for (const Run& r : rs) w = std::max(w, f(r));
+    return w;
+  };
+  std::printf("| Overall | Max (mean / worst seed) | %.4f / %.4f |",
+              AverageOver(odom_runs, [&](const Run& r) { return max_of(r.odom_error); }),
+              worst(odom_runs, [&](const Run& r) { return max_of(r.odom_error); }));
+  for (const auto& m : mappers) {
+    std::printf(" %.4f / %.4f |",
+                AverageOver(runs.at(m), [&](const Run& r) { return max_of(r.slam_error); }),
+                worst(runs.at(m), [&](const Run& r) { return max_of(r.slam_error); }));
+  }
+  auto best = [](const std::vector<Run>& rs, auto f) {
+    double b = std::numeric_limits<double>::infinity();
+    for (const Run& r : rs) b = std::min(b, f(r));
+    return b;
+  };
+  std::printf("\n| Final step | Min over seeds | %.4f |",
+              best(odom_runs, [](const Run& r) { return r.final_odom; }));
+  for (const auto& m : mappers) {
+    std::printf(" %.4f |", best(runs.at(m), [](const Run& r) { return r.final_slam; }));
+  }
+  std::printf("\n| Final step | Max over seeds | %.4f |",
+              worst(odom_runs, [](const Run& r) { return r.final_odom; }));
+  for (const auto& m : mappers) {
+    std::printf(" %.4f |", worst(runs.at(m), [](const Run& r) { return r.final_slam; }));
+  }
+  std::printf("\n");
   std::printf("| Final step | Mean | %.4f |",
               AverageOver(odom_runs, [](const Run& r) { return r.final_odom; }));
   for (const auto& m : mappers) {
