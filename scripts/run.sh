@@ -5,7 +5,7 @@
 # RUN_DIR (output folder), CAPTURE_INTERVAL_S (sim seconds between frames), EXTRA_ARGS.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
-launch_file="${LAUNCH:-demo.launch}"
+launch_file="${LAUNCH:-explore.launch}"
 world="${WORLD:-default}"
 seed="${SEED:-0}"
 out="${RUN_DIR:-$here/runs/$(date +%Y%m%d-%H%M%S)-$world-seed$seed}"
@@ -30,10 +30,10 @@ live=false
 display=""
 if [ -n "${DISPLAY:-}" ] && xdpyinfo > /dev/null 2>&1; then
   live=true
-  rtf="${RTF:-1.0}"
+  rtf="${RTF:-2.0}"
   echo "Display $DISPLAY found: RViz opens live."
 else
-  rtf="${RTF:-2.0}"
+  rtf="${RTF:-5.0}"
   for n in $(seq 90 120); do [ -e "/tmp/.X11-unix/X$n" ] || [ -e "/tmp/.X$n-lock" ] || { display=":$n"; break; }; done
   echo "No display: RViz runs offscreen on Xvfb $display, frames go to $out/frames"
   Xvfb "$display" -screen 0 1200x800x24 -nolisten tcp > "$out/xvfb.log" 2>&1 & pids+=($!)
@@ -46,8 +46,10 @@ fi
 
 echo "Running $launch_file on world '$world' (seed $seed, real_time_factor $rtf); logs in $out"
 status=0
+extra=()
+[ "$launch_file" = explore.launch ] && extra+=(results:="$out/results.json" save_map:="$out/map")
 roslaunch entropy_explorer "$launch_file" world:="$world" seed:="$seed" real_time_factor:="$rtf" \
-  rviz:="$live" record:="$out/run.bag" ${EXTRA_ARGS:-} 2>&1 | tee "$out/launch.log" || status=$?
+  rviz:="$live" record:="$out/run.bag" "${extra[@]}" ${EXTRA_ARGS:-} 2>&1 | tee "$out/launch.log" || status=${PIPESTATUS[0]}
 sleep 1
 if [ -n "$display" ]; then
   import -display "$display" -window root "$out/final.png" || true
@@ -59,7 +61,11 @@ fi
 echo
 echo "==== summary ===="
 [ -f "$out/run.bag" ] && /usr/bin/python3 "$here/scripts/summarize_run.py" "$out/run.bag" || echo "no bag was written"
-[ -f "$out/results.json" ] && echo "results:          $out/results.json"
+if [ -f "$out/results.json" ]; then
+  /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print("stop reason:      %s after %.1f s sim (%.1fx real time)" % (d["stop_reason"], d["sim_time_s"], d["real_time_factor"])); print("coverage:         %.3f (95%% at %s s)" % (d["coverage"], d["time_to_coverage_s"]["0.95"]))' "$out/results.json" || true
+  echo "results:          $out/results.json"
+fi
+ls "$out"/map.pgm > /dev/null 2>&1 && echo "map:              $out/map.pgm, map.yaml, map.bt"
 echo "bag:              $out/run.bag"
 if [ -n "$display" ]; then
   echo "frames:           $out/frames/ ($(ls "$out"/frames 2>/dev/null | wc -l) PNG)"
