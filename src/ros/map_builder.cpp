@@ -78,11 +78,9 @@ MapBuilder::MapBuilder(const MapBuilderConfig& config) : config_(config) {
   }
 }
 
-bool MapBuilder::GrowFor(const mapping::ScanView& scan) {
-  // Ray endpoints computed exactly as OccupancyGrid::IntegrateScan does, so the grown grid
-  // holds every endpoint cell and no ray is clipped.
-  Vec2 lo = scan.origin;
-  Vec2 hi = scan.origin;
+void ScanBounds(const mapping::ScanView& scan, Vec2* lo, Vec2* hi) {
+  *lo = scan.origin;
+  *hi = scan.origin;
   for (int i = 0; i < scan.count; ++i) {
     double r = scan.ranges[i];
     if (std::isnan(r) || r == -std::numeric_limits<double>::infinity()) continue;
@@ -93,9 +91,16 @@ bool MapBuilder::GrowFor(const mapping::ScanView& scan) {
     }
     const double angle = scan.angle_min_rad + i * scan.angle_increment_rad;
     const Vec2 end = scan.origin + r * Vec2(std::cos(angle), std::sin(angle));
-    lo = lo.cwiseMin(end);
-    hi = hi.cwiseMax(end);
+    *lo = lo->cwiseMin(end);
+    *hi = hi->cwiseMax(end);
   }
+}
+
+bool MapBuilder::GrowFor(const mapping::ScanView& scan) {
+  // The box of the ray endpoints as IntegrateScan computes them, so the grown grid holds every
+  // endpoint cell and no ray is clipped.
+  Vec2 lo, hi;
+  ScanBounds(scan, &lo, &hi);
   const Vec2 margin = Vec2::Constant(config_.margin_m);
   if (!grid_) {
     const GridInfo info =

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -118,20 +120,19 @@ MapFromBagReport MapFromBag(const MapFromBagOptions& options,
       }
     }
 
-    MapBuilderConfig builder_config;
-    builder_config.resolution_m = options.resolution_m;
-    builder_config.margin_m = options.margin_m;
-    builder_config.grid = options.grid;
-    builder_config.mirror_every_scan = false;
-    MapBuilder builder(builder_config);
+    // Pass 1: every scan's pose, and the box of all ray endpoints, so that the grid is made
+    // once with the data's exact extent (no growth, no slack).
     const std::string mount =
         options.laser_mount_frame.empty() ? options.base_frame : options.laser_mount_frame;
-
     rosbag::View scans(bag, rosbag::TopicQuery(report.scan_topic));
     const std::size_t total = scans.size();
-    const std::size_t every = std::max<std::size_t>(1, total / 100);
+    std::vector<std::optional<ros_conv::LaserPose2D>> poses;
+    poses.reserve(total);
+    Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity());
+    Vec2 hi = -lo;
     for (const rosbag::MessageInstance& m : scans) {
       ++report.scans_total;
+      poses.emplace_back();
       const sensor_msgs::LaserScan::ConstPtr scan = m.instantiate<sensor_msgs::LaserScan>();
       std::string reason;
       if (!scan) {
@@ -145,33 +146,61 @@ MapFromBagReport MapFromBag(const MapFromBagOptions& options,
         if (!pose.pose) {
           reason = pose.reason;
         } else {
-          const IntegrateResult result =
-              builder.Integrate(ros_conv::ToScanView(*scan, *pose.pose, options.max_range_m));
-          if (result != IntegrateResult::kIntegrated) reason = ToString(result);
+          poses.back() = pose.pose;
+          Vec2 scan_lo, scan_hi;
+          ScanBounds(ros_conv::ToScanView(*scan, *pose.pose, options.max_range_m), &scan_lo, &scan_hi);
+          lo = lo.cwiseMin(scan_lo);
+          hi = hi.cwiseMax(scan_hi);
         }
       }
-      if (reason.empty()) {
-        ++report.scans_used;
-      } else {
-        ++report.skipped[reason];
-      }
-      if (progress && (report.scans_total % every == 0 || report.scans_total == total)) {
-        progress(report.scans_total, total);
-      }
+      if (!reason.empty()) ++report.skipped[reason];
     }
-    bag.close();
-
-    if (report.scans_used == 0) {
+    const auto no_scan_used = [&]() {
       std::string message = "none of the " + std::to_string(report.scans_total) +
                             " scans on " + report.scan_topic + " could be used";
       for (const auto& [why, count] : report.skipped) {
         message += "; " + std::to_string(count) + " x " + why;
       }
       if (report.tf_transforms == 0) message += "; the bag has no /tf or /tf_static transforms";
-      std::string frames = tf.allFramesAsString();
+      const std::string frames = tf.allFramesAsString();
       if (!frames.empty()) message += "\nframes in the bag's tf:\n" + frames;
       return Fail(report, MapFromBagStatus::kNoScanUsed, message);
+    };
+    if (!lo.allFinite()) return no_scan_used();
+
+    MapBuilderConfig builder_config;
+    builder_config.bounds =
+        mapping::OccupancyGrid::GridForBounds(lo, hi, options.margin_m, options.resolution_m);
+    if (builder_config.bounds.width == 0) {
+      std::ostringstream m;
+      m << "the scans span " << (hi - lo).x() << " x " << (hi - lo).y() << " m: more than "
+        << mapping::OccupancyGrid::kMaxCells << " cells at " << options.resolution_m
+        << " m (use a coarser --resolution or a smaller --max-range)";
+      return Fail(report, MapFromBagStatus::kGridTooLarge, m.str());
     }
+    builder_config.grid = options.grid;
+    builder_config.mirror_every_scan = false;
+    MapBuilder builder(builder_config);
+
+    // Pass 2: integrate.
+    const std::size_t every = std::max<std::size_t>(1, total / 100);
+    std::size_t index = 0;
+    for (const rosbag::MessageInstance& m : scans) {
+      const std::optional<ros_conv::LaserPose2D>& pose = poses[index++];
+      if (pose) {
+        const sensor_msgs::LaserScan::ConstPtr scan = m.instantiate<sensor_msgs::LaserScan>();
+        const IntegrateResult result =
+            builder.Integrate(ros_conv::ToScanView(*scan, *pose, options.max_range_m));
+        if (result == IntegrateResult::kIntegrated) {
+          ++report.scans_used;
+        } else {
+          ++report.skipped[ToString(result)];
+        }
+      }
+      if (progress && (index % every == 0 || index == total)) progress(index, total);
+    }
+    bag.close();
+    if (report.scans_used == 0) return no_scan_used();
     report.grid = builder.grid()->info();
     report.normalized_entropy = builder.NormalizedEntropy();
     std::string error;

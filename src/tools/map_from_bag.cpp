@@ -1,6 +1,7 @@
 // map_from_bag: builds the occupancy grid (PGM + YAML + OctoMap .bt) from the LaserScan and tf
 // messages of a bag, offline, with the same mapping as the mapping nodelet.
 #include <ros/time.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -14,7 +15,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: rosrun entropy_explorer map_from_bag BAG --out PREFIX [options]\n"
     "  Builds a map from the sensor_msgs/LaserScan and /tf, /tf_static messages of BAG (poses\n"
-    "  interpolated at each scan's stamp; the map grows to fit the data) and writes\n"
+    "  interpolated at each scan's stamp; the map is sized to fit the data) and writes\n"
     "  PREFIX.pgm + PREFIX.yaml (map_server, trinary 0.65 / 0.196) and PREFIX.bt (OctoMap).\n"
     "options:\n"
     "  --out PREFIX            output path without extension (required)\n"
@@ -27,7 +28,8 @@ constexpr const char* kUsage =
     "  --max-range R           integrate returns up to R m (default: each scan's range_max)\n"
     "  -h, --help              this text\n"
     "exit status: 0 ok, 2 bad arguments, 3 bag unreadable, 4 no scans on the topic,\n"
-    "  5 no scan usable (no pose at their stamps / bad scans), 6 output not writable\n";
+    "  5 no scan usable (no pose at their stamps / bad scans), 6 output not writable,\n"
+    "  7 the data span more cells than a grid may have at this resolution\n";
 
 bool ParseNumber(const std::string& text, double* out) {
   char* end = nullptr;
@@ -91,11 +93,19 @@ int main(int argc, char** argv) {
   }
 
   ros::Time::init();
+  // A terminal gets one updating line; a log file gets a line per 10 %.
+  const bool tty = isatty(fileno(stderr)) != 0;
+  int last_decile = -1;
   const auto report = entropy_explorer::ros_mapping::MapFromBag(
-      options, [](std::size_t done, std::size_t total) {
-        std::fprintf(stderr, "\rmap_from_bag: %zu / %zu scans (%3.0f %%)", done, total,
-                     total ? 100.0 * done / total : 100.0);
-        if (done == total) std::fputc('\n', stderr);
+      options, [&](std::size_t done, std::size_t total) {
+        const double percent = total ? 100.0 * done / total : 100.0;
+        if (tty) {
+          std::fprintf(stderr, "\rmap_from_bag: %zu / %zu scans (%3.0f %%)", done, total, percent);
+          if (done == total) std::fputc('\n', stderr);
+        } else if (static_cast<int>(percent / 10) != last_decile) {
+          last_decile = static_cast<int>(percent / 10);
+          std::fprintf(stderr, "map_from_bag: %zu / %zu scans (%3.0f %%)\n", done, total, percent);
+        }
       });
   const std::string summary = entropy_explorer::ros_mapping::FormatReport(report);
   (report.ExitCode() == 0 ? std::cout : std::cerr) << summary;

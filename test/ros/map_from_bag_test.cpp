@@ -141,12 +141,14 @@ TEST_F(MapFromBagTest, BuildsTheWallFromAYawedOffsetLaserAndCountsWhatItSkipped)
   EXPECT_NE(summary.find("used 11, skipped 3"), std::string::npos) << summary;
   EXPECT_NE(summary.find("frame unknown to tf"), std::string::npos) << summary;
 
-  // The map grew to fit: it holds the robot's path and the wall, and not much more (the data
-  // span about 8 m in x; margin 1 m and at most one growth's slack of 5 m on top).
+  // The map fits the data: the rays span x from 0.23 - 5 (range_max behind the first pose) to
+  // the wall, y over +-5 m; plus the 1 m margin each side and at most a cell of alignment.
   const GridInfo& info = report.grid;
   EXPECT_TRUE(info.Contains(info.WorldToCell(Vec2(0.0, 0.0))));
   EXPECT_TRUE(info.Contains(info.WorldToCell(Vec2(kWallX, 0.0))));
-  EXPECT_LT(info.width * info.resolution_m, 8.0 + 2.0 + 5.0 + 0.2);
+  EXPECT_NEAR(info.origin.x(), 0.23 - 5.0 - 1.0, 0.1 + 1e-9);
+  EXPECT_LE(info.width * info.resolution_m, (kWallX - (0.23 - 5.0)) + 2.0 + 0.2);
+  EXPECT_LE(info.height * info.resolution_m, 10.0 + 2.0 + 0.2);
 
   // Read the saved pair back as map_server would.
   const YAML::Node yaml = YAML::LoadFile(report.files[1]);
@@ -230,6 +232,13 @@ TEST_F(MapFromBagTest, UnwritableOutputAndBadOptions) {
   EXPECT_EQ(report.status, ros_mapping::MapFromBagStatus::kWriteFailed);
   EXPECT_EQ(report.ExitCode(), 6);
   EXPECT_NE(report.error.find("does not exist"), std::string::npos) << report.error;
+
+  options = Options(options.bag_path);
+  options.resolution_m = 0.001;  // ~10 m x 10 m of data: 1e8 cells
+  report = ros_mapping::MapFromBag(options);
+  EXPECT_EQ(report.status, ros_mapping::MapFromBagStatus::kGridTooLarge);
+  EXPECT_EQ(report.ExitCode(), 7);
+  EXPECT_NE(report.error.find("coarser --resolution"), std::string::npos) << report.error;
 
   options = Options("");
   options.out_prefix = "";

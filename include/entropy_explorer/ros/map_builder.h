@@ -35,6 +35,11 @@ enum class IntegrateResult {
 /// A short reason phrase for counters and logs, e.g. "laser origin outside the map's bounds".
 const char* ToString(IntegrateResult result);
 
+/// The box holding the laser origin and every ray endpoint of `scan`, computed as
+/// OccupancyGrid::IntegrateScan computes them (no-return rays end at range_max; skipped rays
+/// add nothing).
+void ScanBounds(const mapping::ScanView& scan, Vec2* lo, Vec2* hi);
+
 /// Owns the occupancy grid and its OctoMap mirror, grows the grid to fit the data when it is
 /// not bounded, and saves both. Not thread-safe.
 class MapBuilder {

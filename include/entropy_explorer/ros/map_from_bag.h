@@ -35,6 +35,7 @@ enum class MapFromBagStatus {
   kNoScans = 4,      ///< no sensor_msgs/LaserScan on the topic
   kNoScanUsed = 5,   ///< scans found, none could be integrated (no tf, bad scans)
   kWriteFailed = 6,
+  kGridTooLarge = 7, ///< the data span more than OccupancyGrid::kMaxCells at the resolution
 };
 
 struct MapFromBagReport {
@@ -55,8 +56,9 @@ struct MapFromBagReport {
 
 /// Builds a map from the sensor_msgs/LaserScan messages of a bag: first every /tf and
 /// /tf_static transform of the bag goes into one tf2::BufferCore (cache as long as the bag), so
-/// each scan's pose is interpolated at its stamp; then each scan is integrated into a grid that
-/// grows to fit the data, and the map is saved as PGM + YAML + .bt. Scans without a pose at
+/// each scan's pose is interpolated at its stamp; a first pass over the scans finds their poses
+/// and the box of all ray endpoints, the grid is made to fit that box plus the margin, a second
+/// pass integrates the scans, and the map is saved as PGM + YAML + .bt. Scans without a pose at
 /// their stamp or with bad fields are skipped and counted by reason, never fatal.
 /// `progress(done, total)` (optional) is called as scans are processed, about every 1 %.
 MapFromBagReport MapFromBag(const MapFromBagOptions& options,
