@@ -16,6 +16,7 @@
 #include "entropy_explorer/BeaconMap.h"
 #include "entropy_explorer/ExplorationStatus.h"
 #include "entropy_explorer/MapStep.h"
+#include "entropy_explorer/PlannerStatus.h"
 #include "entropy_explorer/SimulatorStatus.h"
 #include "entropy_explorer/core/metrics/coverage.h"
 #include "entropy_explorer/core/metrics/results_json.h"
@@ -34,8 +35,9 @@ class MetricsNodelet : public nodelet::Nodelet {
   // The manager unloads nodelets when it shuts down, also when the simulator ends the launch
   // at max_sim_time: the final results are written here unless a stop already wrote them.
   ~MetricsNodelet() override {
-    for (ros::Subscriber* s : {&truth_sub_, &odom_sub_, &pose_sub_, &beacons_sub_, &map_sub_,
-                               &entropy_sub_, &plan_sub_, &exploration_sub_, &status_sub_}) {
+    for (ros::Subscriber* s :
+         {&truth_sub_, &odom_sub_, &pose_sub_, &beacons_sub_, &map_sub_, &entropy_sub_, &plan_sub_,
+          &planner_sub_, &exploration_sub_, &status_sub_}) {
       s->shutdown();
     }
     if (run_) WriteFinal(Ending::kShutdown);
@@ -107,6 +109,13 @@ class MetricsNodelet : public nodelet::Nodelet {
     });
     plan_sub_ = nh.subscribe<nav_msgs::Path>("plan", q, [this](const auto& m) {
       State(m->header.stamp, [&](Part* p) { p->plan = ros_conv::ToPolyline(*m); });
+    });
+    // A planning query ran at this step when the planner's count of queries went up.
+    planner_sub_ = nh.subscribe<PlannerStatus>("planner/status", q, [this](const auto& m) {
+      const bool planned = m->plans > planner_queries_;
+      planner_queries_ = m->plans;
+      if (!planned) return;
+      State(m->header.stamp, [&](Part* p) { p->planning_time_ms = m->last_planning_time_ms; });
     });
     map_sub_ = nh.subscribe<nav_msgs::OccupancyGrid>("map", q, [this](const auto& m) {
       State(m->header.stamp, [&](Part* p) {
@@ -226,10 +235,11 @@ class MetricsNodelet : public nodelet::Nodelet {
   ros_msgs::StepClock clock_;
   ros::Publisher metrics_pub_;
   ros::Subscriber truth_sub_, odom_sub_, pose_sub_, beacons_sub_, map_sub_, entropy_sub_, plan_sub_,
-      exploration_sub_, status_sub_;
+      planner_sub_, exploration_sub_, status_sub_;
   ros::ServiceServer write_srv_;
   std::mutex mutex_;
   bool final_written_ = false;
+  std::uint32_t planner_queries_ = 0;
   std::int64_t stop_step_ = -1;  // with shutdown_on_stop: the step exploration stopped at
   std::optional<ros::WallTime> wall_start_, wall_last_;
 };

@@ -1,0 +1,86 @@
+#include "entropy_explorer/ros/metrics_conversions.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "entropy_explorer/ros/metrics_params.h"
+
+namespace entropy_explorer::ros_conv {
+namespace {
+
+TEST(MetricsConversionsTest, StepMetricsToMessageKeepsNaN) {
+  metrics::StepMetrics m;
+  m.step = 42;
+  m.odometry_error_m = 0.25;
+  m.beacons.true_count = 9;
+  m.beacons.mapped_count = 2;
+  m.beacons.missed = 7;
+  m.beacons.spurious = 1;
+  m.beacons.mse_m2 = 0.04;
+  m.collisions = 3;
+  const MetricsPtr msg = ToMetricsMsg(m, ros::Time(5.2));
+  EXPECT_EQ(msg->header.stamp, ros::Time(5.2));
+  EXPECT_EQ(msg->step, 42u);
+  EXPECT_DOUBLE_EQ(msg->odometry_error_m, 0.25);
+  EXPECT_TRUE(std::isnan(msg->localization_error_m));  // not available stays NaN
+  EXPECT_TRUE(std::isnan(msg->coverage));
+  EXPECT_EQ(msg->beacons_true, 9u);
+  EXPECT_EQ(msg->beacons_mapped, 2u);
+  EXPECT_EQ(msg->beacons_missed, 7u);
+  EXPECT_EQ(msg->beacons_spurious, 1u);
+  EXPECT_DOUBLE_EQ(msg->beacon_mse_m2, 0.04);
+  EXPECT_EQ(msg->collisions, 3u);
+}
+
+TEST(MetricsConversionsTest, GridInfoPathAndBeacons) {
+  nav_msgs::MapMetaData info;
+  info.width = 12;
+  info.height = 7;
+  info.resolution = 0.5f;
+  info.origin.position.x = -1.0;
+  info.origin.position.y = 2.0;
+  const GridInfo g = ToGridInfo(info);
+  EXPECT_EQ(g.width, 12);
+  EXPECT_EQ(g.height, 7);
+  EXPECT_DOUBLE_EQ(g.resolution_m, 0.5);
+  EXPECT_EQ(g.origin, Vec2(-1.0, 2.0));
+
+  nav_msgs::Path path;
+  path.poses.resize(2);
+  path.poses[1].pose.position.x = 3.0;
+  path.poses[1].pose.position.y = 4.0;
+  const std::vector<Vec2> line = ToPolyline(path);
+  ASSERT_EQ(line.size(), 2u);
+  EXPECT_EQ(line[1], Vec2(3.0, 4.0));
+
+  BeaconMap map;
+  map.beacons.resize(1);
+  map.beacons[0].position.x = 1.5;
+  EXPECT_EQ(ToBeaconPositions(map).front(), Vec2(1.5, 0.0));
+}
+
+TEST(MetricsParamsTest, ValidateNamesEveryBadField) {
+  ros_params::MetricsNodeConfig c;
+  c.world_file = "w.yaml";
+  EXPECT_TRUE(c.Validate().empty());
+  c.world_file.clear();
+  c.robot_radius_m = -1.0;
+  c.dt_s = 0.0;
+  c.start_time_s = std::numeric_limits<double>::quiet_NaN();
+  c.publish_every_n_steps = 0;
+  c.queue_size = 0;
+  c.run.beacon_association_radius_m = -1.0;
+  const ValidationErrors e = c.Validate();
+  ASSERT_EQ(e.size(), 7u);
+  std::string all;
+  for (const std::string& s : e) all += s + "\n";
+  for (const char* field : {"world_file", "robot_radius_m", "dt_s", "start_time_s",
+                            "publish_every_n_steps", "queue_size", "beacon_association_radius_m"}) {
+    EXPECT_NE(all.find(field), std::string::npos) << field << " not named in:\n" << all;
+  }
+}
+
+}  // namespace
+}  // namespace entropy_explorer::ros_conv
