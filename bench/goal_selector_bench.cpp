@@ -131,12 +131,11 @@ void BM_EntropySelector_LayersAndScoring(benchmark::State& state) {
 }
 BENCHMARK(BM_EntropySelector_LayersAndScoring)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-// A full selection cycle: visit update, ranking, A* to candidates in score order.
+// A full selection cycle in steady state (buffers warm): visit update, ranking, A* to
+// candidates in score order. Reachability prefilter on (the default).
 void BM_EntropySelector_Select(benchmark::State& state) {
   const Fixture& f = GetFixture();
-  exploration::EntropyGoalSelectorConfig config;
-  config.search.reachability_prefilter = state.range(0) != 0;
-  exploration::EntropyGoalSelector selector(config);
+  exploration::EntropyGoalSelector selector;
   exploration::SelectionResult r;
   for (auto _ : state) {
     r = selector.Select(f.map, f.planning_grid, f.robot, f.beacons);
@@ -146,7 +145,26 @@ void BM_EntropySelector_Select(benchmark::State& state) {
   state.counters["expansions"] = static_cast<double>(r.plan.expansions);
   state.counters["ok"] = r.ok() ? 1 : 0;
 }
-BENCHMARK(BM_EntropySelector_Select)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EntropySelector_Select)->Unit(benchmark::kMicrosecond);
+
+// The first cycle of a new selector (allocations included), prefilter off (0, the report's
+// way: A* finds out what is unreachable, within max_plans_per_cycle = 8) and on (1).
+void BM_EntropySelector_FirstCycle(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  exploration::EntropyGoalSelectorConfig config;
+  config.search.reachability_prefilter = state.range(0) != 0;
+  exploration::SelectionResult r;
+  for (auto _ : state) {
+    state.PauseTiming();
+    exploration::EntropyGoalSelector selector(config);
+    state.ResumeTiming();
+    r = selector.Select(f.map, f.planning_grid, f.robot, f.beacons);
+    benchmark::DoNotOptimize(r.goal);
+  }
+  state.counters["plans"] = r.plans_tried;
+  state.counters["ok"] = r.ok() ? 1 : 0;
+}
+BENCHMARK(BM_EntropySelector_FirstCycle)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The A* call that checks the chosen goal, alone.
 void BM_EntropySelector_GoalAStar(benchmark::State& state) {
@@ -205,13 +223,17 @@ void BM_FrontierSelector_Select(benchmark::State& state) {
   const Fixture& f = GetFixture();
   exploration::FrontierSelectorConfig config;
   config.search.reachability_prefilter = state.range(0) != 0;
-  exploration::FrontierSelector selector(config);
   exploration::SelectionResult r;
+  size_t clusters = 0;
   for (auto _ : state) {
+    state.PauseTiming();
+    exploration::FrontierSelector selector(config);
+    state.ResumeTiming();
     r = selector.Select(f.map, f.planning_grid, f.robot, f.beacons);
+    clusters = selector.clusters().size();
     benchmark::DoNotOptimize(r.goal);
   }
-  state.counters["clusters"] = static_cast<double>(selector.clusters().size());
+  state.counters["clusters"] = static_cast<double>(clusters);
   state.counters["plans"] = r.plans_tried;
   state.counters["ok"] = r.ok() ? 1 : 0;
 }

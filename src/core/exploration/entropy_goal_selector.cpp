@@ -146,8 +146,14 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   CheckGrids(map, planning_grid);
   const GridInfo& info = map.info();
   ComputeEntropyLayers(map, &layers_, config_.layers);
-  scores_.create(info.height, info.width, CV_32FC1);
-  scores_.setTo(std::numeric_limits<float>::quiet_NaN());
+  if (scores_.rows != info.height || scores_.cols != info.width) {
+    scores_.create(info.height, info.width, CV_32FC1);
+    scores_.setTo(std::numeric_limits<float>::quiet_NaN());
+  } else {
+    float* s = scores_.ptr<float>(0);
+    for (int i : scored_) s[i] = std::numeric_limits<float>::quiet_NaN();
+  }
+  scored_.clear();
   max_score_ = 0.0;
 
   EntropyRanking ranking;
@@ -172,23 +178,31 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
                               : t <= 0.0 ? -std::numeric_limits<double>::infinity()
                                          : std::log(t / (1.0 - t));
 
-  struct Eligible {
-    float gradient;
-    int index;
-  };
-  std::vector<Eligible> eligible;
+  const double res = info.resolution_m;
+  dx2_.resize(static_cast<size_t>(std::max(0, box.x1 - box.x0 + 1)));
+  for (int x = box.x0; x <= box.x1; ++x) {
+    const double dx = info.origin.x() + (x + 0.5) * res - robot.x();
+    dx2_[x - box.x0] = dx * dx;
+  }
+  eligible_.clear();
   for (int y = box.y0; y <= box.y1; ++y) {
+    const double dy = info.origin.y() + (y + 0.5) * res - robot.y();
+    const double dy2 = dy * dy;
+    if (dy2 > max_d2) continue;
     const float* g = layers_.gradient.ptr<float>(y);
+    const float* l = log_odds.data() + static_cast<size_t>(y) * info.width;
+    const std::uint8_t* out = blacklisted_.data() + static_cast<size_t>(y) * info.width;
+    const std::uint8_t* in =
+        prefilter ? reachable_.data() + static_cast<size_t>(y) * info.width : nullptr;
     for (int x = box.x0; x <= box.x1; ++x) {
       if (!(g[x] > 0.0f) || g[x] < g_min) continue;
-      const int index = y * info.width + x;
-      if (blacklisted_[index] || (prefilter && !reachable_[index])) continue;
-      if (double{log_odds[index]} > max_log_odds) continue;
-      const double d2 = (info.CellCenter(Cell(x, y)) - robot).squaredNorm();
+      const double d2 = dx2_[x - box.x0] + dy2;
       if (d2 < min_d2 || d2 > max_d2) continue;
-      eligible.push_back({g[x], index});
+      if (out[x] || (in != nullptr && !in[x]) || double{l[x]} > max_log_odds) continue;
+      eligible_.push_back({g[x], y * info.width + x});
     }
   }
+  std::vector<Eligible>& eligible = eligible_;
   auto by_gradient = [](const Eligible& a, const Eligible& b) {
     return Better(a.gradient, a.index, b.gradient, b.index);
   };
@@ -206,6 +220,7 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     const double visit = have_visits ? visits_.at<float>(c.cell.y(), c.cell.x()) : 0.0;
     c.terms = Score(e.gradient, visit, info.CellCenter(c.cell), robot, beacons);
     scores_.at<float>(c.cell.y(), c.cell.x()) = static_cast<float>(c.terms.score);
+    scored_.push_back(c.index);
     max_score_ = std::max(max_score_, c.terms.score);
     ranking.candidates.push_back(c);
   }

@@ -109,6 +109,14 @@ class EntropyGoalSelector : public GoalSelector {
   double max_score_ = 0.0;
   std::vector<std::uint8_t> reachable_;
   std::vector<std::uint8_t> blacklisted_;
+  struct Eligible {
+    float gradient;
+    int index;
+  };
+  // Scratch buffers kept between cycles: no allocation per cycle.
+  std::vector<Eligible> eligible_;
+  std::vector<double> dx2_;
+  std::vector<int> scored_;  ///< cells with a score in scores_ (reset to NaN next cycle)
 };
 
 }  // namespace entropy_explorer::exploration

@@ -11,9 +11,9 @@
 namespace entropy_explorer::exploration {
 
 struct EntropyLayersConfig {
-  /// Raw Sobel magnitudes at or below this (nats per cell) are set to 0 before scaling. A 3x3 box
-  /// filter in float sums with rounding drift, so a uniform map has gradients of ~1e-7 that
-  /// scaling by the maximum would blow up to 1; a known/unknown edge gives ~0.9. >= 0.
+  /// Raw Sobel magnitudes at or below this (nats per cell) are set to 0 before scaling, so
+  /// that float rounding noise (~1e-7) in a nearly uniform map is not scaled up to 1; a
+  /// known/unknown edge gives ~0.9. >= 0.
   double gradient_floor = 1e-4;
 
   ValidationErrors Validate() const;
@@ -26,10 +26,12 @@ struct EntropyLayersConfig {
 struct EntropyLayers {
   GridInfo info;
   cv::Mat entropy;   ///< H = -P ln P - (1-P) ln(1-P), nats, in [0, ln 2]
-  cv::Mat smoothed;  ///< Hs = 3x3 mean of H
+  cv::Mat smoothed;  ///< Hs = 3x3 mean of H (cv::filter2D with 1/9 weights)
   cv::Mat gradient;  ///< G = sqrt(Gx^2 + Gy^2) / max, in [0, 1], Gx, Gy = 3x3 Sobel of Hs;
                      ///< all 0 when every raw magnitude is below the floor
   double gradient_max = 0.0;  ///< max raw magnitude (nats per cell) that G was divided by
+  cv::Mat gradient_x;  ///< Gx (raw), kept so that repeated calls reuse the buffers
+  cv::Mat gradient_y;  ///< Gy (raw)
 };
 
 /// H of a log-odds value, nats, from a lookup table over |L| (bins of 1/256, linear
