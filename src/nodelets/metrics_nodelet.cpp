@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 
+#include <algorithm>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -128,7 +129,8 @@ class MetricsNodelet : public nodelet::Nodelet {
           State(m->header.stamp, [&](Part* p) { p->stop_reason = m->stop_reason; });
           std::lock_guard<std::mutex> lock(mutex_);
           // Written once the stop step is complete (the next step began), see Record().
-          if (config_.shutdown_on_stop && stop_step_ < 0) stop_step_ = steps_->open_step();
+          if (config_.shutdown_on_stop && stop_step_ < 0)
+            stop_step_ = std::max<std::int64_t>(0, steps_->open_step());
         });
     write_srv_ =
         getPrivateNodeHandle().advertiseService("write_results", &MetricsNodelet::OnWrite, this);
