@@ -39,8 +39,8 @@ world::World Room() {
   world::World w;
   w.boundary_min = Vec2(0, 0);
   w.boundary_max = Vec2(38, 38);
-  const double boxes[][4] = {{3, 3, 5, 4},     {8, 2, 9, 7},      {12, 10, 16, 11},
-                             {4, 12, 6, 15},   {10, 14, 11, 16},  {14, 3, 15.5, 5},
+  const double boxes[][4] = {{3, 3, 5, 4},     {8, 2, 9, 7},       {12, 10, 16, 11},
+                             {4, 12, 6, 15},   {10, 14, 11, 16},   {14, 3, 15.5, 5},
                              {2, 24, 8, 24.3}, {11, 20, 11.3, 30}, {16, 30, 18, 33},
                              {22, 5, 24, 8},   {26, 15, 34, 15.3}, {28, 25, 30, 28}};
   for (const auto& b : boxes) {
@@ -69,8 +69,7 @@ struct Fixture {
       std::vector<float> ranges;
       for (int i = 0; i < kRays; ++i) {
         const double a = -M_PI + i * (2 * M_PI / kRays);
-        const std::optional<double> r =
-            index.CastRay(p, Vec2(std::cos(a), std::sin(a)), kRangeMax);
+        const std::optional<double> r = index.CastRay(p, Vec2(std::cos(a), std::sin(a)), kRangeMax);
         ranges.push_back(r && *r < kRangeMax ? static_cast<float>(*r)
                                              : std::numeric_limits<float>::infinity());
       }
@@ -122,8 +121,7 @@ void BM_EntropySelector_LayersAndScoring(benchmark::State& state) {
   selector.UpdateVisits(f.map.info(), f.robot);
   size_t candidates = 0;
   for (auto _ : state) {
-    const exploration::EntropyRanking r =
-        selector.Rank(f.map, f.planning_grid, f.robot, f.beacons);
+    const exploration::EntropyRanking r = selector.Rank(f.map, f.planning_grid, f.robot, f.beacons);
     candidates = r.candidates.size();
     benchmark::DoNotOptimize(candidates);
   }

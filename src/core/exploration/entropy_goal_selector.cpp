@@ -54,8 +54,8 @@ ValidationErrors EntropyGoalSelectorConfig::Validate() const {
   }
   if (!std::isfinite(max_distance_m) || !(max_distance_m > min_distance_m)) {
     std::ostringstream s;
-    s << "max_distance_m = " << max_distance_m << " must be finite and > min_distance_m = "
-      << min_distance_m;
+    s << "max_distance_m = " << max_distance_m
+      << " must be finite and > min_distance_m = " << min_distance_m;
     errors.push_back(s.str());
   }
   if (!FiniteAtLeast(w_info, 0.0)) errors.push_back(Describe("w_info", w_info, "finite and >= 0"));
@@ -228,8 +228,8 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
             [](const EntropyCandidate& a, const EntropyCandidate& b) {
               return Better(a.terms.score, a.index, b.terms.score, b.index);
             });
-  ranking.status = ranking.candidates.empty() ? SelectionStatus::kNoCandidates
-                                              : SelectionStatus::kOk;
+  ranking.status =
+      ranking.candidates.empty() ? SelectionStatus::kNoCandidates : SelectionStatus::kOk;
   return ranking;
 }
 

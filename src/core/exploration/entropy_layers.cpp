@@ -81,8 +81,7 @@ void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* laye
   cv::Sobel(layers->smoothed, layers->gradient_y, CV_32F, 0, 1, 3, 1.0, 0.0,
             cv::BORDER_REFLECT_101);
   cv::magnitude(layers->gradient_x, layers->gradient_y, layers->gradient);
-  cv::threshold(layers->gradient, layers->gradient, config.gradient_floor, 0.0,
-                cv::THRESH_TOZERO);
+  cv::threshold(layers->gradient, layers->gradient, config.gradient_floor, 0.0, cv::THRESH_TOZERO);
   double max_value = 0.0;
   cv::minMaxLoc(layers->gradient, nullptr, &max_value);
   layers->gradient_max = max_value;

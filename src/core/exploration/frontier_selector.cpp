@@ -82,8 +82,7 @@ SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
 
   SelectionResult result;
   Cell start = Cell::Zero();
-  result.status =
-      ResolveStart(planning_grid, robot, config_.search.start_search_radius_m, &start);
+  result.status = ResolveStart(planning_grid, robot, config_.search.start_search_radius_m, &start);
   if (result.status != SelectionStatus::kOk) return result;
   const bool prefilter = config_.search.reachability_prefilter;
   if (prefilter) ReachableCells(planning_grid, start, &reachable_);
@@ -168,8 +167,8 @@ SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
   for (size_t k = 0; k < clusters_.size(); ++k) {
     if (!clusters_[k].has_goal) continue;
     const Cell g = clusters_[k].goal_cell;
-    options.push_back({(info.CellCenter(g) - start_center).norm(), info.Index(g),
-                       static_cast<int>(k)});
+    options.push_back(
+        {(info.CellCenter(g) - start_center).norm(), info.Index(g), static_cast<int>(k)});
   }
   result.candidates = static_cast<int>(options.size());
   if (options.empty()) {

@@ -135,8 +135,8 @@ planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
   // BuildPlanningGrid only compares P with occupied_threshold, so the comparison is done here
   // on log-odds (no exp per cell) and the vector carries 1 or 0.
   const double t = inflation.occupied_threshold;
-  const double logit = t <= 0.0 ? -std::numeric_limits<double>::infinity()
-                                : std::log(t / (1.0 - t));
+  const double logit =
+      t <= 0.0 ? -std::numeric_limits<double>::infinity() : std::log(t / (1.0 - t));
   const std::vector<float>& log_odds = map.log_odds();
   std::vector<float> probability(log_odds.size());
   std::vector<std::uint8_t> known(log_odds.size());
@@ -190,8 +190,8 @@ std::optional<Cell> NearestFreeCell(const planning::PlanningGrid& grid, const Ce
   return best;
 }
 
-SelectionStatus ResolveStart(const planning::PlanningGrid& grid, const Vec2& robot,
-                             double radius_m, Cell* start) {
+SelectionStatus ResolveStart(const planning::PlanningGrid& grid, const Vec2& robot, double radius_m,
+                             Cell* start) {
   const GridInfo& info = grid.info;
   const double fx = (robot.x() - info.origin.x()) / info.resolution_m;
   const double fy = (robot.y() - info.origin.y()) / info.resolution_m;

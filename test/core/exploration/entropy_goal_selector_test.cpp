@@ -116,7 +116,8 @@ TEST(EntropyGoalSelectorTest, UnreachableCandidatesAreBlacklistedAndTheNextIsCho
   EXPECT_EQ(none.stop_reason, StopReason::kNone);
   EXPECT_EQ(none.blacklisted, 1);
   SelectionResult later;
-  for (int i = 0; i < 60 && !later.ok(); ++i) later = small_budget.Select(map, planning_grid, robot, {});
+  for (int i = 0; i < 60 && !later.ok(); ++i)
+    later = small_budget.Select(map, planning_grid, robot, {});
   ASSERT_TRUE(later.ok());
   EXPECT_TRUE(AtDoor(later.goal)) << later.goal.transpose();
 }
@@ -195,8 +196,8 @@ TEST(EntropyGoalSelectorTest, ScoreTermsMatchAHandComputation) {
   EntropyGoalSelector selector;
   // d = |(3,4) - (0,0)| = 5; Omega = 1/|(3,5)-(3,4)| + 1/|(6,8)-(3,4)| = 1 + 1/5 = 1.2;
   // s = 1.0 (0.6 / 5) (1 - 0.8 * 0.5) + 0.05 * 1.2 = 0.072 + 0.06 = 0.132.
-  const GoalScore t = selector.Score(0.6, 0.5, Vec2(3.0, 4.0), Vec2(0.0, 0.0),
-                                     {Vec2(3.0, 5.0), Vec2(6.0, 8.0)});
+  const GoalScore t =
+      selector.Score(0.6, 0.5, Vec2(3.0, 4.0), Vec2(0.0, 0.0), {Vec2(3.0, 5.0), Vec2(6.0, 8.0)});
   EXPECT_DOUBLE_EQ(t.distance_m, 5.0);
   EXPECT_DOUBLE_EQ(t.beacon_term, 1.2);
   EXPECT_NEAR(t.score, 0.132, 1e-15);
@@ -219,16 +220,15 @@ TEST(EntropyGoalSelectorTest, ScoreTermsMatchAHandComputation) {
     const double g = selector.layers().gradient.at<float>(c.cell.y(), c.cell.x());
     const double v = selector.visits().at<float>(c.cell.y(), c.cell.x());
     const double d = std::hypot(p.x() - 1.0, p.y() - 2.0);
-    const double omega = 1.0 / std::hypot(p.x() - 2.0, p.y() - 3.0) +
-                         1.0 / std::hypot(p.x() - 5.0, p.y() - 1.0);
+    const double omega =
+        1.0 / std::hypot(p.x() - 2.0, p.y() - 3.0) + 1.0 / std::hypot(p.x() - 5.0, p.y() - 1.0);
     const double s = 1.0 * (g / d) * (1.0 - 0.8 * v) + 0.05 * omega;
     ASSERT_EQ(c.terms.gradient, g);
     ASSERT_EQ(c.terms.visit, v);
     ASSERT_NEAR(c.terms.distance_m, d, 1e-12);
     ASSERT_NEAR(c.terms.beacon_term, omega, 1e-12);
     ASSERT_NEAR(c.terms.score, s, 1e-12);
-    ASSERT_FLOAT_EQ(selector.scores().at<float>(c.cell.y(), c.cell.x()),
-                    static_cast<float>(s));
+    ASSERT_FLOAT_EQ(selector.scores().at<float>(c.cell.y(), c.cell.x()), static_cast<float>(s));
     if (v > 0.0 && v < 1.0) ADD_FAILURE() << "visit values are 0 or 1 after one update";
     checked += v > 0.0 ? 1 : 0;
   }
@@ -383,11 +383,21 @@ TEST(EntropyGoalSelectorTest, BadConfigsAreNamed) {
   config.search.blacklist_radius_m = -0.5;
   config.search.start_search_radius_m = std::numeric_limits<double>::quiet_NaN();
   const ValidationErrors errors = config.Validate();
-  const std::vector<std::string> fields = {
-      "visit_decay", "visit_radius_m", "top_k", "g_min", "max_occupancy", "max_distance_m",
-      "w_info", "w_visit", "w_beacon", "beacon_distance_floor_m", "layers.gradient_floor",
-      "search.max_plans_per_cycle", "search.blacklist_duration_cycles",
-      "search.blacklist_radius_m", "search.start_search_radius_m"};
+  const std::vector<std::string> fields = {"visit_decay",
+                                           "visit_radius_m",
+                                           "top_k",
+                                           "g_min",
+                                           "max_occupancy",
+                                           "max_distance_m",
+                                           "w_info",
+                                           "w_visit",
+                                           "w_beacon",
+                                           "beacon_distance_floor_m",
+                                           "layers.gradient_floor",
+                                           "search.max_plans_per_cycle",
+                                           "search.blacklist_duration_cycles",
+                                           "search.blacklist_radius_m",
+                                           "search.start_search_radius_m"};
   EXPECT_EQ(errors.size(), fields.size());
   for (const std::string& field : fields) {
     bool found = false;

@@ -68,7 +68,8 @@ TEST(EntropyOfLogOddsTest, MatchesTheFormulaEverywhere) {
   double worst = 0.0;
   for (double l = -60.0; l <= 60.0; l += 0.0137) {
     const float lf = static_cast<float>(l);
-    worst = std::max(worst, std::abs(EntropyOfLogOdds(lf) - ExactH(std::min(50.0, std::abs(double{lf})))));
+    worst = std::max(worst,
+                     std::abs(EntropyOfLogOdds(lf) - ExactH(std::min(50.0, std::abs(double{lf})))));
     EXPECT_EQ(EntropyOfLogOdds(lf), EntropyOfLogOdds(-lf));
   }
   // Linear interpolation error h^2/8 max|H''| with h = 1/256, |H''| <= 1/4, plus float rounding.
@@ -98,8 +99,7 @@ TEST(EntropyLayersTest, MatchesTheDirectConvolutionOnARandomMap) {
       const double expected_h = ExactH(map.LogOdds(Cell(x, y)));
       EXPECT_NEAR(layers.entropy.at<float>(y, x), expected_h, 2e-6);
       // Float arithmetic on values <= ln 2 through two 3x3 filters: errors ~1e-6.
-      EXPECT_NEAR(layers.gradient.at<float>(y, x), g[y * 37 + x] / max_raw, 1e-5)
-          << x << "," << y;
+      EXPECT_NEAR(layers.gradient.at<float>(y, x), g[y * 37 + x] / max_raw, 1e-5) << x << "," << y;
       EXPECT_GE(layers.gradient.at<float>(y, x), 0.0f);
       EXPECT_LE(layers.gradient.at<float>(y, x), 1.0f);
       largest = std::max(largest, layers.gradient.at<float>(y, x));

@@ -83,7 +83,7 @@ TEST(FrontierSelectorTest, IgnoresClustersBelowTheMinimumSize) {
   const mapping::OccupancyGrid map = TwoGaps();
   const planning::PlanningGrid planning_grid = Planning(map);
   const Vec2 robot(1.6, 1.5);  // next to the small gap C
-  FrontierSelector selector;  // min_cluster_size 5
+  FrontierSelector selector;   // min_cluster_size 5
   const SelectionResult r = selector.Select(map, planning_grid, robot, {});
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.goal_cell.x(), 79);
@@ -104,8 +104,8 @@ mapping::OccupancyGrid WallWithBlobs() {
   FillBox(&map, 0, 0, 59, 39, kOccupied);
   FillBox(&map, 1, 1, 58, 38, kFree);
   FillBox(&map, 20, 0, 20, 34, kOccupied);
-  FillBox(&map, 23, 1, 27, 5, 0.0f);   // X
-  FillBox(&map, 5, 20, 9, 24, 0.0f);   // Y
+  FillBox(&map, 23, 1, 27, 5, 0.0f);  // X
+  FillBox(&map, 5, 20, 9, 24, 0.0f);  // Y
   return map;
 }
 

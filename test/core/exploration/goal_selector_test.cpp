@@ -159,7 +159,8 @@ TEST(CellsAroundTest, ClipsAndRejects) {
   const CellRange one = CellsAround(info, Vec2(1.25, 1.25), 0.0);  // cell (2, 2), plus one
   EXPECT_EQ(one.x0, 1);
   EXPECT_EQ(one.x1, 4);
-  EXPECT_GT(CellsAround(info, Vec2(-10.0, 2.0), 1.0).x0, CellsAround(info, Vec2(-10.0, 2.0), 1.0).x1);
+  EXPECT_GT(CellsAround(info, Vec2(-10.0, 2.0), 1.0).x0,
+            CellsAround(info, Vec2(-10.0, 2.0), 1.0).x1);
   const CellRange nan = CellsAround(info, Vec2(std::numeric_limits<double>::quiet_NaN(), 0.0), 1.0);
   EXPECT_GT(nan.x0, nan.x1);
   const CellRange huge = CellsAround(info, Vec2(1e300, 1.0), 1.0);
@@ -173,8 +174,8 @@ TEST(PlanningGridFromMapTest, InflatesOccupiedAndKeepsUnknownFree) {
   planning::InflationConfig inflation;  // 0.1 + 0.2 m
   const planning::PlanningGrid grid = PlanningGridFromMap(map, inflation);
   EXPECT_TRUE(grid.IsBlocked(Cell(5, 5)));
-  EXPECT_TRUE(grid.IsBlocked(Cell(8, 5)));   // 0.3 m: inside (the rim counts)
-  EXPECT_FALSE(grid.IsBlocked(Cell(9, 5)));  // 0.4 m
+  EXPECT_TRUE(grid.IsBlocked(Cell(8, 5)));    // 0.3 m: inside (the rim counts)
+  EXPECT_FALSE(grid.IsBlocked(Cell(9, 5)));   // 0.4 m
   EXPECT_FALSE(grid.IsBlocked(Cell(15, 5)));  // unknown
   EXPECT_EQ(grid.info, map.info());
 }

@@ -29,8 +29,7 @@ inline mapping::OccupancyGrid MapFromRows(const std::vector<std::string>& rows,
 }
 
 /// Sets every cell of the box [x0, x1] x [y0, y1] (inclusive, clipped) to `log_odds`.
-inline void FillBox(mapping::OccupancyGrid* map, int x0, int y0, int x1, int y1,
-                    float log_odds) {
+inline void FillBox(mapping::OccupancyGrid* map, int x0, int y0, int x1, int y1, float log_odds) {
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       if (map->info().Contains(Cell(x, y))) map->SetLogOdds(Cell(x, y), log_odds);

@@ -13,18 +13,18 @@ namespace entropy_explorer::exploration {
 /// defaults.
 struct EntropyGoalSelectorConfig {
   EntropyLayersConfig layers;
-  double visit_decay = 0.995;  ///< V *= visit_decay once per selection cycle; in (0, 1]
+  double visit_decay = 0.995;   ///< V *= visit_decay once per selection cycle; in (0, 1]
   double visit_radius_m = 1.0;  ///< cells within this of the robot get V = 1 each cycle; >= 0
   /// Candidates: the top_k cells by G among those passing the filters; 0 = no limit.
   int top_k = 500;
   /// Candidates also need G >= g_min (G is in [0, 1]); 0 = any G > 0.
   double g_min = 0.0;
-  double max_occupancy = 0.7;  ///< skip cells with P > this; in [0, 1]
-  double min_distance_m = 0.5;  ///< skip cells closer to the robot than this
+  double max_occupancy = 0.7;    ///< skip cells with P > this; in [0, 1]
+  double min_distance_m = 0.5;   ///< skip cells closer to the robot than this
   double max_distance_m = 12.0;  ///< and farther than this; > min_distance_m
-  double w_info = 1.0;    ///< weight of the information term G / d; >= 0
-  double w_visit = 0.8;   ///< visit penalty (1 - w_visit V); in [0, 1] so the factor is >= 0
-  double w_beacon = 0.05;  ///< weight of Omega; >= 0
+  double w_info = 1.0;           ///< weight of the information term G / d; >= 0
+  double w_visit = 0.8;          ///< visit penalty (1 - w_visit V); in [0, 1] so the factor is >= 0
+  double w_beacon = 0.05;        ///< weight of Omega; >= 0
   /// Beacon distances below this count as this in Omega (a beacon on a cell centre would give
   /// 1/0). > 0.
   double beacon_distance_floor_m = 0.1;

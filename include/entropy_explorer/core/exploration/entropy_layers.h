@@ -25,13 +25,13 @@ struct EntropyLayersConfig {
 /// BORDER_REFLECT_101): the grid edge itself creates no gradient.
 struct EntropyLayers {
   GridInfo info;
-  cv::Mat entropy;   ///< H = -P ln P - (1-P) ln(1-P), nats, in [0, ln 2]
-  cv::Mat smoothed;  ///< Hs = 3x3 mean of H (cv::filter2D with 1/9 weights)
-  cv::Mat gradient;  ///< G = sqrt(Gx^2 + Gy^2) / max, in [0, 1], Gx, Gy = 3x3 Sobel of Hs;
-                     ///< all 0 when every raw magnitude is below the floor
+  cv::Mat entropy;            ///< H = -P ln P - (1-P) ln(1-P), nats, in [0, ln 2]
+  cv::Mat smoothed;           ///< Hs = 3x3 mean of H (cv::filter2D with 1/9 weights)
+  cv::Mat gradient;           ///< G = sqrt(Gx^2 + Gy^2) / max, in [0, 1], Gx, Gy = 3x3 Sobel of Hs;
+                              ///< all 0 when every raw magnitude is below the floor
   double gradient_max = 0.0;  ///< max raw magnitude (nats per cell) that G was divided by
-  cv::Mat gradient_x;  ///< Gx (raw), kept so that repeated calls reuse the buffers
-  cv::Mat gradient_y;  ///< Gy (raw)
+  cv::Mat gradient_x;         ///< Gx (raw), kept so that repeated calls reuse the buffers
+  cv::Mat gradient_y;         ///< Gy (raw)
 };
 
 /// H of a log-odds value, nats, from a lookup table over |L| (bins of 1/256, linear

@@ -21,10 +21,10 @@ struct FrontierSelectorConfig {
 
 /// One frontier cluster of the last cycle.
 struct FrontierCluster {
-  int size = 0;                 ///< frontier cells
-  Vec2 centroid = Vec2::Zero(); ///< mean of the cell centres, m
-  bool has_goal = false;        ///< false when no cell of it is eligible (blacklisted, too
-                                ///< close, or unreachable with the prefilter)
+  int size = 0;                   ///< frontier cells
+  Vec2 centroid = Vec2::Zero();   ///< mean of the cell centres, m
+  bool has_goal = false;          ///< false when no cell of it is eligible (blacklisted, too
+                                  ///< close, or unreachable with the prefilter)
   Cell goal_cell = Cell::Zero();  ///< eligible cell of the cluster nearest the centroid
 };
 

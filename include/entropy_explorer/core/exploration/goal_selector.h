@@ -56,10 +56,10 @@ struct SelectionResult {
   /// A* from the robot's (possibly snapped) start cell to the goal cell (smoothed when the
   /// A* config says so); the planner stage may reuse it or replan.
   planning::PlanResult plan;
-  int candidates = 0;          ///< cells scored this cycle (entropy) / clusters kept (frontier)
-  int plans_tried = 0;         ///< A* calls this cycle
-  int blacklisted = 0;         ///< goals blacklisted this cycle
-  int cluster_size = 0;        ///< frontier selector: cells of the chosen cluster
+  int candidates = 0;    ///< cells scored this cycle (entropy) / clusters kept (frontier)
+  int plans_tried = 0;   ///< A* calls this cycle
+  int blacklisted = 0;   ///< goals blacklisted this cycle
+  int cluster_size = 0;  ///< frontier selector: cells of the chosen cluster
 
   bool ok() const { return status == SelectionStatus::kOk; }
 };
@@ -164,7 +164,7 @@ CellRange CellsAround(const GridInfo& info, const Vec2& p, double radius_m);
 
 /// The cell plans start from: the robot's cell when free, else NearestFreeCell within
 /// radius_m. Returns kOk and sets `start`, or kRobotOutsideMap / kRobotBlocked.
-SelectionStatus ResolveStart(const planning::PlanningGrid& grid, const Vec2& robot,
-                             double radius_m, Cell* start);
+SelectionStatus ResolveStart(const planning::PlanningGrid& grid, const Vec2& robot, double radius_m,
+                             Cell* start);
 
 }  // namespace entropy_explorer::exploration
