@@ -7,13 +7,13 @@
 #include <message_filters/time_synchronizer.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <boost/bind/bind.hpp>
 #include <memory>
+#include <pluginlib/class_list_macros.hpp>
 #include <vector>
 
 #include "entropy_explorer/BeaconMap.h"
@@ -81,8 +81,10 @@ class LocalizationNodelet : public nodelet::Nodelet {
         Republish();
       } else {
         ++old_stamps_;
-        NODELET_WARN_THROTTLE(1.0, "localization: dropped step at t = %.3f s older than %.3f s "
-                              "(%u so far)", stamp.toSec(), last_stamp_.toSec(), old_stamps_);
+        NODELET_WARN_THROTTLE(1.0,
+                              "localization: dropped step at t = %.3f s older than %.3f s "
+                              "(%u so far)",
+                              stamp.toSec(), last_stamp_.toSec(), old_stamps_);
       }
       return;
     }
@@ -104,7 +106,8 @@ class LocalizationNodelet : public nodelet::Nodelet {
                             config_.odom_frame.c_str(), rejected_odometry_);
     } else if (check != ros_conv::ObservationCheck::kOk) {
       CountRejected(check);
-      NODELET_WARN_THROTTLE(1.0, "localization: beacons/observed rejected: %s (frame '%s', "
+      NODELET_WARN_THROTTLE(1.0,
+                            "localization: beacons/observed rejected: %s (frame '%s', "
                             "expected '%s'); step predicts nothing, estimate kept",
                             ros_conv::ToString(check), obs->header.frame_id.c_str(),
                             config_.base_frame.c_str());
@@ -115,7 +118,8 @@ class LocalizationNodelet : public nodelet::Nodelet {
       accepted = status == localization::StepStatus::kOk;
       if (!accepted) {
         ++rejected_odometry_;
-        NODELET_WARN_THROTTLE(1.0, "localization: step refused: %s", localization::ToString(status));
+        NODELET_WARN_THROTTLE(1.0, "localization: step refused: %s",
+                              localization::ToString(status));
       }
     }
     if (accepted) map_to_odom_ = localizer_->Mean() - odom_position;
@@ -140,8 +144,8 @@ class LocalizationNodelet : public nodelet::Nodelet {
 
   void Publish(const ros::Time& stamp, std::uint32_t step) {
     const std::string& map = config_.map_frame;
-    pose_msg_ = ros_conv::MakePoseWithCovariance(stamp, map, localizer_->Mean(),
-                                                 localizer_->Covariance());
+    pose_msg_ =
+        ros_conv::MakePoseWithCovariance(stamp, map, localizer_->Mean(), localizer_->Covariance());
     pose_pub_.publish(pose_msg_);
     tf2_msgs::TFMessagePtr tf(new tf2_msgs::TFMessage);
     tf->transforms.push_back(
@@ -183,7 +187,8 @@ class LocalizationNodelet : public nodelet::Nodelet {
     s->resent_steps = resent_steps_;
     s->old_stamps_dropped = old_stamps_;
     s->resamples = static_cast<std::uint32_t>(localizer_->stats().resamples);
-    s->degenerate_corrections = static_cast<std::uint32_t>(localizer_->stats().degenerate_corrections);
+    s->degenerate_corrections =
+        static_cast<std::uint32_t>(localizer_->stats().degenerate_corrections);
     s->n_eff = localizer_->NEff();
     s->beacons_mapped = static_cast<std::uint32_t>(map_msg_->beacons.size());
     status_pub_.publish(s);

@@ -1,7 +1,6 @@
 #include "entropy_explorer/ros/localization_conversions.h"
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -70,9 +69,9 @@ void ToCovariance6(const Mat2& cov, boost::array<double, 36>* out) {
 }
 
 geometry_msgs::PoseWithCovarianceStampedPtr MakePoseWithCovariance(const ros::Time& stamp,
-                                                                    const std::string& frame,
-                                                                    const Vec2& mean,
-                                                                    const Mat2& cov) {
+                                                                   const std::string& frame,
+                                                                   const Vec2& mean,
+                                                                   const Mat2& cov) {
   geometry_msgs::PoseWithCovarianceStampedPtr msg(new geometry_msgs::PoseWithCovarianceStamped);
   msg->header.stamp = stamp;
   msg->header.frame_id = frame;
@@ -130,9 +129,9 @@ Ellipse CovarianceEllipse(const Mat2& cov, double sigma_scale) {
 }
 
 visualization_msgs::MarkerArrayPtr MakeBeaconMarkers(const ros::Time& stamp,
-                                                    const std::string& frame,
-                                                    const localization::BeaconSet& beacons,
-                                                    double sigma_scale) {
+                                                     const std::string& frame,
+                                                     const localization::BeaconSet& beacons,
+                                                     double sigma_scale) {
   visualization_msgs::MarkerArrayPtr msg(new visualization_msgs::MarkerArray);
   visualization_msgs::Marker clear;
   clear.header.stamp = stamp;

@@ -61,7 +61,8 @@ ValidationErrors LocalizationNodeConfig::Validate() const {
         "markers_every_n_steps must be >= 1, got " + std::to_string(markers_every_n_steps));
   check(std::isfinite(markers_sigma_scale) && markers_sigma_scale > 0.0,
         "markers_sigma_scale must be > 0, got " + std::to_string(markers_sigma_scale));
-  check(sync_queue_size >= 1, "sync_queue_size must be >= 1, got " + std::to_string(sync_queue_size));
+  check(sync_queue_size >= 1,
+        "sync_queue_size must be >= 1, got " + std::to_string(sync_queue_size));
   for (const std::string* f : {&map_frame, &odom_frame, &base_frame}) {
     check(!f->empty(), "frame names (map_frame, odom_frame, base_frame) must not be empty");
   }

@@ -35,8 +35,10 @@ void Usage(std::ostream& out) {
          "Runs config/worlds/<world>.yaml with config/routes/<world>.yaml (waypoints, loops) for\n"
          "seeds S..S+N-1 (default 1..10) and mappers (default kalman,particle,hybrid,fastslam),\n"
          "with the default simulator and localization parameters (config/simulator.yaml,\n"
-         "config/localization.yaml), and prints per-world tables. The route follower steers by the\n"
-         "SLAM estimate (as in slam_round_trip.test) or, with --steer truth, by the true position.\n";
+         "config/localization.yaml), and prints per-world tables. The route follower steers by "
+         "the\n"
+         "SLAM estimate (as in slam_round_trip.test) or, with --steer truth, by the true "
+         "position.\n";
 }
 
 std::vector<std::string> Split(const std::string& s) {
@@ -118,8 +120,8 @@ Run RunOnce(const entropy_explorer::world::World& world, const std::vector<Vec2>
     const loc::BeaconSet beacons = localizer.Beacons();
     const double mse = BeaconMse(beacons, world.beacons);
     if (std::isfinite(mse)) run.beacon_mse.push_back(mse);
-    const Vec2 u = pd.Compute(steer_by_truth ? sim.true_position() : estimate,
-                              k == 0 ? 0.0 : sc.dt_s);
+    const Vec2 u =
+        pd.Compute(steer_by_truth ? sim.true_position() : estimate, k == 0 ? 0.0 : sc.dt_s);
     if (pd.Done() && ++done_steps > hold_steps) break;
     sim.Step(u);
   }
@@ -230,8 +232,9 @@ void PrintTables(const std::string& world, int seeds,
   for (const auto& m : mappers) {
     std::printf(" %.4f |", AverageOver(runs.at(m), [](const Run& r) { return r.final_slam; }));
   }
-  std::printf("\n\nBeacon MSE (m^2), per-step statistics over the steps with a map, averaged "
-              "over seeds\n\n| Time period | Metric |");
+  std::printf(
+      "\n\nBeacon MSE (m^2), per-step statistics over the steps with a map, averaged "
+      "over seeds\n\n| Time period | Metric |");
   for (const auto& m : mappers) std::printf(" %s |", m.c_str());
   std::printf("\n|---|---|");
   for (std::size_t i = 0; i < mappers.size(); ++i) std::printf("---|");
@@ -349,7 +352,8 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<Run>> runs;
     for (const std::string& m : mappers) {
       for (int s = 0; s < seeds; ++s) {
-        runs[m].push_back(RunOnce(*loaded.world, route, m, first_seed + s, max_steps, steer_by_truth));
+        runs[m].push_back(
+            RunOnce(*loaded.world, route, m, first_seed + s, max_steps, steer_by_truth));
       }
     }
     PrintTables(name, seeds, runs, mappers);

@@ -1,4 +1,6 @@
 // Conversions and configuration of the localization nodelet (no ROS master needed).
+#include "entropy_explorer/ros/localization_conversions.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "entropy_explorer/ros/localization_conversions.h"
 #include "entropy_explorer/ros/localization_params.h"
 
 namespace entropy_explorer::ros_conv {
@@ -74,12 +75,12 @@ TEST(ParseObservationsTest, NaNOrInfPositionsAreRejectedWithoutTouchingTheOutput
 
 TEST(ParseObservationsTest, CovarianceMustBeFiniteSymmetricAndPositiveDefinite) {
   const std::vector<boost::array<double, 4>> bad = {
-      {kNaN, 0.0, 0.0, 0.01},   // not finite
-      {0.01, 0.0, 0.0, kInf},   // not finite
-      {0.01, 0.005, 0.0, 0.01}, // not symmetric
-      {0.01, 0.02, 0.02, 0.01}, // symmetric, determinant < 0
-      {0.0, 0.0, 0.0, 0.0},     // singular
-      {-0.01, 0.0, 0.0, -0.01}, // negative definite
+      {kNaN, 0.0, 0.0, 0.01},    // not finite
+      {0.01, 0.0, 0.0, kInf},    // not finite
+      {0.01, 0.005, 0.0, 0.01},  // not symmetric
+      {0.01, 0.02, 0.02, 0.01},  // symmetric, determinant < 0
+      {0.0, 0.0, 0.0, 0.0},      // singular
+      {-0.01, 0.0, 0.0, -0.01},  // negative definite
   };
   for (const auto& c : bad) {
     BeaconObservations msg = GoodMessage();
@@ -249,7 +250,8 @@ TEST(LocalizationNodeConfigTest, UnknownNamesListTheAllowedValues) {
   c.resample_name = "sometimes";
   c.localizer.slam.mapper.type = "ekf";
   const ValidationErrors e = c.Validate();
-  EXPECT_TRUE(HasMessageContaining(e, "'mode' must be one of pf, odometry, ground_truth; got 'amcl'"));
+  EXPECT_TRUE(
+      HasMessageContaining(e, "'mode' must be one of pf, odometry, ground_truth; got 'amcl'"));
   EXPECT_TRUE(HasMessageContaining(e, "'resample' must be one of adaptive, always"));
   EXPECT_TRUE(HasMessageContaining(e, "beacon_mapper.type"));
   EXPECT_TRUE(HasMessageContaining(e, "kalman, particle, hybrid, fastslam"));

@@ -126,16 +126,17 @@ bool SamePose(const PoseMsg& a, const PoseMsg& b) {
 TEST(LocalizationRobustness, BadObservationsAreCountedAndChangeNothing) {
   Harness h;
   ASSERT_TRUE(h.WaitConnected()) << "localization nodelet did not connect";
-  const std::map<int, Bad> bad = {{10, Bad::kNaNPosition},  {12, Bad::kInfPosition},   {14, Bad::kCovariance},
-                                  {16, Bad::kFrame}, {17, Bad::kNaNPosition},  {18, Bad::kEmpty},
-                                  {19, Bad::kEmpty}};
+  const std::map<int, Bad> bad = {
+      {10, Bad::kNaNPosition}, {12, Bad::kInfPosition}, {14, Bad::kCovariance}, {16, Bad::kFrame},
+      {17, Bad::kNaNPosition}, {18, Bad::kEmpty},       {19, Bad::kEmpty}};
   const int steps = 40;
   for (int k = 0; k < steps; ++k) {
     const auto it = bad.find(k);
     const Bad kind = it == bad.end() ? Bad::kNone : it->second;
     ASSERT_TRUE(h.SendStep(k, kind)) << "no pose + status for step " << k;
     const PoseMsg& pose = h.PoseAt(k);
-    ASSERT_TRUE(std::isfinite(pose.pose.pose.position.x) && std::isfinite(pose.pose.pose.position.y));
+    ASSERT_TRUE(std::isfinite(pose.pose.pose.position.x) &&
+                std::isfinite(pose.pose.pose.position.y));
     EXPECT_EQ(pose.header.frame_id, "map");
     if (kind != Bad::kNone && kind != Bad::kEmpty) {
       // Rejected: the estimate of the previous step, bit for bit (no predict, no correction).

@@ -77,8 +77,8 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
         r.has_truth = true;
         r.truth = Vec2(m->pose.pose.position.x, m->pose.pose.position.y);
       });
-  auto odom_sub = nh.subscribe<nav_msgs::Odometry>(
-      "odom", 2000, [&](const nav_msgs::Odometry::ConstPtr& m) {
+  auto odom_sub =
+      nh.subscribe<nav_msgs::Odometry>("odom", 2000, [&](const nav_msgs::Odometry::ConstPtr& m) {
         StepRecord& r = steps[m->header.stamp.toNSec()];
         r.has_odom = true;
         r.odom = Vec2(m->pose.pose.position.x, m->pose.pose.position.y);
@@ -90,8 +90,7 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
         r.pose = Vec2(m->pose.pose.position.x, m->pose.pose.position.y);
       });
   auto map_sub = nh.subscribe<entropy_explorer::BeaconMap>(
-      "beacons/map", 2000,
-      [&](const entropy_explorer::BeaconMap::ConstPtr& m) { beacon_map = m; });
+      "beacons/map", 2000, [&](const entropy_explorer::BeaconMap::ConstPtr& m) { beacon_map = m; });
   auto loc_sub = nh.subscribe<entropy_explorer::LocalizationStatus>(
       "localization/status", 2000,
       [&](const entropy_explorer::LocalizationStatus::ConstPtr& m) { loc_status = m; });
@@ -167,11 +166,12 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
   const double expected_odom_final = kSigmaP * std::sqrt(k) * std::sqrt(M_PI / 2.0);
   const double slam_final = (run.back().pose - run.back().truth).norm();
   const double odom_final = (run.back().odom - run.back().truth).norm();
-  std::printf("[ round_trip ] %zu steps; SLAM error mean %.3f m, max %.3f m (bound %.3f), final "
-              "%.3f m (bound %.3f = half the expected odometry error %.3f); realized odometry "
-              "final %.3f m\n",
-              run.size(), slam_sum / run.size(), slam_max, max_bound, slam_final,
-              0.5 * expected_odom_final, expected_odom_final, odom_final);
+  std::printf(
+      "[ round_trip ] %zu steps; SLAM error mean %.3f m, max %.3f m (bound %.3f), final "
+      "%.3f m (bound %.3f = half the expected odometry error %.3f); realized odometry "
+      "final %.3f m\n",
+      run.size(), slam_sum / run.size(), slam_max, max_bound, slam_final, 0.5 * expected_odom_final,
+      expected_odom_final, odom_final);
   EXPECT_LT(slam_max, max_bound);
   EXPECT_LT(slam_final, 0.5 * expected_odom_final);
 

@@ -4,6 +4,7 @@
 <launch>
   <arg name="seed"/>
   <arg name="beacon_mapper" default="kalman"/>
+  <arg name="mode" default="pf" doc="pf | odometry | ground_truth (the baselines fail the SLAM bounds by design)"/>
   <arg name="world_file" value="$(find entropy_explorer)/config/worlds/round_trip.yaml"/>
   <param name="/use_sim_time" value="true"/>
   <node pkg="nodelet" type="nodelet" name="manager" args="manager" required="true" output="screen">
@@ -23,7 +24,7 @@
     <arg name="manager" value="manager"/>
     <arg name="world_file" value="$(arg world_file)"/>
     <arg name="seed" value="$(arg seed)"/>
-    <arg name="mode" value="pf"/>
+    <arg name="mode" value="$(arg mode)"/>
     <arg name="beacon_mapper" value="$(arg beacon_mapper)"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="route_follower" args="load entropy_explorer/RouteFollower manager --no-bond"

@@ -19,9 +19,9 @@ namespace entropy_explorer::ros_conv {
 /// Outcome of checking an incoming beacons/observed message.
 enum class ObservationCheck {
   kOk,
-  kWrongFrame,          ///< header.frame_id is not the expected base frame (empty included)
-  kNonFinitePosition,   ///< some position has a NaN or Inf x or y
-  kInvalidCovariance,   ///< R_cam not finite, symmetric and positive definite
+  kWrongFrame,         ///< header.frame_id is not the expected base frame (empty included)
+  kNonFinitePosition,  ///< some position has a NaN or Inf x or y
+  kInvalidCovariance,  ///< R_cam not finite, symmetric and positive definite
 };
 const char* ToString(ObservationCheck check);
 
@@ -41,9 +41,9 @@ bool ParseOdometryPosition(const nav_msgs::Odometry& msg, const std::string& odo
 void ToCovariance6(const Mat2& cov, boost::array<double, 36>* out);
 
 geometry_msgs::PoseWithCovarianceStampedPtr MakePoseWithCovariance(const ros::Time& stamp,
-                                                                    const std::string& frame,
-                                                                    const Vec2& mean,
-                                                                    const Mat2& cov);
+                                                                   const std::string& frame,
+                                                                   const Vec2& mean,
+                                                                   const Mat2& cov);
 
 /// One pose per particle, identity orientation.
 geometry_msgs::PoseArrayPtr MakeParticleArray(const ros::Time& stamp, const std::string& frame,
@@ -67,8 +67,8 @@ Ellipse CovarianceEllipse(const Mat2& cov, double sigma_scale);
 /// x/y scale = the sigma_scale ellipse's axes, at least 0.02 m so it stays visible, yaw = its
 /// angle) and a TEXT_VIEW_FACING "beacon_ids" with the id and observation count.
 visualization_msgs::MarkerArrayPtr MakeBeaconMarkers(const ros::Time& stamp,
-                                                    const std::string& frame,
-                                                    const localization::BeaconSet& beacons,
-                                                    double sigma_scale);
+                                                     const std::string& frame,
+                                                     const localization::BeaconSet& beacons,
+                                                     double sigma_scale);
 
 }  // namespace entropy_explorer::ros_conv

@@ -52,7 +52,7 @@ Localizer::Localizer(const LocalizerConfig& config, const Vec2& start) : config_
   oracle_mapper_ = std::make_unique<KalmanBeaconMapper>(kalman);
   mean_ = start;
   const double s0 = config.mode == LocalizationMode::kOdometry ? config.slam.pf.init_std_m
-                                                                : config.ground_truth_std_m;
+                                                               : config.ground_truth_std_m;
   cov_ = s0 * s0 * Mat2::Identity();
 }
 
@@ -62,8 +62,7 @@ StepStatus Localizer::Step(const Vec2& odom_position_m,
   // R_cam only matters with observations; an empty "nothing in view" step may carry any.
   const Mat2 cam = relative_observations.empty() ? Mat2::Identity() : camera_cov;
   if (slam_) {
-    const Vec2 displacement =
-        last_odom_ ? Vec2(odom_position_m - *last_odom_) : Vec2(Vec2::Zero());
+    const Vec2 displacement = last_odom_ ? Vec2(odom_position_m - *last_odom_) : Vec2(Vec2::Zero());
     const StepStatus status = slam_->Step(displacement, relative_observations, cam);
     if (status == StepStatus::kOk) last_odom_ = odom_position_m;
     return status;

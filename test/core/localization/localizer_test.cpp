@@ -1,10 +1,10 @@
+#include "entropy_explorer/core/localization/localizer.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include "entropy_explorer/core/localization/localizer.h"
 
 namespace entropy_explorer::localization {
 namespace {
