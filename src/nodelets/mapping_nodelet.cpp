@@ -56,7 +56,10 @@ class MappingNodelet : public nodelet::Nodelet {
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("octomap/occupied_cells", 1);
 
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
-    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
+    // tf on this nodelet's own queue, not a listener thread: the simulator publishes a step's
+    // tf before its scan, so the scan finds its transform, and tf2_ros::MessageFilter's race
+    // (a transform arriving while add() registers its request loses the scan) cannot happen.
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh, false);
     filter_ = std::make_unique<tf2_ros::MessageFilter<Scan>>(
         scan_sub_, *tf_buffer_, config_.fixed_frame, config_.scan_queue_size, nh);
     // Waiting for the scan frame in each of these frames waits for every transform the pose
