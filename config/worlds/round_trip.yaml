@@ -1,7 +1,7 @@
 # One 10 x 8 m room with a 2 x 1.5 m block near its top-left corner, for driving a loop
 # around the block and closing it (1.5 m gaps to the left and top walls).
-# Suggested loop, counter-clockwise from the start:
-#   (2.5, 3.0) -> (5.0, 4.2) -> (5.0, 7.2) -> (2.5, 7.3) -> (0.75, 5.75) -> (2.5, 3.0)
+# The loop in config/routes/round_trip.yaml, counter-clockwise from the start, keeps >= 0.5 m
+# from the block's corners: (5.0, 4.2) (5.0, 7.2) (2.5, 7.25) (0.75, 7.25) (0.75, 5.0) (2.5, 3.0)
 name: round_trip
 boundary: {min: [0.0, 0.0], max: [10.0, 8.0]}
 start: [2.5, 3.0]
