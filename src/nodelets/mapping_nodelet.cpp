@@ -4,7 +4,6 @@
 #include <message_filters/subscriber.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_ros/buffer.h>
@@ -15,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <pluginlib/class_list_macros.hpp>
 #include <string>
 
 #include "entropy_explorer/MapStep.h"
@@ -96,15 +96,16 @@ class MappingNodelet : public nodelet::Nodelet {
     }
     std::string problem = ros_conv::LaserScanProblem(*scan);
     if (problem.empty()) {
-      const ros_conv::LaserPoseLookup pose = ros_conv::LookupLaserPose(
-          *tf_buffer_, config_.fixed_frame, config_.base_frame, config_.MountFrame(),
-          scan->header.frame_id, stamp);
+      const ros_conv::LaserPoseLookup pose =
+          ros_conv::LookupLaserPose(*tf_buffer_, config_.fixed_frame, config_.base_frame,
+                                    config_.MountFrame(), scan->header.frame_id, stamp);
       if (pose.pose) {
         const auto start = std::chrono::steady_clock::now();
         const ros_mapping::IntegrateResult result =
             builder_->Integrate(ros_conv::ToScanView(*scan, *pose.pose, config_.max_range_m));
-        integrate_ms_ += std::chrono::duration<double, std::milli>(
-                             std::chrono::steady_clock::now() - start).count();
+        integrate_ms_ +=
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
         if (result != ros_mapping::IntegrateResult::kIntegrated) problem = ToString(result);
       } else {
         problem = pose.reason + ": " + pose.detail;
@@ -146,8 +147,8 @@ class MappingNodelet : public nodelet::Nodelet {
     }
     if (builder_->HasGrid() && steps_ % config_.markers_every_n_steps == 0 &&
         markers_pub_.getNumSubscribers() > 0) {
-      markers_pub_.publish(boost::make_shared<visualization_msgs::MarkerArray>(
-          ros_conv::MakeOccupiedCellMarkers(
+      markers_pub_.publish(
+          boost::make_shared<visualization_msgs::MarkerArray>(ros_conv::MakeOccupiedCellMarkers(
               builder_->mirror()->OccupiedCellCentres(config_.marker_occupied_thresh),
               builder_->grid()->info().resolution_m, config_.fixed_frame, stamp, marker_style_)));
     }
@@ -164,8 +165,8 @@ class MappingNodelet : public nodelet::Nodelet {
   }
 
   bool OnSave(SaveMap::Request& req, SaveMap::Response& res) {
-    res.success = Save(req.prefix.empty() ? config_.save_prefix : req.prefix, &res.message,
-                       &res.files);
+    res.success =
+        Save(req.prefix.empty() ? config_.save_prefix : req.prefix, &res.message, &res.files);
     return true;
   }
 
@@ -179,7 +180,8 @@ class MappingNodelet : public nodelet::Nodelet {
     if (files != nullptr) *files = written;
     if (ok) {
       NODELET_INFO("mapping: %s (%u scans integrated, %u skipped, %.3f ms per integrated scan)",
-                   text.c_str(), integrated_, skipped_, integrated_ ? integrate_ms_ / integrated_ : 0.0);
+                   text.c_str(), integrated_, skipped_,
+                   integrated_ ? integrate_ms_ / integrated_ : 0.0);
     } else {
       NODELET_ERROR("mapping: %s", text.c_str());
     }

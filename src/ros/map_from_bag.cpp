@@ -69,8 +69,7 @@ MapFromBagReport MapFromBag(const MapFromBagOptions& options,
   }
   struct stat st {};
   if (stat(options.bag_path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
-    return Fail(report, MapFromBagStatus::kBagUnreadable,
-                options.bag_path + ": no such bag file");
+    return Fail(report, MapFromBagStatus::kBagUnreadable, options.bag_path + ": no such bag file");
   }
   rosbag::Bag bag;
   try {
@@ -108,7 +107,8 @@ MapFromBagReport MapFromBag(const MapFromBagOptions& options,
     }
 
     // All of the bag's tf first, so that every scan's pose can be interpolated.
-    const double duration_s = std::max(0.0, (everything.getEndTime() - everything.getBeginTime()).toSec());
+    const double duration_s =
+        std::max(0.0, (everything.getEndTime() - everything.getBeginTime()).toSec());
     tf2::BufferCore tf(ros::Duration(std::max(10.0, duration_s + 10.0)));
     rosbag::View tf_view(bag, rosbag::TopicQuery({"/tf", "/tf_static", "tf", "tf_static"}));
     for (const rosbag::MessageInstance& m : tf_view) {
@@ -148,7 +148,8 @@ MapFromBagReport MapFromBag(const MapFromBagOptions& options,
         } else {
           poses.back() = pose.pose;
           Vec2 scan_lo, scan_hi;
-          ScanBounds(ros_conv::ToScanView(*scan, *pose.pose, options.max_range_m), &scan_lo, &scan_hi);
+          ScanBounds(ros_conv::ToScanView(*scan, *pose.pose, options.max_range_m), &scan_lo,
+                     &scan_hi);
           lo = lo.cwiseMin(scan_lo);
           hi = hi.cwiseMax(scan_hi);
         }
@@ -156,8 +157,8 @@ MapFromBagReport MapFromBag(const MapFromBagOptions& options,
       if (!reason.empty()) ++report.skipped[reason];
     }
     const auto no_scan_used = [&]() {
-      std::string message = "none of the " + std::to_string(report.scans_total) +
-                            " scans on " + report.scan_topic + " could be used";
+      std::string message = "none of the " + std::to_string(report.scans_total) + " scans on " +
+                            report.scan_topic + " could be used";
       for (const auto& [why, count] : report.skipped) {
         message += "; " + std::to_string(count) + " x " + why;
       }

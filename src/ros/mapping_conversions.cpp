@@ -101,8 +101,10 @@ LaserPoseLookup LookupLaserPose(const tf2::BufferCore& tf, const std::string& fi
     if (mount_frame == base_frame) {
       fixed_from_laser = tf.lookupTransform(fixed_frame, laser_frame, stamp).transform;
     } else {
-      const auto fixed_from_base = ToIsometry(tf.lookupTransform(fixed_frame, base_frame, stamp).transform);
-      const auto mount_from_laser = ToIsometry(tf.lookupTransform(mount_frame, laser_frame, stamp).transform);
+      const auto fixed_from_base =
+          ToIsometry(tf.lookupTransform(fixed_frame, base_frame, stamp).transform);
+      const auto mount_from_laser =
+          ToIsometry(tf.lookupTransform(mount_frame, laser_frame, stamp).transform);
       if (!fixed_from_base || !mount_from_laser) {
         return Failure("invalid transform", "non-finite transform or zero quaternion");
       }
@@ -159,12 +161,36 @@ std_msgs::ColorRGBA HeightColour(double h) {
   std_msgs::ColorRGBA c;
   c.a = 1.0f;
   switch (sector) {
-    case 0: c.r = 1.0f; c.g = n; c.b = 0.0f; break;
-    case 1: c.r = n; c.g = 1.0f; c.b = 0.0f; break;
-    case 2: c.r = 0.0f; c.g = 1.0f; c.b = n; break;
-    case 3: c.r = 0.0f; c.g = n; c.b = 1.0f; break;
-    case 4: c.r = n; c.g = 0.0f; c.b = 1.0f; break;
-    default: c.r = 1.0f; c.g = 0.0f; c.b = n; break;
+    case 0:
+      c.r = 1.0f;
+      c.g = n;
+      c.b = 0.0f;
+      break;
+    case 1:
+      c.r = n;
+      c.g = 1.0f;
+      c.b = 0.0f;
+      break;
+    case 2:
+      c.r = 0.0f;
+      c.g = 1.0f;
+      c.b = n;
+      break;
+    case 3:
+      c.r = 0.0f;
+      c.g = n;
+      c.b = 1.0f;
+      break;
+    case 4:
+      c.r = n;
+      c.g = 0.0f;
+      c.b = 1.0f;
+      break;
+    default:
+      c.r = 1.0f;
+      c.g = 0.0f;
+      c.b = n;
+      break;
   }
   return c;
 }

@@ -145,9 +145,9 @@ ros_mapping::MapBuilderConfig ToMapBuilderConfig(const MappingNodeConfig& config
     loader.grid_margin_m = config.margin_m;
     const world::WorldLoadResult r = world::LoadWorldFile(config.world_file, loader);
     if (!r.ok()) {
-      ThrowIfInvalid("mapping world", r.errors.empty()
-                                          ? ValidationErrors{config.world_file + ": could not be loaded"}
-                                          : r.errors);
+      ThrowIfInvalid("mapping world", r.errors.empty() ? ValidationErrors{config.world_file +
+                                                                          ": could not be loaded"}
+                                                       : r.errors);
     }
     b.bounds = world::WorldGridInfo(*r.world, config.resolution_m, config.margin_m);
   } else if (config.has_bounds) {
@@ -155,8 +155,8 @@ ros_mapping::MapBuilderConfig ToMapBuilderConfig(const MappingNodeConfig& config
                                                      config.margin_m, config.resolution_m);
     if (b.bounds.width == 0) {
       ThrowIfInvalid("mapping", {"bounds_min/bounds_max with margin_m give a grid over the limit "
-                                 "of " + std::to_string(mapping::OccupancyGrid::kMaxCells) +
-                                 " cells"});
+                                 "of " +
+                                 std::to_string(mapping::OccupancyGrid::kMaxCells) + " cells"});
     }
   }
   return b;

@@ -1,5 +1,7 @@
 // map_from_bag: builds the occupancy grid (PGM + YAML + OctoMap .bt) from the LaserScan and tf
 // messages of a bag, offline, with the same mapping as the mapping nodelet.
+#include "entropy_explorer/ros/map_from_bag.h"
+
 #include <ros/time.h>
 #include <unistd.h>
 
@@ -7,8 +9,6 @@
 #include <cstdlib>
 #include <iostream>
 #include <string>
-
-#include "entropy_explorer/ros/map_from_bag.h"
 
 namespace {
 
@@ -87,8 +87,9 @@ int main(int argc, char** argv) {
     }
   }
   if (options.bag_path.empty() || options.out_prefix.empty()) {
-    std::cerr << "map_from_bag: " << (options.bag_path.empty() ? "no bag given" : "--out is required")
-              << "\n" << kUsage;
+    std::cerr << "map_from_bag: "
+              << (options.bag_path.empty() ? "no bag given" : "--out is required") << "\n"
+              << kUsage;
     return 2;
   }
 
@@ -96,8 +97,8 @@ int main(int argc, char** argv) {
   // A terminal gets one updating line; a log file gets a line per 10 %.
   const bool tty = isatty(fileno(stderr)) != 0;
   int last_decile = -1;
-  const auto report = entropy_explorer::ros_mapping::MapFromBag(
-      options, [&](std::size_t done, std::size_t total) {
+  const auto report =
+      entropy_explorer::ros_mapping::MapFromBag(options, [&](std::size_t done, std::size_t total) {
         const double percent = total ? 100.0 * done / total : 100.0;
         if (tty) {
           std::fprintf(stderr, "\rmap_from_bag: %zu / %zu scans (%3.0f %%)", done, total, percent);

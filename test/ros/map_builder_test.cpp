@@ -1,18 +1,18 @@
 // MapBuilder: bounded and grow-to-fit grids, the OctoMap mirror in step either way, saving and
 // its failures; MappingNodeConfig validation and the shipped config/mapping.yaml defaults.
+#include "entropy_explorer/ros/map_builder.h"
+
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
-#include "entropy_explorer/ros/map_builder.h"
 #include "entropy_explorer/ros/mapping_params.h"
 
 namespace entropy_explorer {
@@ -165,8 +165,9 @@ TEST(MapBuilder, SaveNamesAMissingDirectoryAndAnEmptyPrefix) {
   ASSERT_EQ(builder.Integrate(ring.view), ros_mapping::IntegrateResult::kIntegrated);
   std::string error;
   EXPECT_FALSE(builder.Save("/nonexistent_dir_for_test/map", nullptr, &error));
-  EXPECT_EQ(error, "directory '/nonexistent_dir_for_test' of prefix '/nonexistent_dir_for_test/map' "
-                   "does not exist");
+  EXPECT_EQ(error,
+            "directory '/nonexistent_dir_for_test' of prefix '/nonexistent_dir_for_test/map' "
+            "does not exist");
   EXPECT_FALSE(builder.Save("", nullptr, &error));
   EXPECT_EQ(error, "no file prefix given");
   // A directory where no file can be created (not even by root): the file is named.
@@ -193,9 +194,9 @@ TEST(MappingNodeConfig, DefaultsAreValidAndEveryBadFieldIsNamed) {
   const ValidationErrors e = c.Validate();
   std::string all;
   for (const std::string& m : e) all += m + "\n";
-  for (const char* field : {"resolution_m", "margin_m", "publish_every_n_steps",
-                            "markers_every_n_steps", "not both", "bounds_max", "fixed_frame",
-                            "save_prefix", "marker_colour", "l_free", "scan_queue_size"}) {
+  for (const char* field :
+       {"resolution_m", "margin_m", "publish_every_n_steps", "markers_every_n_steps", "not both",
+        "bounds_max", "fixed_frame", "save_prefix", "marker_colour", "l_free", "scan_queue_size"}) {
     EXPECT_NE(all.find(field), std::string::npos) << field << " not in:\n" << all;
   }
 }

@@ -1,5 +1,7 @@
 // map_from_bag on bags written here: a moving robot with a yawed, offset laser in front of a
 // wall (known answer), scans without a pose, bad scans, and every failure exit.
+#include "entropy_explorer/ros/map_from_bag.h"
+
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/LaserScan.h>
@@ -7,21 +9,18 @@
 #include <tf2_msgs/TFMessage.h>
 #include <yaml-cpp/yaml.h>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
-
-#include "entropy_explorer/ros/map_from_bag.h"
 
 namespace entropy_explorer {
 namespace {
 
-constexpr double kWallX = 3.05;      // a wall along x = 3.05 (a cell centre on the 0.1 m grid)
-constexpr double kMountX = 0.2;      // the laser sits 0.2 m ahead of base_link
+constexpr double kWallX = 3.05;         // a wall along x = 3.05 (a cell centre on the 0.1 m grid)
+constexpr double kMountX = 0.2;         // the laser sits 0.2 m ahead of base_link
 constexpr double kMountYaw = M_PI / 2;  // and is turned +90 deg
 constexpr int kBeams = 360;
 
@@ -61,7 +60,8 @@ sensor_msgs::LaserScan WallScan(double t_s, const std::string& frame = "laser") 
     const double map_angle = kMountYaw + s.angle_min + i * static_cast<double>(s.angle_increment);
     const double c = std::cos(map_angle);
     const double r = c > 1e-6 ? (kWallX - ox) / c : std::numeric_limits<double>::infinity();
-    s.ranges.push_back(r < s.range_max ? static_cast<float>(r) : std::numeric_limits<float>::infinity());
+    s.ranges.push_back(r < s.range_max ? static_cast<float>(r)
+                                       : std::numeric_limits<float>::infinity());
   }
   s.ranges[7] = std::numeric_limits<float>::quiet_NaN();  // REP 117: an invalid reading
   return s;
@@ -86,8 +86,8 @@ std::string WriteWallBag(const std::string& dir, bool with_tf = true) {
     }
     bag.write("/scan", ros::Time(t + 0.01), WallScan(t));
   }
-  bag.write("/scan", ros::Time(2.1), WallScan(0.5));                // before the first tf
-  bag.write("/scan", ros::Time(2.1), WallScan(1.55, "nowhere"));    // a frame tf never had
+  bag.write("/scan", ros::Time(2.1), WallScan(0.5));              // before the first tf
+  bag.write("/scan", ros::Time(2.1), WallScan(1.55, "nowhere"));  // a frame tf never had
   sensor_msgs::LaserScan bad = WallScan(1.45);
   bad.angle_min = std::numeric_limits<float>::quiet_NaN();
   bag.write("/scan", ros::Time(2.1), bad);
@@ -115,8 +115,8 @@ class MapFromBagTest : public ::testing::Test {
 
 TEST_F(MapFromBagTest, BuildsTheWallFromAYawedOffsetLaserAndCountsWhatItSkipped) {
   size_t last_done = 0, last_total = 0, calls = 0;
-  const auto report = ros_mapping::MapFromBag(
-      Options(WriteWallBag(dir_)), [&](size_t done, size_t total) {
+  const auto report =
+      ros_mapping::MapFromBag(Options(WriteWallBag(dir_)), [&](size_t done, size_t total) {
         EXPECT_GE(done, last_done);
         last_done = done;
         last_total = total;

@@ -1,5 +1,7 @@
 // LaserScan -> ScanView (odd layouts, REP 117 ranges, rotated and offset lasers through tf),
 // core grid -> nav_msgs/OccupancyGrid, occupied-cell markers. No ROS master needed.
+#include "entropy_explorer/ros/mapping_conversions.h"
+
 #include <gtest/gtest.h>
 #include <tf2/buffer_core.h>
 
@@ -7,7 +9,6 @@
 #include <limits>
 
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
-#include "entropy_explorer/ros/mapping_conversions.h"
 
 namespace entropy_explorer {
 namespace {
@@ -52,11 +53,13 @@ geometry_msgs::TransformStamped Stamped(const std::string& parent, const std::st
 }
 
 mapping::OccupancyGrid OpenGrid() {
-  return mapping::OccupancyGrid(mapping::OccupancyGrid::GridForBounds(Vec2(-10, -10), Vec2(10, 10), 0.0));
+  return mapping::OccupancyGrid(
+      mapping::OccupancyGrid::GridForBounds(Vec2(-10, -10), Vec2(10, 10), 0.0));
 }
 
 TEST(LaserScanProblem, AcceptsGoodScansWithNonFiniteRanges) {
-  EXPECT_EQ(ros_conv::LaserScanProblem(MakeScan(-1.0f, 0.5f, {kNaN, kInf, -kInf, 0.01f, 1.0f})), "");
+  EXPECT_EQ(ros_conv::LaserScanProblem(MakeScan(-1.0f, 0.5f, {kNaN, kInf, -kInf, 0.01f, 1.0f})),
+            "");
   // One beam needs no increment.
   EXPECT_EQ(ros_conv::LaserScanProblem(MakeScan(0.3f, 0.0f, {1.0f})), "");
 }
@@ -117,7 +120,8 @@ TEST(ToScanView, OddLayoutClockwiseBeamsFromARotatedLaser) {
   EXPECT_FLOAT_EQ(v.range_min_m, 0.1f);
   EXPECT_FLOAT_EQ(v.range_max_m, 5.0f);
   // Upside down, beam angles mirror: yaw - angle.
-  const mapping::ScanView f = ros_conv::ToScanView(scan, ros_conv::LaserPose2D{Vec2::Zero(), 1.0, -1});
+  const mapping::ScanView f =
+      ros_conv::ToScanView(scan, ros_conv::LaserPose2D{Vec2::Zero(), 1.0, -1});
   EXPECT_NEAR(f.angle_min_rad, 1.0 - 0.2, 1e-6);
   EXPECT_NEAR(f.angle_increment_rad, 0.3, 1e-6);
   // max_range caps range_max, never raises it.
@@ -147,8 +151,7 @@ TEST(ToScanView, RotatedLaserHitsWhereItPoints) {
 
 TEST(ToScanView, Rep117RangesThroughTheGrid) {
   mapping::OccupancyGrid grid = OpenGrid();
-  const sensor_msgs::LaserScan scan =
-      MakeScan(-1.0f, 0.5f, {kNaN, kInf, -kInf, 0.05f, 1.0f, 7.0f});
+  const sensor_msgs::LaserScan scan = MakeScan(-1.0f, 0.5f, {kNaN, kInf, -kInf, 0.05f, 1.0f, 7.0f});
   const mapping::ScanIntegrationStats s =
       grid.IntegrateScan(ros_conv::ToScanView(scan, {Vec2(0.05, 0.05), 0.0, 1}));
   EXPECT_EQ(s.rays_skipped, 3);    // NaN, -Inf, below range_min
@@ -161,17 +164,20 @@ TEST(LookupLaserPose, InterpolatesTheBaseAndAppliesTheStaticMount) {
   tf.setTransform(Stamped("map", "base_link", 1.0, Transform(1.0, 1.0, 0.0)), "test");
   tf.setTransform(Stamped("map", "base_link", 2.0, Transform(2.0, 1.0, 0.0)), "test");
   tf.setTransform(Stamped("base_link", "laser", 0.0, Transform(0.5, 0.0, M_PI / 2)), "test", true);
-  const auto r = ros_conv::LookupLaserPose(tf, "map", "base_link", "base_link", "laser", ros::Time(1.5));
+  const auto r =
+      ros_conv::LookupLaserPose(tf, "map", "base_link", "base_link", "laser", ros::Time(1.5));
   ASSERT_TRUE(r.pose) << r.detail;
   EXPECT_NEAR(r.pose->origin.x(), 2.0, 1e-9);
   EXPECT_NEAR(r.pose->origin.y(), 1.0, 1e-9);
   EXPECT_NEAR(r.pose->yaw_rad, M_PI / 2, 1e-9);
   EXPECT_EQ(r.pose->handedness, 1);
 
-  const auto early = ros_conv::LookupLaserPose(tf, "map", "base_link", "base_link", "laser", ros::Time(0.5));
+  const auto early =
+      ros_conv::LookupLaserPose(tf, "map", "base_link", "base_link", "laser", ros::Time(0.5));
   EXPECT_FALSE(early.pose);
   EXPECT_EQ(early.reason, "no pose at the scan's stamp (tf extrapolation)");
-  const auto unknown = ros_conv::LookupLaserPose(tf, "map", "base_link", "base_link", "nowhere", ros::Time(1.5));
+  const auto unknown =
+      ros_conv::LookupLaserPose(tf, "map", "base_link", "base_link", "nowhere", ros::Time(1.5));
   EXPECT_FALSE(unknown.pose);
   EXPECT_EQ(unknown.reason, "frame unknown to tf");
 }
@@ -189,8 +195,8 @@ TEST(LookupLaserPose, GroundTruthBaseWithTheLaserMountedOnAnotherFrame) {
   ASSERT_TRUE(truth.pose) << truth.detail;
   EXPECT_NEAR(truth.pose->origin.x(), 5.0, 1e-12);
   EXPECT_NEAR(truth.pose->origin.y(), 4.0, 1e-12);
-  const auto odom = ros_conv::LookupLaserPose(tf, "map", "base_link", "base_link", "base_link",
-                                              ros::Time(1.0));
+  const auto odom =
+      ros_conv::LookupLaserPose(tf, "map", "base_link", "base_link", "base_link", ros::Time(1.0));
   ASSERT_TRUE(odom.pose);
   EXPECT_NEAR(odom.pose->origin.x(), 3.0, 1e-12);
 }
@@ -199,7 +205,8 @@ TEST(LookupLaserPose, DisconnectedTrees) {
   tf2::BufferCore tf;
   tf.setTransform(Stamped("map", "base_link", 1.0, Transform(0, 0, 0)), "test");
   tf.setTransform(Stamped("other", "laser", 1.0, Transform(0, 0, 0)), "test");
-  const auto r = ros_conv::LookupLaserPose(tf, "map", "base_link", "base_link", "laser", ros::Time(1.0));
+  const auto r =
+      ros_conv::LookupLaserPose(tf, "map", "base_link", "base_link", "laser", ros::Time(1.0));
   EXPECT_FALSE(r.pose);
   EXPECT_EQ(r.reason, "frames not connected in tf") << r.detail;
 }
@@ -238,8 +245,8 @@ TEST(ToOccupancyGridMsg, GeometryValuesAndUnknown) {
   EXPECT_EQ(entropy.info.width, 4u);
   EXPECT_EQ(entropy.info.origin.position.y, 2.0);
   ASSERT_EQ(entropy.data.size(), 12u);
-  EXPECT_EQ(entropy.data[5], 100);          // unknown: H = ln 2
-  EXPECT_EQ(entropy.data[2 * 4 + 1], 0);    // L = 10: H / ln 2 = 0.0007
+  EXPECT_EQ(entropy.data[5], 100);        // unknown: H = ln 2
+  EXPECT_EQ(entropy.data[2 * 4 + 1], 0);  // L = 10: H / ln 2 = 0.0007
   // P = 0.7006: H / ln 2 = 0.880 -> 88.
   EXPECT_EQ(entropy.data[1 * 4 + 3], 88);
 }

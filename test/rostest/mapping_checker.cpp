@@ -9,13 +9,12 @@
 #include <visualization_msgs/MarkerArray.h>
 #include <yaml-cpp/yaml.h>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <cstdlib>
+#include <iterator>
 #include <limits>
+#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <string>
 #include <vector>
@@ -32,7 +31,8 @@ using entropy_explorer::GridInfo;
 using entropy_explorer::Vec2;
 
 struct Agreement {
-  long observed = 0, agree = 0, true_occupied = 0, found_occupied = 0, true_free = 0, found_free = 0;
+  long observed = 0, agree = 0, true_occupied = 0, found_occupied = 0, true_free = 0,
+       found_free = 0;
   double Rate() const { return observed ? static_cast<double>(agree) / observed : 0.0; }
   void Add(bool map_occupied, bool truth_occupied) {
     ++observed;
@@ -49,8 +49,8 @@ struct Agreement {
     char buf[256];
     std::snprintf(buf, sizeof(buf),
                   "agreement %.4f over %ld observed cells; walls found %ld / %ld, free found "
-                  "%ld / %ld", Rate(), observed, found_occupied, true_occupied, found_free,
-                  true_free);
+                  "%ld / %ld",
+                  Rate(), observed, found_occupied, true_occupied, found_free, true_free);
     return buf;
   }
 };
@@ -143,8 +143,10 @@ TEST(Mapping, GroundTruthDriveMatchesTheTrueRasterAndSaves) {
     }
     ros::WallDuration(0.002).sleep();
   }
-  std::printf("[mapping_checker] mapping/step lag behind simulator/status: max %.1f s sim, first "
-              "over 2 s at t = %.1f\n", max_lag_s, lag_over_2s_at);
+  std::printf(
+      "[mapping_checker] mapping/step lag behind simulator/status: max %.1f s sim, first "
+      "over 2 s at t = %.1f\n",
+      max_lag_s, lag_over_2s_at);
   ASSERT_TRUE(last_status) << "no simulator/status";
   ASSERT_GE(static_cast<int>(last_status->step), min_steps) << "the drive did not finish";
   ASSERT_TRUE(injected);
@@ -177,7 +179,8 @@ TEST(Mapping, GroundTruthDriveMatchesTheTrueRasterAndSaves) {
 
   // The map is the world's grid, and where it has looked it agrees with the true raster.
   ASSERT_TRUE(last_map && last_entropy);
-  const entropy_explorer::world::WorldLoadResult loaded = entropy_explorer::world::LoadWorldFile(world_file);
+  const entropy_explorer::world::WorldLoadResult loaded =
+      entropy_explorer::world::LoadWorldFile(world_file);
   ASSERT_TRUE(loaded.ok());
   const GridInfo info = entropy_explorer::world::WorldGridInfo(*loaded.world, 0.1, 1.0);
   ASSERT_EQ(static_cast<int>(last_map->info.width), info.width);
@@ -186,7 +189,8 @@ TEST(Mapping, GroundTruthDriveMatchesTheTrueRasterAndSaves) {
   EXPECT_NEAR(last_map->info.origin.position.y, info.origin.y(), 1e-9);
   EXPECT_FLOAT_EQ(last_map->info.resolution, 0.1f);
   EXPECT_EQ(last_entropy->info.width, last_map->info.width);
-  const std::vector<uint8_t> truth = entropy_explorer::world::RasterizeOccupied(*loaded.world, info);
+  const std::vector<uint8_t> truth =
+      entropy_explorer::world::RasterizeOccupied(*loaded.world, info);
   const std::vector<uint8_t> reachable =
       entropy_explorer::world::ReachableFreeCells(*loaded.world, info, 0.1);
   Agreement map_agreement;
@@ -218,8 +222,7 @@ TEST(Mapping, GroundTruthDriveMatchesTheTrueRasterAndSaves) {
       if (v >= 0 && (v > 50) != (truth[y * info.width + x] != 0) && near_wall(x, y)) ++band;
     }
   }
-  const double tolerant =
-      static_cast<double>(map_agreement.agree + band) / map_agreement.observed;
+  const double tolerant = static_cast<double>(map_agreement.agree + band) / map_agreement.observed;
   // For scale: the same map compared a few cells off (as a pose or origin error would make it).
   for (int shift : {1, 3}) {
     Agreement shifted;
@@ -232,9 +235,10 @@ TEST(Mapping, GroundTruthDriveMatchesTheTrueRasterAndSaves) {
     std::printf("[mapping_checker] %d cell(s) off in x: %s\n", shift, shifted.Text().c_str());
   }
   const double coverage = static_cast<double>(reachable_seen) / reachable_total;
-  std::printf("[mapping_checker] map message: %s; %.4f counting the %ld disagreements within one "
-              "cell of a wall; coverage %.3f\n", map_agreement.Text().c_str(), tolerant, band,
-              coverage);
+  std::printf(
+      "[mapping_checker] map message: %s; %.4f counting the %ld disagreements within one "
+      "cell of a wall; coverage %.3f\n",
+      map_agreement.Text().c_str(), tolerant, band, coverage);
   // Measured (seed 5, deterministic): agreement 0.969 over 21306 observed cells, walls found
   // 895 / 919 (0.974), coverage 0.736; every one of the 656 disagreements lies within one
   // cell of a true wall (tolerant agreement 1.000). They are the band in front of wall faces:
@@ -242,12 +246,13 @@ TEST(Mapping, GroundTruthDriveMatchesTheTrueRasterAndSaves) {
   // hitting a face land in the free cell before it, whose expected gain per ray is then
   // 0.5 * 0.85 - 0.5 * 0.4 > 0, so it ends up occupied. That band is ~3 % of the observed
   // cells whatever the noise (seeds 1 and 9 give 0.9695 and 0.9694); 0.96 leaves room for
-  // 30 % more of it and still fails a map 3 cells off (0.945). A map 1 cell off scores 0.965 overall but finds only 0.934 of the walls,
-  // which the 0.95 wall bound catches; the tolerant bound catches disagreements away from
-  // walls (rays through walls, a wrong raster).
+  // 30 % more of it and still fails a map 3 cells off (0.945). A map 1 cell off scores 0.965
+  // overall but finds only 0.934 of the walls, which the 0.95 wall bound catches; the tolerant
+  // bound catches disagreements away from walls (rays through walls, a wrong raster).
   EXPECT_GT(map_agreement.Rate(), 0.96) << map_agreement.Text();
   EXPECT_GT(tolerant, 0.99) << map_agreement.Text();
-  EXPECT_GT(map_agreement.found_occupied, 0.95 * map_agreement.true_occupied) << map_agreement.Text();
+  EXPECT_GT(map_agreement.found_occupied, 0.95 * map_agreement.true_occupied)
+      << map_agreement.Text();
   // Measured 0.736: the route covers the corridor and four of the five rooms.
   EXPECT_GT(coverage, 0.65);
 
@@ -301,7 +306,8 @@ TEST(Mapping, GroundTruthDriveMatchesTheTrueRasterAndSaves) {
       if (node == nullptr || tree.isNodeOccupied(node) != (v == 0)) ++bt_mismatch;
     }
   }
-  std::printf("[mapping_checker] saved PGM (P > 0.65 / < 0.196): %s\n", pgm_agreement.Text().c_str());
+  std::printf("[mapping_checker] saved PGM (P > 0.65 / < 0.196): %s\n",
+              pgm_agreement.Text().c_str());
   // Measured 0.971 (20613 cells known at the save thresholds); same reasoning as above.
   EXPECT_GT(pgm_agreement.Rate(), 0.96) << pgm_agreement.Text();
   EXPECT_GT(bt_checked, 1000);

@@ -28,9 +28,9 @@ struct MapBuilderConfig {
 /// Outcome of MapBuilder::Integrate.
 enum class IntegrateResult {
   kIntegrated,
-  kInvalidScan,         ///< OccupancyGrid refused the scan (non-finite values, bad limits)
-  kOriginOutsideGrid,   ///< fixed grid: the laser is outside it
-  kGridLimit,           ///< grow to fit: the grid would exceed OccupancyGrid::kMaxCells
+  kInvalidScan,        ///< OccupancyGrid refused the scan (non-finite values, bad limits)
+  kOriginOutsideGrid,  ///< fixed grid: the laser is outside it
+  kGridLimit,          ///< grow to fit: the grid would exceed OccupancyGrid::kMaxCells
 };
 /// A short reason phrase for counters and logs, e.g. "laser origin outside the map's bounds".
 const char* ToString(IntegrateResult result);

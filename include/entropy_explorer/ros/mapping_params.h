@@ -25,15 +25,15 @@ namespace entropy_explorer::ros_params {
 /// base_link (the scan's frame), so the offset is the identity and the pose is the true one.
 /// The tf tree must connect the scan's frame to fixed_frame and base_frame at the stamp.
 struct MappingNodeConfig {
-  std::string world_file;              ///< optional: bounds the grid
-  bool has_bounds = false;             ///< true when ~bounds_min and ~bounds_max are both set
-  Vec2 bounds_min = Vec2::Zero();      ///< fixed frame, m
-  Vec2 bounds_max = Vec2::Zero();      ///< fixed frame, m
-  double resolution_m = 0.1;           ///< cell size
-  double margin_m = 1.0;               ///< around the world / bounds / data
-  double grow_slack_m = 5.0;           ///< grow to fit: extra room added per growth
-  double max_range_m = 0.0;            ///< integrate at most this far (0 = the scan's range_max)
-  mapping::OccupancyGridConfig grid;   ///< ~l_free, ~l_occ, ~l_min, ~l_max
+  std::string world_file;             ///< optional: bounds the grid
+  bool has_bounds = false;            ///< true when ~bounds_min and ~bounds_max are both set
+  Vec2 bounds_min = Vec2::Zero();     ///< fixed frame, m
+  Vec2 bounds_max = Vec2::Zero();     ///< fixed frame, m
+  double resolution_m = 0.1;          ///< cell size
+  double margin_m = 1.0;              ///< around the world / bounds / data
+  double grow_slack_m = 5.0;          ///< grow to fit: extra room added per growth
+  double max_range_m = 0.0;           ///< integrate at most this far (0 = the scan's range_max)
+  mapping::OccupancyGridConfig grid;  ///< ~l_free, ~l_occ, ~l_min, ~l_max
   std::string fixed_frame = "map";
   std::string base_frame = "base_link";
   std::string laser_mount_frame;       ///< "" = base_frame
@@ -41,14 +41,16 @@ struct MappingNodeConfig {
   int markers_every_n_steps = 20;      ///< `octomap/occupied_cells`, only with subscribers
   bool markers_height_colour = false;  ///< octomap_server's height colour map, else marker_colour
   std::array<double, 4> marker_colour{{0.0, 0.0, 1.0, 1.0}};  ///< r, g, b, a in [0, 1]
-  double marker_occupied_thresh = 0.5; ///< cells with P above this are drawn
-  std::string save_prefix;             ///< default prefix of ~save_map and of the shutdown save
-  bool save_on_shutdown = false;       ///< save to save_prefix when the nodelet is unloaded
-  int scan_queue_size = 100;           ///< scans waiting in the tf filter for their transform
+  double marker_occupied_thresh = 0.5;                        ///< cells with P above this are drawn
+  std::string save_prefix;        ///< default prefix of ~save_map and of the shutdown save
+  bool save_on_shutdown = false;  ///< save to save_prefix when the nodelet is unloaded
+  int scan_queue_size = 100;      ///< scans waiting in the tf filter for their transform
 
   ValidationErrors Validate() const;
   /// The laser mount frame to use ("" resolved to base_frame).
-  std::string MountFrame() const { return laser_mount_frame.empty() ? base_frame : laser_mount_frame; }
+  std::string MountFrame() const {
+    return laser_mount_frame.empty() ? base_frame : laser_mount_frame;
+  }
 };
 
 /// Reads the mapping nodelet's private parameters; throws ConfigError listing every problem.
