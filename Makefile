@@ -4,7 +4,9 @@
 #   make bench  build and run the Google Benchmark programs (JSON in bench-results/)
 SHELL := /bin/bash
 ROOT := $(CURDIR)
-WS := $(ROOT)/build/ws
+# A dot-directory: roslaunch/rosrun search the package folder following links, and would
+# otherwise loop through the workspace's link back to this folder.
+WS := $(ROOT)/build/.ws
 # Debian's ROS lives in /usr; a pyenv/conda python3 earlier in PATH breaks catkin's CMake.
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 # Keep every ROS process on the loopback interface unless the user says otherwise.
