@@ -35,7 +35,7 @@ def launch(args, timeout_s):
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port, ROS_HOSTNAME="localhost")
     env.pop("ROS_IP", None)
-    cmd = ["roslaunch", "-p", str(port), "--wait", "entropy_explorer", "explore.launch"] + args
+    cmd = ["roslaunch", "-p", str(port), "entropy_explorer", "explore.launch"] + args
     try:
         p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                            timeout=timeout_s)
