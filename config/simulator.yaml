@@ -16,5 +16,6 @@ camera:
 watchdog_timeout_s: 0.5       # wall seconds without a command before a step is re-sent
 watchdog_max_resends: 20      # then the step advances with a zero command (warned, counted)
 startup_timeout_s: 30.0       # wall seconds to wait for a cmd_vel publisher in lockstep
+startup_settle_s: 1.0         # then wall seconds for the other nodelets to connect before step 0
 start_time_s: 1.0             # sim time of step 0 (tf treats stamp 0 as "latest")
 command_timeout_s: 0.5        # free-running: a command older than this (sim s) decays to zero

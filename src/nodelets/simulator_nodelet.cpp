@@ -183,6 +183,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
     while (running_ && ros::ok() && ros::WallTime::now() < give_up && !ready()) {
       ros::WallDuration(0.01).sleep();
     }
+    // Connections between the other nodelets (map -> exploration, ...) are made in the background
+    // after they load; give them time, or the first steps reach some stages and not others.
+    if (ready() && config_.startup_settle_s > 0.0) ros::WallDuration(config_.startup_settle_s).sleep();
     if (!ready()) {
       NODELET_WARN("simulator: pipeline not ready after %.1f s (command publishers: %u, status "
                    "subscribers: %u of %d); starting anyway", config_.startup_timeout_s,

@@ -22,6 +22,8 @@ ValidationErrors SimulatorNodeConfig::Validate() const {
         "watchdog_max_resends must be >= 0, got " + std::to_string(watchdog_max_resends));
   check(std::isfinite(startup_timeout_s) && startup_timeout_s > 0.0,
         "startup_timeout_s must be > 0, got " + std::to_string(startup_timeout_s));
+  check(std::isfinite(startup_settle_s) && startup_settle_s >= 0.0,
+        "startup_settle_s must be >= 0, got " + std::to_string(startup_settle_s));
   check(min_status_subscribers >= 0,
         "min_status_subscribers must be >= 0, got " + std::to_string(min_status_subscribers));
   check(std::isfinite(max_sim_time_s) && max_sim_time_s >= 0.0,
@@ -57,6 +59,7 @@ SimulatorNodeConfig LoadSimulatorNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "watchdog_max_resends", &c.watchdog_max_resends, &e);
   Read(pnh, "startup_timeout_s", &c.startup_timeout_s, &e);
   Read(pnh, "min_status_subscribers", &c.min_status_subscribers, &e);
+  Read(pnh, "startup_settle_s", &c.startup_settle_s, &e);
   Read(pnh, "max_sim_time_s", &c.max_sim_time_s, &e);
   Read(pnh, "shutdown_at_end", &c.shutdown_at_end, &e);
   Read(pnh, "start_time_s", &c.start_time_s, &e);

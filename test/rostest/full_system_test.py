@@ -20,7 +20,7 @@ import tempfile
 import unittest
 
 MAX_SIM_TIME_S = 600.0
-WALL_KEYS = {"wall_time_s", "real_time_factor"}
+WALL_KEYS = {"wall_time_s", "real_time_factor", "planning_time_ms"}
 
 
 def free_port():

@@ -18,7 +18,8 @@ struct SimulatorNodeConfig {
   double watchdog_timeout_s = 0.5;      // wall seconds without a command before the watchdog acts
   int watchdog_max_resends = 20;        // re-sends of one step before it advances without a command
   double startup_timeout_s = 30.0;      // wall seconds to wait for a command publisher (lockstep)
-  int min_status_subscribers = 0;       // wait for this many simulator/status subscribers (recorders)
+  int min_status_subscribers = 0;
+  double startup_settle_s = 1.0;        // wall seconds between "pipeline ready" and step 0       // wait for this many simulator/status subscribers (recorders)
   double max_sim_time_s = 0.0;          // stop stepping after this much sim time; 0 = no limit
   bool shutdown_at_end = false;         // shut the manager down at max_sim_time_s (ends the launch)
   double start_time_s = 1.0;            // sim time of step 0 (tf reads stamp 0 as "latest")
