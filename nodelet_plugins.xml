@@ -31,4 +31,8 @@
          base_class_type="nodelet::Nodelet">
     <description>Off-ring evaluation against ground truth: per-step metrics and the results JSON.</description>
   </class>
+  <class name="entropy_explorer/Recorder" type="entropy_explorer::RecorderNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Records the run's topics into an lz4 bag from inside the manager: nothing lost in lockstep, each message at its own stamp.</description>
+  </class>
 </library>
