@@ -55,22 +55,39 @@ double LogSumExp(const std::vector<double>& v) {
   return m + std::log(sum);
 }
 
-std::vector<int> SystematicResample(const std::vector<double>& weights, double u0) {
-  const int n = static_cast<int>(weights.size());
-  std::vector<int> out(n);
-  if (n == 0) return out;
-  const double total = std::accumulate(weights.begin(), weights.end(), 0.0);
+void SystematicResampleInto(const double* weights, int n, double u0, int* out) {
+  if (n == 0) return;
+  double total = 0.0;
+  for (int i = 0; i < n; ++i) total += weights[i];
   int last_positive = n - 1;
   while (last_positive > 0 && !(weights[last_positive] > 0.0)) --last_positive;
-  const double step = total / n;
-  int i = 0;
-  double cumulative = weights[0];
-  for (int k = 0; k < n; ++k) {
-    const double target = (k + u0) * step;
-    // First index whose cumulative weight exceeds the pointer, so zero weights are never picked.
-    while (cumulative <= target && i < last_positive) cumulative += weights[++i];
-    out[k] = i;
+  // On the cumulative weights scaled to sum n, pointer k sits at k + u0 and takes the first
+  // particle whose cumulative weight c_i exceeds it. Branch-free: particle i owns the pointers
+  // count(i-1) .. count(i)-1, count(i) = #{k : k + u0 < c_i} = ceil(c_i - u0) clamped to [0, n],
+  // so it is written at out[count(i-1)] (the last writer of a position is the one particle with
+  // copies there; out[n] takes the writes of particles left without pointers) and a running
+  // maximum fills each run. The last positive particle takes every pointer left (rounding).
+  const double scale = n / total;
+  for (int k = 0; k < n; ++k) out[k] = 0;
+  double cumulative = 0.0;
+  int before = 0;
+  for (int i = 0; i < last_positive; ++i) {
+    cumulative += weights[i] * scale;
+    // ceil by truncation (std::ceil is a library call without SSE4.1): x > -1 here.
+    const double x = std::min(cumulative - u0, static_cast<double>(n));
+    const int t = static_cast<int>(x);
+    out[before] = i;
+    before = t + (static_cast<double>(t) < x);
   }
+  out[before] = last_positive;
+  for (int k = 1; k < n; ++k) out[k] = std::max(out[k], out[k - 1]);
+}
+
+std::vector<int> SystematicResample(const std::vector<double>& weights, double u0) {
+  const int n = static_cast<int>(weights.size());
+  std::vector<int> out(n + 1);
+  SystematicResampleInto(weights.data(), n, u0, out.data());
+  out.resize(n);
   return out;
 }
 
@@ -86,9 +103,11 @@ void ParticleFilter::Initialize(const Vec2& start) {
   const int n = config_.num_particles;
   x_.resize(n);
   y_.resize(n);
+  noise_.resize(2 * static_cast<size_t>(n));
+  normal_.Fill(rng_, noise_.data(), 2 * n);
   for (int i = 0; i < n; ++i) {
-    x_[i] = start.x() + config_.init_std_m * normal_(rng_);
-    y_[i] = start.y() + config_.init_std_m * normal_(rng_);
+    x_[i] = start.x() + config_.init_std_m * noise_[2 * i];
+    y_[i] = start.y() + config_.init_std_m * noise_[2 * i + 1];
   }
   log_w_.assign(n, -std::log(static_cast<double>(n)));
   ancestors_.resize(n);
@@ -101,9 +120,14 @@ void ParticleFilter::Predict(const Vec2& displacement_m) {
   const double dy = displacement_m.y();
   const double s = config_.process_noise_std_m;
   const int n = NumParticles();
+  noise_.resize(2 * static_cast<size_t>(n));
+  normal_.Fill(rng_, noise_.data(), 2 * n);
+  const double* noise = noise_.data();
+  double* x = x_.data();
+  double* y = y_.data();
   for (int i = 0; i < n; ++i) {
-    x_[i] += dx + s * normal_(rng_);
-    y_[i] += dy + s * normal_(rng_);
+    x[i] += dx + s * noise[2 * i];
+    y[i] += dy + s * noise[2 * i + 1];
   }
 }
 
@@ -112,114 +136,139 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
   CorrectionStats stats;
   const int n = NumParticles();
   const double r2 = config_.association_radius_m * config_.association_radius_m;
-  obs_ll_.assign(n, 0.0);
-  weights_.resize(n);  // per-observation scratch here; Reweight() overwrites it.
-
-  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity());
-  Vec2 hi = -lo;
-  if (!relative_observations.empty() && !mapped_beacons.empty()) {
-    for (int i = 0; i < n; ++i) {
-      lo.x() = std::min(lo.x(), x_[i]);
-      hi.x() = std::max(hi.x(), x_[i]);
-      lo.y() = std::min(lo.y(), y_[i]);
-      hi.y() = std::max(hi.y(), y_[i]);
-    }
+  if (relative_observations.empty() || mapped_beacons.empty()) {
+    stats.new_beacon_observations = static_cast<int>(relative_observations.size());
+    double sum_w2 = 0.0;
+    for (double lw : log_w_) sum_w2 += std::exp(2.0 * lw);
+    stats.n_eff = 1.0 / sum_w2;
+    return stats;
   }
 
-  std::vector<double> bx, by, sa, sb, sc;
+  double lo_x = x_[0], hi_x = x_[0], lo_y = y_[0], hi_y = y_[0];
+  for (int i = 1; i < n; ++i) {
+    lo_x = std::min(lo_x, x_[i]);
+    hi_x = std::max(hi_x, x_[i]);
+    lo_y = std::min(lo_y, y_[i]);
+    hi_y = std::max(hi_y, y_[i]);
+  }
+  const Vec2 lo(lo_x, lo_y);
+  const Vec2 hi(hi_x, hi_y);
+  const Vec2 centre = 0.5 * (lo + hi);
+  const double rho = 0.5 * (hi - lo).norm();
+  const double r_b = config_.association_radius_m;
+
+  // Sum over the single-beacon observations of -0.5 (delta + e)^T A (delta + e), delta = p_i -
+  // centre, e = centre + z - b: -0.5 delta^T Q delta - delta^T g + k.
+  double q_a = 0.0, q_b = 0.0, q_c = 0.0, g_x = 0.0, g_y = 0.0, k = 0.0;
+  bool per_particle = false;
+  obs_ll_.resize(n);
+  weights_.resize(n);
+
   for (const Vec2& z : relative_observations) {
-    const std::vector<int> candidates =
-        mapped_beacons.empty()
-            ? std::vector<int>()
-            : BeaconsNearBox(mapped_beacons, lo + z, hi + z, config_.association_radius_m);
-    if (candidates.empty()) {
+    // Beacons in the cloud's box (shifted by z) grown by r_b: the only ones any q_i can reach.
+    const double bx0 = lo_x + z.x() - r_b, bx1 = hi_x + z.x() + r_b;
+    const double by0 = lo_y + z.y() - r_b, by1 = hi_y + z.y() + r_b;
+    candidates_.clear();
+    for (int j = 0; j < static_cast<int>(mapped_beacons.size()); ++j) {
+      const Vec2& b = mapped_beacons[j].position;
+      if (b.x() >= bx0 && b.x() <= bx1 && b.y() >= by0 && b.y() <= by1) candidates_.push_back(j);
+    }
+    if (candidates_.empty()) {
       ++stats.new_beacon_observations;
       continue;
     }
     // Shorten the list with the triangle inequality: every q_i lies within `rho` of the cloud
     // centre's prediction qc, so beacon b can be some particle's nearest only when
     // |qc - b| <= d1 + 2 rho (d1: distance from qc to the nearest beacon), and can associate only
-    // when |qc - b| <= r_b + rho. Usually one beacon is left, which takes the branch-free path.
-    const Vec2 qc = 0.5 * (lo + hi) + z;
-    const double rho = 0.5 * (hi - lo).norm();
+    // when |qc - b| <= r_b + rho.
+    const Vec2 qc = centre + z;
     double d1 = std::numeric_limits<double>::infinity();
-    for (int j : candidates) d1 = std::min(d1, (mapped_beacons[j].position - qc).norm());
-    const double keep = std::min(d1 + 2.0 * rho, config_.association_radius_m + rho);
-    bx.clear();
-    by.clear();
-    sa.clear();
-    sb.clear();
-    sc.clear();
-    for (int j : candidates) {
+    for (int j : candidates_) d1 = std::min(d1, (mapped_beacons[j].position - qc).norm());
+    const double keep = std::min(d1 + 2.0 * rho, r_b + rho);
+    cand_x_.clear();
+    cand_y_.clear();
+    cand_a_.clear();
+    cand_b_.clear();
+    cand_c_.clear();
+    for (int j : candidates_) {
       const BeaconEstimate& b = mapped_beacons[j];
       if ((b.position - qc).norm() > keep) continue;
-      bx.push_back(b.position.x());
-      by.push_back(b.position.y());
+      cand_x_.push_back(b.position.x());
+      cand_y_.push_back(b.position.y());
       const Mat2 s_inv = (b.covariance + camera_cov).inverse();
-      sa.push_back(s_inv(0, 0));
-      sb.push_back(0.5 * (s_inv(0, 1) + s_inv(1, 0)));
-      sc.push_back(s_inv(1, 1));
+      cand_a_.push_back(s_inv(0, 0));
+      cand_b_.push_back(0.5 * (s_inv(0, 1) + s_inv(1, 0)));
+      cand_c_.push_back(s_inv(1, 1));
     }
-    const int m = static_cast<int>(bx.size());
+    const int m = static_cast<int>(cand_x_.size());
     if (m == 0) {
       ++stats.new_beacon_observations;
       continue;
     }
-    double* ll = weights_.data();
-    int associated = 0;
     const double zx = z.x();
     const double zy = z.y();
     if (m == 1) {
-      // The common case, one candidate: two vectorised passes (Eigen packets, at any -O level),
-      // and a scalar pass only when some particle is out of reach.
-      const Eigen::Map<const Eigen::ArrayXd> px(x_.data(), n);
-      const Eigen::Map<const Eigen::ArrayXd> py(y_.data(), n);
-      Eigen::Map<Eigen::ArrayXd> out(ll, n);
-      const double cx = bx[0] - zx;
-      const double cy = by[0] - zy;
-      out = (-0.5 * sa[0]) * (px - cx).square() - sb[0] * ((px - cx) * (py - cy)) +
-            (-0.5 * sc[0]) * (py - cy).square();
-      const double max_d2 = ((px - cx).square() + (py - cy).square()).maxCoeff();
-      if (max_d2 <= r2) {
-        associated = n;
-      } else {
-        for (int i = 0; i < n; ++i) {
-          const double dx = x_[i] - cx;
-          const double dy = y_[i] - cy;
-          if (dx * dx + dy * dy <= r2) {
-            ++associated;
-          } else {
-            ll[i] = kNegInf;
-          }
-        }
+      // One beacon: the particles that associate are those within r_b of c = b - z. When the
+      // whole box is (its farthest corner), every particle does and the term joins the quadratic
+      // form; when none of it is (its nearest point), no particle does.
+      const double cx = cand_x_[0] - zx;
+      const double cy = cand_y_[0] - zy;
+      const double far_x = std::max(std::abs(lo_x - cx), std::abs(hi_x - cx));
+      const double far_y = std::max(std::abs(lo_y - cy), std::abs(hi_y - cy));
+      if (far_x * far_x + far_y * far_y <= r2) {
+        const double a = cand_a_[0], b = cand_b_[0], c = cand_c_[0];
+        const double ex = centre.x() - cx;
+        const double ey = centre.y() - cy;
+        q_a += a;
+        q_b += b;
+        q_c += c;
+        g_x += a * ex + b * ey;
+        g_y += b * ex + c * ey;
+        k += -0.5 * (a * ex * ex + 2.0 * b * ex * ey + c * ey * ey);
+        ++stats.associated_observations;
+        continue;
       }
-    } else {
-      for (int i = 0; i < n; ++i) {
-        const double qx = x_[i] + zx;
-        const double qy = y_[i] + zy;
-        int best = 0;
-        double best_d2 = std::numeric_limits<double>::infinity();
-        for (int c = 0; c < m; ++c) {
-          const double dx = qx - bx[c];
-          const double dy = qy - by[c];
-          const double d2 = dx * dx + dy * dy;
-          best = d2 < best_d2 ? c : best;
-          best_d2 = std::min(d2, best_d2);
-        }
-        const double dx = qx - bx[best];
-        const double dy = qy - by[best];
-        const bool inside = best_d2 <= r2;
-        const double maha = sa[best] * dx * dx + 2.0 * sb[best] * dx * dy + sc[best] * dy * dy;
-        ll[i] = inside ? -0.5 * maha : kNegInf;
-        associated += inside;
+      const double near_x = std::max({lo_x - cx, 0.0, cx - hi_x});
+      const double near_y = std::max({lo_y - cy, 0.0, cy - hi_y});
+      if (near_x * near_x + near_y * near_y > r2) {
+        ++stats.new_beacon_observations;
+        continue;
       }
+    }
+    // Some particles may associate and others not, or several beacons compete: per particle.
+    double* ll = weights_.data();
+    int associated = 0;
+    for (int i = 0; i < n; ++i) {
+      const double qx = x_[i] + zx;
+      const double qy = y_[i] + zy;
+      int best = 0;
+      double best_d2 = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < m; ++c) {
+        const double dx = qx - cand_x_[c];
+        const double dy = qy - cand_y_[c];
+        const double d2 = dx * dx + dy * dy;
+        best = d2 < best_d2 ? c : best;
+        best_d2 = std::min(d2, best_d2);
+      }
+      const double dx = qx - cand_x_[best];
+      const double dy = qy - cand_y_[best];
+      const bool inside = best_d2 <= r2;
+      const double maha =
+          cand_a_[best] * dx * dx + 2.0 * cand_b_[best] * dx * dy + cand_c_[best] * dy * dy;
+      ll[i] = inside ? -0.5 * maha : kNegInf;
+      associated += inside;
     }
     if (associated == 0) {
       ++stats.new_beacon_observations;
       continue;
     }
     ++stats.associated_observations;
-    Eigen::Map<Eigen::ArrayXd>(obs_ll_.data(), n) += Eigen::Map<const Eigen::ArrayXd>(ll, n);
+    if (per_particle) {
+      for (int i = 0; i < n; ++i) obs_ll_[i] += ll[i];
+    } else {
+      std::copy(ll, ll + n, obs_ll_.begin());
+      per_particle = true;
+    }
   }
 
   if (stats.associated_observations == 0) {
@@ -227,6 +276,23 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
     for (double lw : log_w_) sum_w2 += std::exp(2.0 * lw);
     stats.n_eff = 1.0 / sum_w2;
     return stats;
+  }
+  const double cx0 = centre.x();
+  const double cy0 = centre.y();
+  const double ha = -0.5 * q_a, hc = -0.5 * q_c;
+  double* ll = obs_ll_.data();
+  if (per_particle) {
+    for (int i = 0; i < n; ++i) {
+      const double dx = x_[i] - cx0;
+      const double dy = y_[i] - cy0;
+      ll[i] += ha * dx * dx - q_b * dx * dy + hc * dy * dy - g_x * dx - g_y * dy + k;
+    }
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const double dx = x_[i] - cx0;
+      const double dy = y_[i] - cy0;
+      ll[i] = ha * dx * dx - q_b * dx * dy + hc * dy * dy - g_x * dx - g_y * dy + k;
+    }
   }
   const CorrectionStats reweight = Reweight(obs_ll_);
   stats.degenerate_corrections = reweight.degenerate_corrections;
@@ -239,51 +305,55 @@ CorrectionStats ParticleFilter::Reweight(const std::vector<double>& log_likeliho
   CorrectionStats stats;
   const int n = NumParticles();
   weights_.resize(n);
+  double* w = weights_.data();
+  const double* lw = log_w_.data();
+  const double* ll = log_likelihoods.data();
   double m = kNegInf;
   bool has_nan = false;
   for (int i = 0; i < n; ++i) {
-    const double v = log_w_[i] + log_likelihoods[i];
-    weights_[i] = v;
+    const double v = lw[i] + ll[i];
+    w[i] = v;
     has_nan |= std::isnan(v);
     m = std::max(m, v);
   }
   if (has_nan || !std::isfinite(m)) {
     stats.degenerate_corrections = 1;
     double sum_w2 = 0.0;
-    for (double lw : log_w_) sum_w2 += std::exp(2.0 * lw);
+    for (double e : log_w_) sum_w2 += std::exp(2.0 * e);
     stats.n_eff = 1.0 / sum_w2;
     return stats;
   }
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i) {
-    weights_[i] = std::exp(weights_[i] - m);
-    sum += weights_[i];
-  }
-  const double log_sum = std::log(sum);
-  double sum_w2 = 0.0;
+  // exp(v - m) in Eigen packets. Weights below 1e-300 of the best particle's are 0: Eigen's exp
+  // clamps its argument (-inf gives e^-709.8, not 0), and this also keeps subnormals out.
+  Eigen::Map<Eigen::ArrayXd> wa(w, n);
+  wa = (wa - m).max(-700.0).exp();
+  wa = (wa >= 1e-300).select(wa, 0.0);
+  const double sum = wa.sum();
   const double inv_sum = 1.0 / sum;
-  for (int i = 0; i < n; ++i) {
-    log_w_[i] = log_w_[i] + log_likelihoods[i] - m - log_sum;
-    weights_[i] *= inv_sum;
-    sum_w2 += weights_[i] * weights_[i];
-  }
+  const double sum_w2 = wa.matrix().squaredNorm() * inv_sum * inv_sum;
   stats.n_eff = 1.0 / sum_w2;
   if (config_.resample == ParticleFilterConfig::Resample::kAlways ||
       stats.n_eff < config_.resample_threshold * n) {
     Resample();
     stats.resampled = 1;
+    return stats;
   }
+  const double shift = m + std::log(sum);
+  for (int i = 0; i < n; ++i) log_w_[i] = log_w_[i] + ll[i] - shift;
   return stats;
 }
 
 void ParticleFilter::Resample() {
   const int n = NumParticles();
-  ancestors_ = SystematicResample(weights_, NormalSampler::Uniform(rng_));
+  resampled_.resize(n + 1);
+  SystematicResampleInto(weights_.data(), n, NormalSampler::Uniform(rng_), resampled_.data());
+  ancestors_.assign(resampled_.begin(), resampled_.begin() + n);
   x_tmp_.resize(n);
   y_tmp_.resize(n);
+  const int* a = resampled_.data();
   for (int k = 0; k < n; ++k) {
-    x_tmp_[k] = x_[ancestors_[k]];
-    y_tmp_[k] = y_[ancestors_[k]];
+    x_tmp_[k] = x_[a[k]];
+    y_tmp_[k] = y_[a[k]];
   }
   x_.swap(x_tmp_);
   y_.swap(y_tmp_);

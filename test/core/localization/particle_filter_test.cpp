@@ -341,5 +341,84 @@ TEST(ParticleFilterTest, NearestOfSeveralCandidateBeaconsIsUsed) {
   }
 }
 
+TEST(ParticleFilterTest, ManyObservationsMatchThePerParticleSum) {
+  // Observations of five beacons: four reached by every particle (summed into one quadratic form
+  // about the cloud centre), one within reach of some particles only (weighted per particle, -inf
+  // for the others), one of a beacon nobody reaches (new). The log-weights must equal the direct
+  // per-particle sum of -0.5 d^T S^-1 d over the associated observations.
+  ParticleFilterConfig c = NoResampling(400, 0.3, 13);
+  c.association_radius_m = 1.5;
+  ParticleFilter pf(c);
+  pf.Initialize(Vec2(10.0, -20.0));
+  Mat2 tilted;
+  tilted << 0.03, 0.01, 0.01, 0.02;
+  BeaconSet beacons;
+  for (int j = 0; j < 4; ++j)
+    beacons.push_back(MakeBeacon(Vec2(10.0 + 3.0 * j, -15.0), 0.01 * (j + 1)));
+  beacons[2].covariance = tilted;
+  beacons.push_back(MakeBeacon(Vec2(30.0, -20.0), 0.02));
+  std::vector<Vec2> obs;
+  for (int j = 0; j < 4; ++j)
+    obs.push_back(beacons[j].position - Vec2(10.0, -20.0) + Vec2(0.05 * j, -0.03));
+  obs.push_back(Vec2(21.3, 0.0));  // beacon 4 lies 1.3 m beyond the mean prediction q = (31.3, -20)
+  obs.push_back(Vec2(-40.0, 0.0));
+  const Mat2 r = 0.01 * Mat2::Identity();
+  const std::vector<double> before = pf.log_weights();
+  const CorrectionStats s = pf.Correct(obs, beacons, r);
+  EXPECT_EQ(s.associated_observations, 5);
+  EXPECT_EQ(s.new_beacon_observations, 1);
+  std::vector<double> expected(pf.NumParticles(), 0.0);
+  int partial = 0;
+  for (int i = 0; i < pf.NumParticles(); ++i) {
+    for (int o = 0; o < 5; ++o) {
+      const Vec2 d = pf.Particle(i) + obs[o] - beacons[o].position;
+      if (d.norm() > c.association_radius_m) {
+        expected[i] = -kInf;
+        continue;
+      }
+      expected[i] += -0.5 * d.dot((beacons[o].covariance + r).inverse() * d);
+    }
+    partial += expected[i] == -kInf;
+  }
+  EXPECT_GT(partial, 0);
+  EXPECT_LT(partial, pf.NumParticles());
+  int ref = 0;
+  while (expected[ref] == -kInf) ++ref;
+  for (int i = 0; i < pf.NumParticles(); ++i) {
+    if (expected[i] == -kInf) {
+      EXPECT_EQ(pf.log_weights()[i], -kInf) << "particle " << i;
+    } else {
+      // Log-weights of order 100 here; the two sums round differently at ~1e-13 of that.
+      EXPECT_NEAR(pf.log_weights()[i] - pf.log_weights()[ref],
+                  (before[i] + expected[i]) - (before[ref] + expected[ref]), 1e-9)
+          << "particle " << i;
+    }
+  }
+}
+
+TEST(SystematicResampleTest, IntoBufferMatchesAndZeroWeightsAreNeverPicked) {
+  std::mt19937_64 rng(14);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 1 + trial * 37;
+    std::vector<double> w(n);
+    for (double& e : w) e = NormalSampler::Uniform(rng) < 0.3 ? 0.0 : NormalSampler::Uniform(rng);
+    w[0] = 0.0;
+    w[n - 1] = n > 1 ? 0.0 : 1.0;
+    if (n > 2) w[n / 2] = 1.0;
+    const double u0 = NormalSampler::Uniform(rng);
+    std::vector<int> into(n + 1, -1);
+    SystematicResampleInto(w.data(), n, u0, into.data());
+    into.resize(n);
+    const std::vector<int> vec = SystematicResample(w, u0);
+    EXPECT_EQ(into, vec) << "n = " << n;
+    for (int k = 0; k < n; ++k) {
+      EXPECT_GT(w[vec[k]], 0.0) << "n = " << n << ", pointer " << k;
+      if (k > 0) {
+        EXPECT_GE(vec[k], vec[k - 1]);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace entropy_explorer::localization

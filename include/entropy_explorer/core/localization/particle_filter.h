@@ -53,8 +53,13 @@ double LogSumExp(const std::vector<double>& v);
 /// Weights must be finite, >= 0, and not all zero (they are normalised here).
 std::vector<int> SystematicResample(const std::vector<double>& weights, double u0);
 
+/// SystematicResample into out[0..n] (n + 1 entries: out[n] is scratch), without allocating.
+void SystematicResampleInto(const double* weights, int n, double u0, int* out);
+
 /// Particle filter over the 2D robot position (SPEC section 6, "Particle filter"), particles
-/// stored as structure-of-arrays. Map frame, metres. Not thread-safe.
+/// stored as structure-of-arrays. Map frame, metres. Noise from ZigguratNormalSampler on the
+/// filter's own mt19937_64 stream (BlockMt19937_64). An update allocates nothing once the scratch
+/// buffers have grown to the particle and observation counts. Not thread-safe.
 class ParticleFilter {
  public:
   /// Throws std::invalid_argument when `config` does not validate.
@@ -74,6 +79,8 @@ class ParticleFilter {
   /// beacon); a particle that cannot associate an observation some other particle does gets
   /// log-weight -inf. If no weight stays finite the correction is skipped (particles and weights
   /// unchanged). Inputs must be finite (Slam checks them).
+  /// Observations whose particles all associate one beacon (the usual case) are summed into one
+  /// quadratic form in the particle position, so the cost per particle does not grow with them.
   CorrectionStats Correct(const std::vector<Vec2>& relative_observations,
                           const BeaconSet& mapped_beacons, const Mat2& camera_cov);
 
@@ -102,8 +109,8 @@ class ParticleFilter {
   void Resample();
 
   ParticleFilterConfig config_;
-  std::mt19937_64 rng_;
-  NormalSampler normal_;
+  BlockMt19937_64 rng_;
+  ZigguratNormalSampler normal_;
   std::vector<double> x_;
   std::vector<double> y_;
   std::vector<double> log_w_;
@@ -114,6 +121,10 @@ class ParticleFilter {
   std::vector<double> weights_;
   std::vector<double> x_tmp_;
   std::vector<double> y_tmp_;
+  std::vector<double> noise_;
+  std::vector<int> resampled_;
+  std::vector<int> candidates_;
+  std::vector<double> cand_x_, cand_y_, cand_a_, cand_b_, cand_c_;
 };
 
 }  // namespace entropy_explorer::localization
