@@ -2,6 +2,8 @@
 #   make run    install what is missing, build, run the full system on the default world
 #   make test   install what is missing, build, run every unit test and rostest
 #   make bench  build and run the Google Benchmark programs (JSON in bench-results/)
+#   make compare  goal selectors: time and path to 95 % coverage over worlds x seeds
+#   make evaluate [QUICK=1]  rerun the report's experiments into runs/eval-*/report.md
 SHELL := /bin/bash
 ROOT := $(CURDIR)
 # A dot-directory: roslaunch/rosrun search the package folder following links, and would
@@ -60,6 +62,10 @@ run: build
 
 teleop: build
 	@source $(WS)/devel/setup.bash && roslaunch entropy_explorer teleop.launch $(ARGS)
+
+evaluate: build
+	@source $(WS)/devel/setup.bash && /usr/bin/python3 $(ROOT)/scripts/evaluate.py \
+	  $(if $(QUICK),--quick) $(if $(TELEOP_BAG),--teleop-bag $(TELEOP_BAG)) $(ARGS)
 
 bench: deps workspace
 	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=ON -j$(JOBS)

@@ -1,0 +1,102 @@
+"""Per-step series from a recorded run, read with Debian's rosbag module. Topics are matched by
+name with or without the leading slash, so any recorder's bag works."""
+import math
+import os
+
+import numpy as np
+import rosbag
+
+DT_S = 0.1  # the simulator's step (config/simulator.yaml); time of step k is k * DT_S, as in
+            # the results JSON
+
+METRIC_FIELDS = ("localization_error_m", "odometry_error_m", "beacon_mse_m2", "beacons_mapped",
+                 "normalized_entropy", "coverage", "path_length_m", "cross_track_error_m",
+                 "collisions")
+
+
+def _reader(path, names):
+    wanted = set(names)
+    bag = rosbag.Bag(path)
+    return bag, bag.read_messages(connection_filter=lambda topic, *_: topic.lstrip("/") in wanted)
+
+
+_CACHE = {}
+
+
+def read_run(path, positions=False):
+    """Cached _read_run(): the experiments and the consistency check read the same bags."""
+    key = (os.path.abspath(path), positions)
+    if key not in _CACHE:
+        if (key[0], True) in _CACHE:
+            return _CACHE[(key[0], True)]
+        _CACHE[key] = _read_run(path, positions)
+    return _CACHE[key]
+
+
+def _read_run(path, positions=False):
+    """{"step": array, "t": array (s), <metric field>: array, "count": {topic: n}} from the
+    `metrics` topic (one message per step, by step number; a repeated step keeps the last), and
+    with `positions` also "truth", "pose", "odom": {step: (x, y)} from ground_truth, pose, odom."""
+    topics = ["metrics"] + (["ground_truth", "pose", "odom"] if positions else [])
+    by_step = {}
+    tracks = {"ground_truth": {}, "pose": {}, "odom": {}}
+    count = {}
+    bag, messages = _reader(path, topics)
+    with bag:
+        for topic, msg, _ in messages:
+            name = topic.lstrip("/")
+            count[name] = count.get(name, 0) + 1
+            if name == "metrics":
+                by_step[int(msg.step)] = msg
+            else:
+                step = int(round((msg.header.stamp.to_sec() - 1.0) / DT_S))
+                p = msg.pose.pose.position
+                tracks[name][step] = (p.x, p.y)
+    steps = sorted(by_step)
+    out = {"step": np.array(steps, dtype=np.int64), "t": np.array(steps) * DT_S, "count": count}
+    for field in METRIC_FIELDS:
+        out[field] = np.array([float(getattr(by_step[s], field)) for s in steps])
+    if positions:
+        out["truth"], out["pose"], out["odom"] = tracks["ground_truth"], tracks["pose"], tracks["odom"]
+    return out
+
+
+def entropy_from_maps(path):
+    """Normalised entropy (mean H / ln 2, unknown = 1) of every `map` (OccupancyGrid) message,
+    for bags without a metrics topic (e.g. a teleop run): (t in s from the first map, values)."""
+    times, values = [], []
+    bag, messages = _reader(path, ["map"])
+    with bag:
+        for _, msg, _ in messages:
+            data = np.array(msg.data, dtype=np.int8).astype(np.float64)
+            p = np.where(data < 0, 0.5, np.clip(data / 100.0, 0.0, 1.0))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                h = -(p * np.log(p) + (1 - p) * np.log(1 - p))
+            h = np.nan_to_num(h, nan=0.0)
+            times.append(msg.header.stamp.to_sec())
+            values.append(float(h.mean() / math.log(2.0)) if h.size else float("nan"))
+    if times:
+        times = [t - times[0] for t in times]
+    return np.array(times), np.array(values)
+
+
+def read_pgm(path):
+    """A binary (P5) or ASCII (P2) PGM as a uint8 array, row 0 = the image's top."""
+    with open(path, "rb") as f:
+        data = f.read()
+    tokens, i = [], 0
+    while len(tokens) < 4:
+        while data[i:i + 1].isspace():
+            i += 1
+        if data[i:i + 1] == b"#":
+            i = data.index(b"\n", i) + 1
+            continue
+        j = i
+        while not data[j:j + 1].isspace():
+            j += 1
+        tokens.append(data[i:j])
+        i = j
+    magic, width, height = tokens[0], int(tokens[1]), int(tokens[2])
+    if magic == b"P5":
+        return np.frombuffer(data[i + 1:i + 1 + width * height], dtype=np.uint8).reshape(height, width)
+    return np.array(data[i:].split(), dtype=np.uint8).reshape(height, width)
