@@ -25,7 +25,7 @@ DEBS := build-essential cmake ros-core-dev catkin libnodeletlib-dev libnodeletli
   ros-geometry-msgs ros-std-srvs ros-message-generation ros-message-runtime rviz xvfb \
   liboctomap-dev libopencv-dev libeigen3-dev libyaml-cpp-dev libbenchmark-dev libgtest-dev \
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-msgs python3-std-msgs \
-  python3-visualization-msgs python3-numpy python3-matplotlib python3-yaml imagemagick ffmpeg \
+  python3-visualization-msgs python3-numpy python3-matplotlib python3-pil python3-yaml imagemagick ffmpeg \
   x11-utils
 
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -89,8 +90,17 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
+      // With --benchmark_repetitions the table uses the median (aggregates only, or the
+      // median beside the single runs).
+      const bool aggregate = run.run_type == Run::RT_Aggregate;
+      if (aggregate && run.aggregate_name != "median") continue;
       const auto it = run.counters.find("expansions_per_s");
-      if (it != run.counters.end()) rates_[run.benchmark_name()] = it->second.value;
+      if (it == run.counters.end()) continue;
+      const std::string name = run.run_name.function_name;
+      if (aggregate || rates_.count(name) == 0 || !medians_.count(name)) {
+        rates_[name] = it->second.value;
+        if (aggregate) medians_.insert(name);
+      }
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -114,6 +124,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     return 0.0;
   }
   std::map<std::string, double> rates_;
+  std::set<std::string> medians_;
 };
 
 }  // namespace

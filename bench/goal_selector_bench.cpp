@@ -1,18 +1,23 @@
 // Goal selection on a realistic half-explored 400 x 400 map (38 m x 38 m room with boxes and
 // interior walls plus the 1 m margin, at 0.1 m; 300 simulated 120-ray scans from poses in the
 // left half): the entropy layers alone, layers + candidate scoring (with and without the
-// reachability flood fill), the A*-checked full cycle, the pieces it is built from, and the
-// nearest-frontier baseline on the same map and robot position.
+// reachability flood fill), the A*-checked full cycle, the pieces it is built from, the
+// exploration nodelet's whole selection cycle (ExplorationState::Step: planning grid, frontier
+// reachability, selection), the planning grid against its previous distance-transform
+// inflation, and the nearest-frontier baseline on the same map and robot position.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
 
 #include "entropy_explorer/core/common/random.h"
 #include "entropy_explorer/core/exploration/entropy_goal_selector.h"
 #include "entropy_explorer/core/exploration/entropy_layers.h"
+#include "entropy_explorer/core/exploration/exploration_state.h"
 #include "entropy_explorer/core/exploration/frontier_selector.h"
 #include "entropy_explorer/core/exploration/goal_selector.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
@@ -206,6 +211,81 @@ void BM_PlanningGridFromMap(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PlanningGridFromMap)->Unit(benchmark::kMicrosecond);
+
+// The previous inflation, kept here as the baseline of BM_PlanningGridFromMap on the same map:
+// probability and known vectors from the log-odds, then every cell's exact Euclidean distance
+// to the nearest obstacle by cv::distanceTransform, thresholded at the radius.
+planning::PlanningGrid DistanceTransformPlanningGrid(const mapping::OccupancyGrid& map,
+                                                     const planning::InflationConfig& config) {
+  const GridInfo& info = map.info();
+  const double t = config.occupied_threshold;
+  const double logit = std::log(t / (1.0 - t));
+  const std::vector<float>& log_odds = map.log_odds();
+  std::vector<float> probability(log_odds.size());
+  std::vector<std::uint8_t> known(log_odds.size());
+  for (size_t i = 0; i < log_odds.size(); ++i) {
+    probability[i] = double{log_odds[i]} > logit ? 1.0f : 0.0f;
+    known[i] = log_odds[i] != 0.0f ? 1 : 0;
+  }
+  planning::PlanningGrid grid;
+  grid.info = info;
+  grid.blocked.assign(log_odds.size(), 0);
+  cv::Mat free_mask(info.height, info.width, CV_8UC1);
+  for (int y = 0; y < info.height; ++y) {
+    std::uint8_t* row = free_mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < info.width; ++x) {
+      row[x] = probability[static_cast<size_t>(y) * info.width + x] > t ? 0 : 1;
+    }
+  }
+  cv::Mat distance;
+  cv::distanceTransform(free_mask, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  const double radius = (config.robot_radius_m + config.margin_m) / info.resolution_m + 1e-4;
+  for (int y = 0; y < info.height; ++y) {
+    const float* row = distance.ptr<float>(y);
+    for (int x = 0; x < info.width; ++x) {
+      if (row[x] <= radius) grid.blocked[static_cast<size_t>(y) * info.width + x] = 1;
+    }
+  }
+  return grid;
+}
+
+void BM_PlanningGridFromMap_DistanceTransformBaseline(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  const planning::InflationConfig config;
+  if (DistanceTransformPlanningGrid(f.map, config).blocked != f.planning_grid.blocked) {
+    state.SkipWithError("the baseline's planning grid differs from PlanningGridFromMap's");
+    return;
+  }
+  for (auto _ : state) {
+    const planning::PlanningGrid g = DistanceTransformPlanningGrid(f.map, config);
+    benchmark::DoNotOptimize(g.blocked.data());
+  }
+}
+BENCHMARK(BM_PlanningGridFromMap_DistanceTransformBaseline)->Unit(benchmark::kMicrosecond);
+
+// Exactly what the exploration nodelet pays per selection cycle: ExplorationState::Step with
+// the default config (planning grid built from the map, reachable-frontier count, then the
+// entropy selector's Select). Each iteration first reports the current goal unreachable so
+// that the step runs a cycle (and blacklists that goal, as a real unreachable report does).
+void BM_ExplorationState_SelectionCycle(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  exploration::ExplorationState explorer(std::make_unique<exploration::EntropyGoalSelector>(),
+                                         exploration::ExplorationConfig());
+  double t = 0.0;
+  int cycles = 0;
+  int goals = 0;
+  for (auto _ : state) {
+    explorer.ReportUnreachable();
+    t += 10.0;  // past any retry period
+    const exploration::ExplorationStep step = explorer.Step(t, f.map, f.robot, f.beacons);
+    cycles += step.selection_ran ? 1 : 0;
+    goals += step.goal_changed ? 1 : 0;
+    benchmark::DoNotOptimize(step.goal);
+  }
+  if (cycles != state.iterations()) state.SkipWithError("a step ran no selection cycle");
+  state.counters["goal_share"] = static_cast<double>(goals) / static_cast<double>(cycles);
+}
+BENCHMARK(BM_ExplorationState_SelectionCycle)->Unit(benchmark::kMicrosecond);
 
 void BM_FrontierSelector_Mask(benchmark::State& state) {
   const Fixture& f = GetFixture();

@@ -32,7 +32,7 @@
     <param name="pose_source" value="$(arg pose_source)"/>
     <param name="shutdown_when_done" value="true"/>
   </node>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find entropy_explorer)/rviz/explore.rviz"/>
+  <include if="$(arg rviz)" file="$(find entropy_explorer)/launch/include/rviz.launch.xml"/>
   <node if="$(eval arg('record') != '')" pkg="rosbag" type="record" name="record"
         args="--lz4 -O $(arg record) /clock /tf /tf_static odom ground_truth scan beacons/observed simulator/status cmd_vel plan"/>
 </launch>

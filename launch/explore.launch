@@ -80,7 +80,7 @@
     <arg name="controller" value="$(arg controller)"/>
     <arg name="localization" value="$(arg localization)"/>
   </include>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find entropy_explorer)/rviz/explore.rviz"/>
+  <include if="$(arg rviz)" file="$(find entropy_explorer)/launch/include/rviz.launch.xml"/>
   <node if="$(eval arg('record') != '')" pkg="rosbag" type="record" name="record"
         args="--lz4 -O $(arg record) /clock /tf /tf_static scan beacons/observed odom ground_truth pose particles beacons/map map plan exploration/goal exploration/status metrics simulator/status cmd_vel"/>
 </launch>

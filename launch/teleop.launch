@@ -22,7 +22,7 @@
     <arg name="publish_map_to_odom" value="true"/>
   </include>
   <node if="$(arg teleop)" pkg="entropy_explorer" type="teleop_keyboard" name="teleop" output="screen"/>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find entropy_explorer)/rviz/explore.rviz"/>
+  <include if="$(arg rviz)" file="$(find entropy_explorer)/launch/include/rviz.launch.xml"/>
   <node if="$(eval arg('record') != '')" pkg="rosbag" type="record" name="record"
         args="--lz4 -O $(arg record) /clock /tf /tf_static odom ground_truth scan beacons/observed simulator/status cmd_vel"/>
 </launch>

@@ -2,7 +2,8 @@
 # `make run`: run the system on a world, record a bag, show it in RViz (live when there is a
 # display, captured offscreen to PNG frames + MP4 when there is none), print a summary.
 # Environment knobs: WORLD (default), SEED (0), RTF (real_time_factor), LAUNCH (launch file),
-# RUN_DIR (output folder), CAPTURE_INTERVAL_S (sim seconds between frames), EXTRA_ARGS.
+# RUN_DIR (output folder), CAPTURE_INTERVAL_S (sim seconds between frames), CAPTURE_SIZE (WxH),
+# XVFB_DISPLAY (a fixed display such as :77; default: the first free one), RVIZ_TIMEOUT_S, EXTRA_ARGS.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 launch_file="${LAUNCH:-explore.launch}"
@@ -28,20 +29,68 @@ rosparam set /use_sim_time true
 
 live=false
 display=""
+capture_ok=false
 if [ -n "${DISPLAY:-}" ] && xdpyinfo > /dev/null 2>&1; then
   live=true
   rtf="${RTF:-2.0}"
   echo "Display $DISPLAY found: RViz opens live."
 else
   rtf="${RTF:-5.0}"
-  for n in $(seq 90 120); do [ -e "/tmp/.X11-unix/X$n" ] || [ -e "/tmp/.X$n-lock" ] || { display=":$n"; break; }; done
-  echo "No display: RViz runs offscreen on Xvfb $display, frames go to $out/frames"
-  Xvfb "$display" -screen 0 1200x800x24 -nolisten tcp > "$out/xvfb.log" 2>&1 & pids+=($!)
+  size="${CAPTURE_SIZE:-1024x768}"
+  if [ -n "${XVFB_DISPLAY:-}" ]; then
+    display="$XVFB_DISPLAY"
+    Xvfb "$display" -screen 0 "${size}x24" -nolisten tcp > "$out/xvfb.log" 2>&1 & pids+=($!)
+  else
+    # -displayfd: Xvfb takes the first free display number itself (no race with other runs).
+    rm -f "$out/xvfb.display"
+    Xvfb -displayfd 3 -screen 0 "${size}x24" -nolisten tcp 3> "$out/xvfb.display" > "$out/xvfb.log" 2>&1 & pids+=($!)
+    for _ in $(seq 50); do [ -s "$out/xvfb.display" ] && break; sleep 0.2; done
+    display=":$(head -n1 "$out/xvfb.display" 2>/dev/null)"
+  fi
   for _ in $(seq 50); do DISPLAY="$display" xdpyinfo > /dev/null 2>&1 && break; sleep 0.2; done
-  DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 rviz -d "$here/rviz/explore.rviz" > "$out/rviz.log" 2>&1 & pids+=($!)
-  sleep 5
-  /usr/bin/python3 "$here/scripts/capture_frames.py" _display:="$display" _out_dir:="$out/frames" \
-    _interval_s:="${CAPTURE_INTERVAL_S:-2.0}" > "$out/capture.log" 2>&1 & pids+=($!)
+  if ! DISPLAY="$display" xdpyinfo > /dev/null 2>&1; then
+    echo "ERROR: Xvfb did not start on display '$display' (see $out/xvfb.log): no capture" >&2
+    display=""
+  else
+    echo "No display: RViz runs offscreen on Xvfb $display, frames go to $out/frames"
+    world_file="$world"
+    case "$world" in */*) ;; *) world_file="$here/config/worlds/$world.yaml" ;; esac
+    rviz_file="$out/explore.rviz"
+    /usr/bin/python3 "$here/scripts/rviz_config.py" "$world_file" "$here/rviz/explore.rviz" "$rviz_file" \
+      --width "${size%x*}" --height "${size#*x}" --hide-panels || rviz_file="$here/rviz/explore.rviz"
+    /usr/bin/python3 "$here/scripts/viz_trails.py" > "$out/viz_trails.log" 2>&1 & pids+=($!)
+    DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 rviz --fullscreen -d "$rviz_file" > "$out/rviz.log" 2>&1 & pids+=($!)
+    rviz_pid=$!
+    # RViz is ready once it has subscribed its displays' topics; software GL under load can take
+    # well over ten seconds to get there.
+    if /usr/bin/python3 - "${RVIZ_TIMEOUT_S:-120}" "$rviz_pid" <<'PY'
+import os, sys, time
+import rosgraph
+deadline = time.time() + float(sys.argv[1])
+master = rosgraph.Master("/run_sh")
+while time.time() < deadline:
+    if not os.path.exists("/proc/%s" % sys.argv[2]):
+        sys.exit(1)
+    try:
+        subs = master.getSystemState()[1]
+        if any(t == "/map" and any(n.startswith("/rviz") for n in nodes) for t, nodes in subs):
+            sys.exit(0)
+    except Exception:
+        pass
+    time.sleep(0.3)
+sys.exit(1)
+PY
+    then
+      capture_ok=true
+      sleep 2
+      /usr/bin/python3 "$here/scripts/capture_frames.py" _display:="$display" _out_dir:="$out/frames" \
+        _interval_s:="${CAPTURE_INTERVAL_S:-2.0}" > "$out/capture.log" 2>&1 & pids+=($!)
+      capture_pid=$!
+    else
+      echo "ERROR: RViz did not come up on $display within ${RVIZ_TIMEOUT_S:-120} s (see $out/rviz.log): no capture" >&2
+      tail -n 5 "$out/rviz.log" >&2 || true
+    fi
+  fi
 fi
 
 echo "Running $launch_file on world '$world' (seed $seed, real_time_factor $rtf); logs in $out"
@@ -50,10 +99,18 @@ extra=()
 [ "$launch_file" = explore.launch ] && extra+=(results:="$out/results.json" save_map:="$out/map")
 roslaunch entropy_explorer "$launch_file" world:="$world" seed:="$seed" real_time_factor:="$rtf" \
   rviz:="$live" record:="$out/run.bag" "${extra[@]}" ${EXTRA_ARGS:-} 2>&1 | tee "$out/launch.log" || status=${PIPESTATUS[0]}
-sleep 1
-if [ -n "$display" ]; then
+if $capture_ok; then
+  kill -INT "$capture_pid" 2>/dev/null || true
+  wait "$capture_pid" 2>/dev/null || true
+  sleep 1
+  # The final frame: RViz keeps the last map, trails and poses after the launch has ended.
   import -display "$display" -window root "$out/final.png" || true
   if ls "$out"/frames/frame_*.png > /dev/null 2>&1; then
+    n=$(ls "$out"/frames/frame_*.png | wc -l)
+    if [ -f "$out/final.png" ]; then
+      cp "$out/final.png" "$(printf '%s/frames/frame_%05d.png' "$out" "$n")"
+      echo "$n,final" >> "$out/frames/frames.csv"
+    fi
     ffmpeg -loglevel error -y -framerate 4 -i "$out/frames/frame_%05d.png" -vf "scale=trunc(iw/2)*2:trunc(ih/2)*2" \
       -pix_fmt yuv420p "$out/run.mp4" || true
   fi
@@ -66,10 +123,13 @@ if [ -f "$out/results.json" ]; then
   echo "results:          $out/results.json"
 fi
 ls "$out"/map.pgm > /dev/null 2>&1 && echo "map:              $out/map.pgm, map.yaml, map.bt"
-echo "bag:              $out/run.bag"
-if [ -n "$display" ]; then
-  echo "frames:           $out/frames/ ($(ls "$out"/frames 2>/dev/null | wc -l) PNG)"
+
+if $capture_ok; then
+  echo "frames:           $out/frames/ ($(ls "$out"/frames/*.png 2>/dev/null | wc -l) PNG, sim times in frames.csv)"
+  grep -h "^capture_frames:" "$out/capture.log" | sed 's/^/                  /' || true
   echo "final frame:      $out/final.png"
   [ -f "$out/run.mp4" ] && echo "video:            $out/run.mp4"
+elif ! $live; then
+  echo "frames:           none (the offscreen capture did not start; see the ERROR above)"
 fi
 exit $status

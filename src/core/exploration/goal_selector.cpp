@@ -132,19 +132,19 @@ void GoalBlacklist::Rasterize(const GridInfo& info, double radius_m,
 
 planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
                                            const planning::InflationConfig& inflation) {
-  // BuildPlanningGrid only compares P with occupied_threshold, so the comparison is done here
-  // on log-odds (no exp per cell) and the vector carries 1 or 0.
+  // P > occupied_threshold  <=>  L > logit(occupied_threshold): no exp per cell.
   const double t = inflation.occupied_threshold;
   const double logit =
       t <= 0.0 ? -std::numeric_limits<double>::infinity() : std::log(t / (1.0 - t));
   const std::vector<float>& log_odds = map.log_odds();
-  std::vector<float> probability(log_odds.size());
-  std::vector<std::uint8_t> known(log_odds.size());
-  for (size_t i = 0; i < log_odds.size(); ++i) {
-    probability[i] = double{log_odds[i]} > logit ? 1.0f : 0.0f;
-    known[i] = log_odds[i] != 0.0f ? 1 : 0;
+  std::vector<std::uint8_t> obstacle(log_odds.size());
+  for (size_t i = 0; i < log_odds.size(); ++i) obstacle[i] = double{log_odds[i]} > logit ? 1 : 0;
+  std::vector<std::uint8_t> unknown;
+  if (inflation.unknown_penalty > 0.0) {
+    unknown.resize(log_odds.size());
+    for (size_t i = 0; i < log_odds.size(); ++i) unknown[i] = log_odds[i] == 0.0f ? 1 : 0;
   }
-  return planning::BuildPlanningGrid(map.info(), probability, known, inflation);
+  return planning::BuildPlanningGridFromMasks(map.info(), obstacle, unknown, inflation);
 }
 
 void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,

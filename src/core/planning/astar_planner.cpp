@@ -10,6 +10,7 @@
 #include <string>
 #include <tuple>
 
+#include "entropy_explorer/core/planning/grid_moves.h"
 #include "entropy_explorer/core/planning/path_smoothing.h"
 
 namespace entropy_explorer::planning {
@@ -288,8 +289,6 @@ PlanResult AStarReference::Plan(const PlanningGrid& grid, const Cell& start,
   const int goal_index = info.Index(goal);
   g[start_index] = 0.0;
   open.emplace(Octile(goal.x() - start.x(), goal.y() - start.y(), resolution), -0.0, start_index);
-  const int dx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
-  const int dy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
   long expansions = 0;
   bool found = false;
   bool limit = false;
@@ -307,17 +306,9 @@ PlanResult AStarReference::Plan(const PlanningGrid& grid, const Cell& start,
       limit = true;
       break;
     }
-    const Cell c = info.CellOfIndex(index);
-    for (int k = 0; k < 8; ++k) {
-      const Cell next(c.x() + dx[k], c.y() + dy[k]);
-      if (grid.IsBlocked(next)) continue;
-      if (k >= 4 && (grid.IsBlocked(Cell(c.x() + dx[k], c.y())) ||
-                     grid.IsBlocked(Cell(c.x(), c.y() + dy[k])))) {
-        continue;
-      }
-      const int next_index = info.Index(next);
-      if (closed[next_index]) continue;
-      double g_next = g[index] + (k < 4 ? resolution : resolution * kSqrt2);
+    ForEachMove(grid, info.CellOfIndex(index), [&](int k, const Cell& next, int next_index) {
+      if (closed[next_index]) return;
+      double g_next = g[index] + (IsDiagonalMove(k) ? resolution * kSqrt2 : resolution);
       if (!grid.extra_cost.empty()) g_next += grid.extra_cost[next_index];
       if (g_next < g[next_index]) {
         g[next_index] = g_next;
@@ -325,7 +316,7 @@ PlanResult AStarReference::Plan(const PlanningGrid& grid, const Cell& start,
         open.emplace(g_next + Octile(goal.x() - next.x(), goal.y() - next.y(), resolution),
                      -g_next, next_index);
       }
-    }
+    });
   }
   result.expansions = expansions;
   if (!found) {

@@ -9,6 +9,7 @@
 
 #include "entropy_explorer/core/common/random.h"
 #include "entropy_explorer/core/planning/astar_planner.h"
+#include "entropy_explorer/core/planning/grid_moves.h"
 #include "entropy_explorer/core/planning/path_smoothing.h"
 
 namespace entropy_explorer::planning {
@@ -53,25 +54,15 @@ bool Reachable(const PlanningGrid& grid, const Cell& start, const Cell& goal) {
   std::vector<int> stack = {info.Index(start)};
   seen[stack.back()] = 1;
   const int goal_index = info.Index(goal);
-  const int dx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
-  const int dy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
   while (!stack.empty()) {
     const int index = stack.back();
     stack.pop_back();
     if (index == goal_index) return true;
-    const Cell c = info.CellOfIndex(index);
-    for (int k = 0; k < 8; ++k) {
-      const Cell next(c.x() + dx[k], c.y() + dy[k]);
-      if (grid.IsBlocked(next)) continue;
-      if (k >= 4 && (grid.IsBlocked(Cell(c.x() + dx[k], c.y())) ||
-                     grid.IsBlocked(Cell(c.x(), c.y() + dy[k])))) {
-        continue;
-      }
-      const int next_index = info.Index(next);
-      if (seen[next_index]) continue;
+    ForEachMove(grid, info.CellOfIndex(index), [&](int, const Cell&, int next_index) {
+      if (seen[next_index]) return;
       seen[next_index] = 1;
       stack.push_back(next_index);
-    }
+    });
   }
   return false;
 }

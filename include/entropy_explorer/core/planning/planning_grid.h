@@ -35,8 +35,8 @@ struct InflationConfig {
 
 /// Builds the planning grid from an occupancy probability grid (SPEC section 6 "A*"):
 /// a cell is an obstacle when P > occupied_threshold; every cell whose centre lies within
-/// robot_radius_m + margin_m of an obstacle cell's centre is blocked (exact Euclidean disc, by a
-/// distance transform). Unknown cells (known == 0) are free, as in the report; with
+/// robot_radius_m + margin_m of an obstacle cell's centre is blocked (exact Euclidean disc,
+/// stamped around the obstacle cells that border a free cell). Unknown cells (known == 0) are free, as in the report; with
 /// unknown_penalty > 0 they carry that extra cost. NaN probabilities count as unknown.
 /// `known` may be empty, meaning every cell is known.
 /// Throws std::invalid_argument when the config is invalid or the vector sizes do not match
@@ -44,5 +44,13 @@ struct InflationConfig {
 PlanningGrid BuildPlanningGrid(const GridInfo& info, const std::vector<float>& probability,
                                const std::vector<std::uint8_t>& known,
                                const InflationConfig& config);
+
+/// The same grid from masks: `obstacle` (1 = obstacle, info.NumCells() entries) and `unknown`
+/// (1 = unknown, charged unknown_penalty; empty = none unknown). Throws std::invalid_argument
+/// as BuildPlanningGrid does.
+PlanningGrid BuildPlanningGridFromMasks(const GridInfo& info,
+                                        const std::vector<std::uint8_t>& obstacle,
+                                        const std::vector<std::uint8_t>& unknown,
+                                        const InflationConfig& config);
 
 }  // namespace entropy_explorer::planning
