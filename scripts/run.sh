@@ -84,7 +84,7 @@ PY
       capture_ok=true
       sleep 2
       /usr/bin/python3 "$here/scripts/capture_frames.py" _display:="$display" _out_dir:="$out/frames" \
-        _interval_s:="${CAPTURE_INTERVAL_S:-2.0}" > "$out/capture.log" 2>&1 & pids+=($!)
+        _interval_s:="${CAPTURE_INTERVAL_S:-5.0}" > "$out/capture.log" 2>&1 & pids+=($!)
       capture_pid=$!
     else
       echo "ERROR: RViz did not come up on $display within ${RVIZ_TIMEOUT_S:-120} s (see $out/rviz.log): no capture" >&2
