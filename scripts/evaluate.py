@@ -11,6 +11,7 @@ results JSON, bag, saved map and launch log in its own subfolder.
   E. A* vs RRT on the built maps                          (report appendix)
 
 usage: evaluate.py [--quick] [--out DIR] [--jobs N] [--teleop-bag BAG] [--only A,B,...] [--reuse]
+                   [--beacon-seeds N]
 Needs the workspace's devel/setup.bash sourced (the Makefile does it). Exit status 0 when every
 run wrote its results and every experiment was analysed, 1 otherwise."""
 import argparse
@@ -40,6 +41,7 @@ def parse_args(argv):
     p.add_argument("--out", help="output folder (default runs/eval-YYYYmmdd-HHMMSS)")
     p.add_argument("--jobs", type=int, default=2, help="runs in parallel (default 2)")
     p.add_argument("--teleop-bag", help="a teleop run's bag to compare in C")
+    p.add_argument("--beacon-seeds", type=int, help="seeds per mapper in B (default 10, quick 1)")
     p.add_argument("--reuse", action="store_true",
                    help="keep the runs already in --out (results + bag) and only run the missing ones")
     p.add_argument("--only", default=EXPERIMENTS, help="experiments to run, e.g. A,C (D needs C, E needs C)")
@@ -49,6 +51,8 @@ def parse_args(argv):
         p.error("--only takes letters of %s" % EXPERIMENTS)
     if "D" in a.only or "E" in a.only:
         a.only.add("C")
+    if a.beacon_seeds is not None and a.beacon_seeds < 1:
+        p.error("--beacon-seeds must be >= 1")
     if a.jobs < 1:
         p.error("--jobs must be >= 1")
     if a.teleop_bag and not os.path.isfile(a.teleop_bag):
@@ -80,12 +84,16 @@ def all_runs_table(report, runs):
 
 
 def consistency(report, runs):
-    """Bag vs results JSON, per run: metrics messages vs steps, and the means both give."""
+    """Bag vs results JSON, per run: metrics messages vs steps, and the means both give. A route
+    run ends when the route follower shuts the launch down; the metrics nodelet publishes its
+    last step while the manager stops, so the recorder may miss exactly that one message."""
     rows, rows_csv = [], []
     for r in runs:
         if not r.results or not os.path.exists(r.bag_path):
             continue
         d = bagdata.read_run(r.bag_path)
+        steps = r.results.get("steps")
+        last_missing = len(d["step"]) == steps - 1 and r.args.get("controller") == "waypoints"
         bag = {"steps": len(d["step"]),
                "localization_error_m.mean": stats.mean(d["localization_error_m"]),
                "cross_track_error_m.mean": stats.mean(d["cross_track_error_m"])}
@@ -94,12 +102,15 @@ def consistency(report, runs):
             ref = stats.get_path(r.results, key)
             same = (ref is None and value is None) or (
                 ref is not None and value is not None and math.isclose(ref, value, rel_tol=1e-9, abs_tol=1e-12))
-            line += [stats.fmt(ref), stats.fmt(value), "yes" if same else "NO"]
-            rows_csv.append([r.name, key, ref, value, same])
+            state = "yes" if same else ("last step not in bag" if last_missing else "NO")
+            line += [stats.fmt(ref), stats.fmt(value), state]
+            rows_csv.append([r.name, key, ref, value, same if same or not last_missing else "last_step_missing"])
         rows.append(line)
     report.h(2, "Bag vs results JSON")
     report.p("Each run's `metrics` messages in its bag against its results JSON: message count vs "
-             "`steps`, and the per-step means the analysis uses vs the JSON's.")
+             "`steps`, and the per-step means the analysis uses vs the JSON's. A route run "
+             "(A, B) is ended by the route follower's shutdown; the metrics of its very last step are "
+             "published while the manager stops and may be missing from the bag.")
     report.table("consistency", ["run", "JSON steps", "bag msgs", "equal", "JSON loc. err", "bag",
                                  "equal", "JSON CTE", "bag", "equal"], rows)
     report.csv("consistency.csv", ["run", "key", "results_json", "bag", "equal"], rows_csv)
@@ -114,7 +125,8 @@ def main(argv):
     os.makedirs(runs_dir, exist_ok=True)
     modules = {"A": slam, "B": beacons, "C": exploration, "D": control}
     specs = [s for letter in EXPERIMENTS if letter in a.only and letter in modules
-             for s in modules[letter].specs(a.quick)]
+             for s in (modules[letter].specs(a.quick, a.beacon_seeds) if letter == "B"
+                       else modules[letter].specs(a.quick))]
     print("evaluate: %d runs (%s mode, %d in parallel) into %s" % (len(specs), "quick" if a.quick else "full",
                                                                  a.jobs, out), flush=True)
     # Longest first, so that the two workers finish together.

@@ -9,14 +9,14 @@ MAPPERS = ("kalman", "particle", "hybrid", "fastslam")
 SPLIT_STEP = 20  # the results JSON's split_step, the report's "first 20 steps"
 
 
-def seeds(quick):
-    return [1] if quick else list(range(1, 11))
+def seeds(quick, count=None):
+    return list(range(1, 1 + (count or (1 if quick else 10))))
 
 
-def specs(quick):
+def specs(quick, count=None):
     out = []
     for mapper in MAPPERS:
-        for seed in seeds(quick):
+        for seed in seeds(quick, count):
             out.append(RunSpec("b_%s_s%d" % (mapper, seed),
                                {"world": "beacon_field", "controller": "waypoints",
                                 "route": "beacon_field", "localization": "pf",

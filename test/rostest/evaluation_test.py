@@ -1,0 +1,190 @@
+#!/usr/bin/env python3
+"""The quick evaluation (scripts/evaluate.py --quick) end to end: it produces every plot and
+table, the plots are real images, and the numbers in report.md and the CSV tables are the
+results JSON of the same runs (checked here independently of the evaluation's own code: key
+paths, formatting and the mean / 95 % CI are recomputed from each run's results.json), and each
+bag's metrics agree with its results JSON."""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.image  # noqa: E402
+import rosbag  # noqa: E402
+import rospkg  # noqa: E402
+
+PLOTS = ["a_error_over_time.png", "a_maps.png", "b_mse_per_cycle.png", "c_entropy.png", "c_coverage.png",
+         "d_cte_over_time.png", "d_cte_hist.png", "e_planners.png"]
+TABLES = ["a_error_over_time.csv", "b_mse_per_cycle.csv", "b_table.csv", "c_entropy_coverage.csv",
+          "c_table.csv", "d_cross_track.csv", "d_table.csv", "e_planner_queries.csv", "e_table.csv",
+          "runs.csv", "consistency.csv"]
+REPORT_TABLES = ["A", "B-bag", "B-json", "B-runs", "C", "C-mean", "D", "E", "runs", "consistency"]
+T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 9: 2.262}
+
+
+def lookup(data, path):
+    # "a.b.[0.9]" -> data["a"]["b"]["0.9"]
+    keys, rest = [], path
+    while rest:
+        if rest.startswith("["):
+            end = rest.index("]")
+            keys.append(rest[1:end])
+            rest = rest[end + 2:]
+        else:
+            head, _, rest = rest.partition(".")
+            keys.append(head)
+    for k in keys:
+        if data is None:
+            return None
+        data = data[k]
+    return data
+
+
+def text_of(v):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    if isinstance(v, str):
+        return v
+    if isinstance(v, int) and not isinstance(v, bool):
+        return str(v)
+    return "%.4g" % v
+
+
+def mean_ci_text(values):
+    v = [float(x) for x in values if x is not None]
+    if not v:
+        return "-"
+    m = sum(v) / len(v)
+    if len(v) < 2:
+        return text_of(m)
+    s = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
+    return "%s ± %s" % (text_of(m), text_of(T975[len(v) - 1] * s / math.sqrt(len(v))))
+
+
+def report_tables(text):
+    tables, name = {}, None
+    for line in text.splitlines():
+        if line.startswith("<!-- table: "):
+            name = line[len("<!-- table: "):-len(" -->")]
+            tables[name] = []
+        elif name is not None and line.startswith("|"):
+            tables[name].append([c.strip() for c in line.strip().strip("|").split("|")])
+        elif name is not None and not line.startswith("|"):
+            name = None
+    return tables
+
+
+class QuickEvaluation(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.out = tempfile.mkdtemp(prefix="ee_evaluation_")
+        script = os.path.join(rospkg.RosPack().get_path("entropy_explorer"), "scripts", "evaluate.py")
+        # EE_EVALUATION_REUSE=DIR checks an earlier quick evaluation's folder (its runs are kept).
+        reuse = os.environ.get("EE_EVALUATION_REUSE")
+        args = ["--reuse", "--out", reuse] if reuse else ["--out", cls.out]
+        if reuse:
+            cls.out = reuse
+        p = subprocess.run(["/usr/bin/python3", script, "--quick"] + args, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, timeout=900)
+        cls.code, cls.log = p.returncode, p.stdout.decode(errors="replace")
+        print(cls.log)
+        path = os.path.join(cls.out, "numbers.json")
+        cls.numbers = json.load(open(path)) if os.path.exists(path) else None
+        path = os.path.join(cls.out, "report.md")
+        cls.report = open(path).read() if os.path.exists(path) else ""
+        cls.tables = report_tables(cls.report)
+
+    def results(self, run):
+        with open(os.path.join(self.out, "runs", run, "results.json")) as f:
+            return json.load(f)
+
+    def test_runs_and_analyses_succeed(self):
+        self.assertEqual(self.code, 0, self.log[-4000:])
+        self.assertIsNotNone(self.numbers)
+        self.assertEqual(self.numbers["failed_runs"], [])
+        self.assertEqual(self.numbers["failed_experiments"], [])
+
+    def test_every_plot_is_a_non_blank_image(self):
+        for name in PLOTS:
+            path = os.path.join(self.out, name)
+            self.assertTrue(os.path.exists(path), name)
+            self.assertIn("](%s)" % name, self.report, name)
+            img = matplotlib.image.imread(path)
+            self.assertGreaterEqual(img.shape[0], 200, name)
+            self.assertGreaterEqual(img.shape[1], 200, name)
+            rgb = img[:, :, :3]
+            # A plot has axes, text and curves: a real share of pixels is not background white.
+            dark = (rgb.sum(axis=2) < 2.4).mean()
+            self.assertGreater(dark, 0.005, "%s looks blank (%.4f non-white)" % (name, dark))
+            self.assertGreater(len({tuple(p) for p in rgb[::7, ::7].reshape(-1, 3).tolist()}), 8, name)
+
+    def test_every_table_exists_with_rows(self):
+        for name in TABLES:
+            with open(os.path.join(self.out, name)) as f:
+                rows = list(csv.reader(f))
+            self.assertGreaterEqual(len(rows), 2, name)
+        for name in REPORT_TABLES:
+            self.assertIn(name, self.tables, name)
+            self.assertGreaterEqual(len(self.tables[name]), 3, name)  # header, rule, a row
+
+    def test_report_numbers_are_the_results_json(self):
+        self.assertGreater(len(self.numbers["numbers"]), 50)
+        for entry in self.numbers["numbers"]:
+            table = self.tables[entry["table"]]
+            if "run" in entry:
+                expected = text_of(lookup(self.results(entry["run"]), entry["key"]))
+                rows = [r for r in table if r[0] == entry["run"]]
+                self.assertEqual(len(rows), 1, entry)
+            else:
+                expected = mean_ci_text([lookup(self.results(r), entry["key"]) for r in entry["runs"]])
+                rows = table
+            self.assertEqual(entry["text"], expected, entry)
+            self.assertTrue(any(expected in row for row in rows), (entry, rows))
+
+    def test_runs_csv_is_the_results_json(self):
+        with open(os.path.join(self.out, "runs.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), len(self.numbers["runs"]))
+        for row in rows:
+            data = self.results(row["run"])
+            for key, cell in row.items():
+                if key == "run":
+                    continue
+                value = lookup(data, key)
+                if value is None:
+                    self.assertEqual(cell, "", (row["run"], key))
+                elif isinstance(value, str):
+                    self.assertEqual(cell, value, (row["run"], key))
+                else:
+                    self.assertEqual(float(cell), float(value), (row["run"], key))
+
+    def test_bags_agree_with_the_results_json(self):
+        with open(os.path.join(self.out, "consistency.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual({r["run"] for r in rows}, set(self.numbers["runs"]))
+        for r in rows:
+            route = self.numbers["runs"][r["run"]]["args"].get("controller") == "waypoints"
+            if route and r["equal"] == "last_step_missing":
+                # The route follower ends the launch; the last step's metrics may miss the bag.
+                if r["key"] == "steps":
+                    self.assertEqual(int(r["bag"]), int(r["results_json"]) - 1, r)
+                continue
+            self.assertEqual(r["equal"], "True", r)
+        # And read one exploration bag here: one metrics message per step of the results JSON.
+        run = next(n for n in sorted(self.numbers["runs"]) if n.startswith("c_"))
+        with rosbag.Bag(os.path.join(self.out, "runs", run, "run.bag")) as bag:
+            steps = [m.step for _, m, _ in bag.read_messages(
+                connection_filter=lambda topic, *_: topic.lstrip("/") == "metrics")]
+        self.assertEqual(sorted(set(steps)), list(range(self.results(run)["steps"])))
+
+
+if __name__ == "__main__":
+    import rosunit
+    rosunit.unitrun("entropy_explorer", "evaluation", QuickEvaluation)
