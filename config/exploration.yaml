@@ -1,5 +1,5 @@
 # Exploration defaults (SPEC section 6, "Entropy goal selection"); units in the names.
-goal_selector: entropy        # entropy | frontier (the launch argument goal_selector)
+goal_selector: entropy        # entropy | frontier | entropy_gain (the launch argument goal_selector)
 publish_layers: true          # exploration/{entropy,gradient,visit,score} grids, when subscribed
 entropy:
   visit_decay: 0.995          # V *= this per selection cycle
@@ -15,6 +15,13 @@ entropy:
 frontier:
   min_cluster_size: 5         # cells (explore_lite's min_frontier_size)
   min_distance_m: 0.5
+entropy_gain:                 # U = gain exp(-path_cost_per_m * A* path length), frontier cells only
+  footprint_radius_m: 2.0     # gain = sum of H over the square of this half side around a candidate
+  path_cost_per_m: 0.5        # 1/m
+  min_distance_m: 0.5
+  min_cluster_size: 5         # frontier cells
+  commit_radius_m: 1.5        # goals this close to the previous goal get their utility ...
+  commit_bonus: 1.0           # ... times this (1 = no commitment)
 search:
   max_plans_per_cycle: 8      # A* reachability checks per selection cycle
   reachability_prefilter: true

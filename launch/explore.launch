@@ -11,7 +11,7 @@
   <arg name="real_time_factor" default="0" doc="sim s per wall s; 0 = as fast as possible"/>
   <arg name="max_sim_time" default="900" doc="time limit of the run, sim seconds"/>
   <arg name="beacon_mapper" default="kalman" doc="kalman | particle | hybrid | fastslam"/>
-  <arg name="goal_selector" default="entropy" doc="entropy | frontier"/>
+  <arg name="goal_selector" default="entropy" doc="entropy | frontier | entropy_gain"/>
   <arg name="planner" default="astar" doc="astar | rrt"/>
   <arg name="controller" default="pd" doc="pd | open_loop | waypoints (a fixed route, no exploration)"/>
   <arg name="localization" default="pf" doc="pf | odometry | ground_truth"/>

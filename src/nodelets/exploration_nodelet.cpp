@@ -36,7 +36,7 @@ class ExplorationNodelet : public nodelet::Nodelet {
       config_ = ros_params::LoadExplorationNodeConfig(pnh);
       state_ = std::make_unique<exploration::ExplorationState>(
           exploration::MakeGoalSelector(*exploration::ParseGoalSelectorType(config_.goal_selector),
-                                        config_.entropy, config_.frontier),
+                                        config_.entropy, config_.frontier, config_.entropy_gain),
           config_.exploration);
     } catch (const std::exception& e) {
       NODELET_FATAL("%s", e.what());

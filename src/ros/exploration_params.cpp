@@ -14,10 +14,12 @@ void Prefixed(const std::string& prefix, const ValidationErrors& in, ValidationE
 ValidationErrors ExplorationNodeConfig::Validate() const {
   ValidationErrors e;
   if (!exploration::ParseGoalSelectorType(goal_selector)) {
-    e.push_back("goal_selector must be one of entropy, frontier; got '" + goal_selector + "'");
+    e.push_back("goal_selector must be one of entropy, frontier, entropy_gain; got '" +
+                goal_selector + "'");
   }
   Prefixed("entropy.", entropy.Validate(), &e);
   Prefixed("frontier.", frontier.Validate(), &e);
+  Prefixed("entropy_gain.", entropy_gain.Validate(), &e);
   Prefixed("", exploration.Validate(), &e);
   if (map_frame.empty()) e.push_back("map_frame must not be empty");
   return e;
@@ -43,7 +45,14 @@ ExplorationNodeConfig LoadExplorationNodeConfig(const ros::NodeHandle& pnh) {
   auto& fr = c.frontier;
   Read(pnh, "frontier/min_cluster_size", &fr.min_cluster_size, &e);
   Read(pnh, "frontier/min_distance_m", &fr.min_distance_m, &e);
-  // One search block for both selectors.
+  auto& eg = c.entropy_gain;
+  Read(pnh, "entropy_gain/footprint_radius_m", &eg.footprint_radius_m, &e);
+  Read(pnh, "entropy_gain/path_cost_per_m", &eg.path_cost_per_m, &e);
+  Read(pnh, "entropy_gain/min_distance_m", &eg.min_distance_m, &e);
+  Read(pnh, "entropy_gain/min_cluster_size", &eg.min_cluster_size, &e);
+  Read(pnh, "entropy_gain/commit_radius_m", &eg.commit_radius_m, &e);
+  Read(pnh, "entropy_gain/commit_bonus", &eg.commit_bonus, &e);
+  // One search block for every selector.
   exploration::GoalSearchConfig search;
   Read(pnh, "search/max_plans_per_cycle", &search.max_plans_per_cycle, &e);
   Read(pnh, "search/reachability_prefilter", &search.reachability_prefilter, &e);
@@ -52,6 +61,7 @@ ExplorationNodeConfig LoadExplorationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "search/start_search_radius_m", &search.start_search_radius_m, &e);
   en.search = search;
   fr.search = search;
+  eg.search = search;
   auto& ex = c.exploration;
   Read(pnh, "reached_tolerance_m", &ex.reached_tolerance_m, &e);
   Read(pnh, "goal_timeout_s", &ex.goal_timeout_s, &e);

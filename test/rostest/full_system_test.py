@@ -93,6 +93,7 @@ class FullSystem(unittest.TestCase):
         self.assertNotEqual(code, -1, "a bad variant must not hang the launch")
         self.assertIn("goal_selector", out)
         self.assertIn("bogus", out)
+        self.assertIn("entropy, frontier, entropy_gain", out)  # the allowed values
 
 
 if __name__ == "__main__":

@@ -8,6 +8,8 @@ const char* ToString(GoalSelectorType type) {
       return "entropy";
     case GoalSelectorType::kFrontier:
       return "frontier";
+    case GoalSelectorType::kEntropyGain:
+      return "entropy_gain";
   }
   return "";
 }
@@ -15,13 +17,18 @@ const char* ToString(GoalSelectorType type) {
 std::optional<GoalSelectorType> ParseGoalSelectorType(const std::string& name) {
   if (name == "entropy") return GoalSelectorType::kEntropy;
   if (name == "frontier") return GoalSelectorType::kFrontier;
+  if (name == "entropy_gain") return GoalSelectorType::kEntropyGain;
   return std::nullopt;
 }
 
 std::unique_ptr<GoalSelector> MakeGoalSelector(GoalSelectorType type,
                                                const EntropyGoalSelectorConfig& entropy,
-                                               const FrontierSelectorConfig& frontier) {
+                                               const FrontierSelectorConfig& frontier,
+                                               const EntropyGainSelectorConfig& entropy_gain) {
   if (type == GoalSelectorType::kFrontier) return std::make_unique<FrontierSelector>(frontier);
+  if (type == GoalSelectorType::kEntropyGain) {
+    return std::make_unique<EntropyGainSelector>(entropy_gain);
+  }
   return std::make_unique<EntropyGoalSelector>(entropy);
 }
 

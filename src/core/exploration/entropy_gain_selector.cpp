@@ -1,0 +1,226 @@
+#include "entropy_explorer/core/exploration/entropy_gain_selector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+#include <queue>
+#include <sstream>
+#include <stdexcept>
+
+#include "entropy_explorer/core/exploration/entropy_layers.h"
+#include "entropy_explorer/core/exploration/frontier_selector.h"
+
+namespace entropy_explorer::exploration {
+namespace {
+
+template <typename T>
+std::string Describe(const char* field, const T& value, const char* requirement) {
+  std::ostringstream out;
+  out << field << " = " << value << " must be " << requirement;
+  return out.str();
+}
+
+bool FiniteAtLeast(double v, double lo) { return std::isfinite(v) && v >= lo; }
+
+const EntropyGainSelectorConfig& Checked(const EntropyGainSelectorConfig& config) {
+  const ValidationErrors errors = config.Validate();
+  if (!errors.empty()) {
+    std::string message = "EntropyGainSelectorConfig is invalid:";
+    for (const std::string& e : errors) message += "\n  " + e;
+    throw std::invalid_argument(message);
+  }
+  return config;
+}
+
+}  // namespace
+
+ValidationErrors EntropyGainSelectorConfig::Validate() const {
+  ValidationErrors errors;
+  if (!std::isfinite(footprint_radius_m) || footprint_radius_m <= 0.0) {
+    errors.push_back(Describe("footprint_radius_m", footprint_radius_m, "finite and > 0"));
+  }
+  if (!FiniteAtLeast(path_cost_per_m, 0.0)) {
+    errors.push_back(Describe("path_cost_per_m", path_cost_per_m, "finite and >= 0"));
+  }
+  if (!FiniteAtLeast(min_distance_m, 0.0)) {
+    errors.push_back(Describe("min_distance_m", min_distance_m, "finite and >= 0"));
+  }
+  if (min_cluster_size < 1) {
+    errors.push_back(Describe("min_cluster_size", min_cluster_size, ">= 1"));
+  }
+  if (!FiniteAtLeast(commit_radius_m, 0.0)) {
+    errors.push_back(Describe("commit_radius_m", commit_radius_m, "finite and >= 0"));
+  }
+  if (!FiniteAtLeast(commit_bonus, 1.0)) {
+    errors.push_back(Describe("commit_bonus", commit_bonus, "finite and >= 1"));
+  }
+  for (const std::string& e : search.Validate("search.")) errors.push_back(e);
+  return errors;
+}
+
+void PathLengths(const planning::PlanningGrid& grid, const Cell& start,
+                 std::vector<double>* length) {
+  const GridInfo& info = grid.info;
+  const double inf = std::numeric_limits<double>::infinity();
+  length->assign(static_cast<size_t>(info.NumCells()), inf);
+  if (grid.IsBlocked(start)) return;
+  const bool extra = !grid.extra_cost.empty();
+  const double straight = info.resolution_m;
+  const double diagonal = std::sqrt(2.0) * info.resolution_m;
+  const int w = info.width;
+  const int h = info.height;
+  using Entry = std::pair<double, int>;  // (length, index): equal lengths pop by lower index
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  const int s = info.Index(start);
+  (*length)[s] = 0.0;
+  open.push({0.0, s});
+  const std::vector<std::uint8_t>& blocked = grid.blocked;
+  while (!open.empty()) {
+    const auto [d, i] = open.top();
+    open.pop();
+    if (d > (*length)[i]) continue;
+    const int x = i % w;
+    const int y = i / w;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const int nx = x + dx;
+        const int ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const int n = ny * w + nx;
+        if (blocked[n]) continue;
+        if (dx != 0 && dy != 0 && (blocked[y * w + nx] || blocked[ny * w + x])) continue;
+        const double step = (dx != 0 && dy != 0) ? diagonal : straight;
+        const double nd = d + step + (extra ? double{grid.extra_cost[n]} : 0.0);
+        if (nd < (*length)[n]) {
+          (*length)[n] = nd;
+          open.push({nd, n});
+        }
+      }
+    }
+  }
+}
+
+EntropyGainSelector::EntropyGainSelector(const EntropyGainSelectorConfig& config)
+    : config_(Checked(config)), planner_(config.search.astar) {}
+
+void EntropyGainSelector::Blacklist(const Vec2& goal) {
+  blacklist_.Add(goal, cycle_, config_.search.blacklist_duration_cycles);
+}
+
+SelectionResult EntropyGainSelector::Select(const mapping::OccupancyGrid& map,
+                                            const planning::PlanningGrid& planning_grid,
+                                            const Vec2& robot, const std::vector<Vec2>&) {
+  const GridInfo& info = map.info();
+  if (!(planning_grid.info == info) ||
+      planning_grid.blocked.size() != static_cast<size_t>(info.NumCells())) {
+    throw std::invalid_argument(
+        "EntropyGainSelector: the planning grid does not match the map's GridInfo (build it "
+        "with PlanningGridFromMap from the same map)");
+  }
+  blacklist_.Expire(cycle_);
+  ++cycle_;
+
+  SelectionResult result;
+  Cell start = Cell::Zero();
+  result.status = ResolveStart(planning_grid, robot, config_.search.start_search_radius_m, &start);
+  if (result.status != SelectionStatus::kOk) return result;
+
+  // Entropy of the cells a scan could still reach, and its footprint sums.
+  const std::vector<float>& log_odds = map.log_odds();
+  open_.info = info;
+  open_.blocked.resize(log_odds.size());
+  for (size_t i = 0; i < log_odds.size(); ++i) open_.blocked[i] = log_odds[i] > 0.0f ? 1 : 0;
+  ReachableCells(open_, start, &observable_);
+  entropy_.create(info.height, info.width, CV_32FC1);
+  for (int y = 0; y < info.height; ++y) {
+    float* e = entropy_.ptr<float>(y);
+    const size_t row = static_cast<size_t>(y) * info.width;
+    for (int x = 0; x < info.width; ++x) {
+      e[x] = observable_[row + x] ? EntropyOfLogOdds(log_odds[row + x]) : 0.0f;
+    }
+  }
+  const int r =
+      std::max(1, static_cast<int>(std::lround(config_.footprint_radius_m / info.resolution_m)));
+  // Outside the grid counts as nothing to learn (a zero border).
+  cv::boxFilter(entropy_, gain_, CV_32F, cv::Size(2 * r + 1, 2 * r + 1), cv::Point(-1, -1), false,
+                cv::BORDER_CONSTANT);
+  const double full_gain = std::log(2.0) * (2 * r + 1) * (2 * r + 1);
+
+  // Frontier cells in clusters of at least min_cluster_size.
+  FrontierMask(map, &frontier_);
+  cv::Mat mask(info.height, info.width, CV_8UC1, frontier_.data());
+  cv::Mat labels;
+  cv::Mat stats;
+  cv::Mat centroids;
+  cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+
+  PathLengths(planning_grid, start, &path_length_);
+  blacklisted_.assign(static_cast<size_t>(info.NumCells()), 0);
+  blacklist_.Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
+
+  struct Option {
+    double utility;
+    int index;
+    double gain;
+  };
+  std::vector<Option> options;
+  const double min_d2 = config_.min_distance_m * config_.min_distance_m;
+  const double commit_r2 = config_.commit_radius_m * config_.commit_radius_m;
+  for (int y = 0; y < info.height; ++y) {
+    const int* label = labels.ptr<int>(y);
+    const float* g = gain_.ptr<float>(y);
+    for (int x = 0; x < info.width; ++x) {
+      const int i = y * info.width + x;
+      if (!frontier_[i] || blacklisted_[i] || !std::isfinite(path_length_[i])) continue;
+      if (stats.at<int>(label[x], cv::CC_STAT_AREA) < config_.min_cluster_size) continue;
+      const Vec2 center = info.CellCenter(Cell(x, y));
+      if ((center - robot).squaredNorm() < min_d2) continue;
+      double utility = double{g[x]} * std::exp(-config_.path_cost_per_m * path_length_[i]);
+      if (has_previous_goal_ && (center - previous_goal_).squaredNorm() <= commit_r2) {
+        utility *= config_.commit_bonus;
+      }
+      options.push_back({utility, i, double{g[x]}});
+    }
+  }
+  result.candidates = static_cast<int>(options.size());
+  if (options.empty()) {
+    result.status = SelectionStatus::kNoCandidates;
+    result.stop_reason = StopReason::kNoCandidates;
+    return result;
+  }
+  std::sort(options.begin(), options.end(), [](const Option& a, const Option& b) {
+    return a.utility > b.utility || (a.utility == b.utility && a.index < b.index);
+  });
+
+  const double radius = config_.search.blacklist_radius_m;
+  result.status = SelectionStatus::kNoReachableCandidate;
+  for (const Option& o : options) {
+    if (result.plans_tried >= config_.search.max_plans_per_cycle) break;
+    const Cell cell = info.CellOfIndex(o.index);
+    const Vec2 center = info.CellCenter(cell);
+    if (result.blacklisted > 0 && blacklist_.Contains(center, radius)) continue;
+    ++result.plans_tried;
+    planning::PlanResult plan = planner_.Plan(planning_grid, start, cell);
+    if (!plan.ok()) {
+      blacklist_.Add(center, cycle_, config_.search.blacklist_duration_cycles);
+      ++result.blacklisted;
+      continue;
+    }
+    result.status = SelectionStatus::kOk;
+    result.goal_cell = cell;
+    result.goal = center;
+    result.cluster_size = stats.at<int>(labels.at<int>(cell.y(), cell.x()), cv::CC_STAT_AREA);
+    result.terms.gradient = o.gain / full_gain;
+    result.terms.distance_m = path_length_[o.index];
+    result.terms.score = o.utility;
+    result.plan = std::move(plan);
+    has_previous_goal_ = true;
+    previous_goal_ = center;
+    break;
+  }
+  return result;
+}
+
+}  // namespace entropy_explorer::exploration
