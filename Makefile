@@ -76,5 +76,18 @@ bench: deps workspace
 	done; \
 	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=OFF > /dev/null; exit $$status
 
+# Exploration quality of the goal selectors (issue 5): every WORLDS x SEEDS x SELECTORS run of
+# explore.launch (COMPARE_JOBS at a time), runs.csv + table.md in OUT (default runs/<stamp>-compare).
+SEEDS ?= 1-10
+WORLDS ?= default,maze,generated:1,generated:2,generated:3
+SELECTORS ?= entropy,frontier,entropy_gain
+COMPARE_JOBS ?= 2
+MAX_SIM_TIME ?= 600
+.PHONY: compare
+compare: build
+	@source $(WS)/devel/setup.bash && /usr/bin/python3 $(ROOT)/scripts/compare_selectors.py \
+	  --seeds $(SEEDS) --worlds $(WORLDS) --selectors $(SELECTORS) --jobs $(COMPARE_JOBS) \
+	  --max-sim-time $(MAX_SIM_TIME) $(if $(OUT),--out $(OUT)) $(if $(REUSE),--reuse)
+
 clean:
 	rm -rf build bench-results

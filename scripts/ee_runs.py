@@ -1,0 +1,160 @@
+"""Run `roslaunch entropy_explorer <launch>` variants headless and collect their results JSON.
+
+Every run gets its own ROS master on a free loopback port (`roslaunch -p PORT` with a matching
+ROS_MASTER_URI, ROS_HOSTNAME=localhost), as scripts/run.sh does, so runs can go in parallel and
+never meet another ROS system. The environment must already have the workspace sourced
+(`source <ws>/devel/setup.bash`), so that roslaunch and rosrun find the package.
+
+    import ee_runs
+    world = ee_runs.generate_world(seed=1, out_path="runs/x/worlds/generated_1.yaml")
+    runs = [ee_runs.Run("default-entropy-s1", {"world": "default", "seed": 1,
+                                               "goal_selector": "entropy"}, "runs/x/default-entropy-s1")]
+    for r in ee_runs.run_all(runs, jobs=2):
+        print(r.name, r.returncode, r.wall_s, r.results and r.results["stop_reason"])
+    rows = [ee_runs.flatten(r.results) for r in runs if r.results]
+
+Run(name, args, out_dir, launch="explore.launch", timeout_s=900): `args` are launch arguments
+(name -> value); `results:=<out_dir>/results.json` is added; the launch output goes to
+<out_dir>/launch.log. After run_one / run_all: returncode (-1 on timeout), wall_s, results
+(the parsed JSON, or None when none was written). A run whose results.json already exists is
+not run again when `reuse=True` (resuming an interrupted batch).
+"""
+import concurrent.futures
+import json
+import os
+import socket
+import subprocess
+import time
+
+
+class Run:
+    def __init__(self, name, args, out_dir, launch="explore.launch", timeout_s=900):
+        self.name = name
+        self.args = dict(args)
+        self.out_dir = out_dir
+        self.launch = launch
+        self.timeout_s = timeout_s
+        self.returncode = None
+        self.wall_s = None
+        self.results = None
+        self.reused = False
+
+    @property
+    def results_path(self):
+        return os.path.join(self.out_dir, "results.json")
+
+    @property
+    def log_path(self):
+        return os.path.join(self.out_dir, "launch.log")
+
+    def command(self, port):
+        args = dict(self.args, results=os.path.abspath(self.results_path))
+        return (["roslaunch", "-p", str(port), "entropy_explorer", self.launch]
+                + ["%s:=%s" % (k, v) for k, v in args.items()])
+
+
+def free_port():
+    """A TCP port on 127.0.0.1 that was free a moment ago."""
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def ros_env(port):
+    """os.environ for a private master on `port`: loopback only, Debian's /usr/bin first."""
+    env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port, ROS_HOSTNAME="localhost",
+               PYTHONDONTWRITEBYTECODE="1")
+    env["PATH"] = "/usr/bin:/bin:" + env.get("PATH", "")
+    env.pop("ROS_IP", None)
+    return env
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def run_one(run, reuse=False):
+    """Runs `run` (blocking) and fills returncode, wall_s, results. Returns `run`."""
+    os.makedirs(run.out_dir, exist_ok=True)
+    if reuse:
+        run.results = load_json(run.results_path)
+        if run.results is not None:
+            run.reused = True
+            run.returncode = 0
+            run.wall_s = run.results.get("wall_time_s")
+            return run
+    if os.path.exists(run.results_path):
+        os.remove(run.results_path)
+    port = free_port()
+    cmd = run.command(port)
+    start = time.monotonic()
+    with open(run.log_path, "w") as log:
+        log.write(" ".join(cmd) + "\n")
+        log.flush()
+        try:
+            p = subprocess.run(cmd, env=ros_env(port), stdout=log, stderr=subprocess.STDOUT,
+                               timeout=run.timeout_s)
+            run.returncode = p.returncode
+        except subprocess.TimeoutExpired:
+            run.returncode = -1
+            log.write("\n[ee_runs: timed out after %g s wall]\n" % run.timeout_s)
+    run.wall_s = time.monotonic() - start
+    run.results = load_json(run.results_path)
+    return run
+
+
+def run_all(runs, jobs=2, reuse=False, log=print):
+    """Runs every Run, at most `jobs` at once, logging one line per finished run; returns them
+    in the given order."""
+    done = 0
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futures = [pool.submit(run_one, r, reuse) for r in runs]
+        for future in concurrent.futures.as_completed(futures):
+            r = future.result()
+            done += 1
+            if r.results is None:
+                state = "NO RESULTS (exit %s, see %s)" % (r.returncode, r.log_path)
+            else:
+                d = r.results
+                state = "%s at %.1f s sim, coverage %.3f%s" % (
+                    d.get("stop_reason"), d.get("sim_time_s") or 0.0, d.get("coverage") or 0.0,
+                    " (reused)" if r.reused else "")
+            if log:
+                log("[%d/%d] %-32s %6.1f s wall  %s" % (done, len(runs), r.name, r.wall_s or 0.0,
+                                                      state))
+    return runs
+
+
+def generate_world(seed, out_path, extra_args=()):
+    """`rosrun entropy_explorer generate_world --seed SEED --out OUT_PATH [extra_args]`; the
+    generator is deterministic, so the same seed gives the same file. Returns the absolute path;
+    raises RuntimeError with the tool's output when it fails."""
+    out_path = os.path.abspath(out_path)
+    os.makedirs(os.path.dirname(out_path), exist_ok=True)
+    cmd = (["rosrun", "entropy_explorer", "generate_world", "--seed", str(seed)]
+           + list(extra_args) + ["--out", out_path])
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                       env=dict(os.environ, PATH="/usr/bin:/bin:" + os.environ.get("PATH", "")))
+    if p.returncode != 0:
+        raise RuntimeError("%s failed (%d): %s" % (" ".join(cmd), p.returncode,
+                                                   p.stdout.decode(errors="replace")))
+    return out_path
+
+
+def flatten(results, prefix=""):
+    """The results JSON as one flat dict (nested keys joined by '.'), e.g. for a CSV row:
+    {"time_to_coverage_s": {"0.95": 101}} -> {"time_to_coverage_s.0.95": 101}."""
+    row = {}
+    for key, value in results.items():
+        name = prefix + key
+        if isinstance(value, dict):
+            row.update(flatten(value, name + "."))
+        else:
+            row[name] = value
+    return row
