@@ -33,6 +33,8 @@
     <param name="shutdown_when_done" value="true"/>
   </node>
   <include if="$(arg rviz)" file="$(find entropy_explorer)/launch/include/rviz.launch.xml"/>
-  <node if="$(eval arg('record') != '')" pkg="rosbag" type="record" name="record"
-        args="--lz4 -O $(arg record) /clock /tf /tf_static odom ground_truth scan beacons/observed simulator/status cmd_vel plan"/>
+  <include if="$(eval arg('record') != '')" file="$(find entropy_explorer)/launch/include/recorder.launch.xml">
+    <arg name="manager" value="manager"/>
+    <arg name="bag" value="$(arg record)"/>
+  </include>
 </launch>

@@ -31,7 +31,8 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="max_sim_time" value="$(arg max_sim_time)"/>
-    <arg name="min_status_subscribers" value="$(eval 1 if arg('record') != '' else 0)"/>
+    <!-- metrics, and the recorder when recording: both see step 0 -->
+    <arg name="min_status_subscribers" value="$(eval 2 if arg('record') != '' else 1)"/>
   </include>
   <include file="$(find entropy_explorer)/launch/include/localization.launch.xml">
     <arg name="manager" value="manager"/>
@@ -81,6 +82,8 @@
     <arg name="localization" value="$(arg localization)"/>
   </include>
   <include if="$(arg rviz)" file="$(find entropy_explorer)/launch/include/rviz.launch.xml"/>
-  <node if="$(eval arg('record') != '')" pkg="rosbag" type="record" name="record"
-        args="--lz4 -O $(arg record) /clock /tf /tf_static scan beacons/observed odom ground_truth pose particles beacons/map map plan exploration/goal exploration/status metrics simulator/status cmd_vel"/>
+  <include if="$(eval arg('record') != '')" file="$(find entropy_explorer)/launch/include/recorder.launch.xml">
+    <arg name="manager" value="manager"/>
+    <arg name="bag" value="$(arg record)"/>
+  </include>
 </launch>

@@ -20,9 +20,12 @@
     <arg name="lockstep" value="false"/>
     <arg name="shutdown_at_end" value="false"/>
     <arg name="publish_map_to_odom" value="true"/>
+    <arg name="min_status_subscribers" value="$(eval 1 if arg('record') != '' else 0)"/>
   </include>
   <node if="$(arg teleop)" pkg="entropy_explorer" type="teleop_keyboard" name="teleop" output="screen"/>
   <include if="$(arg rviz)" file="$(find entropy_explorer)/launch/include/rviz.launch.xml"/>
-  <node if="$(eval arg('record') != '')" pkg="rosbag" type="record" name="record"
-        args="--lz4 -O $(arg record) /clock /tf /tf_static odom ground_truth scan beacons/observed simulator/status cmd_vel"/>
+  <include if="$(eval arg('record') != '')" file="$(find entropy_explorer)/launch/include/recorder.launch.xml">
+    <arg name="manager" value="manager"/>
+    <arg name="bag" value="$(arg record)"/>
+  </include>
 </launch>

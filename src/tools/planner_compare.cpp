@@ -91,8 +91,8 @@ int main(int argc, char** argv) {
     return 3;
   }
   const mapping::LoadedMap& map = *loaded.map;
-  const planning::PlanningGrid grid =
-      planning::BuildPlanningGrid(map.info, map.probability, map.known, planning::InflationConfig());
+  const planning::PlanningGrid grid = planning::BuildPlanningGrid(
+      map.info, map.probability, map.known, planning::InflationConfig());
   std::vector<std::uint8_t> observed_free(map.known.size(), 0);
   for (size_t i = 0; i < map.known.size(); ++i) {
     observed_free[i] = map.known[i] != 0 && map.probability[i] < 0.5f ? 1 : 0;
@@ -113,8 +113,9 @@ int main(int argc, char** argv) {
   planning::RrtConfig rrt_config;
   rrt_config.seed = static_cast<std::uint64_t>(seed);
   planning::RrtPlanner rrt(rrt_config);
-  std::printf("query,planner,status,time_ms,length_m,raw_length_m,expansions,start_x,start_y,"
-              "goal_x,goal_y\n");
+  std::printf(
+      "query,planner,status,time_ms,length_m,raw_length_m,expansions,start_x,start_y,"
+      "goal_x,goal_y\n");
   for (size_t q = 0; q < queries.size(); ++q) {
     const auto& query = queries[q];
     const entropy_explorer::Vec2 s = grid.info.CellCenter(query.start);

@@ -94,14 +94,16 @@ MapLoadResult LoadMapPgmYaml(const std::string& yaml_path) {
   if (!std::isfinite(ox) || !std::isfinite(oy)) return Fail(yaml_path + ": 'origin' is not finite");
   if (yaw != 0.0) return Fail(yaml_path + ": 'origin' yaw must be 0 (rotated maps unsupported)");
 
-  const std::string image_path = image.empty() || image[0] == '/' ? image : Directory(yaml_path) + image;
+  const std::string image_path =
+      image.empty() || image[0] == '/' ? image : Directory(yaml_path) + image;
   cv::Mat pixels;
   try {
     pixels = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
   } catch (const cv::Exception&) {
     pixels = cv::Mat();
   }
-  if (pixels.empty()) return Fail(image_path + ": cannot read the map image (named by " + yaml_path + ")");
+  if (pixels.empty())
+    return Fail(image_path + ": cannot read the map image (named by " + yaml_path + ")");
 
   LoadedMap map;
   map.info.width = pixels.cols;

@@ -13,9 +13,11 @@ ValidationErrors QuerySamplerConfig::Validate() const {
   ValidationErrors e;
   if (count <= 0) e.push_back("count must be > 0, got " + std::to_string(count));
   if (!(min_distance_m >= 0.0) || !std::isfinite(min_distance_m)) {
-    e.push_back("min_distance_m must be a finite number >= 0, got " + std::to_string(min_distance_m));
+    e.push_back("min_distance_m must be a finite number >= 0, got " +
+                std::to_string(min_distance_m));
   }
-  if (max_attempts <= 0) e.push_back("max_attempts must be > 0, got " + std::to_string(max_attempts));
+  if (max_attempts <= 0)
+    e.push_back("max_attempts must be > 0, got " + std::to_string(max_attempts));
   return e;
 }
 
@@ -74,11 +76,13 @@ std::vector<PlanningQuery> SampleReachableQueries(const PlanningGrid& grid,
   if (pool.empty()) return queries;
   std::mt19937_64 rng(DeriveSeed(seed, "planning_queries"));
   const auto draw = [&]() {
-    const auto k = static_cast<size_t>(NormalSampler::Uniform(rng) * static_cast<double>(pool.size()));
+    const auto k =
+        static_cast<size_t>(NormalSampler::Uniform(rng) * static_cast<double>(pool.size()));
     return pool[k < pool.size() ? k : pool.size() - 1];
   };
   const double min_sq = config.min_distance_m * config.min_distance_m;
-  for (long attempt = 0; attempt < config.max_attempts && static_cast<int>(queries.size()) < config.count;
+  for (long attempt = 0;
+       attempt < config.max_attempts && static_cast<int>(queries.size()) < config.count;
        ++attempt) {
     const int s = draw();
     const int g = draw();

@@ -29,15 +29,16 @@ void WriteText(const std::string& path, const std::string& text) {
 void WritePgm(const std::string& path, const std::vector<unsigned char>& pixels) {
   std::ofstream out(path, std::ios::binary);
   out << "P5\n5 4\n255\n";
-  out.write(reinterpret_cast<const char*>(pixels.data()), static_cast<std::streamsize>(pixels.size()));
+  out.write(reinterpret_cast<const char*>(pixels.data()),
+            static_cast<std::streamsize>(pixels.size()));
 }
 
 TEST(MapLoader, ReadsBackWhatSaveMapPgmYamlWrote) {
   OccupancyGrid grid(GridInfo{7, 5, 0.05, Vec2(-0.5, 1.25)});
-  grid.SetLogOdds(Cell(0, 0), 3.0f);    // occupied
-  grid.SetLogOdds(Cell(6, 4), -3.0f);   // free
-  grid.SetLogOdds(Cell(2, 3), 0.5f);    // P = 0.62 < 0.65: unknown in a trinary map
-  grid.SetLogOdds(Cell(3, 1), -1.5f);   // P = 0.18 < 0.196: free
+  grid.SetLogOdds(Cell(0, 0), 3.0f);   // occupied
+  grid.SetLogOdds(Cell(6, 4), -3.0f);  // free
+  grid.SetLogOdds(Cell(2, 3), 0.5f);   // P = 0.62 < 0.65: unknown in a trinary map
+  grid.SetLogOdds(Cell(3, 1), -1.5f);  // P = 0.18 < 0.196: free
   const std::string prefix = TempDir() + "/map";
   std::string error;
   ASSERT_TRUE(SaveMapPgmYaml(grid, prefix, &error)) << error;

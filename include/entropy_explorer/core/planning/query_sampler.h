@@ -9,9 +9,9 @@
 namespace entropy_explorer::planning {
 
 struct QuerySamplerConfig {
-  int count = 50;                 ///< queries to sample, > 0
-  double min_distance_m = 1.0;    ///< straight-line start-goal distance at least this, >= 0
-  long max_attempts = 100000;     ///< draws before giving up (fewer queries returned), > 0
+  int count = 50;               ///< queries to sample, > 0
+  double min_distance_m = 1.0;  ///< straight-line start-goal distance at least this, >= 0
+  long max_attempts = 100000;   ///< draws before giving up (fewer queries returned), > 0
 
   /// Every problem found, each naming the field and its value; empty when valid.
   ValidationErrors Validate() const;

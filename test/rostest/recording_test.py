@@ -1,0 +1,189 @@
+#!/usr/bin/env python3
+"""Recording end to end: a short unpaced lockstep run of explore.launch with record:=BAG (its own
+roslaunch on its own master), then the bag is opened with Debian's rosbag module and checked:
+
+- it was closed (BAG exists, BAG.active does not), lz4-compressed, and has every topic of the
+  default set that explore.launch publishes;
+- every topic promised once per step has exactly one message at each step's stamp, no step
+  missing, none outside the run, bag time = header stamp (only a watchdog re-send may repeat a
+  stamp, and the simulator counts those);
+- /tf has odom->base_link, map->base_link_truth and map->odom at every step;
+- the results JSON of the same run counts the same steps;
+- map_from_bag builds a map from the bag, using every scan.
+
+The simulator's own topics cover every step up to the last. It ends the run at max_sim_time
+without waiting for the ring, so for the last step the stages after it (pose, plan, command, ...)
+may not have published before the shutdown: those are checked on every step but the last.
+"""
+import json
+import os
+import socket
+import subprocess
+import tempfile
+import unittest
+
+import rosbag
+
+MAX_SIM_TIME_S = 20.0
+START_NS = 1000000000  # config/simulator.yaml: start_time_s 1.0, dt_s 0.1, in integer ns
+DT_NS = 100000000
+
+SIMULATOR_PER_STEP = ["/clock", "/scan", "/beacons/observed", "/odom", "/ground_truth",
+                      "/simulator/status"]
+RING_PER_STEP = ["/pose", "/beacons/map", "/localization/status", "/mapping/step",
+                 "/exploration/goal", "/exploration/status", "/plan", "/planner/status",
+                 "/cmd_vel_stamped", "/cmd_vel", "/metrics"]
+# Published on some steps only (every N steps, or latched once).
+SOMETIMES = ["/particles", "/map", "/world/markers", "/tf"]
+TF_EVERY_STEP = [("odom", "base_link"), ("map", "base_link_truth")]
+TF_RING = [("map", "odom")]
+
+
+def free_port():
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def launch(args, timeout_s):
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port, ROS_HOSTNAME="localhost")
+    env.pop("ROS_IP", None)
+    cmd = ["roslaunch", "-p", str(port), "entropy_explorer", "explore.launch"] + args
+    try:
+        p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           timeout=timeout_s)
+        return p.returncode, p.stdout.decode(errors="replace")
+    except subprocess.TimeoutExpired as e:
+        return -1, (e.stdout or b"").decode(errors="replace") + "\n[timed out]"
+
+
+def stamp_ns(msg):
+    if hasattr(msg, "header"):
+        return msg.header.stamp.to_nsec()
+    if hasattr(msg, "clock"):
+        return msg.clock.to_nsec()
+    return None
+
+
+class Recording(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="ee_recording_")
+        cls.bag_path = os.path.join(cls.tmp, "run.bag")
+        cls.results_path = os.path.join(cls.tmp, "run.json")
+        cls.code, cls.out = launch(["world:=default", "seed:=1", "record:=" + cls.bag_path,
+                                    "results:=" + cls.results_path,
+                                    "max_sim_time:=%g" % MAX_SIM_TIME_S], timeout_s=180)
+        with open(os.path.join(cls.tmp, "launch.log"), "w") as f:
+            f.write(cls.out)
+        cls.messages = {}  # topic -> [(bag time ns, msg)]
+        if os.path.exists(cls.bag_path):
+            with rosbag.Bag(cls.bag_path) as bag:
+                cls.compression = bag.get_compression_info().compression
+                for topic, msg, t in bag.read_messages():
+                    cls.messages.setdefault(topic, []).append((t.to_nsec(), msg))
+        statuses = [m for _, m in cls.messages.get("/simulator/status", [])]
+        cls.steps = max([s.step for s in statuses], default=-1) + 1
+        cls.resends = max([s.watchdog_resends for s in statuses], default=0)
+
+    def setUp(self):
+        self.assertTrue(os.path.exists(self.bag_path),
+                        "no bag was written; launch output tail:\n" + self.out[-3000:])
+
+    def expected(self, last_step):
+        return [START_NS + k * DT_NS for k in range(last_step + 1)]
+
+    def test_bag_is_closed_and_lz4(self):
+        self.assertFalse(os.path.exists(self.bag_path + ".active"))
+        self.assertEqual(self.compression, "lz4")
+
+    def test_every_topic_is_present(self):
+        for topic in SIMULATOR_PER_STEP + RING_PER_STEP + SOMETIMES:
+            self.assertIn(topic, self.messages, "topic %s missing from the bag" % topic)
+
+    def test_run_has_the_steps_of_its_sim_time(self):
+        # Steps 0 .. max_sim_time / dt: the simulator stops once it has simulated max_sim_time.
+        self.assertEqual(self.steps, int(round(MAX_SIM_TIME_S * 1e9 / DT_NS)) + 1)
+
+    def check_once_per_step(self, topic, last_step):
+        entries = self.messages.get(topic, [])
+        stamps = [stamp_ns(m) for _, m in entries]
+        expected = self.expected(last_step)
+        if topic == "/cmd_vel":  # no stamp: written at the latest stamp seen, its step's
+            stamps = [t for t, _ in entries]
+        else:
+            for t, m in entries:
+                self.assertEqual(t, stamp_ns(m), "%s: bag time is not the header stamp" % topic)
+        in_run = [s for s in stamps if s <= expected[-1]]
+        self.assertEqual(sorted(set(in_run)), expected,
+                         "%s: steps missing or off the step grid" % topic)
+        self.assertLessEqual(len(stamps) - len(set(stamps)), self.resends,
+                             "%s: a stamp repeats without a watchdog re-send" % topic)
+        self.assertTrue(all(s <= expected[-1] + DT_NS for s in stamps),
+                        "%s: a stamp after the run's end" % topic)
+
+    def test_simulator_topics_once_per_step(self):
+        for topic in SIMULATOR_PER_STEP:
+            with self.subTest(topic=topic):
+                self.check_once_per_step(topic, self.steps - 1)
+
+    def test_ring_topics_once_per_step(self):
+        for topic in RING_PER_STEP:
+            with self.subTest(topic=topic):
+                self.check_once_per_step(topic, self.steps - 2)
+
+    def test_status_step_matches_its_stamp(self):
+        for _, s in self.messages["/simulator/status"]:
+            self.assertEqual(s.header.stamp.to_nsec(), START_NS + s.step * DT_NS)
+
+    def test_tf_complete_at_every_step(self):
+        seen = {}
+        for t, m in self.messages.get("/tf", []):
+            for tr in m.transforms:
+                key = (tr.header.frame_id.lstrip("/"), tr.child_frame_id.lstrip("/"))
+                seen.setdefault(key, set()).add(tr.header.stamp.to_nsec())
+        for pair, last in [(p, self.steps - 1) for p in TF_EVERY_STEP] + \
+                          [(p, self.steps - 2) for p in TF_RING]:
+            missing = set(self.expected(last)) - seen.get(pair, set())
+            self.assertFalse(missing, "tf %s -> %s missing at %d steps" % (pair + (len(missing),)))
+
+    def test_particles_every_fifth_step(self):
+        # config/localization.yaml: particles_every_n_steps 5.
+        stamps = {stamp_ns(m) for _, m in self.messages["/particles"]}
+        expected = {s for k, s in enumerate(self.expected(self.steps - 2)) if k % 5 == 0}
+        self.assertTrue(expected <= stamps, "particles missing at %s" % sorted(expected - stamps))
+
+    def test_results_count_the_same_steps(self):
+        with open(self.results_path) as f:
+            results = json.load(f)
+        self.assertIn(results["steps"], (self.steps - 1, self.steps))
+        self.assertEqual(len(self.messages["/metrics"]), results["steps"])
+
+    def test_map_from_bag_uses_every_scan(self):
+        prefix = os.path.join(self.tmp, "from_bag")
+        p = subprocess.run(["rosrun", "entropy_explorer", "map_from_bag", self.bag_path,
+                            "--out", prefix], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           timeout=120)
+        out = p.stdout.decode(errors="replace")
+        self.assertEqual(p.returncode, 0, out)
+        self.assertTrue(os.path.exists(prefix + ".pgm"), out)
+        # The SLAM pose (map -> odom) of the last step may be cut off with it (module doc).
+        tf_steps = self.steps - 1 if self.last_map_to_odom_missing() else self.steps
+        self.assertIn("scans on /scan: %d, used %d, skipped %d" %
+                      (self.steps, tf_steps, self.steps - tf_steps), out)
+
+    def last_map_to_odom_missing(self):
+        last = START_NS + (self.steps - 1) * DT_NS
+        for _, m in self.messages.get("/tf", []):
+            for tr in m.transforms:
+                if tr.child_frame_id.lstrip("/") == "odom" and tr.header.stamp.to_nsec() == last:
+                    return False
+        return True
+
+
+if __name__ == "__main__":
+    import rosunit
+    rosunit.unitrun("entropy_explorer", "recording", Recording)
