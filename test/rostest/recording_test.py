@@ -32,9 +32,9 @@ SIMULATOR_PER_STEP = ["/clock", "/scan", "/beacons/observed", "/odom", "/ground_
                       "/simulator/status"]
 RING_PER_STEP = ["/pose", "/beacons/map", "/localization/status", "/mapping/step",
                  "/exploration/goal", "/exploration/status", "/plan", "/planner/status",
-                 "/cmd_vel_stamped", "/cmd_vel", "/metrics"]
+                 "/cmd_vel_stamped", "/metrics"]
 # Published on some steps only (every N steps, or latched once).
-SOMETIMES = ["/particles", "/map", "/world/markers", "/tf"]
+SOMETIMES = ["/particles", "/map", "/world/markers", "/tf", "/cmd_vel"]
 TF_EVERY_STEP = [("odom", "base_link"), ("map", "base_link_truth")]
 TF_RING = [("map", "odom")]
 
@@ -112,11 +112,8 @@ class Recording(unittest.TestCase):
         entries = self.messages.get(topic, [])
         stamps = [stamp_ns(m) for _, m in entries]
         expected = self.expected(last_step)
-        if topic == "/cmd_vel":  # no stamp: written at the latest stamp seen, its step's
-            stamps = [t for t, _ in entries]
-        else:
-            for t, m in entries:
-                self.assertEqual(t, stamp_ns(m), "%s: bag time is not the header stamp" % topic)
+        for t, m in entries:
+            self.assertEqual(t, stamp_ns(m), "%s: bag time is not the header stamp" % topic)
         in_run = [s for s in stamps if s <= expected[-1]]
         self.assertEqual(sorted(set(in_run)), expected,
                          "%s: steps missing or off the step grid" % topic)
@@ -127,13 +124,16 @@ class Recording(unittest.TestCase):
 
     def test_simulator_topics_once_per_step(self):
         for topic in SIMULATOR_PER_STEP:
-            with self.subTest(topic=topic):
-                self.check_once_per_step(topic, self.steps - 1)
+            self.check_once_per_step(topic, self.steps - 1)
 
     def test_ring_topics_once_per_step(self):
         for topic in RING_PER_STEP:
-            with self.subTest(topic=topic):
-                self.check_once_per_step(topic, self.steps - 2)
+            self.check_once_per_step(topic, self.steps - 2)
+
+    def test_cmd_vel_with_every_stamped_command(self):
+        # cmd_vel has no stamp (written at the latest stamp the recorder saw, which may already
+        # be the next step's): the controller publishes it with each cmd_vel_stamped.
+        self.assertEqual(len(self.messages["/cmd_vel"]), len(self.messages["/cmd_vel_stamped"]))
 
     def test_status_step_matches_its_stamp(self):
         for _, s in self.messages["/simulator/status"]:
