@@ -31,8 +31,9 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="max_sim_time" value="$(arg max_sim_time)"/>
-    <!-- metrics, and the recorder when recording: both see step 0 -->
-    <arg name="min_status_subscribers" value="$(eval 2 if arg('record') != '' else 1)"/>
+    <!-- The nodelets of one manager share one subscriber link per topic, so this waits for the
+         first of metrics and recorder; the simulator's startup_settle_s covers the other. -->
+    <arg name="min_status_subscribers" value="$(eval 1 if arg('record') != '' else 0)"/>
   </include>
   <include file="$(find entropy_explorer)/launch/include/localization.launch.xml">
     <arg name="manager" value="manager"/>
