@@ -70,7 +70,23 @@ class FastSlam : public BeaconMapper {
                    int* created) const;
 
  private:
+  // Per observation, the landmark indices that some particle's map might associate with it
+  // (ascending): indices[offsets[o] .. offsets[o+1]).
+  struct Candidates {
+    std::vector<int> offsets;
+    std::vector<int> indices;
+  };
+  static constexpr int kMaxChanged = 64;
+  static constexpr int kMaxListed = 64;
+
   void FollowResampling(const ParticleFilter& pf);
+  void PruneCandidates(const ParticleFilter& pf, const std::vector<Vec2>& relative_observations,
+                       const Mat2& camera_cov);
+  // UpdateMap looking, per observation, only at `pruned`'s indices plus the landmarks this call
+  // changed or created (all landmarks when `pruned` is null): the same result as the full scan.
+  double UpdateMapPruned(const Vec2& x, const std::vector<Vec2>& relative_observations,
+                         const Mat2& camera_cov, std::shared_ptr<LandmarkMap>* map, int* associated,
+                         int* created, const Candidates* pruned) const;
 
   BeaconMapperConfig config_;
   ParticleFilter pf_;
@@ -81,6 +97,8 @@ class FastSlam : public BeaconMapper {
   std::uint64_t followed_resample_count_ = 0;
   std::vector<double> log_likelihoods_;
   std::vector<std::shared_ptr<LandmarkMap>> maps_tmp_;
+  Candidates candidates_;
+  std::vector<double> box_lo_x_, box_lo_y_, box_hi_x_, box_hi_y_, box_trace_;
 };
 
 }  // namespace entropy_explorer::localization
