@@ -86,14 +86,17 @@ def all_runs_table(report, runs):
 def consistency(report, runs):
     """Bag vs results JSON, per run: metrics messages vs steps, and the means both give. A route
     run ends when the route follower shuts the launch down; the metrics nodelet publishes its
-    last step while the manager stops, so the recorder may miss exactly that one message."""
+    last steps while the manager stops, so the recorder may miss those (at most 3) messages."""
     rows, rows_csv = [], []
     for r in runs:
         if not r.results or not os.path.exists(r.bag_path):
             continue
         d = bagdata.read_run(r.bag_path)
         steps = r.results.get("steps")
-        last_missing = len(d["step"]) == steps - 1 and r.args.get("controller") == "waypoints"
+        # The bag holds steps 0..n-1 without a hole and lacks only the last few (at most 3).
+        prefix = list(d["step"]) == list(range(len(d["step"])))
+        last_missing = (r.args.get("controller") == "waypoints" and prefix
+                        and 1 <= steps - len(d["step"]) <= 3)
         bag = {"steps": len(d["step"]),
                "localization_error_m.mean": stats.mean(d["localization_error_m"]),
                "cross_track_error_m.mean": stats.mean(d["cross_track_error_m"])}
@@ -102,15 +105,15 @@ def consistency(report, runs):
             ref = stats.get_path(r.results, key)
             same = (ref is None and value is None) or (
                 ref is not None and value is not None and math.isclose(ref, value, rel_tol=1e-9, abs_tol=1e-12))
-            state = "yes" if same else ("last step not in bag" if last_missing else "NO")
+            state = "yes" if same else ("last steps not in bag" if last_missing else "NO")
             line += [stats.fmt(ref), stats.fmt(value), state]
             rows_csv.append([r.name, key, ref, value, same if same or not last_missing else "last_step_missing"])
         rows.append(line)
     report.h(2, "Bag vs results JSON")
     report.p("Each run's `metrics` messages in its bag against its results JSON: message count vs "
              "`steps`, and the per-step means the analysis uses vs the JSON's. A route run "
-             "(A, B) is ended by the route follower's shutdown; the metrics of its very last step are "
-             "published while the manager stops and may be missing from the bag.")
+             "(A, B) is ended by the route follower's shutdown; the metrics of its last one to three "
+             "steps are published while the manager stops and may be missing from the bag.")
     report.table("consistency", ["run", "JSON steps", "bag msgs", "equal", "JSON loc. err", "bag",
                                  "equal", "JSON CTE", "bag", "equal"], rows)
     report.csv("consistency.csv", ["run", "key", "results_json", "bag", "equal"], rows_csv)

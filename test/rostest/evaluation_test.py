@@ -172,9 +172,9 @@ class QuickEvaluation(unittest.TestCase):
         for r in rows:
             route = self.numbers["runs"][r["run"]]["args"].get("controller") == "waypoints"
             if route and r["equal"] == "last_step_missing":
-                # The route follower ends the launch; the last step's metrics may miss the bag.
+                # The route follower ends the launch; the last steps' metrics may miss the bag.
                 if r["key"] == "steps":
-                    self.assertEqual(int(r["bag"]), int(r["results_json"]) - 1, r)
+                    self.assertIn(int(r["results_json"]) - int(r["bag"]), (1, 2, 3), r)
                 continue
             self.assertEqual(r["equal"], "True", r)
         # And read one exploration bag here: one metrics message per step of the results JSON.
