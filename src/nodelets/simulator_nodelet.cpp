@@ -5,17 +5,21 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <ros/topic_manager.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "entropy_explorer/BeaconObservations.h"
 #include "entropy_explorer/SimulatorStatus.h"
@@ -129,6 +133,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
       if (reset_requested_) {
         reset_requested_ = false;
         sim_->Reset();
+        step_msgs_.reset();
         command_ = Vec2::Zero();
         PublishStep();
         gate_->Restart(sim_->step(), ros::WallTime::now().toSec());
@@ -184,8 +189,18 @@ class SimulatorNodelet : public nodelet::Nodelet {
       ros::WallDuration(0.01).sleep();
     }
     // Connections between the other nodelets (map -> exploration, ...) are made in the background
-    // after they load; give them time, or the first steps reach some stages and not others.
+    // after they load; give late loaders time, then wait until every in-process link is up, or the
+    // first steps reach some stages and not others (and same-seed runs differ).
     if (ready() && config_.startup_settle_s > 0.0) ros::WallDuration(config_.startup_settle_s).sleep();
+    std::vector<std::string> pending = UnconnectedLocalTopics();
+    while (running_ && ros::ok() && ros::WallTime::now() < give_up && !pending.empty()) {
+      ros::WallDuration(0.01).sleep();
+      pending = UnconnectedLocalTopics();
+    }
+    for (const std::string& topic : pending) {
+      NODELET_WARN("simulator: starting while '%s' has no connected publisher in this manager",
+                   topic.c_str());
+    }
     if (!ready()) {
       NODELET_WARN("simulator: pipeline not ready after %.1f s (command publishers: %u, status "
                    "subscribers: %u of %d); starting anyway", config_.startup_timeout_s,
@@ -194,26 +209,36 @@ class SimulatorNodelet : public nodelet::Nodelet {
     }
   }
 
+  // Topics this process both advertises and subscribes to whose subscription has no connected
+  // publisher yet. The master tells a subscriber that registered before its publisher advertised
+  // through an asynchronous publisherUpdate, so such in-process links come up some time later.
+  static std::vector<std::string> UnconnectedLocalTopics() {
+    const ros::TopicManagerPtr& topics = ros::TopicManager::instance();
+    std::vector<std::string> advertised, subscribed, pending;
+    topics->getAdvertisedTopics(advertised);
+    topics->getSubscribedTopics(subscribed);
+    std::sort(advertised.begin(), advertised.end());
+    for (const std::string& topic : subscribed) {
+      if (std::binary_search(advertised.begin(), advertised.end(), topic) &&
+          topics->getNumPublishers(topic) == 0) {
+        pending.push_back(topic);
+      }
+    }
+    return pending;
+  }
+
   // Called with mutex_ held.
   void PublishStep() {
     const ros::Time stamp = stamps_.StampOf(sim_->step());
-    rosgraph_msgs::ClockPtr clock(new rosgraph_msgs::Clock);
-    clock->clock = stamp;
-    clock_pub_.publish(clock);
-
-    tf_pub_.publish(ros_msgs::MakeSimulatorTf(stamp, config_, *sim_));
-    odom_pub_.publish(boost::make_shared<nav_msgs::Odometry>(ros_conv::MakeOdometry(
-        stamp, config_.odom_frame, config_.base_frame, sim_->odom_position(), last_command_,
-        Mat2::Zero())));
-    truth_pub_.publish(boost::make_shared<nav_msgs::Odometry>(ros_conv::MakeOdometry(
-        stamp, config_.map_frame, config_.truth_frame, sim_->true_position(), last_command_,
-        Mat2::Zero())));
-
-    sim_->Scan(&ranges_);
-    scan_pub_.publish(ros_msgs::MakeLaserScan(stamp, config_.base_frame, sim_->lidar(), ranges_));
-    sim_->ObserveBeacons(&observed_);
-    beacons_pub_.publish(ros_msgs::MakeBeaconObservations(stamp, config_.base_frame, observed_,
-                                                          sim_->camera_covariance()));
+    // A re-send (watchdog) publishes the step's messages again as they were: drawing the sensor
+    // noise again would move the noise streams on, and same-seed runs would differ after it.
+    if (!step_msgs_ || step_msgs_->step != sim_->step()) step_msgs_ = MakeStepMessages(stamp);
+    clock_pub_.publish(step_msgs_->clock);
+    tf_pub_.publish(step_msgs_->tf);
+    odom_pub_.publish(step_msgs_->odom);
+    truth_pub_.publish(step_msgs_->truth);
+    scan_pub_.publish(step_msgs_->scan);
+    beacons_pub_.publish(step_msgs_->beacons);
     SimulatorStatusPtr status(new SimulatorStatus);
     status->header.stamp = stamp;
     status->step = static_cast<std::uint64_t>(sim_->step());
@@ -226,7 +251,38 @@ class SimulatorNodelet : public nodelet::Nodelet {
     gate_->OnPublished(sim_->step(), ros::WallTime::now().toSec());
   }
 
+  // One step's sensor messages, built once per step. Called with mutex_ held.
+  struct StepMessages {
+    std::int64_t step = -1;
+    rosgraph_msgs::ClockConstPtr clock;
+    tf2_msgs::TFMessageConstPtr tf;
+    nav_msgs::OdometryConstPtr odom, truth;
+    sensor_msgs::LaserScanConstPtr scan;
+    BeaconObservationsConstPtr beacons;
+  };
+  std::unique_ptr<StepMessages> MakeStepMessages(const ros::Time& stamp) {
+    auto m = std::make_unique<StepMessages>();
+    m->step = sim_->step();
+    rosgraph_msgs::ClockPtr clock(new rosgraph_msgs::Clock);
+    clock->clock = stamp;
+    m->clock = clock;
+    m->tf = ros_msgs::MakeSimulatorTf(stamp, config_, *sim_);
+    m->odom = boost::make_shared<nav_msgs::Odometry>(ros_conv::MakeOdometry(
+        stamp, config_.odom_frame, config_.base_frame, sim_->odom_position(), last_command_,
+        Mat2::Zero()));
+    m->truth = boost::make_shared<nav_msgs::Odometry>(ros_conv::MakeOdometry(
+        stamp, config_.map_frame, config_.truth_frame, sim_->true_position(), last_command_,
+        Mat2::Zero()));
+    sim_->Scan(&ranges_);
+    m->scan = ros_msgs::MakeLaserScan(stamp, config_.base_frame, sim_->lidar(), ranges_);
+    sim_->ObserveBeacons(&observed_);
+    m->beacons = ros_msgs::MakeBeaconObservations(stamp, config_.base_frame, observed_,
+                                                  sim_->camera_covariance());
+    return m;
+  }
+
   ros_params::SimulatorNodeConfig config_;
+  std::unique_ptr<StepMessages> step_msgs_;
   std::unique_ptr<sim::Simulator> sim_;
   std::unique_ptr<sim::LockstepGate> gate_;
   ros_msgs::StepClock stamps_;
