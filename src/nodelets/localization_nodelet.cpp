@@ -144,6 +144,12 @@ class LocalizationNodelet : public nodelet::Nodelet {
 
   void Publish(const ros::Time& stamp, std::uint32_t step) {
     const std::string& map = config_.map_frame;
+    // The beacon map goes out first: exploration reads it when mapping/step arrives, which the
+    // tf below triggers on another thread. Published after, it raced that step (and same-seed
+    // runs chose different goals).
+    const localization::BeaconSet beacons = localizer_->Beacons();
+    map_msg_ = ros_conv::MakeBeaconMap(stamp, map, beacons);
+    map_pub_.publish(map_msg_);
     pose_msg_ =
         ros_conv::MakePoseWithCovariance(stamp, map, localizer_->Mean(), localizer_->Covariance());
     pose_pub_.publish(pose_msg_);
@@ -152,9 +158,6 @@ class LocalizationNodelet : public nodelet::Nodelet {
         ros_conv::TranslationTransform(stamp, map, config_.odom_frame, map_to_odom_));
     tf_msg_ = tf;
     tf_pub_.publish(tf_msg_);
-    const localization::BeaconSet beacons = localizer_->Beacons();
-    map_msg_ = ros_conv::MakeBeaconMap(stamp, map, beacons);
-    map_pub_.publish(map_msg_);
     if (step % config_.particles_every_n_steps == 0 && particles_pub_.getNumSubscribers() > 0) {
       particles_pub_.publish(ros_conv::MakeParticleArray(stamp, map, localizer_->Particles()));
     }
@@ -166,9 +169,9 @@ class LocalizationNodelet : public nodelet::Nodelet {
   }
 
   void Republish() {
+    map_pub_.publish(map_msg_);
     pose_pub_.publish(pose_msg_);
     tf_pub_.publish(tf_msg_);
-    map_pub_.publish(map_msg_);
     PublishStatus(last_stamp_);
   }
 
