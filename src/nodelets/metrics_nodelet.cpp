@@ -128,9 +128,10 @@ class MetricsNodelet : public nodelet::Nodelet {
           if (m->stop_reason.empty()) return;
           State(m->header.stamp, [&](Part* p) { p->stop_reason = m->stop_reason; });
           std::lock_guard<std::mutex> lock(mutex_);
-          // Written once the stop step is complete (the next step began), see Record().
+          // Written once the stop step is complete, see Record(). The step is the message's own
+          // (not the step open when this callback runs, which depends on thread timing).
           if (config_.shutdown_on_stop && stop_step_ < 0)
-            stop_step_ = std::max<std::int64_t>(0, steps_->open_step());
+            stop_step_ = std::max<std::int64_t>(0, clock_.StepOf(m->header.stamp));
         });
     write_srv_ =
         getPrivateNodeHandle().advertiseService("write_results", &MetricsNodelet::OnWrite, this);
