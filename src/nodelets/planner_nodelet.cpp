@@ -106,11 +106,6 @@ class PlannerNodelet : public nodelet::Nodelet {
       last_plan_ = ros_conv::ToPathMsg(replanner_->path(), config_.map_frame, stamp, plan_stamp_);
       published_version_ = replanner_->path_version();
     }
-    // The same poses re-stamped: a new message per step, the path content shared by value.
-    nav_msgs::PathPtr plan(new nav_msgs::Path(*last_plan_));
-    plan->header.stamp = stamp;
-    plan_pub_.publish(plan);
-
     PlannerStatusPtr status(new PlannerStatus);
     status->header.stamp = stamp;
     status->header.frame_id = config_.map_frame;
@@ -125,7 +120,15 @@ class PlannerNodelet : public nodelet::Nodelet {
     status->path_length_m = planning::PolylineLength(replanner_->path());
     status->last_planning_time_ms = planning_time_ms_;
     status->rejected_messages = rejected_;
+    // Status before plan: exploration learns of a failed query from it on the next step, and the
+    // plan is what lets the ring reach that step (published first, the next step could reach
+    // exploration before this status did, and same-seed runs chose different goals).
     status_pub_.publish(status);
+
+    // The same poses re-stamped: a new message per step, the path content shared by value.
+    nav_msgs::PathPtr plan(new nav_msgs::Path(*last_plan_));
+    plan->header.stamp = stamp;
+    plan_pub_.publish(plan);
   }
 
   void Reject(const std::string& why) {
