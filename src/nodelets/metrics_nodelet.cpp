@@ -126,12 +126,21 @@ class MetricsNodelet : public nodelet::Nodelet {
     exploration_sub_ =
         nh.subscribe<ExplorationStatus>("exploration/status", q, [this](const auto& m) {
           if (m->stop_reason.empty()) return;
+          {
+            // Written once the stop step is complete, see Record(). The step is the message's
+            // own (not the step open when this callback runs, which depends on thread timing),
+            // and it is set before this message's part can complete that step.
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (config_.shutdown_on_stop && stop_step_ < 0)
+              stop_step_ = std::max<std::int64_t>(0, clock_.StepOf(m->header.stamp));
+          }
           State(m->header.stamp, [&](Part* p) { p->stop_reason = m->stop_reason; });
           std::lock_guard<std::mutex> lock(mutex_);
-          // Written once the stop step is complete, see Record(). The step is the message's own
-          // (not the step open when this callback runs, which depends on thread timing).
-          if (config_.shutdown_on_stop && stop_step_ < 0)
-            stop_step_ = std::max<std::int64_t>(0, clock_.StepOf(m->header.stamp));
+          // The stop step may have completed before its status arrived: write now.
+          if (stop_step_ >= 0 && last_done_step_ >= stop_step_ && !final_written_) {
+            WriteFinalLocked(Ending::kStopped);
+            ros::requestShutdown();
+          }
         });
     write_srv_ =
         getPrivateNodeHandle().advertiseService("write_results", &MetricsNodelet::OnWrite, this);
@@ -163,6 +172,7 @@ class MetricsNodelet : public nodelet::Nodelet {
   void Record(const std::optional<metrics::StepRecord>& done) {
     wall_last_ = ros::WallTime::now();
     if (!done) return;
+    last_done_step_ = static_cast<std::int64_t>(done->step);
     const std::optional<metrics::StepMetrics> m = run_->AddStep(*done);
     if (m && m->step % config_.publish_every_n_steps == 0) {
       metrics_pub_.publish(ros_conv::ToMetricsMsg(*m, clock_.StampOf(m->step)));
@@ -243,6 +253,7 @@ class MetricsNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   bool final_written_ = false;
   std::uint32_t planner_queries_ = 0;
+  std::int64_t last_done_step_ = -1;  // the last step whose record was complete
   std::int64_t stop_step_ = -1;  // with shutdown_on_stop: the step exploration stopped at
   std::optional<ros::WallTime> wall_start_, wall_last_;
 };
