@@ -131,6 +131,7 @@ class MetricsNodelet : public nodelet::Nodelet {
             // own (not the step open when this callback runs, which depends on thread timing),
             // and it is set before this message's part can complete that step.
             std::lock_guard<std::mutex> lock(mutex_);
+            if (!stop_reason_) stop_reason_ = m->stop_reason;
             if (config_.shutdown_on_stop && stop_step_ < 0)
               stop_step_ = std::max<std::int64_t>(0, clock_.StepOf(m->header.stamp));
           }
@@ -186,6 +187,8 @@ class MetricsNodelet : public nodelet::Nodelet {
   // Called with mutex_ held.
   metrics::RunSummary Summary() const {
     metrics::RunSummary s = run_->Summarize();
+    // The stop status can arrive after its step's record was complete; its reason still counts.
+    if (!s.stop_reason && stop_reason_) s.stop_reason = stop_reason_;
     s.world = world_name_;
     s.seed = config_.seed;
     s.config = config_.config;
@@ -253,6 +256,7 @@ class MetricsNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   bool final_written_ = false;
   std::uint32_t planner_queries_ = 0;
+  std::optional<std::string> stop_reason_;  // the first stop reason exploration published
   std::int64_t last_done_step_ = -1;  // the last step whose record was complete
   std::int64_t stop_step_ = -1;  // with shutdown_on_stop: the step exploration stopped at
   std::optional<ros::WallTime> wall_start_, wall_last_;
