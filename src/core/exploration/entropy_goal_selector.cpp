@@ -18,15 +18,6 @@ std::string Describe(const char* field, const T& value, const char* requirement)
 
 bool FiniteAtLeast(double v, double lo) { return std::isfinite(v) && v >= lo; }
 
-void CheckGrids(const mapping::OccupancyGrid& map, const planning::PlanningGrid& planning_grid) {
-  if (!(planning_grid.info == map.info()) ||
-      planning_grid.blocked.size() != static_cast<size_t>(map.info().NumCells())) {
-    throw std::invalid_argument(
-        "goal selector: the planning grid does not match the map's GridInfo (build it with "
-        "PlanningGridFromMap from the same map)");
-  }
-}
-
 /// Orders candidates best first: higher key, then lower cell index.
 template <typename Key>
 bool Better(Key a, int ia, Key b, int ib) {
@@ -143,7 +134,7 @@ void EntropyGoalSelector::UpdateVisits(const GridInfo& info, const Vec2& robot) 
 EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
                                          const planning::PlanningGrid& planning_grid,
                                          const Vec2& robot, const std::vector<Vec2>& beacons) {
-  CheckGrids(map, planning_grid);
+  RequireMatchingGrids(map, planning_grid, "goal selector");
   const GridInfo& info = map.info();
   ComputeEntropyLayers(map, &layers_, config_.layers);
   if (scores_.rows != info.height || scores_.cols != info.width) {
@@ -236,7 +227,7 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
 SelectionResult EntropyGoalSelector::Select(const mapping::OccupancyGrid& map,
                                             const planning::PlanningGrid& planning_grid,
                                             const Vec2& robot, const std::vector<Vec2>& beacons) {
-  CheckGrids(map, planning_grid);
+  RequireMatchingGrids(map, planning_grid, "goal selector");
   blacklist_.Expire(cycle_);
   UpdateVisits(map.info(), robot);
   const EntropyRanking ranking = Rank(map, planning_grid, robot, beacons);

@@ -68,13 +68,8 @@ void FrontierSelector::Blacklist(const Vec2& goal) {
 SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
                                          const planning::PlanningGrid& planning_grid,
                                          const Vec2& robot, const std::vector<Vec2>&) {
+  RequireMatchingGrids(map, planning_grid, "FrontierSelector");
   const GridInfo& info = map.info();
-  if (!(planning_grid.info == info) ||
-      planning_grid.blocked.size() != static_cast<size_t>(info.NumCells())) {
-    throw std::invalid_argument(
-        "FrontierSelector: the planning grid does not match the map's GridInfo (build it with "
-        "PlanningGridFromMap from the same map)");
-  }
   blacklist_.Expire(cycle_);
   ++cycle_;
   clusters_.clear();

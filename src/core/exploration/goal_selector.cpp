@@ -5,6 +5,7 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <stdexcept>
 
 namespace entropy_explorer::exploration {
 namespace {
@@ -206,6 +207,16 @@ SelectionStatus ResolveStart(const planning::PlanningGrid& grid, const Vec2& rob
   if (!free) return SelectionStatus::kRobotBlocked;
   *start = *free;
   return SelectionStatus::kOk;
+}
+
+void RequireMatchingGrids(const mapping::OccupancyGrid& map,
+                          const planning::PlanningGrid& planning_grid, const char* selector) {
+  if (!(planning_grid.info == map.info()) ||
+      planning_grid.blocked.size() != static_cast<size_t>(map.info().NumCells())) {
+    throw std::invalid_argument(std::string(selector) +
+                                ": the planning grid does not match the map's GridInfo (build it "
+                                "with PlanningGridFromMap from the same map)");
+  }
 }
 
 }  // namespace entropy_explorer::exploration

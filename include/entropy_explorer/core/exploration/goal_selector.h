@@ -167,4 +167,9 @@ CellRange CellsAround(const GridInfo& info, const Vec2& p, double radius_m);
 SelectionStatus ResolveStart(const planning::PlanningGrid& grid, const Vec2& robot, double radius_m,
                              Cell* start);
 
+/// Throws std::invalid_argument naming `selector` when `planning_grid` was not built from a map
+/// with `map`'s GridInfo (a broken contract of every selector's Select).
+void RequireMatchingGrids(const mapping::OccupancyGrid& map,
+                          const planning::PlanningGrid& planning_grid, const char* selector);
+
 }  // namespace entropy_explorer::exploration
