@@ -103,11 +103,9 @@ void CheckInputs(const char* caller, const GridInfo& info, const char* mask_name
 }
 
 // Sets every cell of `blocked` whose centre lies within the disc radius of an obstacle centre.
-// The cell nearest to a free cell among the obstacles always has a free 4-neighbour (a step
-// from it towards the free cell along its larger coordinate difference gets closer), so only
-// such rim cells stamp their disc, row by row; interior obstacle cells are blocked as
-// themselves. This is ~20x cheaper than a full distance transform on a typical map, whose
-// obstacles are thin walls.
+// The discs of a horizontal run of obstacle cells x0..x1 cover, in the row dy away, exactly
+// x0 - hw(dy) .. x1 + hw(dy): one memset per run and row offset instead of one per cell. Rows
+// are scanned a machine word at a time, since most of a map is free of obstacles.
 void Inflate(const GridInfo& info, const std::vector<std::uint8_t>& obstacle,
              double radius_cells, std::vector<std::uint8_t>* blocked) {
   const int w = info.width;
@@ -124,21 +122,31 @@ void Inflate(const GridInfo& info, const std::vector<std::uint8_t>& obstacle,
     half_width[dy + reach] = hw;
   }
   std::uint8_t* out = blocked->data();
-  const std::uint8_t* in = obstacle.data();
   for (int y = 0; y < h; ++y) {
-    const std::uint8_t* row = in + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
-      if (row[x] == 0) continue;
-      out[static_cast<std::size_t>(y) * w + x] = 1;
-      const bool rim = (x > 0 && row[x - 1] == 0) || (x + 1 < w && row[x + 1] == 0) ||
-                       (y > 0 && row[x - w] == 0) || (y + 1 < h && row[x + w] == 0);
-      if (!rim || reach == 0) continue;
-      const int y0 = std::max(0, y - reach);
-      const int y1 = std::min(h - 1, y + reach);
+    const std::uint8_t* row = obstacle.data() + static_cast<std::size_t>(y) * w;
+    const int y0 = std::max(0, y - reach);
+    const int y1 = std::min(h - 1, y + reach);
+    int x = 0;
+    while (x < w) {
+      if (x + 8 <= w) {
+        std::uint64_t word;
+        std::memcpy(&word, row + x, sizeof(word));
+        if (word == 0) {
+          x += 8;
+          continue;
+        }
+      }
+      if (row[x] == 0) {
+        ++x;
+        continue;
+      }
+      const int run_start = x;
+      while (x < w && row[x] != 0) ++x;
+      const int run_end = x - 1;
       for (int yy = y0; yy <= y1; ++yy) {
         const int hw = half_width[yy - y + reach];
-        const int x0 = std::max(0, x - hw);
-        const int x1 = std::min(w - 1, x + hw);
+        const int x0 = std::max(0, run_start - hw);
+        const int x1 = std::min(w - 1, run_end + hw);
         std::memset(out + static_cast<std::size_t>(yy) * w + x0, 1,
                     static_cast<std::size_t>(x1 - x0 + 1));
       }

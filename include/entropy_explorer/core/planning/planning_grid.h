@@ -36,8 +36,9 @@ struct InflationConfig {
 /// Builds the planning grid from an occupancy probability grid (SPEC section 6 "A*"):
 /// a cell is an obstacle when P > occupied_threshold; every cell whose centre lies within
 /// robot_radius_m + margin_m of an obstacle cell's centre is blocked (exact Euclidean disc,
-/// stamped around the obstacle cells that border a free cell). Unknown cells (known == 0) are free, as in the report; with
-/// unknown_penalty > 0 they carry that extra cost. NaN probabilities count as unknown.
+/// stamped once per horizontal run of obstacle cells). Unknown cells (known == 0) are free, as
+/// in the report; with unknown_penalty > 0 they carry that extra cost. NaN probabilities count
+/// as unknown.
 /// `known` may be empty, meaning every cell is known.
 /// Throws std::invalid_argument when the config is invalid or the vector sizes do not match
 /// `info`.
