@@ -146,11 +146,8 @@ int ExplorationState::ReachableFrontierCells(const mapping::OccupancyGrid& map,
   if (ResolveStart(planning_grid, robot, kFrontierStartSearchRadiusM, &start) != SelectionStatus::kOk) {
     return 0;
   }
-  FrontierMask(map, &frontier_);
-  ReachableCells(planning_grid, start, &reachable_);
-  int count = 0;
-  for (size_t i = 0; i < frontier_.size(); ++i) count += (frontier_[i] != 0 && reachable_[i] != 0);
-  return count;
+  return CountReachableFrontierCells(map, planning_grid, start,
+                                     config_.min_reachable_frontier_cells, &reachable_);
 }
 
 ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGrid& map,

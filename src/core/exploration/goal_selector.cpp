@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <functional>
 #include <limits>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -133,38 +134,87 @@ void GoalBlacklist::Rasterize(const GridInfo& info, double radius_m,
 
 planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
                                            const planning::InflationConfig& inflation) {
-  // P > occupied_threshold  <=>  L > logit(occupied_threshold): no exp per cell.
+  // P > occupied_threshold  <=>  L > logit(occupied_threshold): no exp per cell. For a float L
+  // and a double t, L > t exactly when L > the largest float <= t, so the loop compares floats.
   const double t = inflation.occupied_threshold;
   const double logit =
       t <= 0.0 ? -std::numeric_limits<double>::infinity() : std::log(t / (1.0 - t));
+  float threshold = static_cast<float>(logit);
+  if (double{threshold} > logit) threshold = std::nextafter(threshold, -INFINITY);
   const std::vector<float>& log_odds = map.log_odds();
-  std::vector<std::uint8_t> obstacle(log_odds.size());
-  for (size_t i = 0; i < log_odds.size(); ++i) obstacle[i] = double{log_odds[i]} > logit ? 1 : 0;
+  const size_t n = log_odds.size();
+  std::vector<std::uint8_t> obstacle(n);
+  const float* l = log_odds.data();
+  for (size_t i = 0; i < n; ++i) obstacle[i] = l[i] > threshold ? 1 : 0;
   std::vector<std::uint8_t> unknown;
   if (inflation.unknown_penalty > 0.0) {
-    unknown.resize(log_odds.size());
-    for (size_t i = 0; i < log_odds.size(); ++i) unknown[i] = log_odds[i] == 0.0f ? 1 : 0;
+    unknown.resize(n);
+    for (size_t i = 0; i < n; ++i) unknown[i] = l[i] == 0.0f ? 1 : 0;
   }
   return planning::BuildPlanningGridFromMasks(map.info(), obstacle, unknown, inflation);
 }
 
-void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
-                    std::vector<std::uint8_t>* reachable) {
+void FloodReachable(const planning::PlanningGrid& grid, const Cell& start,
+                    std::vector<std::uint8_t>* reachable,
+                    const std::function<bool(int y, int x0, int x1)>& on_run) {
   const GridInfo& info = grid.info;
   reachable->assign(static_cast<size_t>(info.NumCells()), 0);
   if (grid.IsBlocked(start)) return;
   // A diagonal move that needs both orthogonal neighbours free can always be replaced by those
-  // two orthogonal moves, so A*'s reachable set is exactly the 4-connected component: OpenCV's
-  // scanline flood fill finds it without a per-neighbour loop.
-  cv::Mat blocked(info.height, info.width, CV_8UC1);
-  std::copy(grid.blocked.begin(), grid.blocked.end(), blocked.ptr<std::uint8_t>(0));
-  cv::Mat mask = cv::Mat::zeros(info.height + 2, info.width + 2, CV_8UC1);
-  cv::floodFill(blocked, mask, cv::Point(start.x(), start.y()), cv::Scalar(), nullptr,
-                cv::Scalar(0), cv::Scalar(0), 4 | cv::FLOODFILL_MASK_ONLY | (1 << 8));
-  for (int y = 0; y < info.height; ++y) {
-    const std::uint8_t* m = mask.ptr<std::uint8_t>(y + 1) + 1;
-    std::copy(m, m + info.width, reachable->data() + static_cast<size_t>(y) * info.width);
+  // two orthogonal moves, so A*'s reachable set is exactly the 4-connected component. Scanline
+  // fill: each seed is widened to its whole free run in its row; the runs above and below it
+  // are seeded once per run, so every cell is read a bounded number of times.
+  const int w = info.width;
+  const int h = info.height;
+  const std::uint8_t* blocked = grid.blocked.data();
+  std::uint8_t* out = reachable->data();
+  std::vector<std::pair<int, int>> seeds;  // (x, y)
+  seeds.emplace_back(start.x(), start.y());
+  while (!seeds.empty()) {
+    const auto [sx, sy] = seeds.back();
+    seeds.pop_back();
+    const size_t row = static_cast<size_t>(sy) * w;
+    if (out[row + sx]) continue;
+    int x0 = sx;
+    while (x0 > 0 && !blocked[row + x0 - 1]) --x0;
+    int x1 = sx;
+    while (x1 + 1 < w && !blocked[row + x1 + 1]) ++x1;
+    std::fill(out + row + x0, out + row + x1 + 1, std::uint8_t{1});
+    if (on_run && !on_run(sy, x0, x1)) return;
+    for (const int ny : {sy - 1, sy + 1}) {
+      if (ny < 0 || ny >= h) continue;
+      const size_t nrow = static_cast<size_t>(ny) * w;
+      // A cell is closed when blocked or already filled (both 0/1 bytes); eight at a time
+      // while they are all open or all closed, the common case in rooms and along walls.
+      constexpr std::uint64_t kAllClosed = 0x0101010101010101ULL;
+      bool in_run = false;
+      int x = x0;
+      while (x <= x1) {
+        if (x + 8 <= x1 + 1) {
+          std::uint64_t b;
+          std::uint64_t f;
+          std::memcpy(&b, blocked + nrow + x, sizeof(b));
+          std::memcpy(&f, out + nrow + x, sizeof(f));
+          const std::uint64_t closed = b | f;
+          if (closed == 0 || closed == kAllClosed) {
+            if (closed == 0 && !in_run) seeds.emplace_back(x, ny);
+            in_run = closed == 0;
+            x += 8;
+            continue;
+          }
+        }
+        const bool open = !blocked[nrow + x] && !out[nrow + x];
+        if (open && !in_run) seeds.emplace_back(x, ny);
+        in_run = open;
+        ++x;
+      }
+    }
   }
+}
+
+void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
+                    std::vector<std::uint8_t>* reachable) {
+  FloodReachable(grid, start, reachable, nullptr);
 }
 
 std::optional<Cell> NearestFreeCell(const planning::PlanningGrid& grid, const Cell& cell,

@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/random.h"
 #include "test_maps.h"
 
 namespace entropy_explorer::exploration {
@@ -58,6 +61,58 @@ TEST(FrontierMaskTest, KnownAnswer) {
   EXPECT_EQ(selector.clusters()[0].size, 4);  // seeded at (2,0); (4,2)-(3,3) touch diagonally
   EXPECT_EQ(selector.clusters()[1].size, 2);
   EXPECT_EQ(selector.frontier_mask(), expected);
+}
+
+// Random maps of unknown, free and occupied cells: FrontierMask against the definition cell by
+// cell, and CountReachableFrontierCells against min(limit, frontier cells in ReachableCells).
+TEST(FrontierMaskTest, RandomMapsAgreeWithTheDefinitionAndTheCountedFill) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    std::mt19937_64 rng(DeriveSeed(seed, "frontier_count_test"));
+    mapping::OccupancyGrid map = UnknownMap(37, 23);
+    const GridInfo& info = map.info();
+    for (int i = 0; i < info.NumCells(); ++i) {
+      const double u = NormalSampler::Uniform(rng);
+      if (u < 0.7) map.SetLogOdds(info.CellOfIndex(i), u < 0.15 ? kOccupied : kFree);
+    }
+    std::vector<std::uint8_t> mask;
+    FrontierMask(map, &mask);
+    for (int i = 0; i < info.NumCells(); ++i) {
+      const Cell c = info.CellOfIndex(i);
+      bool near_unknown = false;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Cell n(c.x() + dx, c.y() + dy);
+          near_unknown |= info.Contains(n) && map.LogOdds(n) == 0.0f;
+        }
+      }
+      ASSERT_EQ(mask[i] != 0, map.LogOdds(c) < 0.0f && near_unknown) << "seed " << seed << " " << i;
+    }
+    planning::InflationConfig inflation;
+    inflation.robot_radius_m = 0.0;
+    inflation.margin_m = 0.0;
+    const planning::PlanningGrid grid = PlanningGridFromMap(map, inflation);
+    for (int start_index = 0; start_index < info.NumCells(); start_index += 7) {
+      const Cell start = info.CellOfIndex(start_index);
+      std::vector<std::uint8_t> reachable;
+      ReachableCells(grid, start, &reachable);
+      int all = 0;
+      for (int i = 0; i < info.NumCells(); ++i) all += reachable[i] && mask[i];
+      std::vector<std::uint8_t> scratch;
+      for (int limit : {1, 5, 1000000}) {
+        ASSERT_EQ(CountReachableFrontierCells(map, grid, start, limit, &scratch),
+                  std::min(all, limit))
+            << "seed " << seed << " start " << start.transpose() << " limit " << limit;
+      }
+    }
+  }
+}
+
+TEST(FrontierMaskTest, CountWithAMismatchedPlanningGridIsAnError) {
+  const mapping::OccupancyGrid map = UnknownMap(10, 10);
+  const planning::PlanningGrid grid = Planning(UnknownMap(11, 10));
+  std::vector<std::uint8_t> scratch;
+  EXPECT_THROW(CountReachableFrontierCells(map, grid, Cell(1, 1), 5, &scratch),
+               std::invalid_argument);
 }
 
 TEST(FrontierSelectorTest, PicksTheNearestClusterAndSnapsToItsCentre) {

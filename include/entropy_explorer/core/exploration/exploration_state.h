@@ -102,11 +102,11 @@ class ExplorationState {
 
  private:
   int UnknownCellsNearGoal(const mapping::OccupancyGrid& map) const;
-  /// Frontier cells reachable from the robot with A*'s moves in `planning_grid`.
+  /// Frontier cells reachable from the robot with A*'s moves in `planning_grid`, counted up to
+  /// min_reachable_frontier_cells.
   int ReachableFrontierCells(const mapping::OccupancyGrid& map,
                              const planning::PlanningGrid& planning_grid, const Vec2& robot);
   static constexpr double kFrontierStartSearchRadiusM = 0.5;
-  std::vector<std::uint8_t> frontier_;
   std::vector<std::uint8_t> reachable_;
   ExplorationStep Snapshot() const;
   void StopWith(StopReason reason);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -143,6 +144,13 @@ planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
 /// All zero when start is blocked or outside.
 void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
                     std::vector<std::uint8_t>* reachable);
+
+/// ReachableCells as a scanline fill that reports each run of cells it marks, in row `y`
+/// from `x0` to `x1` (inclusive), as soon as it is marked; it stops early when `on_run`
+/// returns false (then `reachable` holds the cells found so far). `on_run` may be empty.
+void FloodReachable(const planning::PlanningGrid& grid, const Cell& start,
+                    std::vector<std::uint8_t>* reachable,
+                    const std::function<bool(int y, int x0, int x1)>& on_run);
 
 /// The free cell nearest to `cell` (Euclidean between centres, ties by lower index) within
 /// `radius_cells`; `cell` itself when free; nullopt when none.
