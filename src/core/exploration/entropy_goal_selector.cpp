@@ -163,36 +163,48 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   const double min_d2 = config_.min_distance_m * config_.min_distance_m;
   const double max_d2 = config_.max_distance_m * config_.max_distance_m;
   const std::vector<float>& log_odds = map.log_odds();
-  // P > max_occupancy  <=>  L > logit(max_occupancy): no exp per cell.
+  // P > max_occupancy  <=>  L > logit(max_occupancy): no exp per cell. For a float L and a
+  // double t, L > t exactly when L > the largest float <= t, so the scan compares floats.
   const double t = config_.max_occupancy;
   const double max_log_odds = t >= 1.0   ? std::numeric_limits<double>::infinity()
                               : t <= 0.0 ? -std::numeric_limits<double>::infinity()
                                          : std::log(t / (1.0 - t));
+  float max_log_odds_f = static_cast<float>(max_log_odds);
+  if (double{max_log_odds_f} > max_log_odds) {
+    max_log_odds_f = std::nextafter(max_log_odds_f, -std::numeric_limits<float>::infinity());
+  }
 
   const double res = info.resolution_m;
-  dx2_.resize(static_cast<size_t>(std::max(0, box.x1 - box.x0 + 1)));
+  const int box_width = std::max(0, box.x1 - box.x0 + 1);
+  dx2_.resize(static_cast<size_t>(box_width));
   for (int x = box.x0; x <= box.x1; ++x) {
     const double dx = info.origin.x() + (x + 0.5) * res - robot.x();
     dx2_[x - box.x0] = dx * dx;
   }
-  eligible_.clear();
+  if (!prefilter) all_reachable_.assign(static_cast<size_t>(info.width), 1);
+  // Branch-free compaction: every cell of a row is written at the end of the list and kept
+  // only when it passes all filters (the filters' outcomes are unpredictable near frontiers).
+  eligible_.resize(static_cast<size_t>(box_width) * std::max(0, box.y1 - box.y0 + 1));
+  size_t count = 0;
   for (int y = box.y0; y <= box.y1; ++y) {
     const double dy = info.origin.y() + (y + 0.5) * res - robot.y();
     const double dy2 = dy * dy;
     if (dy2 > max_d2) continue;
+    const size_t row = static_cast<size_t>(y) * info.width;
     const float* g = layers_.gradient.ptr<float>(y);
-    const float* l = log_odds.data() + static_cast<size_t>(y) * info.width;
-    const std::uint8_t* out = blacklisted_.data() + static_cast<size_t>(y) * info.width;
-    const std::uint8_t* in =
-        prefilter ? reachable_.data() + static_cast<size_t>(y) * info.width : nullptr;
+    const float* l = log_odds.data() + row;
+    const std::uint8_t* out = blacklisted_.data() + row;
+    const std::uint8_t* in = prefilter ? reachable_.data() + row : all_reachable_.data();
+    Eligible* e = eligible_.data();
     for (int x = box.x0; x <= box.x1; ++x) {
-      if (!(g[x] > 0.0f) || g[x] < g_min) continue;
       const double d2 = dx2_[x - box.x0] + dy2;
-      if (d2 < min_d2 || d2 > max_d2) continue;
-      if (out[x] || (in != nullptr && !in[x]) || double{l[x]} > max_log_odds) continue;
-      eligible_.push_back({g[x], y * info.width + x});
+      const bool pass = (g[x] > 0.0f) & (g[x] >= g_min) & (d2 >= min_d2) & (d2 <= max_d2) &
+                        (out[x] == 0) & (in[x] != 0) & !(l[x] > max_log_odds_f);
+      e[count] = {g[x], y * info.width + x};
+      count += pass ? 1 : 0;
     }
   }
+  eligible_.resize(count);
   std::vector<Eligible>& eligible = eligible_;
   auto by_gradient = [](const Eligible& a, const Eligible& b) {
     return Better(a.gradient, a.index, b.gradient, b.index);

@@ -80,12 +80,23 @@ void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* laye
             cv::BORDER_REFLECT_101);
   cv::Sobel(layers->smoothed, layers->gradient_y, CV_32F, 0, 1, 3, 1.0, 0.0,
             cv::BORDER_REFLECT_101);
-  cv::magnitude(layers->gradient_x, layers->gradient_y, layers->gradient);
-  cv::threshold(layers->gradient, layers->gradient, config.gradient_floor, 0.0, cv::THRESH_TOZERO);
-  double max_value = 0.0;
-  cv::minMaxLoc(layers->gradient, nullptr, &max_value);
+  // Magnitude, the floor (cv::THRESH_TOZERO's rule: kept only when above it) and the maximum
+  // in one pass over the two Sobel images, then the scaling.
+  layers->gradient.create(info.height, info.width, CV_32FC1);
+  const float floor_value = static_cast<float>(config.gradient_floor);
+  float max_value = 0.0f;
+  for (int y = 0; y < info.height; ++y) {
+    const float* gx = layers->gradient_x.ptr<float>(y);
+    const float* gy = layers->gradient_y.ptr<float>(y);
+    float* g = layers->gradient.ptr<float>(y);
+    for (int x = 0; x < info.width; ++x) {
+      const float m = std::sqrt(gx[x] * gx[x] + gy[x] * gy[x]);
+      g[x] = m > floor_value ? m : 0.0f;
+      max_value = std::max(max_value, g[x]);
+    }
+  }
   layers->gradient_max = max_value;
-  if (max_value > 0.0) {
+  if (max_value > 0.0f) {
     const float scale = static_cast<float>(1.0 / max_value);
     for (int y = 0; y < info.height; ++y) {
       float* g = layers->gradient.ptr<float>(y);

@@ -109,6 +109,7 @@ class EntropyGoalSelector : public GoalSelector {
   double max_score_ = 0.0;
   std::vector<std::uint8_t> reachable_;
   std::vector<std::uint8_t> blacklisted_;
+  std::vector<std::uint8_t> all_reachable_;  ///< a row of ones when the prefilter is off
   struct Eligible {
     float gradient;
     int index;
