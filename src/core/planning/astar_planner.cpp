@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <type_traits>
 
 #include "entropy_explorer/core/planning/grid_moves.h"
 #include "entropy_explorer/core/planning/path_smoothing.h"
@@ -19,6 +20,9 @@ namespace {
 
 constexpr double kSqrt2 = 1.41421356237309504880;
 constexpr double kOctileDiagonalExtra = kSqrt2 - 1.0;
+// Search state of a padded cell that never opens (blocked, or the border).
+constexpr double kBlocked = -std::numeric_limits<double>::infinity();
+constexpr double kUnreached = std::numeric_limits<double>::infinity();
 
 void ThrowIfInvalid(const PlanningGrid& grid) {
   const ValidationErrors errors = grid.Validate();
@@ -110,50 +114,63 @@ void AStarPlanner::PrepareGrid(const PlanningGrid& grid) {
   if (padded_cells >= std::numeric_limits<std::uint32_t>::max()) {
     throw std::invalid_argument("A*: grid too large for 32-bit node indices");
   }
-  passable_.assign(padded_cells, 0);
+  g_.assign(padded_cells, kBlocked);
+  parent_direction_.assign(padded_cells, 0);
   extra_.clear();
   if (!grid.extra_cost.empty()) extra_.assign(padded_cells, 0.0f);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t from = static_cast<std::size_t>(y) * w + x;
       const std::size_t to = static_cast<std::size_t>(y + 1) * padded_width_ + x + 1;
-      passable_[to] = grid.blocked[from] == 0 ? 1 : 0;
+      if (grid.blocked[from] == 0) g_[to] = kUnreached;
       if (!extra_.empty()) extra_[to] = grid.extra_cost[from];
     }
   }
-  if (g_.size() != padded_cells) {
-    g_.assign(padded_cells, std::numeric_limits<double>::infinity());
-    parent_direction_.assign(padded_cells, 0);
-  }
 }
 
-void AStarPlanner::QueuePush(std::uint64_t key, std::uint32_t node) {
+inline int AStarPlanner::QueueBucket(std::uint64_t key) const {
+  const int level = (63 - __builtin_clzll(key ^ queue_last_)) / kQueueDigitBits;
+  const int digit = static_cast<int>(key >> (level * kQueueDigitBits)) & (kQueueDigits - 1);
+  return level * kQueueDigits + digit;
+}
+
+inline void AStarPlanner::QueuePush(std::uint64_t key, std::uint32_t node, std::uint32_t row) {
+  ++queue_size_;
   // A consistent heuristic never pushes below the last key popped; rounding may by an ulp, and
   // such a node is a minimum anyway.
-  if (key < queue_last_) key = queue_last_;
-  const int bucket = key == queue_last_ ? 0 : 64 - __builtin_clzll(key ^ queue_last_);
-  buckets_[bucket].push_back({key, node});
-  ++queue_size_;
+  if (key <= queue_last_) {
+    queue_equal_.push_back({queue_last_, node, row});
+    return;
+  }
+  const int bucket = QueueBucket(key);
+  buckets_[bucket].push_back({key, node, row});
+  bucket_bits_[bucket / 64] |= std::uint64_t{1} << (bucket % 64);
 }
 
-std::uint32_t AStarPlanner::QueuePop() {
-  if (buckets_[0].empty()) {
-    int i = 1;
-    while (buckets_[i].empty()) ++i;
-    std::vector<QueueEntry>& from = buckets_[i];
+inline const AStarPlanner::QueueEntry* AStarPlanner::QueuePop() {
+  if (queue_equal_.empty()) {
+    int word = 0;
+    while (bucket_bits_[word] == 0) ++word;
+    const int first = word * 64 + __builtin_ctzll(bucket_bits_[word]);
+    bucket_bits_[word] &= bucket_bits_[word] - 1;
+    std::vector<QueueEntry>& from = buckets_[first];
     std::uint64_t smallest = from.front().key;
     for (const QueueEntry& e : from) smallest = std::min(smallest, e.key);
     queue_last_ = smallest;
     for (const QueueEntry& e : from) {
-      const int bucket = e.key == queue_last_ ? 0 : 64 - __builtin_clzll(e.key ^ queue_last_);
-      buckets_[bucket].push_back(e);
+      if (e.key == smallest) {
+        queue_equal_.push_back(e);
+      } else {
+        const int bucket = QueueBucket(e.key);
+        buckets_[bucket].push_back(e);
+        bucket_bits_[bucket / 64] |= std::uint64_t{1} << (bucket % 64);
+      }
     }
     from.clear();
   }
-  const std::uint32_t node = buckets_[0].back().node;
-  buckets_[0].pop_back();
   --queue_size_;
-  return node;
+  queue_equal_.pop_back();
+  return queue_equal_.data() + queue_equal_.size();
 }
 
 namespace {
@@ -180,73 +197,95 @@ PlanResult AStarPlanner::Plan(const PlanningGrid& grid, const Cell& start, const
   const std::uint32_t goal_node = static_cast<std::uint32_t>((goal.y() + 1) * pw + goal.x() + 1);
   const int goal_x = goal.x() + 1;
   const int goal_y = goal.y() + 1;
-  const bool has_extra = !extra_.empty();
-  const std::uint8_t* passable = passable_.data();
-  const float* extra = extra_.data();
   double* g_of = g_.data();
-  const double unreached = std::numeric_limits<double>::infinity();
+  std::uint8_t* parent_of = parent_direction_.data();
+  const long max_expansions = config_.max_expansions;
 
   for (std::vector<QueueEntry>& bucket : buckets_) bucket.clear();
+  queue_equal_.clear();
+  for (std::uint64_t& bits : bucket_bits_) bits = 0;
   queue_size_ = 0;
   queue_last_ = 0;
   touched_.clear();
   g_of[start_node] = 0.0;
   touched_.push_back(start_node);
   QueuePush(DoubleBits(Octile(goal.x() - start.x(), goal.y() - start.y(), resolution)),
-            start_node);
-
-  // Orthogonal moves E, W, N, S, then diagonals NE, NW, SE, SW; a diagonal needs both of its
-  // orthogonal neighbours passable (no corner cutting).
-  const int offsets[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};
-  const int step_x[8] = {1, -1, 0, 0, 1, -1, 1, -1};
-  const int step_y[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+            start_node, static_cast<std::uint32_t>(start.y() + 1));
 
   bool found = false;
   bool limit = false;
   long expansions = 0;
-  while (queue_size_ > 0) {
-    const std::uint32_t node = QueuePop();
-    const double g = g_of[node];
-    if (std::signbit(g)) continue;  // stale entry of a node improved after it was pushed
-    g_of[node] = -g;
-    ++expansions;
-    if (node == goal_node) {
-      found = true;
-      break;
+  // The search loop, once without and once with extra costs (no per-move test for them).
+  const auto search = [&](auto has_extra_constant) {
+    constexpr bool kHasExtra = decltype(has_extra_constant)::value;
+    const float* extra = extra_.data();
+    while (queue_size_ > 0) {
+      const QueueEntry* entry = QueuePop();
+      const std::uint32_t node = entry->node;
+      const int row = static_cast<int>(entry->row);
+      double* const g_at = g_of + node;
+      const double g = *g_at;
+      if (std::signbit(g)) continue;  // stale entry of a node improved after it was pushed
+      *g_at = -g;
+      ++expansions;
+      if (node == goal_node) {
+        found = true;
+        return;
+      }
+      if (expansions >= max_expansions) {
+        limit = true;
+        return;
+      }
+      const int dx = goal_x - (static_cast<int>(node) - row * pw);
+      const int dy = goal_y - row;
+      // Opens move k to `offset` (step sx, sy) when it improves the neighbour's g; blocked
+      // and closed neighbours hold negative values, so the one comparison rejects them.
+      const auto relax = [&](int k, int offset, int sx, int sy, double step,
+                             double g_old) __attribute__((always_inline)) {
+        double g_next = g + step;
+        if constexpr (kHasExtra) g_next += extra[node + offset];
+        if (!(g_next < g_old)) return;
+        const std::uint32_t next = node + offset;
+        if (g_old == kUnreached) touched_.push_back(next);
+        g_of[next] = g_next;
+        parent_of[next] = static_cast<std::uint8_t>(k);
+        const double f = g_next + Octile(dx - sx, dy - sy, resolution);
+        QueuePush(DoubleBits(f), next, static_cast<std::uint32_t>(row + sy));
+      };
+      // Orthogonal moves E, W, N, S, then diagonals NE, NW, SE, SW; a diagonal needs both of
+      // its orthogonal neighbours unblocked (no corner cutting).
+      const double g_e = g_at[1];
+      const double g_w = g_at[-1];
+      const double g_n = g_at[pw];
+      const double g_s = g_at[-pw];
+      relax(0, 1, 1, 0, resolution, g_e);
+      relax(1, -1, -1, 0, resolution, g_w);
+      relax(2, pw, 0, 1, resolution, g_n);
+      relax(3, -pw, 0, -1, resolution, g_s);
+      const bool open_e = g_e != kBlocked;
+      const bool open_w = g_w != kBlocked;
+      const bool open_n = g_n != kBlocked;
+      const bool open_s = g_s != kBlocked;
+      if (open_e && open_n) relax(4, pw + 1, 1, 1, diagonal, g_at[pw + 1]);
+      if (open_w && open_n) relax(5, pw - 1, -1, 1, diagonal, g_at[pw - 1]);
+      if (open_e && open_s) relax(6, -pw + 1, 1, -1, diagonal, g_at[-pw + 1]);
+      if (open_w && open_s) relax(7, -pw - 1, -1, -1, diagonal, g_at[-pw - 1]);
     }
-    if (expansions >= config_.max_expansions) {
-      limit = true;
-      break;
-    }
-    const int x = static_cast<int>(node % pw);
-    const int y = static_cast<int>(node / pw);
-    bool open[4];
-    for (int k = 0; k < 4; ++k) open[k] = passable[node + offsets[k]] != 0;
-    const bool diagonal_open[4] = {open[0] && open[2], open[1] && open[2], open[0] && open[3],
-                                   open[1] && open[3]};
-    for (int k = 0; k < 8; ++k) {
-      const std::uint32_t next = node + offsets[k];
-      if (k < 4 ? !open[k] : !(diagonal_open[k - 4] && passable[next])) continue;
-      double g_next = g + (k < 4 ? resolution : diagonal);
-      if (has_extra) g_next += extra[next];
-      const double g_old = g_of[next];
-      if (std::signbit(g_old) || g_next >= g_old) continue;  // closed, or no better
-      if (g_old == unreached) touched_.push_back(next);
-      g_of[next] = g_next;
-      parent_direction_[next] = static_cast<std::uint8_t>(k);
-      const double f =
-          g_next + Octile(goal_x - x - step_x[k], goal_y - y - step_y[k], resolution);
-      QueuePush(DoubleBits(f), next);
-    }
+  };
+  if (extra_.empty()) {
+    search(std::false_type());
+  } else {
+    search(std::true_type());
   }
   result.expansions = expansions;
   const double goal_cost = std::abs(g_of[goal_node]);
-  for (std::uint32_t node : touched_) g_of[node] = unreached;
+  for (std::uint32_t node : touched_) g_of[node] = kUnreached;
   if (!found) {
     result.status = limit ? PlanStatus::kIterationLimit : PlanStatus::kNoPath;
     return result;
   }
-  for (std::uint32_t node = goal_node;; node -= offsets[parent_direction_[node]]) {
+  const int offsets[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};
+  for (std::uint32_t node = goal_node;; node -= offsets[parent_of[node]]) {
     result.cells.push_back(Cell(static_cast<int>(node % pw) - 1, static_cast<int>(node / pw) - 1));
     if (node == start_node) break;
   }

@@ -23,11 +23,13 @@ struct AStarConfig {
 /// node pushed last is expanded first (deepest first in open space).
 ///
 /// Speed: the planner keeps its per-cell arrays between queries (only the cells a query touched
-/// are reset, so nothing is cleared or allocated per query), plans on a copy
-/// of the grid with a blocked 1-cell border (no bounds checks in the inner loop), and uses a
-/// monotone radix heap with lazy deletion (an improved node is pushed again and its stale entry
-/// skipped when popped; that saves decrease-key bookkeeping). The copy is refreshed only when
-/// the grid's contents change. Not thread-safe.
+/// are reset, so nothing is cleared or allocated per query), plans on a padded copy of the grid
+/// whose blocked 1-cell border and blocked cells are marked in the same per-cell word as the
+/// search state (one load per neighbour, no bounds checks), and uses a monotone radix heap with
+/// 16-way digits and lazy deletion (an improved node is pushed again and its stale entry
+/// skipped when popped; that saves decrease-key bookkeeping). Queue entries carry the node's
+/// row, so an expansion needs no division. The copy is refreshed only when the grid's contents
+/// change. Not thread-safe.
 class AStarPlanner {
  public:
   /// Throws std::invalid_argument listing every problem when `config` is invalid.
@@ -45,11 +47,13 @@ class AStarPlanner {
   struct QueueEntry {
     std::uint64_t key;  ///< bits of f, a non-negative double: they order like its value
     std::uint32_t node;
+    std::uint32_t row;  ///< padded row of node (saves a division per expansion)
   };
 
   void PrepareGrid(const PlanningGrid& grid);
-  void QueuePush(std::uint64_t key, std::uint32_t node);
-  std::uint32_t QueuePop();
+  void QueuePush(std::uint64_t key, std::uint32_t node, std::uint32_t row);
+  /// The minimum entry, removed; valid until the next push.
+  const QueueEntry* QueuePop();
 
   AStarConfig config_;
 
@@ -59,20 +63,29 @@ class AStarPlanner {
   std::vector<float> cached_extra_;
   bool has_grid_ = false;
   int padded_width_ = 0;
-  std::vector<std::uint8_t> passable_;
   std::vector<float> extra_;  ///< padded extra cost, empty when the grid has none
 
   // Per-node search state in one 8-byte word per padded cell, so that a neighbour costs one
   // memory access: +inf = not reached, g >= 0 = open with cost g, sign bit set = closed with
-  // cost -g. Only the cells a query touched are reset after it (touched_), so no query clears
-  // the whole grid.
+  // cost -g, -inf = blocked (never opens). A move's cost is > 0, so "new g < stored value"
+  // alone rejects closed and blocked neighbours. Only the cells a query touched are reset
+  // after it (touched_), so no query clears the whole grid.
   std::vector<double> g_;
   std::vector<std::uint32_t> touched_;
   std::vector<std::uint8_t> parent_direction_;  ///< move (0..7) that reached the node
-  // Radix heap (Ahuja, Mehlhorn, Orlin, Tarjan 1990) over the bits of f: A* with a consistent
-  // heuristic pops non-decreasing f, so an entry lives in bucket "highest bit where its key
-  // differs from the last key popped" and only moves down; bucket 0 holds keys equal to it.
-  std::vector<QueueEntry> buckets_[65];
+  // Radix heap (Ahuja, Mehlhorn, Orlin, Tarjan 1990) over the bits of f, with 16-way digits:
+  // A* with a consistent heuristic pops non-decreasing f, so an entry lives in the bucket of
+  // (highest 4-bit digit where its key differs from the last key popped, its value of that
+  // digit) and only moves to lower digits; queue_equal_ holds keys equal to it (LIFO). Equal
+  // keys always share a bucket in push order, which gives the tie rule above. An entry moves
+  // at most once per digit: with 4-bit digits that is a quarter of the moves of 1-bit buckets.
+  static constexpr int kQueueDigitBits = 4;
+  static constexpr int kQueueDigits = 1 << kQueueDigitBits;
+  static constexpr int kQueueBuckets = 64 / kQueueDigitBits * kQueueDigits;
+  int QueueBucket(std::uint64_t key) const;
+  std::vector<QueueEntry> queue_equal_;
+  std::vector<QueueEntry> buckets_[kQueueBuckets];
+  std::uint64_t bucket_bits_[kQueueBuckets / 64] = {};  ///< bit b set: buckets_[b] not empty
   std::uint64_t queue_last_ = 0;
   std::size_t queue_size_ = 0;
 };
