@@ -135,7 +135,6 @@ inline int AStarPlanner::QueueBucket(std::uint64_t key) const {
 }
 
 inline void AStarPlanner::QueuePush(std::uint64_t key, std::uint32_t node, std::uint32_t row) {
-  ++queue_size_;
   // A consistent heuristic never pushes below the last key popped; rounding may by an ulp, and
   // such a node is a minimum anyway.
   if (key <= queue_last_) {
@@ -145,30 +144,34 @@ inline void AStarPlanner::QueuePush(std::uint64_t key, std::uint32_t node, std::
   const int bucket = QueueBucket(key);
   buckets_[bucket].push_back({key, node, row});
   bucket_bits_[bucket / 64] |= std::uint64_t{1} << (bucket % 64);
+  bucket_words_ |= std::uint64_t{1} << (bucket / 64);
 }
 
 inline const AStarPlanner::QueueEntry* AStarPlanner::QueuePop() {
-  if (queue_equal_.empty()) {
-    int word = 0;
-    while (bucket_bits_[word] == 0) ++word;
+  while (queue_equal_.empty()) {
+    if (bucket_words_ == 0) return nullptr;
+    const int word = __builtin_ctzll(bucket_words_);
     const int first = word * 64 + __builtin_ctzll(bucket_bits_[word]);
     bucket_bits_[word] &= bucket_bits_[word] - 1;
+    if (bucket_bits_[word] == 0) bucket_words_ &= bucket_words_ - 1;
     std::vector<QueueEntry>& from = buckets_[first];
     std::uint64_t smallest = from.front().key;
     for (const QueueEntry& e : from) smallest = std::min(smallest, e.key);
     queue_last_ = smallest;
+    const double* g_of = g_.data();
     for (const QueueEntry& e : from) {
+      if (std::signbit(g_of[e.node])) continue;  // closed since it was pushed: stale
       if (e.key == smallest) {
         queue_equal_.push_back(e);
       } else {
         const int bucket = QueueBucket(e.key);
         buckets_[bucket].push_back(e);
         bucket_bits_[bucket / 64] |= std::uint64_t{1} << (bucket % 64);
+        bucket_words_ |= std::uint64_t{1} << (bucket / 64);
       }
     }
     from.clear();
   }
-  --queue_size_;
   queue_equal_.pop_back();
   return queue_equal_.data() + queue_equal_.size();
 }
@@ -204,7 +207,7 @@ PlanResult AStarPlanner::Plan(const PlanningGrid& grid, const Cell& start, const
   for (std::vector<QueueEntry>& bucket : buckets_) bucket.clear();
   queue_equal_.clear();
   for (std::uint64_t& bits : bucket_bits_) bits = 0;
-  queue_size_ = 0;
+  bucket_words_ = 0;
   queue_last_ = 0;
   touched_.clear();
   g_of[start_node] = 0.0;
@@ -219,8 +222,7 @@ PlanResult AStarPlanner::Plan(const PlanningGrid& grid, const Cell& start, const
   const auto search = [&](auto has_extra_constant) {
     constexpr bool kHasExtra = decltype(has_extra_constant)::value;
     const float* extra = extra_.data();
-    while (queue_size_ > 0) {
-      const QueueEntry* entry = QueuePop();
+    while (const QueueEntry* entry = QueuePop()) {
       const std::uint32_t node = entry->node;
       const int row = static_cast<int>(entry->row);
       double* const g_at = g_of + node;

@@ -52,7 +52,8 @@ class AStarPlanner {
 
   void PrepareGrid(const PlanningGrid& grid);
   void QueuePush(std::uint64_t key, std::uint32_t node, std::uint32_t row);
-  /// The minimum entry, removed; valid until the next push.
+  /// The minimum entry, removed (valid until the next push); nullptr when the queue is empty.
+  /// Drops the entries of closed nodes it meets while moving entries between buckets.
   const QueueEntry* QueuePop();
 
   AStarConfig config_;
@@ -79,15 +80,16 @@ class AStarPlanner {
   // digit) and only moves to lower digits; queue_equal_ holds keys equal to it (LIFO). Equal
   // keys always share a bucket in push order, which gives the tie rule above. An entry moves
   // at most once per digit: with 4-bit digits that is a quarter of the moves of 1-bit buckets.
+  // Entries of nodes closed meanwhile (stale) are dropped when their bucket is emptied.
   static constexpr int kQueueDigitBits = 4;
   static constexpr int kQueueDigits = 1 << kQueueDigitBits;
-  static constexpr int kQueueBuckets = 64 / kQueueDigitBits * kQueueDigits;
+  static constexpr int kQueueBuckets = (63 / kQueueDigitBits + 1) * kQueueDigits;
   int QueueBucket(std::uint64_t key) const;
   std::vector<QueueEntry> queue_equal_;
   std::vector<QueueEntry> buckets_[kQueueBuckets];
-  std::uint64_t bucket_bits_[kQueueBuckets / 64] = {};  ///< bit b set: buckets_[b] not empty
+  std::uint64_t bucket_bits_[(kQueueBuckets + 63) / 64] = {};  ///< bit b: buckets_[b] not empty
+  std::uint64_t bucket_words_ = 0;                              ///< bit w: bucket_bits_[w] != 0
   std::uint64_t queue_last_ = 0;
-  std::size_t queue_size_ = 0;
 };
 
 /// Plain textbook A* with the same costs, rules and heuristic: std::priority_queue with lazy
