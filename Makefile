@@ -87,7 +87,8 @@ MAX_SIM_TIME ?= 600
 compare: build
 	@source $(WS)/devel/setup.bash && /usr/bin/python3 $(ROOT)/scripts/compare_selectors.py \
 	  --seeds $(SEEDS) --worlds $(WORLDS) --selectors $(SELECTORS) --jobs $(COMPARE_JOBS) \
-	  --max-sim-time $(MAX_SIM_TIME) $(if $(OUT),--out $(OUT)) $(if $(REUSE),--reuse)
+	  --max-sim-time $(MAX_SIM_TIME) $(if $(OUT),--out $(OUT)) $(if $(REUSE),--reuse) \
+	  $(if $(EXTRA),--extra '$(EXTRA)')
 
 clean:
 	rm -rf build bench-results

@@ -12,6 +12,7 @@
   <arg name="max_sim_time" default="900" doc="time limit of the run, sim seconds"/>
   <arg name="beacon_mapper" default="kalman" doc="kalman | particle | hybrid | fastslam"/>
   <arg name="goal_selector" default="entropy" doc="entropy | frontier | entropy_gain"/>
+  <arg name="exploration_params" default="" doc="YAML of exploration parameters loaded over config/exploration.yaml (e.g. entropy_gain: {path_cost_per_m: 0.25}); empty = none"/>
   <arg name="planner" default="astar" doc="astar | rrt"/>
   <arg name="controller" default="pd" doc="pd | open_loop | waypoints (a fixed route, no exploration)"/>
   <arg name="localization" default="pf" doc="pf | odometry | ground_truth"/>
@@ -52,6 +53,7 @@
     <include file="$(find entropy_explorer)/launch/include/exploration.launch.xml">
       <arg name="manager" value="manager"/>
       <arg name="goal_selector" value="$(arg goal_selector)"/>
+      <arg name="exploration_params" value="$(arg exploration_params)"/>
     </include>
     <include file="$(find entropy_explorer)/launch/include/planner.launch.xml">
       <arg name="manager" value="manager"/>

@@ -95,6 +95,13 @@ class FullSystem(unittest.TestCase):
         self.assertIn("bogus", out)
         self.assertIn("entropy, frontier, entropy_gain", out)  # the allowed values
 
+    def test_missing_exploration_params_file_fails_fast_naming_it(self):
+        missing = os.path.join(self.tmp, "no_such_params.yaml")
+        code, out = launch(["exploration_params:=" + missing, "max_sim_time:=5"], timeout_s=120)
+        self.assertNotEqual(code, -1, "a missing parameter file must not hang the launch")
+        self.assertNotEqual(code, 0)
+        self.assertIn(missing, out)
+
 
 if __name__ == "__main__":
     import rosunit
