@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
@@ -56,13 +57,41 @@ world::World Room() {
   return w;
 }
 
+void IntegrateScanAt(const sim::SegmentIndex& index, const Vec2& p, mapping::OccupancyGrid* map) {
+  std::vector<float> ranges;
+  for (int i = 0; i < kRays; ++i) {
+    const double a = -M_PI + i * (2 * M_PI / kRays);
+    const std::optional<double> r = index.CastRay(p, Vec2(std::cos(a), std::sin(a)), kRangeMax);
+    ranges.push_back(r && *r < kRangeMax ? static_cast<float>(*r)
+                                         : std::numeric_limits<float>::infinity());
+  }
+  mapping::ScanView v;
+  v.origin = p;
+  v.angle_min_rad = -M_PI;
+  v.angle_increment_rad = 2 * M_PI / kRays;
+  v.ranges = ranges.data();
+  v.count = kRays;
+  v.range_min_m = 0.1;
+  v.range_max_m = kRangeMax;
+  map->IntegrateScan(v);
+}
+
+// `map` and, as the exploration nodelet sees it one selection cycle later, `next_map`: ten more
+// scans while the robot drove 1 m (10 steps at 1 m/s) from `robot` to `next_robot`. Benchmarks
+// of the whole cycle alternate between the two, so that each cycle finds a realistic change
+// (the layers are updated incrementally; an unchanged map would cost them nothing).
 struct Fixture {
   mapping::OccupancyGrid map;
+  mapping::OccupancyGrid next_map;
   planning::PlanningGrid planning_grid;
+  planning::PlanningGrid next_planning_grid;
   Vec2 robot = Vec2(9.5, 18.5);
+  Vec2 next_robot = Vec2(10.5, 18.5);
   std::vector<Vec2> beacons = {Vec2(5, 5), Vec2(15, 20), Vec2(8, 33), Vec2(30, 30)};
 
-  Fixture() : map(mapping::OccupancyGrid::GridForBounds(Vec2(0, 0), Vec2(38, 38), 1.0, 0.1)) {
+  Fixture()
+      : map(mapping::OccupancyGrid::GridForBounds(Vec2(0, 0), Vec2(38, 38), 1.0, 0.1)),
+        next_map(map.info()) {
     const world::World room = Room();
     const sim::SegmentIndex index(room.WallSegments());
     std::mt19937_64 rng(entropy_explorer::DeriveSeed(1, "goal_selector_bench"));
@@ -71,26 +100,22 @@ struct Fixture {
       const Vec2 p(0.3 + 18.7 * NormalSampler::Uniform(rng),
                    0.3 + 37.4 * NormalSampler::Uniform(rng));
       if (!room.IsFree(p) || room.DistanceToWalls(p) < 0.3) continue;
-      std::vector<float> ranges;
-      for (int i = 0; i < kRays; ++i) {
-        const double a = -M_PI + i * (2 * M_PI / kRays);
-        const std::optional<double> r = index.CastRay(p, Vec2(std::cos(a), std::sin(a)), kRangeMax);
-        ranges.push_back(r && *r < kRangeMax ? static_cast<float>(*r)
-                                             : std::numeric_limits<float>::infinity());
-      }
-      mapping::ScanView v;
-      v.origin = p;
-      v.angle_min_rad = -M_PI;
-      v.angle_increment_rad = 2 * M_PI / kRays;
-      v.ranges = ranges.data();
-      v.count = kRays;
-      v.range_min_m = 0.1;
-      v.range_max_m = kRangeMax;
-      map.IntegrateScan(v);
+      IntegrateScanAt(index, p, &map);
       ++scans;
     }
+    next_map = map;
+    for (int i = 1; i <= 10; ++i) {
+      IntegrateScanAt(index, robot + (next_robot - robot) * (i / 10.0), &next_map);
+    }
     planning_grid = exploration::PlanningGridFromMap(map, planning::InflationConfig());
+    next_planning_grid = exploration::PlanningGridFromMap(next_map, planning::InflationConfig());
   }
+  // Iteration i's map, planning grid and robot position (alternating).
+  const mapping::OccupancyGrid& Map(int i) const { return i % 2 ? next_map : map; }
+  const planning::PlanningGrid& Grid(int i) const {
+    return i % 2 ? next_planning_grid : planning_grid;
+  }
+  const Vec2& Robot(int i) const { return i % 2 ? next_robot : robot; }
 };
 
 const Fixture& GetFixture() {
@@ -104,10 +129,13 @@ void KnownShare(benchmark::State& state, const mapping::OccupancyGrid& map) {
   state.counters["known_share"] = static_cast<double>(known) / map.info().NumCells();
 }
 
+// A full pass (the layers' record of their source map is dropped before each call; the buffers
+// are reused).
 void BM_EntropyLayers_Compute(benchmark::State& state) {
   const Fixture& f = GetFixture();
   exploration::EntropyLayers layers;
   for (auto _ : state) {
+    layers.source_log_odds.clear();
     exploration::ComputeEntropyLayers(f.map, &layers);
     benchmark::DoNotOptimize(layers.gradient.data);
   }
@@ -116,8 +144,26 @@ void BM_EntropyLayers_Compute(benchmark::State& state) {
 }
 BENCHMARK(BM_EntropyLayers_Compute)->Unit(benchmark::kMicrosecond);
 
+// The incremental update a selection cycle pays: the map alternates between `map` and
+// `next_map` (ten scans apart).
+void BM_EntropyLayers_AfterTenScans(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  exploration::EntropyLayers layers;
+  exploration::ComputeEntropyLayers(f.map, &layers);
+  int i = 1;
+  long cells = 0;
+  for (auto _ : state) {
+    exploration::ComputeEntropyLayers(f.Map(i++), &layers);
+    cells += layers.last_recomputed_cells;
+    benchmark::DoNotOptimize(layers.gradient.data);
+  }
+  state.counters["recomputed_share"] =
+      static_cast<double>(cells) / state.iterations() / f.map.info().NumCells();
+}
+BENCHMARK(BM_EntropyLayers_AfterTenScans)->Unit(benchmark::kMicrosecond);
+
 // Steps 1-6 without A*: layers, candidate filters, top-k, scores, sort. prefilter = 0 is the
-// report's pipeline; 1 adds the reachability flood fill from the robot.
+// report's pipeline; 1 adds the reachability flood fill from the robot. Alternating maps.
 void BM_EntropySelector_LayersAndScoring(benchmark::State& state) {
   const Fixture& f = GetFixture();
   exploration::EntropyGoalSelectorConfig config;
@@ -125,8 +171,10 @@ void BM_EntropySelector_LayersAndScoring(benchmark::State& state) {
   exploration::EntropyGoalSelector selector(config);
   selector.UpdateVisits(f.map.info(), f.robot);
   size_t candidates = 0;
+  int i = 0;
   for (auto _ : state) {
-    const exploration::EntropyRanking r = selector.Rank(f.map, f.planning_grid, f.robot, f.beacons);
+    const exploration::EntropyRanking r = selector.Rank(f.Map(i), f.Grid(i), f.Robot(i), f.beacons);
+    ++i;
     candidates = r.candidates.size();
     benchmark::DoNotOptimize(candidates);
   }
@@ -135,13 +183,15 @@ void BM_EntropySelector_LayersAndScoring(benchmark::State& state) {
 BENCHMARK(BM_EntropySelector_LayersAndScoring)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // A full selection cycle in steady state (buffers warm): visit update, ranking, A* to
-// candidates in score order. Reachability prefilter on (the default).
+// candidates in score order. Reachability prefilter on (the default). Alternating maps.
 void BM_EntropySelector_Select(benchmark::State& state) {
   const Fixture& f = GetFixture();
   exploration::EntropyGoalSelector selector;
   exploration::SelectionResult r;
+  int i = 0;
   for (auto _ : state) {
-    r = selector.Select(f.map, f.planning_grid, f.robot, f.beacons);
+    r = selector.Select(f.Map(i), f.Grid(i), f.Robot(i), f.beacons);
+    ++i;
     benchmark::DoNotOptimize(r.goal);
   }
   state.counters["plans"] = r.plans_tried;
@@ -267,6 +317,7 @@ BENCHMARK(BM_PlanningGridFromMap_DistanceTransformBaseline)->Unit(benchmark::kMi
 // the default config (planning grid built from the map, reachable-frontier count, then the
 // entropy selector's Select). Each iteration first reports the current goal unreachable so
 // that the step runs a cycle (and blacklists that goal, as a real unreachable report does).
+// The map alternates between `map` and `next_map`, as successive cycles see it.
 void BM_ExplorationState_SelectionCycle(benchmark::State& state) {
   const Fixture& f = GetFixture();
   exploration::ExplorationState explorer(std::make_unique<exploration::EntropyGoalSelector>(),
@@ -274,10 +325,12 @@ void BM_ExplorationState_SelectionCycle(benchmark::State& state) {
   double t = 0.0;
   int cycles = 0;
   int goals = 0;
+  int i = 0;
   for (auto _ : state) {
     explorer.ReportUnreachable();
     t += 10.0;  // past any retry period
-    const exploration::ExplorationStep step = explorer.Step(t, f.map, f.robot, f.beacons);
+    const exploration::ExplorationStep step = explorer.Step(t, f.Map(i), f.Robot(i), f.beacons);
+    ++i;
     cycles += step.selection_ran ? 1 : 0;
     goals += step.goal_changed ? 1 : 0;
     benchmark::DoNotOptimize(step.goal);

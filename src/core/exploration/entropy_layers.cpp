@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -54,6 +55,39 @@ float EntropyOfLogOdds(float log_odds) {
   return TableEntropy(EntropyTable().data(), log_odds);
 }
 
+namespace {
+
+// The inclusive box of cells whose log-odds differ between `a` and `b` (row-major, width w);
+// empty (x0 > x1) when none do. Compared bit for bit: memcmp first, so unchanged rows cost a
+// memcmp each.
+cv::Rect ChangedBox(const std::vector<float>& a, const std::vector<float>& b, int w, int h) {
+  int x0 = w;
+  int x1 = -1;
+  int y0 = h;
+  int y1 = -1;
+  for (int y = 0; y < h; ++y) {
+    const float* ra = a.data() + static_cast<size_t>(y) * w;
+    const float* rb = b.data() + static_cast<size_t>(y) * w;
+    if (std::memcmp(ra, rb, sizeof(float) * static_cast<size_t>(w)) == 0) continue;
+    int first = 0;
+    while (std::memcmp(ra + first, rb + first, sizeof(float)) == 0) ++first;
+    int last = w - 1;
+    while (std::memcmp(ra + last, rb + last, sizeof(float)) == 0) --last;
+    x0 = std::min(x0, first);
+    x1 = std::max(x1, last);
+    y0 = std::min(y0, y);
+    y1 = y;
+  }
+  if (x1 < x0) return cv::Rect();
+  return cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+}
+
+cv::Rect Grown(const cv::Rect& r, int by, int w, int h) {
+  return cv::Rect(r.x - by, r.y - by, r.width + 2 * by, r.height + 2 * by) & cv::Rect(0, 0, w, h);
+}
+
+}  // namespace
+
 void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* layers,
                           const EntropyLayersConfig& config) {
   const ValidationErrors errors = config.Validate();
@@ -61,48 +95,90 @@ void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* laye
     throw std::invalid_argument("EntropyLayersConfig: " + errors.front());
   }
   const GridInfo& info = map.info();
-  layers->info = info;
-  layers->entropy.create(info.height, info.width, CV_32FC1);
-  const float* table = EntropyTable().data();
+  const int w = info.width;
+  const int h = info.height;
   const std::vector<float>& log_odds = map.log_odds();
-  for (int y = 0; y < info.height; ++y) {
-    const float* l = log_odds.data() + static_cast<size_t>(y) * info.width;
-    float* h = layers->entropy.ptr<float>(y);
-    for (int x = 0; x < info.width; ++x) h[x] = TableEntropy(table, l[x]);
+  const bool incremental = layers->info == info && layers->source_floor == config.gradient_floor &&
+                           layers->source_log_odds.size() == log_odds.size() &&
+                           layers->entropy.rows == h && layers->entropy.cols == w &&
+                           static_cast<int>(layers->row_max.size()) == h;
+  cv::Rect changed(0, 0, w, h);
+  if (incremental) {
+    changed = ChangedBox(layers->source_log_odds, log_odds, w, h);
+    if (changed.empty()) {
+      layers->last_recomputed_cells = 0;
+      return;
+    }
+  } else {
+    layers->info = info;
+    layers->source_floor = config.gradient_floor;
+    layers->entropy.create(h, w, CV_32FC1);
+    layers->smoothed.create(h, w, CV_32FC1);
+    layers->gradient_x.create(h, w, CV_32FC1);
+    layers->gradient_y.create(h, w, CV_32FC1);
+    layers->magnitude.create(h, w, CV_32FC1);
+    layers->gradient.create(h, w, CV_32FC1);
+    layers->row_max.assign(static_cast<size_t>(h), 0.0f);
+    layers->source_log_odds.resize(log_odds.size());
+  }
+  const float* table = EntropyTable().data();
+  for (int y = changed.y; y < changed.y + changed.height; ++y) {
+    const size_t row = static_cast<size_t>(y) * w;
+    const float* l = log_odds.data() + row;
+    float* hv = layers->entropy.ptr<float>(y);
+    for (int x = changed.x; x < changed.x + changed.width; ++x) hv[x] = TableEntropy(table, l[x]);
+    std::copy(l + changed.x, l + changed.x + changed.width,
+              layers->source_log_odds.data() + row + changed.x);
   }
 
   // The 3x3 mean as a direct 3x3 correlation with 1/9 weights: the same filter as cv::blur,
-  // 3x faster here than its running-sum box filter, and free of running-sum drift.
+  // 3x faster here than its running-sum box filter, and free of running-sum drift. On rows of
+  // the full image OpenCV reads the real rows around them (the border rule applies only at
+  // the image's edges), so their values are those of a full pass.
+  // Whole rows: OpenCV's separable Sobel rounds differently on a narrower region (SIMD blocks
+  // start elsewhere), while full-width rows give a full pass's values bit for bit.
+  const cv::Rect rows(0, changed.y, w, changed.height);
+  const cv::Rect smoothed_box = Grown(rows, 1, w, h);
+  const cv::Rect gradient_box = Grown(rows, 2, w, h);
   static const cv::Mat kMean = cv::Mat::ones(3, 3, CV_32FC1) / 9.0;
-  cv::filter2D(layers->entropy, layers->smoothed, CV_32F, kMean, cv::Point(-1, -1), 0.0,
+  cv::Mat smoothed_roi = layers->smoothed(smoothed_box);
+  cv::filter2D(layers->entropy(smoothed_box), smoothed_roi, CV_32F, kMean, cv::Point(-1, -1), 0.0,
                cv::BORDER_REFLECT_101);
-  cv::Sobel(layers->smoothed, layers->gradient_x, CV_32F, 1, 0, 3, 1.0, 0.0,
+  cv::Mat gx_roi = layers->gradient_x(gradient_box);
+  cv::Mat gy_roi = layers->gradient_y(gradient_box);
+  cv::Sobel(layers->smoothed(gradient_box), gx_roi, CV_32F, 1, 0, 3, 1.0, 0.0,
             cv::BORDER_REFLECT_101);
-  cv::Sobel(layers->smoothed, layers->gradient_y, CV_32F, 0, 1, 3, 1.0, 0.0,
+  cv::Sobel(layers->smoothed(gradient_box), gy_roi, CV_32F, 0, 1, 3, 1.0, 0.0,
             cv::BORDER_REFLECT_101);
-  // Magnitude, the floor (cv::THRESH_TOZERO's rule: kept only when above it) and the maximum
-  // in one pass over the two Sobel images, then the scaling.
-  layers->gradient.create(info.height, info.width, CV_32FC1);
+  // Magnitude and the floor (cv::THRESH_TOZERO's rule: kept only when above it) in one pass,
+  // with the maximum per row.
   const float floor_value = static_cast<float>(config.gradient_floor);
-  float max_value = 0.0f;
-  for (int y = 0; y < info.height; ++y) {
+  for (int y = gradient_box.y; y < gradient_box.y + gradient_box.height; ++y) {
     const float* gx = layers->gradient_x.ptr<float>(y);
     const float* gy = layers->gradient_y.ptr<float>(y);
-    float* g = layers->gradient.ptr<float>(y);
-    for (int x = 0; x < info.width; ++x) {
-      const float m = std::sqrt(gx[x] * gx[x] + gy[x] * gy[x]);
-      g[x] = m > floor_value ? m : 0.0f;
-      max_value = std::max(max_value, g[x]);
+    float* m = layers->magnitude.ptr<float>(y);
+    for (int x = gradient_box.x; x < gradient_box.x + gradient_box.width; ++x) {
+      const float v = std::sqrt(gx[x] * gx[x] + gy[x] * gy[x]);
+      m[x] = v > floor_value ? v : 0.0f;
     }
+    float row_max = 0.0f;
+    for (int x = 0; x < w; ++x) row_max = std::max(row_max, m[x]);
+    layers->row_max[static_cast<size_t>(y)] = row_max;
   }
+  float max_value = 0.0f;
+  for (float v : layers->row_max) max_value = std::max(max_value, v);
+  // G = magnitude / max: everywhere when the maximum changed, else in the region only.
+  const cv::Rect scaled_box =
+      incremental && max_value == static_cast<float>(layers->gradient_max) ? gradient_box
+                                                                            : cv::Rect(0, 0, w, h);
   layers->gradient_max = max_value;
-  if (max_value > 0.0f) {
-    const float scale = static_cast<float>(1.0 / max_value);
-    for (int y = 0; y < info.height; ++y) {
-      float* g = layers->gradient.ptr<float>(y);
-      for (int x = 0; x < info.width; ++x) g[x] *= scale;
-    }
+  const float scale = max_value > 0.0f ? static_cast<float>(1.0 / max_value) : 0.0f;
+  for (int y = scaled_box.y; y < scaled_box.y + scaled_box.height; ++y) {
+    const float* m = layers->magnitude.ptr<float>(y);
+    float* g = layers->gradient.ptr<float>(y);
+    for (int x = scaled_box.x; x < scaled_box.x + scaled_box.width; ++x) g[x] = m[x] * scale;
   }
+  layers->last_recomputed_cells = gradient_box.area();
 }
 
 void LayerToPercent(const cv::Mat& layer, double full_scale, std::vector<int8_t>* data) {

@@ -6,6 +6,8 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <tuple>
 
 #include "entropy_explorer/core/common/random.h"
 #include "test_maps.h"
@@ -139,6 +141,66 @@ TEST(EntropyLayersTest, UniformMapsHaveNoGradient) {
     EXPECT_EQ(layers.gradient_max, 0.0) << l;
     EXPECT_EQ(cv::countNonZero(layers.gradient), 0) << l;
   }
+}
+
+// Layers updated in place after local changes equal a fresh full computation bit for bit,
+// including changes at the grid's edges and corners, a change that lowers the maximum (every
+// G rescaled), a new GridInfo (full pass) and no change (nothing recomputed).
+TEST(EntropyLayersTest, IncrementalUpdatesEqualAFullRecomputation) {
+  auto expect_same = [](const EntropyLayers& a, const EntropyLayers& b, const std::string& what) {
+    for (const auto& [name, ma, mb] :
+         {std::make_tuple("entropy", a.entropy, b.entropy),
+          std::make_tuple("smoothed", a.smoothed, b.smoothed),
+          std::make_tuple("gradient_x", a.gradient_x, b.gradient_x),
+          std::make_tuple("gradient_y", a.gradient_y, b.gradient_y),
+          std::make_tuple("magnitude", a.magnitude, b.magnitude),
+          std::make_tuple("gradient", a.gradient, b.gradient)}) {
+      ASSERT_EQ(ma.size(), mb.size()) << what << " " << name;
+      EXPECT_EQ(cv::norm(ma, mb, cv::NORM_INF), 0.0) << what << " " << name;
+    }
+    EXPECT_EQ(a.gradient_max, b.gradient_max) << what;
+  };
+  mapping::OccupancyGrid map = UnknownMap(61, 47);
+  std::mt19937_64 rng(DeriveSeed(5, "layers_incremental_test"));
+  FillBox(&map, 5, 5, 40, 30, testing::kFree);
+  FillBox(&map, 20, 10, 20, 25, testing::kOccupied);
+  EntropyLayers layers;
+  ComputeEntropyLayers(map, &layers);
+  EXPECT_EQ(layers.last_recomputed_cells, 61 * 47);
+  ComputeEntropyLayers(map, &layers);
+  EXPECT_EQ(layers.last_recomputed_cells, 0);
+  // Boxes x0, y0, x1, y1: interior, the four edges, a corner, one cell.
+  const int boxes[][4] = {{30, 20, 45, 35}, {0, 10, 3, 20}, {57, 0, 60, 46}, {10, 0, 50, 1},
+                          {0, 44, 60, 46},  {58, 44, 60, 46}, {33, 33, 33, 33}};
+  for (const auto& b : boxes) {
+    for (int y = b[1]; y <= b[3]; ++y) {
+      for (int x = b[0]; x <= b[2]; ++x) {
+        map.SetLogOdds(Cell(x, y), static_cast<float>(NormalSampler::Uniform(rng) * 20.0 - 10.0));
+      }
+    }
+    ComputeEntropyLayers(map, &layers);
+    const int grown = 61 * (std::min(46, b[3] + 2) - std::max(0, b[1] - 2) + 1);
+    EXPECT_EQ(layers.last_recomputed_cells, grown) << b[0] << "," << b[1];
+    EntropyLayers fresh;
+    ComputeEntropyLayers(map, &fresh);
+    expect_same(layers, fresh, "box " + std::to_string(b[0]) + "," + std::to_string(b[1]));
+  }
+  // Flatten everything but one small patch: the maximum drops and every G is rescaled.
+  const double before = layers.gradient_max;
+  FillBox(&map, 0, 0, 60, 46, testing::kFree);
+  FillBox(&map, 10, 10, 11, 11, -9.0f);
+  ComputeEntropyLayers(map, &layers);
+  EXPECT_LT(layers.gradient_max, before);
+  EntropyLayers fresh;
+  ComputeEntropyLayers(map, &fresh);
+  expect_same(layers, fresh, "flattened");
+  // Another GridInfo: a full pass.
+  const mapping::OccupancyGrid other = UnknownMap(20, 10);
+  ComputeEntropyLayers(other, &layers);
+  EXPECT_EQ(layers.last_recomputed_cells, 200);
+  EntropyLayers fresh_other;
+  ComputeEntropyLayers(other, &fresh_other);
+  expect_same(layers, fresh_other, "other grid");
 }
 
 TEST(EntropyLayersTest, BadConfigIsNamed) {

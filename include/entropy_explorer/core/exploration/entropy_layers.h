@@ -32,15 +32,29 @@ struct EntropyLayers {
   double gradient_max = 0.0;  ///< max raw magnitude (nats per cell) that G was divided by
   cv::Mat gradient_x;         ///< Gx (raw), kept so that repeated calls reuse the buffers
   cv::Mat gradient_y;         ///< Gy (raw)
+  cv::Mat magnitude;          ///< sqrt(Gx^2 + Gy^2), 0 at or below the floor (before scaling)
+  std::vector<float> row_max; ///< the largest magnitude per row
+  /// The log-odds the layers were computed from and the config's floor: the next call
+  /// recomputes only what changed since (see ComputeEntropyLayers).
+  std::vector<float> source_log_odds;
+  double source_floor = -1.0;
+  /// Cells recomputed by the last call: the rows holding changed cells, grown by the filters'
+  /// reach (2 rows); the whole grid on a first call or a new GridInfo, none when unchanged.
+  int last_recomputed_cells = 0;
 };
 
 /// H of a log-odds value, nats, from a lookup table over |L| (bins of 1/256, linear
 /// interpolation: |error| < 1e-6 against the exact formula). |L| beyond 50 reads as 50.
 float EntropyOfLogOdds(float log_odds);
 
-/// Computes all layers of `map` into `layers`, reusing its buffers when the size is unchanged.
-/// Cost is linear in the cell count (about 1 ms for 400 x 400 on one core, see
-/// bench/goal_selector_bench.cpp). Throws std::invalid_argument on an invalid config.
+/// Computes all layers of `map` into `layers`. When `layers` already holds the layers of a map
+/// with the same GridInfo (and floor), only the rows holding cells whose log-odds changed
+/// since are recomputed (the entropy only over the changed columns), grown by 2 rows (the
+/// reach of the 3x3 mean followed by the 3x3 Sobel): the OpenCV filters run on those rows of
+/// the full images, reading the real rows around them, so every layer equals a full
+/// recomputation's bit for bit (G is rescaled everywhere when the maximum changed; tested).
+/// A full pass costs about 1 ms for 400 x 400 on one core (bench/goal_selector_bench.cpp).
+/// Throws std::invalid_argument on an invalid config.
 void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* layers,
                           const EntropyLayersConfig& config = EntropyLayersConfig());
 
