@@ -187,7 +187,7 @@ ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGr
     selector_->Blacklist(goal_);
     ++goals_blacklisted_;
   }
-  const planning::PlanningGrid planning_grid = PlanningGridFromMap(map, config_.inflation);
+  const planning::PlanningGrid& planning_grid = planning_grid_.Update(map, config_.inflation);
   SelectionResult selection;
   if (config_.min_reachable_frontier_cells > 0 &&
       ReachableFrontierCells(map, planning_grid, robot) < config_.min_reachable_frontier_cells) {

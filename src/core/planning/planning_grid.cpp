@@ -106,10 +106,15 @@ void CheckInputs(const char* caller, const GridInfo& info, const char* mask_name
 // The discs of a horizontal run of obstacle cells x0..x1 cover, in the row dy away, exactly
 // x0 - hw(dy) .. x1 + hw(dy): one memset per run and row offset instead of one per cell. Rows
 // are scanned a machine word at a time, since most of a map is free of obstacles.
+// Only rows band_y0..band_y1 of `blocked` are written (cleared first): the runs of obstacle rows
+// within the disc's reach of the band stamp into it.
 void Inflate(const GridInfo& info, const std::vector<std::uint8_t>& obstacle,
-             double radius_cells, std::vector<std::uint8_t>* blocked) {
+             double radius_cells, int band_y0, int band_y1, std::vector<std::uint8_t>* blocked) {
   const int w = info.width;
   const int h = info.height;
+  band_y0 = std::max(0, band_y0);
+  band_y1 = std::min(h - 1, band_y1);
+  if (band_y1 < band_y0) return;
   // A small slack so that a centre exactly on the disc's rim counts as inside despite the
   // rounding of radius / resolution.
   const double r = radius_cells + 1e-4;
@@ -122,10 +127,12 @@ void Inflate(const GridInfo& info, const std::vector<std::uint8_t>& obstacle,
     half_width[dy + reach] = hw;
   }
   std::uint8_t* out = blocked->data();
-  for (int y = 0; y < h; ++y) {
+  std::memset(out + static_cast<std::size_t>(band_y0) * w, 0,
+              static_cast<std::size_t>(band_y1 - band_y0 + 1) * w);
+  for (int y = std::max(0, band_y0 - reach); y <= std::min(h - 1, band_y1 + reach); ++y) {
     const std::uint8_t* row = obstacle.data() + static_cast<std::size_t>(y) * w;
-    const int y0 = std::max(0, y - reach);
-    const int y1 = std::min(h - 1, y + reach);
+    const int y0 = std::max(band_y0, y - reach);
+    const int y1 = std::min(band_y1, y + reach);
     int x = 0;
     while (x < w) {
       if (x + 8 <= w) {
@@ -151,6 +158,22 @@ void Inflate(const GridInfo& info, const std::vector<std::uint8_t>& obstacle,
                     static_cast<std::size_t>(x1 - x0 + 1));
       }
     }
+  }
+}
+
+// Rows y0..y1 (clipped) of grid->blocked and grid->extra_cost from the masks; the vectors
+// have their sizes already.
+void FillRows(const std::vector<std::uint8_t>& obstacle, const std::vector<std::uint8_t>& unknown,
+              const InflationConfig& config, int y0, int y1, PlanningGrid* grid) {
+  const GridInfo& info = grid->info;
+  Inflate(info, obstacle, (config.robot_radius_m + config.margin_m) / info.resolution_m, y0, y1,
+          &grid->blocked);
+  if (grid->extra_cost.empty()) return;
+  const std::size_t begin = static_cast<std::size_t>(std::max(0, y0)) * info.width;
+  const std::size_t end = static_cast<std::size_t>(std::min(info.height - 1, y1) + 1) * info.width;
+  const float penalty = static_cast<float>(config.unknown_penalty);
+  for (std::size_t i = begin; i < end; ++i) {
+    grid->extra_cost[i] = !unknown.empty() && unknown[i] != 0 ? penalty : 0.0f;
   }
 }
 
@@ -184,17 +207,23 @@ PlanningGrid BuildPlanningGridFromMasks(const GridInfo& info,
   PlanningGrid grid;
   grid.info = info;
   grid.blocked.assign(cells, 0);
-  Inflate(info, obstacle, (config.robot_radius_m + config.margin_m) / info.resolution_m,
-          &grid.blocked);
-  if (config.unknown_penalty > 0.0) {
-    grid.extra_cost.assign(cells, 0.0f);
-    if (!unknown.empty()) {
-      for (std::size_t i = 0; i < cells; ++i) {
-        if (unknown[i] != 0) grid.extra_cost[i] = static_cast<float>(config.unknown_penalty);
-      }
-    }
-  }
+  if (config.unknown_penalty > 0.0) grid.extra_cost.assign(cells, 0.0f);
+  FillRows(obstacle, unknown, config, 0, info.height - 1, &grid);
   return grid;
+}
+
+void RebuildPlanningGridRows(const std::vector<std::uint8_t>& obstacle,
+                             const std::vector<std::uint8_t>& unknown,
+                             const InflationConfig& config, int y0, int y1, PlanningGrid* grid) {
+  CheckInputs("RebuildPlanningGridRows", grid->info, "obstacle", obstacle.size(), unknown, config);
+  const std::size_t cells = static_cast<std::size_t>(grid->info.NumCells());
+  const std::size_t extra_cells = config.unknown_penalty > 0.0 ? cells : 0;
+  if (grid->blocked.size() != cells || grid->extra_cost.size() != extra_cells) {
+    throw std::invalid_argument(
+        "RebuildPlanningGridRows: the grid's blocked / extra_cost vectors do not match its "
+        "GridInfo and config (build it with BuildPlanningGridFromMasks first)");
+  }
+  FillRows(obstacle, unknown, config, y0, y1, grid);
 }
 
 }  // namespace entropy_explorer::planning

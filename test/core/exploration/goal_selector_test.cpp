@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include "entropy_explorer/core/common/random.h"
 #include "entropy_explorer/core/exploration/goal_selector_factory.h"
@@ -99,6 +101,67 @@ TEST(ReachableCellsTest, AgreesWithAStarOnRandomGrids) {
     }
     EXPECT_GT(count, 1);
   }
+}
+
+// The cache equals a fresh PlanningGridFromMap after every change: interior and edge boxes,
+// a wall appearing and disappearing, no change (nothing rebuilt), an unknown penalty, a new
+// config and a new GridInfo (full builds).
+TEST(PlanningGridCacheTest, EqualsAFreshBuildAfterEveryChange) {
+  mapping::OccupancyGrid map = testing::UnknownMap(53, 41);
+  testing::FillBox(&map, 3, 3, 45, 35, testing::kFree);
+  std::mt19937_64 rng(DeriveSeed(2, "planning_grid_cache_test"));
+  planning::InflationConfig inflation;  // 0.3 m = 3 cells at 0.1 m
+  PlanningGridCache cache;
+  auto check = [&](const std::string& what) {
+    const planning::PlanningGrid& cached = cache.Update(map, inflation);
+    const planning::PlanningGrid fresh = PlanningGridFromMap(map, inflation);
+    EXPECT_TRUE(cached.info == fresh.info) << what;
+    EXPECT_EQ(cached.blocked, fresh.blocked) << what;
+    EXPECT_EQ(cached.extra_cost, fresh.extra_cost) << what;
+  };
+  check("first");
+  EXPECT_EQ(cache.last_rebuilt_rows(), 41);
+  cache.Update(map, inflation);
+  EXPECT_EQ(cache.last_rebuilt_rows(), 0);
+  const int boxes[][4] = {{20, 15, 30, 22}, {0, 0, 52, 1}, {0, 38, 10, 40}, {50, 5, 52, 30}};
+  for (int round = 0; round < 2; ++round) {
+    for (const auto& b : boxes) {
+      for (int y = b[1]; y <= b[3]; ++y) {
+        for (int x = b[0]; x <= b[2]; ++x) {
+          // Continuous values: every row of the box changes (40 % become obstacles, L > 0).
+          map.SetLogOdds(Cell(x, y), static_cast<float>(NormalSampler::Uniform(rng) * 10.0 - 6.0));
+        }
+      }
+      check("box " + std::to_string(b[0]) + "," + std::to_string(b[1]));
+      // The changed rows grown by the inflation radius in cells, rounded up (0.3 m / 0.1 m
+      // computes to just above 3 in doubles: 4 rows).
+      const int reach = static_cast<int>(
+          std::ceil((inflation.robot_radius_m + inflation.margin_m) / map.info().resolution_m));
+      EXPECT_EQ(cache.last_rebuilt_rows(),
+                std::min(40, b[3] + reach) - std::max(0, b[1] - reach) + 1);
+    }
+    testing::FillBox(&map, 10, 10, 40, 10, testing::kOccupied);  // a wall
+    check("wall");
+    testing::FillBox(&map, 10, 10, 40, 10, testing::kFree);  // gone again
+    check("wall removed");
+    inflation.unknown_penalty = 0.5 + round;  // another config each round, with extra costs
+    check("penalty");
+    EXPECT_EQ(cache.last_rebuilt_rows(), 41);
+  }
+  map = testing::UnknownMap(20, 30);
+  check("new grid");
+  EXPECT_EQ(cache.last_rebuilt_rows(), 30);
+}
+
+TEST(PlanningGridCacheTest, BadInputsThrowAndTheNextCallRebuilds) {
+  PlanningGridCache cache;
+  planning::InflationConfig bad;
+  bad.margin_m = -1.0;
+  const mapping::OccupancyGrid map = testing::UnknownMap(10, 10);
+  EXPECT_THROW(cache.Update(map, bad), std::invalid_argument);
+  const planning::PlanningGrid& grid = cache.Update(map, planning::InflationConfig());
+  EXPECT_EQ(cache.last_rebuilt_rows(), 10);
+  EXPECT_EQ(grid.blocked, PlanningGridFromMap(map, planning::InflationConfig()).blocked);
 }
 
 TEST(NearestFreeCellTest, KnownAnswersAndTies) {

@@ -108,6 +108,7 @@ class ExplorationState {
                              const planning::PlanningGrid& planning_grid, const Vec2& robot);
   static constexpr double kFrontierStartSearchRadiusM = 0.5;
   std::vector<std::uint8_t> reachable_;
+  PlanningGridCache planning_grid_;  ///< rebuilt where the map changed, once per cycle
   ExplorationStep Snapshot() const;
   void StopWith(StopReason reason);
 

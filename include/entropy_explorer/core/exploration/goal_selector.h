@@ -139,6 +139,29 @@ class GoalBlacklist {
 planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
                                            const planning::InflationConfig& inflation);
 
+/// PlanningGridFromMap kept up to date across selection cycles: Update rebuilds only the rows
+/// within the inflation radius of rows whose log-odds changed since the previous call
+/// (planning::RebuildPlanningGridRows), and the whole grid for a new GridInfo or inflation
+/// config, so that the grid equals PlanningGridFromMap(map, inflation) after every call
+/// (tested). Throws as PlanningGridFromMap does. Not thread-safe.
+class PlanningGridCache {
+ public:
+  const planning::PlanningGrid& Update(const mapping::OccupancyGrid& map,
+                                       const planning::InflationConfig& inflation);
+  const planning::PlanningGrid& grid() const { return grid_; }
+  /// Rows rebuilt by the last Update (all of them after a full build, 0 when unchanged).
+  int last_rebuilt_rows() const { return last_rebuilt_rows_; }
+
+ private:
+  planning::PlanningGrid grid_;
+  planning::InflationConfig inflation_;
+  std::vector<float> source_;  ///< the log-odds grid_ was built from
+  std::vector<std::uint8_t> obstacle_;
+  std::vector<std::uint8_t> unknown_;
+  bool valid_ = false;
+  int last_rebuilt_rows_ = 0;
+};
+
 /// Cells connected to `start` by A*'s moves (8-connected, a diagonal needs both orthogonal
 /// neighbours free): `reachable` gets info.NumCells() entries, 1 = reachable (start included).
 /// All zero when start is blocked or outside.

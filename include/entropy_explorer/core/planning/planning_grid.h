@@ -54,4 +54,15 @@ PlanningGrid BuildPlanningGridFromMasks(const GridInfo& info,
                                         const std::vector<std::uint8_t>& unknown,
                                         const InflationConfig& config);
 
+/// Recomputes rows y0..y1 (inclusive, clipped to the grid) of `grid` from the masks, exactly as
+/// BuildPlanningGridFromMasks computes them, for a grid built by it with the same config: after
+/// the masks changed only in rows r0..r1, rebuilding rows r0 - reach .. r1 + reach (reach =
+/// the inflation radius (robot_radius_m + margin_m) / resolution_m, rounded up) gives the full
+/// build's grid. Throws
+/// std::invalid_argument as BuildPlanningGridFromMasks does, or when the grid's vectors do not
+/// match its GridInfo and the config.
+void RebuildPlanningGridRows(const std::vector<std::uint8_t>& obstacle,
+                             const std::vector<std::uint8_t>& unknown,
+                             const InflationConfig& config, int y0, int y1, PlanningGrid* grid);
+
 }  // namespace entropy_explorer::planning
