@@ -14,8 +14,10 @@ struct EntropyGainSelectorConfig {
   /// > 0. Smaller than the LiDAR range (5 m): walls occlude most of the far square.
   double footprint_radius_m = 2.0;
   /// lambda of the utility gain * exp(-lambda * path length), 1/m; >= 0 (0 = the largest gain
-  /// anywhere, however far).
-  double path_cost_per_m = 0.5;
+  /// anywhere, however far). 0.05 (and commit_bonus 1.5) came out best of 0, 0.03, 0.05, 0.07,
+  /// 0.1, 0.15, 0.25, 0.5 and 1.0 in time to 95 % coverage over seeds 1-3 of the five
+  /// comparison worlds (README, "Comparing goal selectors"; evaluated on seeds 11-20).
+  double path_cost_per_m = 0.05;
   /// Candidates closer to the robot than this (straight line) are skipped, m; >= 0.
   double min_distance_m = 0.5;
   /// Frontier cells whose 8-connected frontier cluster has fewer cells are skipped; >= 1.
@@ -24,7 +26,7 @@ struct EntropyGainSelectorConfig {
   /// commit_bonus (keeps the robot on the frontier it was working on), m; >= 0.
   double commit_radius_m = 1.5;
   /// >= 1 (1 = no commitment).
-  double commit_bonus = 1.0;
+  double commit_bonus = 1.5;
   GoalSearchConfig search;
 
   /// Every problem found, each naming the field and its value; empty when valid.
