@@ -184,7 +184,10 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   if (!prefilter) all_reachable_.assign(static_cast<size_t>(info.width), 1);
   // Branch-free compaction: every cell of a row is written at the end of the list and kept
   // only when it passes all filters (the filters' outcomes are unpredictable near frontiers).
-  eligible_.resize(static_cast<size_t>(box_width) * std::max(0, box.y1 - box.y0 + 1));
+  // Grown only (a shrink and regrow would value-initialise the box's worth of entries each
+  // cycle); the first `count` entries are this cycle's.
+  const size_t box_cells = static_cast<size_t>(box_width) * std::max(0, box.y1 - box.y0 + 1);
+  if (eligible_.size() < box_cells) eligible_.resize(box_cells);
   size_t count = 0;
   for (int y = box.y0; y <= box.y1; ++y) {
     const double dy = info.origin.y() + (y + 0.5) * res - robot.y();
@@ -204,19 +207,19 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
       count += pass ? 1 : 0;
     }
   }
-  eligible_.resize(count);
-  std::vector<Eligible>& eligible = eligible_;
   auto by_gradient = [](const Eligible& a, const Eligible& b) {
     return Better(a.gradient, a.index, b.gradient, b.index);
   };
-  if (config_.top_k > 0 && eligible.size() > static_cast<size_t>(config_.top_k)) {
-    std::nth_element(eligible.begin(), eligible.begin() + config_.top_k, eligible.end(),
+  const auto first = eligible_.begin();
+  if (config_.top_k > 0 && count > static_cast<size_t>(config_.top_k)) {
+    std::nth_element(first, first + config_.top_k, first + static_cast<std::ptrdiff_t>(count),
                      by_gradient);
-    eligible.resize(static_cast<size_t>(config_.top_k));
+    count = static_cast<size_t>(config_.top_k);
   }
 
-  ranking.candidates.reserve(eligible.size());
-  for (const Eligible& e : eligible) {
+  ranking.candidates.reserve(count);
+  for (auto it = first; it != first + static_cast<std::ptrdiff_t>(count); ++it) {
+    const Eligible& e = *it;
     EntropyCandidate c;
     c.index = e.index;
     c.cell = info.CellOfIndex(e.index);
