@@ -4,18 +4,24 @@
 // reachability flood fill), the A*-checked full cycle, the pieces it is built from, the
 // exploration nodelet's whole selection cycle (ExplorationState::Step: planning grid, frontier
 // reachability, selection), the planning grid against its previous distance-transform
-// inflation, and the nearest-frontier baseline on the same map and robot position.
+// inflation, the entropy_gain selector and its path-length wavefront (AStarPlanner::PathLengths
+// against the textbook Dijkstra it replaced), and the nearest-frontier baseline on the same map
+// and robot position.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <opencv2/imgproc.hpp>
+#include <queue>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/exploration/entropy_gain_selector.h"
 #include "entropy_explorer/core/exploration/entropy_goal_selector.h"
 #include "entropy_explorer/core/exploration/entropy_layers.h"
 #include "entropy_explorer/core/exploration/exploration_state.h"
@@ -238,6 +244,119 @@ void BM_EntropySelector_GoalAStar(benchmark::State& state) {
   state.counters["path_m"] = r.plan.length_m;
 }
 BENCHMARK(BM_EntropySelector_GoalAStar)->Unit(benchmark::kMicrosecond);
+
+// A full entropy_gain selection cycle in steady state (default config), alternating maps.
+void BM_EntropyGainSelector_Select(benchmark::State& state) {
+  const Fixture& f = GetFixture();
+  exploration::EntropyGainSelector selector;
+  exploration::SelectionResult r;
+  int i = 0;
+  for (auto _ : state) {
+    r = selector.Select(f.Map(i), f.Grid(i), f.Robot(i), f.beacons);
+    ++i;
+    benchmark::DoNotOptimize(r.goal);
+  }
+  state.counters["candidates"] = r.candidates;
+  state.counters["plans"] = r.plans_tried;
+  state.counters["ok"] = r.ok() ? 1 : 0;
+}
+BENCHMARK(BM_EntropyGainSelector_Select)->Unit(benchmark::kMicrosecond);
+
+// The fixture's planning grid without (0) and with (1) an extra cost of 0.5 m per unknown cell.
+const planning::PlanningGrid& PathLengthGrid(int with_extra) {
+  static const planning::PlanningGrid with_penalty = [] {
+    planning::InflationConfig inflation;
+    inflation.unknown_penalty = 0.5;
+    return exploration::PlanningGridFromMap(GetFixture().map, inflation);
+  }();
+  return with_extra ? with_penalty : GetFixture().planning_grid;
+}
+
+// The textbook Dijkstra that EntropyGainSelector used before AStarPlanner::PathLengths, kept
+// as the baseline of BM_PlanningGrid_PathLengths (same grid, start and results).
+void TextbookPathLengths(const planning::PlanningGrid& grid, const Cell& start,
+                         std::vector<double>* length) {
+  const GridInfo& info = grid.info;
+  const double inf = std::numeric_limits<double>::infinity();
+  length->assign(static_cast<size_t>(info.NumCells()), inf);
+  if (grid.IsBlocked(start)) return;
+  const bool extra = !grid.extra_cost.empty();
+  const double straight = info.resolution_m;
+  const double diagonal = std::sqrt(2.0) * info.resolution_m;
+  const int w = info.width;
+  const int h = info.height;
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  const int s = info.Index(start);
+  (*length)[s] = 0.0;
+  open.push({0.0, s});
+  const std::vector<std::uint8_t>& blocked = grid.blocked;
+  while (!open.empty()) {
+    const auto [d, i] = open.top();
+    open.pop();
+    if (d > (*length)[i]) continue;
+    const int x = i % w;
+    const int y = i / w;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const int nx = x + dx;
+        const int ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const int n = ny * w + nx;
+        if (blocked[n]) continue;
+        if (dx != 0 && dy != 0 && (blocked[y * w + nx] || blocked[ny * w + x])) continue;
+        const double step = (dx != 0 && dy != 0) ? diagonal : straight;
+        const double nd = d + step + (extra ? double{grid.extra_cost[n]} : 0.0);
+        if (nd < (*length)[n]) {
+          (*length)[n] = nd;
+          open.push({nd, n});
+        }
+      }
+    }
+  }
+}
+
+void PathLengthCounters(benchmark::State& state, const std::vector<double>& length) {
+  int reached = 0;
+  for (double d : length) reached += std::isfinite(d) ? 1 : 0;
+  state.counters["reached"] = reached;
+}
+
+// Path lengths from the robot to every cell of the 400 x 400 planning grid, without (0) and
+// with (1) extra costs: AStarPlanner::PathLengths (radix heap, padded grid; the planner is
+// reused as in the selector, so its grid copy is warm) ...
+void BM_PlanningGrid_PathLengths(benchmark::State& state) {
+  const planning::PlanningGrid& grid = PathLengthGrid(static_cast<int>(state.range(0)));
+  const Cell start = grid.info.WorldToCell(GetFixture().robot);
+  planning::AStarPlanner planner;
+  std::vector<double> length;
+  for (auto _ : state) {
+    planner.PathLengths(grid, start, &length);
+    benchmark::DoNotOptimize(length.data());
+  }
+  PathLengthCounters(state, length);
+  std::vector<double> expected;
+  TextbookPathLengths(grid, start, &expected);
+  if (length != expected) state.SkipWithError("differs from the textbook Dijkstra");
+}
+BENCHMARK(BM_PlanningGrid_PathLengths)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// ... and the textbook Dijkstra baseline on the same grids.
+void BM_PlanningGrid_PathLengths_TextbookBaseline(benchmark::State& state) {
+  const planning::PlanningGrid& grid = PathLengthGrid(static_cast<int>(state.range(0)));
+  const Cell start = grid.info.WorldToCell(GetFixture().robot);
+  std::vector<double> length;
+  for (auto _ : state) {
+    TextbookPathLengths(grid, start, &length);
+    benchmark::DoNotOptimize(length.data());
+  }
+  PathLengthCounters(state, length);
+}
+BENCHMARK(BM_PlanningGrid_PathLengths_TextbookBaseline)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_ReachableCells(benchmark::State& state) {
   const Fixture& f = GetFixture();

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
-#include <queue>
 #include <sstream>
 #include <stdexcept>
 
@@ -59,49 +58,6 @@ ValidationErrors EntropyGainSelectorConfig::Validate() const {
   return errors;
 }
 
-void PathLengths(const planning::PlanningGrid& grid, const Cell& start,
-                 std::vector<double>* length) {
-  const GridInfo& info = grid.info;
-  const double inf = std::numeric_limits<double>::infinity();
-  length->assign(static_cast<size_t>(info.NumCells()), inf);
-  if (grid.IsBlocked(start)) return;
-  const bool extra = !grid.extra_cost.empty();
-  const double straight = info.resolution_m;
-  const double diagonal = std::sqrt(2.0) * info.resolution_m;
-  const int w = info.width;
-  const int h = info.height;
-  using Entry = std::pair<double, int>;  // (length, index): equal lengths pop by lower index
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  const int s = info.Index(start);
-  (*length)[s] = 0.0;
-  open.push({0.0, s});
-  const std::vector<std::uint8_t>& blocked = grid.blocked;
-  while (!open.empty()) {
-    const auto [d, i] = open.top();
-    open.pop();
-    if (d > (*length)[i]) continue;
-    const int x = i % w;
-    const int y = i / w;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const int nx = x + dx;
-        const int ny = y + dy;
-        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-        const int n = ny * w + nx;
-        if (blocked[n]) continue;
-        if (dx != 0 && dy != 0 && (blocked[y * w + nx] || blocked[ny * w + x])) continue;
-        const double step = (dx != 0 && dy != 0) ? diagonal : straight;
-        const double nd = d + step + (extra ? double{grid.extra_cost[n]} : 0.0);
-        if (nd < (*length)[n]) {
-          (*length)[n] = nd;
-          open.push({nd, n});
-        }
-      }
-    }
-  }
-}
-
 EntropyGainSelector::EntropyGainSelector(const EntropyGainSelectorConfig& config)
     : config_(Checked(config)), planner_(config.search.astar) {}
 
@@ -151,7 +107,7 @@ SelectionResult EntropyGainSelector::Select(const mapping::OccupancyGrid& map,
   cv::Mat centroids;
   cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
 
-  PathLengths(planning_grid, start, &path_length_);
+  planner_.PathLengths(planning_grid, start, &path_length_);
   blacklisted_.assign(static_cast<size_t>(info.NumCells()), 0);
   blacklist_.Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
 

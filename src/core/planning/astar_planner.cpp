@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
-#include <type_traits>
 
 #include "entropy_explorer/core/planning/grid_moves.h"
 #include "entropy_explorer/core/planning/path_smoothing.h"
@@ -186,6 +185,91 @@ std::uint64_t DoubleBits(double value) {
 
 }  // namespace
 
+void AStarPlanner::StartSearch(std::uint32_t start_node, std::uint32_t start_row,
+                               double start_key) {
+  for (std::vector<QueueEntry>& bucket : buckets_) bucket.clear();
+  queue_equal_.clear();
+  for (std::uint64_t& bits : bucket_bits_) bits = 0;
+  bucket_words_ = 0;
+  queue_last_ = 0;
+  touched_.clear();
+  g_[start_node] = 0.0;
+  touched_.push_back(start_node);
+  QueuePush(DoubleBits(start_key), start_node, start_row);
+}
+
+template <bool kToGoal, bool kHasExtra>
+AStarPlanner::SearchOutcome AStarPlanner::Search(double resolution, std::uint32_t goal_node,
+                                                 int goal_x, int goal_y) {
+  SearchOutcome outcome;
+  const int pw = padded_width_;
+  const double diagonal = resolution * kSqrt2;
+  double* g_of = g_.data();
+  std::uint8_t* parent_of = parent_direction_.data();
+  const float* extra = extra_.data();
+  const long max_expansions = config_.max_expansions;
+  while (const QueueEntry* entry = QueuePop()) {
+    const std::uint32_t node = entry->node;
+    const int row = static_cast<int>(entry->row);
+    double* const g_at = g_of + node;
+    const double g = *g_at;
+    if (std::signbit(g)) continue;  // stale entry of a node improved after it was pushed
+    *g_at = -g;
+    ++outcome.expansions;
+    int dx = 0;
+    int dy = 0;
+    if constexpr (kToGoal) {
+      if (node == goal_node) {
+        outcome.found = true;
+        return outcome;
+      }
+      if (outcome.expansions >= max_expansions) {
+        outcome.limit = true;
+        return outcome;
+      }
+      dx = goal_x - (static_cast<int>(node) - row * pw);
+      dy = goal_y - row;
+    }
+    // Opens move k to `offset` (step sx, sy) when it improves the neighbour's g; blocked
+    // and closed neighbours hold negative values, so the one comparison rejects them.
+    const auto relax = [&](int k, int offset, int sx, int sy, double step,
+                           double g_old) __attribute__((always_inline)) {
+      double g_next = g + step;
+      if constexpr (kHasExtra) g_next += extra[node + offset];
+      if (!(g_next < g_old)) return;
+      const std::uint32_t next = node + offset;
+      g_of[next] = g_next;
+      if constexpr (kToGoal) {
+        if (g_old == kUnreached) touched_.push_back(next);
+        parent_of[next] = static_cast<std::uint8_t>(k);
+        const double f = g_next + Octile(dx - sx, dy - sy, resolution);
+        QueuePush(DoubleBits(f), next, static_cast<std::uint32_t>(row + sy));
+      } else {
+        QueuePush(DoubleBits(g_next), next, static_cast<std::uint32_t>(row + sy));
+      }
+    };
+    // Orthogonal moves E, W, N, S, then diagonals NE, NW, SE, SW; a diagonal needs both of
+    // its orthogonal neighbours unblocked (no corner cutting).
+    const double g_e = g_at[1];
+    const double g_w = g_at[-1];
+    const double g_n = g_at[pw];
+    const double g_s = g_at[-pw];
+    relax(0, 1, 1, 0, resolution, g_e);
+    relax(1, -1, -1, 0, resolution, g_w);
+    relax(2, pw, 0, 1, resolution, g_n);
+    relax(3, -pw, 0, -1, resolution, g_s);
+    const bool open_e = g_e != kBlocked;
+    const bool open_w = g_w != kBlocked;
+    const bool open_n = g_n != kBlocked;
+    const bool open_s = g_s != kBlocked;
+    if (open_e && open_n) relax(4, pw + 1, 1, 1, diagonal, g_at[pw + 1]);
+    if (open_w && open_n) relax(5, pw - 1, -1, 1, diagonal, g_at[pw - 1]);
+    if (open_e && open_s) relax(6, -pw + 1, 1, -1, diagonal, g_at[-pw + 1]);
+    if (open_w && open_s) relax(7, -pw - 1, -1, -1, diagonal, g_at[-pw - 1]);
+  }
+  return outcome;
+}
+
 PlanResult AStarPlanner::Plan(const PlanningGrid& grid, const Cell& start, const Cell& goal) {
   PrepareGrid(grid);
   PlanResult result;
@@ -194,98 +278,24 @@ PlanResult AStarPlanner::Plan(const PlanningGrid& grid, const Cell& start, const
 
   const int pw = padded_width_;
   const double resolution = grid.info.resolution_m;
-  const double diagonal = resolution * kSqrt2;
   const std::uint32_t start_node =
       static_cast<std::uint32_t>((start.y() + 1) * pw + start.x() + 1);
   const std::uint32_t goal_node = static_cast<std::uint32_t>((goal.y() + 1) * pw + goal.x() + 1);
-  const int goal_x = goal.x() + 1;
-  const int goal_y = goal.y() + 1;
+  StartSearch(start_node, static_cast<std::uint32_t>(start.y() + 1),
+              Octile(goal.x() - start.x(), goal.y() - start.y(), resolution));
+  const SearchOutcome outcome =
+      extra_.empty()
+          ? Search<true, false>(resolution, goal_node, goal.x() + 1, goal.y() + 1)
+          : Search<true, true>(resolution, goal_node, goal.x() + 1, goal.y() + 1);
+  result.expansions = outcome.expansions;
   double* g_of = g_.data();
-  std::uint8_t* parent_of = parent_direction_.data();
-  const long max_expansions = config_.max_expansions;
-
-  for (std::vector<QueueEntry>& bucket : buckets_) bucket.clear();
-  queue_equal_.clear();
-  for (std::uint64_t& bits : bucket_bits_) bits = 0;
-  bucket_words_ = 0;
-  queue_last_ = 0;
-  touched_.clear();
-  g_of[start_node] = 0.0;
-  touched_.push_back(start_node);
-  QueuePush(DoubleBits(Octile(goal.x() - start.x(), goal.y() - start.y(), resolution)),
-            start_node, static_cast<std::uint32_t>(start.y() + 1));
-
-  bool found = false;
-  bool limit = false;
-  long expansions = 0;
-  // The search loop, once without and once with extra costs (no per-move test for them).
-  const auto search = [&](auto has_extra_constant) {
-    constexpr bool kHasExtra = decltype(has_extra_constant)::value;
-    const float* extra = extra_.data();
-    while (const QueueEntry* entry = QueuePop()) {
-      const std::uint32_t node = entry->node;
-      const int row = static_cast<int>(entry->row);
-      double* const g_at = g_of + node;
-      const double g = *g_at;
-      if (std::signbit(g)) continue;  // stale entry of a node improved after it was pushed
-      *g_at = -g;
-      ++expansions;
-      if (node == goal_node) {
-        found = true;
-        return;
-      }
-      if (expansions >= max_expansions) {
-        limit = true;
-        return;
-      }
-      const int dx = goal_x - (static_cast<int>(node) - row * pw);
-      const int dy = goal_y - row;
-      // Opens move k to `offset` (step sx, sy) when it improves the neighbour's g; blocked
-      // and closed neighbours hold negative values, so the one comparison rejects them.
-      const auto relax = [&](int k, int offset, int sx, int sy, double step,
-                             double g_old) __attribute__((always_inline)) {
-        double g_next = g + step;
-        if constexpr (kHasExtra) g_next += extra[node + offset];
-        if (!(g_next < g_old)) return;
-        const std::uint32_t next = node + offset;
-        if (g_old == kUnreached) touched_.push_back(next);
-        g_of[next] = g_next;
-        parent_of[next] = static_cast<std::uint8_t>(k);
-        const double f = g_next + Octile(dx - sx, dy - sy, resolution);
-        QueuePush(DoubleBits(f), next, static_cast<std::uint32_t>(row + sy));
-      };
-      // Orthogonal moves E, W, N, S, then diagonals NE, NW, SE, SW; a diagonal needs both of
-      // its orthogonal neighbours unblocked (no corner cutting).
-      const double g_e = g_at[1];
-      const double g_w = g_at[-1];
-      const double g_n = g_at[pw];
-      const double g_s = g_at[-pw];
-      relax(0, 1, 1, 0, resolution, g_e);
-      relax(1, -1, -1, 0, resolution, g_w);
-      relax(2, pw, 0, 1, resolution, g_n);
-      relax(3, -pw, 0, -1, resolution, g_s);
-      const bool open_e = g_e != kBlocked;
-      const bool open_w = g_w != kBlocked;
-      const bool open_n = g_n != kBlocked;
-      const bool open_s = g_s != kBlocked;
-      if (open_e && open_n) relax(4, pw + 1, 1, 1, diagonal, g_at[pw + 1]);
-      if (open_w && open_n) relax(5, pw - 1, -1, 1, diagonal, g_at[pw - 1]);
-      if (open_e && open_s) relax(6, -pw + 1, 1, -1, diagonal, g_at[-pw + 1]);
-      if (open_w && open_s) relax(7, -pw - 1, -1, -1, diagonal, g_at[-pw - 1]);
-    }
-  };
-  if (extra_.empty()) {
-    search(std::false_type());
-  } else {
-    search(std::true_type());
-  }
-  result.expansions = expansions;
   const double goal_cost = std::abs(g_of[goal_node]);
   for (std::uint32_t node : touched_) g_of[node] = kUnreached;
-  if (!found) {
-    result.status = limit ? PlanStatus::kIterationLimit : PlanStatus::kNoPath;
+  if (!outcome.found) {
+    result.status = outcome.limit ? PlanStatus::kIterationLimit : PlanStatus::kNoPath;
     return result;
   }
+  const std::uint8_t* parent_of = parent_direction_.data();
   const int offsets[8] = {1, -1, pw, -pw, pw + 1, pw - 1, -pw + 1, -pw - 1};
   for (std::uint32_t node = goal_node;; node -= offsets[parent_of[node]]) {
     result.cells.push_back(Cell(static_cast<int>(node % pw) - 1, static_cast<int>(node / pw) - 1));
@@ -295,6 +305,37 @@ PlanResult AStarPlanner::Plan(const PlanningGrid& grid, const Cell& start, const
   result.cost = goal_cost;
   FinishPath(grid, config_.smooth, &result);
   return result;
+}
+
+void AStarPlanner::PathLengths(const PlanningGrid& grid, const Cell& start,
+                               std::vector<double>* length) {
+  PrepareGrid(grid);
+  const int w = grid.info.width;
+  const int h = grid.info.height;
+  length->assign(static_cast<std::size_t>(grid.info.NumCells()), kUnreached);
+  if (grid.IsBlocked(start)) return;
+  const int pw = padded_width_;
+  StartSearch(static_cast<std::uint32_t>((start.y() + 1) * pw + start.x() + 1),
+              static_cast<std::uint32_t>(start.y() + 1), 0.0);
+  if (extra_.empty()) {
+    Search<false, false>(grid.info.resolution_m, 0, 0, 0);
+  } else {
+    Search<false, true>(grid.info.resolution_m, 0, 0, 0);
+  }
+  // The queue ran empty, so every cell reached is closed (sign bit set, not -inf): one sweep
+  // reads the lengths and resets those cells (touched_ is not kept in this mode).
+  double* out = length->data();
+  for (int y = 0; y < h; ++y) {
+    double* g_row = g_.data() + static_cast<std::size_t>(y + 1) * pw + 1;
+    double* out_row = out + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
+      const double v = g_row[x];
+      if (std::signbit(v) && v != kBlocked) {
+        out_row[x] = -v;
+        g_row[x] = kUnreached;
+      }
+    }
+  }
 }
 
 PlanResult AStarPlanner::PlanWorld(const PlanningGrid& grid, const Vec2& start, const Vec2& goal) {

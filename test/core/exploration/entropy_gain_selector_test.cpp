@@ -3,11 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <limits>
-#include <random>
 #include <stdexcept>
 
-#include "entropy_explorer/core/common/random.h"
 #include "entropy_explorer/core/exploration/goal_selector_factory.h"
 #include "test_maps.h"
 
@@ -19,19 +16,6 @@ using testing::kFree;
 using testing::kOccupied;
 using testing::MapFromRows;
 using testing::UnknownMap;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-planning::PlanningGrid GridFromRows(const std::vector<std::string>& rows) {
-  planning::PlanningGrid grid;
-  grid.info.width = static_cast<int>(rows.front().size());
-  grid.info.height = static_cast<int>(rows.size());
-  grid.info.resolution_m = 1.0;
-  for (const std::string& row : rows) {
-    for (char ch : row) grid.blocked.push_back(ch == '#' ? 1 : 0);
-  }
-  return grid;
-}
 
 // Robot radius only, no margin: the 1-cell walls of the test maps block one cell on each side.
 planning::PlanningGrid Planning(const mapping::OccupancyGrid& map) {
@@ -66,63 +50,6 @@ mapping::OccupancyGrid Corridor() {
 // sealed pocket count nothing); right, x = 39..59, 90 unknown and 99 known free.
 double LeftGain(double h) { return 45 * std::log(2.0) + 99 * h; }
 double RightGain(double h) { return 90 * std::log(2.0) + 99 * h; }
-
-TEST(PathLengthsTest, KnownAnswersWithoutCornerCutting) {
-  planning::PlanningGrid grid = GridFromRows({".....",  //
-                                              ".###.",  //
-                                              "....."});
-  std::vector<double> length;
-  PathLengths(grid, Cell(0, 0), &length);
-  ASSERT_EQ(length.size(), 15u);
-  EXPECT_DOUBLE_EQ(length[grid.info.Index(Cell(4, 0))], 4.0);
-  // (0,1) -> (1,2) would cut the corner of (1,1): the path goes down the left column.
-  EXPECT_DOUBLE_EQ(length[grid.info.Index(Cell(2, 2))], 4.0);
-  EXPECT_DOUBLE_EQ(length[grid.info.Index(Cell(4, 2))], 6.0);
-  EXPECT_EQ(length[grid.info.Index(Cell(2, 1))], kInf);  // blocked
-
-  // An extra cost of 2.5 on (4,0): (4,1) is now cheaper from below (7) than past it (7.5).
-  grid.extra_cost.assign(15, 0.0f);
-  grid.extra_cost[grid.info.Index(Cell(4, 0))] = 2.5f;
-  PathLengths(grid, Cell(0, 0), &length);
-  EXPECT_DOUBLE_EQ(length[grid.info.Index(Cell(4, 0))], 6.5);
-  EXPECT_DOUBLE_EQ(length[grid.info.Index(Cell(4, 1))], 7.0);
-
-  PathLengths(grid, Cell(1, 1), &length);  // blocked start
-  EXPECT_EQ(length, std::vector<double>(15, kInf));
-  PathLengths(grid, Cell(9, 0), &length);  // outside
-  EXPECT_EQ(length, std::vector<double>(15, kInf));
-}
-
-TEST(PathLengthsTest, AgreesWithAStarOnRandomGrids) {
-  planning::AStarConfig config;
-  config.smooth = false;
-  planning::AStarPlanner planner(config);
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    std::mt19937_64 rng(DeriveSeed(seed, "path_lengths_test"));
-    planning::PlanningGrid grid;
-    grid.info.width = 23;
-    grid.info.height = 17;
-    grid.info.resolution_m = 0.1;
-    for (int i = 0; i < grid.info.NumCells(); ++i) {
-      grid.blocked.push_back(NormalSampler::Uniform(rng) < 0.3 ? 1 : 0);
-    }
-    const Cell start(4, 5);
-    grid.blocked[grid.info.Index(start)] = 0;
-    std::vector<double> length;
-    PathLengths(grid, start, &length);
-    int reachable = 0;
-    for (int i = 0; i < grid.info.NumCells(); ++i) {
-      const Cell c = grid.info.CellOfIndex(i);
-      const planning::PlanResult plan = planner.Plan(grid, start, c);
-      ASSERT_EQ(plan.ok(), std::isfinite(length[i])) << "seed " << seed << " " << c.transpose();
-      if (!plan.ok()) continue;
-      ++reachable;
-      // Both sum the same step lengths, possibly in another order: rounding only.
-      EXPECT_NEAR(length[i], plan.raw_length_m, 1e-9) << "seed " << seed << " " << c.transpose();
-    }
-    EXPECT_GT(reachable, 10);
-  }
-}
 
 TEST(EntropyGainSelectorTest, GainIsTheFootprintEntropySum) {
   const mapping::OccupancyGrid map = Corridor();

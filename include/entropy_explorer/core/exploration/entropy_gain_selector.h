@@ -91,11 +91,5 @@ class EntropyGainSelector : public GoalSelector {
   std::vector<std::uint8_t> blacklisted_;
 };
 
-/// Shortest path lengths from `start` over `grid` with A*'s moves (8-connected, steps of
-/// resolution and sqrt(2) resolution, no corner cutting) plus the extra cost of each cell
-/// entered: `length` gets info.NumCells() entries, +inf where unreachable, all +inf when
-/// `start` is blocked. Dijkstra, O(n log n) in the reachable cells.
-void PathLengths(const planning::PlanningGrid& grid, const Cell& start,
-                 std::vector<double>* length);
 
 }  // namespace entropy_explorer::exploration

@@ -40,6 +40,15 @@ class AStarPlanner {
   PlanResult Plan(const PlanningGrid& grid, const Cell& start, const Cell& goal);
   /// Same, for points in the map frame (metres); the path runs through cell centres.
   PlanResult PlanWorld(const PlanningGrid& grid, const Vec2& start, const Vec2& goal);
+  /// Cost of the cheapest path from cell `start` to every cell (Dijkstra: Plan's search with
+  /// a zero heuristic and no goal, run until the queue is empty; max_expansions does not
+  /// apply): `length` gets info.NumCells() entries, row-major, in metres plus the extra costs
+  /// of the cells entered; +inf where unreachable and everywhere when `start` is outside or
+  /// blocked. Each value is the minimum over the neighbours m of (length[m] + step) + extra,
+  /// in that double arithmetic, so it does not depend on the order in which ties pop and
+  /// equals a textbook Dijkstra's that adds in the same order bit for bit. A malformed grid
+  /// is a broken contract: std::invalid_argument.
+  void PathLengths(const PlanningGrid& grid, const Cell& start, std::vector<double>* length);
 
   const AStarConfig& config() const { return config_; }
 
@@ -50,7 +59,20 @@ class AStarPlanner {
     std::uint32_t row;  ///< padded row of node (saves a division per expansion)
   };
 
+  struct SearchOutcome {
+    bool found = false;  ///< the goal was expanded
+    bool limit = false;  ///< stopped by max_expansions
+    long expansions = 0;
+  };
+
   void PrepareGrid(const PlanningGrid& grid);
+  /// Empties the queue and opens `start_node` with g = 0 and key `start_key`.
+  void StartSearch(std::uint32_t start_node, std::uint32_t start_row, double start_key);
+  /// The search loop shared by Plan (kToGoal: octile heuristic, parents, stop at the goal or
+  /// max_expansions, touched_ recorded) and PathLengths (zero heuristic, to exhaustion).
+  /// kHasExtra: the grid has extra costs (no per-move test for them).
+  template <bool kToGoal, bool kHasExtra>
+  SearchOutcome Search(double resolution, std::uint32_t goal_node, int goal_x, int goal_y);
   void QueuePush(std::uint64_t key, std::uint32_t node, std::uint32_t row);
   /// The minimum entry, removed (valid until the next push); nullptr when the queue is empty.
   /// Drops the entries of closed nodes it meets while moving entries between buckets.
