@@ -1,6 +1,7 @@
 #include "entropy_explorer/core/exploration/entropy_goal_selector.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -182,29 +183,80 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     dx2_[x - box.x0] = dx * dx;
   }
   if (!prefilter) all_reachable_.assign(static_cast<size_t>(info.width), 1);
-  // Branch-free compaction: every cell of a row is written at the end of the list and kept
-  // only when it passes all filters (the filters' outcomes are unpredictable near frontiers).
-  // Grown only (a shrink and regrow would value-initialise the box's worth of entries each
-  // cycle); the first `count` entries are this cycle's.
-  const size_t box_cells = static_cast<size_t>(box_width) * std::max(0, box.y1 - box.y0 + 1);
+  // Per row: the distance filter as column ranges (the cells within max_distance_m, minus those
+  // closer than min_distance_m; dx2_ is convex in x, so each is one interval found from its
+  // ends with the same double comparisons as before), the other filters as a byte mask in a
+  // loop the compiler vectorises, then a branch-free compaction (every cell is written at the
+  // end of the list and kept when its mask is set: the outcomes are unpredictable near
+  // frontiers). eligible_ only grows (a shrink and regrow would value-initialise a box's worth
+  // of entries each cycle); the first `count` entries are this cycle's.
+  const int box_height = std::max(0, box.y1 - box.y0 + 1);
+  const size_t box_cells = static_cast<size_t>(box_width) * box_height;
   if (eligible_.size() < box_cells) eligible_.resize(box_cells);
-  size_t count = 0;
+  pass_.resize(box_cells);
+  row_range_.assign(static_cast<size_t>(box_height), {0, -1});
+  // A gradient passes when > 0 and >= g_min: the smallest passing value.
+  const float g_floor = std::max(g_min, std::numeric_limits<float>::denorm_min());
+  // Histogram of the passing cells' G (G in [0, 1]; scaling by a power of two is exact), so
+  // that only cells in the bins that hold the top_k are listed for nth_element.
+  constexpr int kBins = 1024;
+  auto bin = [](float gradient) {
+    return std::min(static_cast<int>(gradient * static_cast<float>(kBins)), kBins - 1);
+  };
+  std::array<int, kBins> histogram{};
+  const bool limited = config_.top_k > 0;
   for (int y = box.y0; y <= box.y1; ++y) {
     const double dy = info.origin.y() + (y + 0.5) * res - robot.y();
     const double dy2 = dy * dy;
     if (dy2 > max_d2) continue;
-    const size_t row = static_cast<size_t>(y) * info.width;
-    const float* g = layers_.gradient.ptr<float>(y);
+    int xa = 0;
+    int xb = box_width - 1;
+    while (xa <= xb && dx2_[xa] + dy2 > max_d2) ++xa;
+    while (xb >= xa && dx2_[xb] + dy2 > max_d2) --xb;
+    if (xa > xb) continue;
+    row_range_[static_cast<size_t>(y - box.y0)] = {xa, xb};
+    const size_t row = static_cast<size_t>(y) * info.width + box.x0;
+    const float* g = layers_.gradient.ptr<float>(y) + box.x0;
     const float* l = log_odds.data() + row;
     const std::uint8_t* out = blacklisted_.data() + row;
-    const std::uint8_t* in = prefilter ? reachable_.data() + row : all_reachable_.data();
-    Eligible* e = eligible_.data();
-    for (int x = box.x0; x <= box.x1; ++x) {
-      const double d2 = dx2_[x - box.x0] + dy2;
-      const bool pass = (g[x] > 0.0f) & (g[x] >= g_min) & (d2 >= min_d2) & (d2 <= max_d2) &
-                        (out[x] == 0) & (in[x] != 0) & !(l[x] > max_log_odds_f);
-      e[count] = {g[x], y * info.width + x};
-      count += pass ? 1 : 0;
+    const std::uint8_t* in =
+        prefilter ? reachable_.data() + row : all_reachable_.data() + box.x0;
+    std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
+    for (int x = xa; x <= xb; ++x) {
+      pass[x] = static_cast<std::uint8_t>((g[x] >= g_floor) & (out[x] == 0) & (in[x] != 0) &
+                                          !(l[x] > max_log_odds_f));
+    }
+    if (dy2 < min_d2) {
+      for (int x = xa; x <= xb; ++x) {
+        if (dx2_[x] + dy2 < min_d2) pass[x] = 0;
+      }
+    }
+    if (limited) {
+      for (int x = xa; x <= xb; ++x) histogram[static_cast<size_t>(bin(g[x]))] += pass[x];
+    }
+  }
+  // The lowest bin such that the bins from it up hold at least top_k cells (0 = keep all).
+  int lowest_bin = 0;
+  if (limited) {
+    int above = 0;
+    for (int b = kBins - 1; b >= 0; --b) {
+      above += histogram[static_cast<size_t>(b)];
+      if (above >= config_.top_k) {
+        lowest_bin = b;
+        break;
+      }
+    }
+  }
+  size_t count = 0;
+  Eligible* e = eligible_.data();
+  for (int y = box.y0; y <= box.y1; ++y) {
+    const auto [xa, xb] = row_range_[static_cast<size_t>(y - box.y0)];
+    const float* g = layers_.gradient.ptr<float>(y) + box.x0;
+    const std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
+    const int index0 = y * info.width + box.x0;
+    for (int x = xa; x <= xb; ++x) {
+      e[count] = {g[x], index0 + x};
+      count += pass[x] & (bin(g[x]) >= lowest_bin ? 1 : 0);
     }
   }
   auto by_gradient = [](const Eligible& a, const Eligible& b) {
@@ -219,12 +271,12 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
 
   ranking.candidates.reserve(count);
   for (auto it = first; it != first + static_cast<std::ptrdiff_t>(count); ++it) {
-    const Eligible& e = *it;
+    const Eligible& entry = *it;
     EntropyCandidate c;
-    c.index = e.index;
-    c.cell = info.CellOfIndex(e.index);
+    c.index = entry.index;
+    c.cell = info.CellOfIndex(entry.index);
     const double visit = have_visits ? visits_.at<float>(c.cell.y(), c.cell.x()) : 0.0;
-    c.terms = Score(e.gradient, visit, info.CellCenter(c.cell), robot, beacons);
+    c.terms = Score(entry.gradient, visit, info.CellCenter(c.cell), robot, beacons);
     scores_.at<float>(c.cell.y(), c.cell.x()) = static_cast<float>(c.terms.score);
     scored_.push_back(c.index);
     max_score_ = std::max(max_score_, c.terms.score);

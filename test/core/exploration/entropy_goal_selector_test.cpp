@@ -3,9 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <random>
+#include <utility>
+#include <vector>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/random.h"
 #include "test_maps.h"
 
 namespace entropy_explorer::exploration {
@@ -297,6 +302,43 @@ TEST(EntropyGoalSelectorTest, FiltersHold) {
   EntropyGoalSelector near_only(config);
   EXPECT_EQ(near_only.Select(Corridor(), Planning(Corridor()), Vec2(1.0, 2.0), {}).status,
             SelectionStatus::kNoCandidates);
+}
+
+// top_k keeps exactly the k best cells by G (ties by lower index) of the unlimited ranking,
+// for k below, at and above the number of eligible cells, on a noisy map whose G values
+// crowd the histogram bins the selection uses.
+TEST(EntropyGoalSelectorTest, TopKIsExactlyTheBestKOfTheUnlimitedRanking) {
+  mapping::OccupancyGrid map = UnknownMap(80, 60);
+  std::mt19937_64 rng(DeriveSeed(4, "top_k_test"));
+  for (int y = 0; y < 60; ++y) {
+    for (int x = 0; x < 50; ++x) {
+      map.SetLogOdds(Cell(x, y), static_cast<float>(-8.0 * NormalSampler::Uniform(rng)));
+    }
+  }
+  const Vec2 robot(2.5, 3.0);
+  EntropyGoalSelectorConfig config;
+  config.top_k = 0;
+  EntropyGoalSelector unlimited(config);
+  const EntropyRanking all = unlimited.Rank(map, Planning(map), robot, {});
+  ASSERT_GT(all.candidates.size(), 1000u);
+  std::vector<std::pair<double, int>> best;  // (-G, index): ascending = best first
+  for (const EntropyCandidate& c : all.candidates) best.push_back({-c.terms.gradient, c.index});
+  std::sort(best.begin(), best.end());
+  for (int k : {1, 7, 500, 999, static_cast<int>(all.candidates.size()),
+                static_cast<int>(all.candidates.size()) + 10}) {
+    config.top_k = k;
+    EntropyGoalSelector limited(config);
+    const EntropyRanking some = limited.Rank(map, Planning(map), robot, {});
+    const size_t expected = std::min<size_t>(static_cast<size_t>(k), best.size());
+    ASSERT_EQ(some.candidates.size(), expected) << k;
+    std::vector<int> got;
+    for (const EntropyCandidate& c : some.candidates) got.push_back(c.index);
+    std::vector<int> want;
+    for (size_t i = 0; i < expected; ++i) want.push_back(best[i].second);
+    std::sort(got.begin(), got.end());
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(got, want) << "top_k " << k;
+  }
 }
 
 TEST(EntropyGoalSelectorTest, ExternalBlacklistExpiresAfterItsDuration) {

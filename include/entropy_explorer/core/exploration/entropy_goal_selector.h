@@ -1,6 +1,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <utility>
 #include <vector>
 
 #include "entropy_explorer/core/common/types.h"
@@ -117,6 +118,8 @@ class EntropyGoalSelector : public GoalSelector {
   // Scratch buffers kept between cycles: no allocation per cycle.
   std::vector<Eligible> eligible_;
   std::vector<double> dx2_;
+  std::vector<std::uint8_t> pass_;  ///< the candidate filters' outcome per cell of the box
+  std::vector<std::pair<int, int>> row_range_;  ///< per box row: columns within max_distance_m
   std::vector<int> scored_;  ///< cells with a score in scores_ (reset to NaN next cycle)
 };
 
