@@ -214,6 +214,22 @@ const planning::PlanningGrid& PlanningGridCache::Update(
   return grid_;
 }
 
+namespace {
+
+constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
+constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
+
+std::uint64_t Load8(const std::uint8_t* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+// True when none of the 8 bytes of v is zero.
+bool NoZeroByte(std::uint64_t v) { return ((v - kOnes) & ~v & kHighs) == 0; }
+
+}  // namespace
+
 void FloodReachable(const planning::PlanningGrid& grid, const Cell& start,
                     std::vector<std::uint8_t>* reachable,
                     const std::function<bool(int y, int x0, int x1)>& on_run) {
@@ -221,52 +237,69 @@ void FloodReachable(const planning::PlanningGrid& grid, const Cell& start,
   reachable->assign(static_cast<size_t>(info.NumCells()), 0);
   if (grid.IsBlocked(start)) return;
   // A diagonal move that needs both orthogonal neighbours free can always be replaced by those
-  // two orthogonal moves, so A*'s reachable set is exactly the 4-connected component. Scanline
-  // fill: each seed is widened to its whole free run in its row; the runs above and below it
-  // are seeded once per run, so every cell is read a bounded number of times.
+  // two orthogonal moves, so A*'s reachable set is exactly the 4-connected component. It is
+  // found over runs (maximal horizontal stretches of free cells): two runs in adjacent rows
+  // are connected when their columns overlap. A row is cut into runs when the search first
+  // needs it (eight cells at a time through free and blocked stretches), so a search that
+  // stops early reads little of the grid.
   const int w = info.width;
   const int h = info.height;
   const std::uint8_t* blocked = grid.blocked.data();
   std::uint8_t* out = reachable->data();
-  std::vector<std::pair<int, int>> seeds;  // (x, y)
-  seeds.emplace_back(start.x(), start.y());
-  while (!seeds.empty()) {
-    const auto [sx, sy] = seeds.back();
-    seeds.pop_back();
-    const size_t row = static_cast<size_t>(sy) * w;
-    if (out[row + sx]) continue;
-    int x0 = sx;
-    while (x0 > 0 && !blocked[row + x0 - 1]) --x0;
-    int x1 = sx;
-    while (x1 + 1 < w && !blocked[row + x1 + 1]) ++x1;
-    std::fill(out + row + x0, out + row + x1 + 1, std::uint8_t{1});
-    if (on_run && !on_run(sy, x0, x1)) return;
-    for (const int ny : {sy - 1, sy + 1}) {
+  struct Run {
+    int x0;
+    int x1;
+  };
+  std::vector<Run> runs;
+  std::vector<std::uint8_t> seen;                    // per run
+  std::vector<int> first_run(static_cast<size_t>(h), -1);  // per row; -1 = not cut yet
+  std::vector<int> end_run(static_cast<size_t>(h), -1);
+  auto cut = [&](int y) {
+    if (first_run[static_cast<size_t>(y)] >= 0) return;
+    first_run[static_cast<size_t>(y)] = static_cast<int>(runs.size());
+    const std::uint8_t* b = blocked + static_cast<size_t>(y) * w;
+    int x = 0;
+    while (x < w) {
+      while (x + 8 <= w && NoZeroByte(Load8(b + x))) x += 8;
+      while (x < w && b[x] != 0) ++x;
+      if (x >= w) break;
+      const int x0 = x;
+      while (x + 8 <= w && Load8(b + x) == 0) x += 8;
+      while (x < w && b[x] == 0) ++x;
+      runs.push_back({x0, x - 1});
+    }
+    end_run[static_cast<size_t>(y)] = static_cast<int>(runs.size());
+    seen.resize(runs.size(), 0);
+  };
+  std::vector<std::pair<int, int>> queue;  // (run, row), breadth first
+  cut(start.y());
+  for (int r = first_run[static_cast<size_t>(start.y())]; r < end_run[static_cast<size_t>(start.y())];
+       ++r) {
+    if (runs[static_cast<size_t>(r)].x0 <= start.x() && start.x() <= runs[static_cast<size_t>(r)].x1) {
+      seen[static_cast<size_t>(r)] = 1;
+      queue.emplace_back(r, start.y());
+      break;
+    }
+  }
+  for (size_t next = 0; next < queue.size(); ++next) {
+    const auto [r, y] = queue[next];
+    const Run run = runs[static_cast<size_t>(r)];
+    std::memset(out + static_cast<size_t>(y) * w + run.x0, 1,
+                static_cast<size_t>(run.x1 - run.x0 + 1));
+    if (on_run && !on_run(y, run.x0, run.x1)) return;
+    for (const int ny : {y - 1, y + 1}) {
       if (ny < 0 || ny >= h) continue;
-      const size_t nrow = static_cast<size_t>(ny) * w;
-      // A cell is closed when blocked or already filled (both 0/1 bytes); eight at a time
-      // while they are all open or all closed, the common case in rooms and along walls.
-      constexpr std::uint64_t kAllClosed = 0x0101010101010101ULL;
-      bool in_run = false;
-      int x = x0;
-      while (x <= x1) {
-        if (x + 8 <= x1 + 1) {
-          std::uint64_t b;
-          std::uint64_t f;
-          std::memcpy(&b, blocked + nrow + x, sizeof(b));
-          std::memcpy(&f, out + nrow + x, sizeof(f));
-          const std::uint64_t closed = b | f;
-          if (closed == 0 || closed == kAllClosed) {
-            if (closed == 0 && !in_run) seeds.emplace_back(x, ny);
-            in_run = closed == 0;
-            x += 8;
-            continue;
-          }
-        }
-        const bool open = !blocked[nrow + x] && !out[nrow + x];
-        if (open && !in_run) seeds.emplace_back(x, ny);
-        in_run = open;
-        ++x;
+      cut(ny);
+      // The first run of row ny that ends at or after run.x0 (runs are sorted by column).
+      auto begin = runs.begin() + first_run[static_cast<size_t>(ny)];
+      auto end = runs.begin() + end_run[static_cast<size_t>(ny)];
+      auto it = std::lower_bound(begin, end, run.x0,
+                                 [](const Run& a, int x) { return a.x1 < x; });
+      for (; it != end && it->x0 <= run.x1; ++it) {
+        const size_t id = static_cast<size_t>(it - runs.begin());
+        if (seen[id]) continue;
+        seen[id] = 1;
+        queue.emplace_back(static_cast<int>(id), ny);
       }
     }
   }
