@@ -96,8 +96,35 @@ AStarPlanner::AStarPlanner(const AStarConfig& config) : config_(config) {
 }
 
 void AStarPlanner::PrepareGrid(const PlanningGrid& grid) {
-  if (has_grid_ && grid.info == cached_info_ && grid.blocked == cached_blocked_ &&
-      grid.extra_cost == cached_extra_) {
+  if (has_grid_ && grid.info == cached_info_ && grid.blocked.size() == cached_blocked_.size() &&
+      grid.extra_cost.size() == cached_extra_.size()) {
+    // Same shape: refresh only the rows that changed (a map update touches a band of rows).
+    const int w = grid.info.width;
+    bool validated = false;
+    for (int y = 0; y < grid.info.height; ++y) {
+      const std::size_t from = static_cast<std::size_t>(y) * w;
+      const bool same_blocked =
+          std::memcmp(grid.blocked.data() + from, cached_blocked_.data() + from, w) == 0;
+      const bool same_extra =
+          cached_extra_.empty() || std::memcmp(grid.extra_cost.data() + from,
+                                               cached_extra_.data() + from,
+                                               sizeof(float) * static_cast<std::size_t>(w)) == 0;
+      if (same_blocked && same_extra) continue;
+      if (!validated) {
+        ThrowIfInvalid(grid);  // before anything cached changes
+        validated = true;
+      }
+      std::copy(grid.blocked.begin() + from, grid.blocked.begin() + from + w,
+                cached_blocked_.begin() + from);
+      const std::size_t to = static_cast<std::size_t>(y + 1) * padded_width_ + 1;
+      for (int x = 0; x < w; ++x) g_[to + x] = grid.blocked[from + x] == 0 ? kUnreached : kBlocked;
+      if (!cached_extra_.empty()) {
+        std::copy(grid.extra_cost.begin() + from, grid.extra_cost.begin() + from + w,
+                  cached_extra_.begin() + from);
+        std::copy(grid.extra_cost.begin() + from, grid.extra_cost.begin() + from + w,
+                  extra_.begin() + to);
+      }
+    }
     return;
   }
   ThrowIfInvalid(grid);

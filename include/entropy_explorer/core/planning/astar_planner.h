@@ -28,8 +28,8 @@ struct AStarConfig {
 /// search state (one load per neighbour, no bounds checks), and uses a monotone radix heap with
 /// 16-way digits and lazy deletion (an improved node is pushed again and its stale entry
 /// skipped when popped; that saves decrease-key bookkeeping). Queue entries carry the node's
-/// row, so an expansion needs no division. The copy is refreshed only when the grid's contents
-/// change. Not thread-safe.
+/// row, so an expansion needs no division. The copy is refreshed only in the rows whose
+/// contents changed since the previous call. Not thread-safe.
 class AStarPlanner {
  public:
   /// Throws std::invalid_argument listing every problem when `config` is invalid.
