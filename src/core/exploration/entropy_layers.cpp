@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -150,20 +151,30 @@ void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* laye
             cv::BORDER_REFLECT_101);
   cv::Sobel(layers->smoothed(gradient_box), gy_roi, CV_32F, 0, 1, 3, 1.0, 0.0,
             cv::BORDER_REFLECT_101);
-  // Magnitude and the floor (cv::THRESH_TOZERO's rule: kept only when above it) in one pass,
-  // with the maximum per row.
+  // Magnitude and the floor (cv::THRESH_TOZERO's rule: kept only when above it), with the
+  // maximum per row, in loops the compiler vectorises: the sum of squares, cv::sqrt (IEEE
+  // square roots, so the values are std::sqrt's), then the floor and the maximum taken over
+  // the bit patterns (the values are >= 0 and not NaN there, so they order as integers).
   const float floor_value = static_cast<float>(config.gradient_floor);
   for (int y = gradient_box.y; y < gradient_box.y + gradient_box.height; ++y) {
     const float* gx = layers->gradient_x.ptr<float>(y);
     const float* gy = layers->gradient_y.ptr<float>(y);
     float* m = layers->magnitude.ptr<float>(y);
-    for (int x = gradient_box.x; x < gradient_box.x + gradient_box.width; ++x) {
-      const float v = std::sqrt(gx[x] * gx[x] + gy[x] * gy[x]);
-      m[x] = v > floor_value ? v : 0.0f;
+    for (int x = 0; x < w; ++x) m[x] = gx[x] * gx[x] + gy[x] * gy[x];
+  }
+  cv::Mat magnitude_roi = layers->magnitude(gradient_box);
+  cv::sqrt(magnitude_roi, magnitude_roi);
+  for (int y = gradient_box.y; y < gradient_box.y + gradient_box.height; ++y) {
+    float* m = layers->magnitude.ptr<float>(y);
+    std::int32_t row_max = 0;
+    for (int x = 0; x < w; ++x) {
+      const float v = m[x] > floor_value ? m[x] : 0.0f;
+      m[x] = v;
+      std::int32_t bits;
+      std::memcpy(&bits, &v, sizeof(bits));
+      row_max = std::max(row_max, bits);
     }
-    float row_max = 0.0f;
-    for (int x = 0; x < w; ++x) row_max = std::max(row_max, m[x]);
-    layers->row_max[static_cast<size_t>(y)] = row_max;
+    std::memcpy(&layers->row_max[static_cast<size_t>(y)], &row_max, sizeof(row_max));
   }
   float max_value = 0.0f;
   for (float v : layers->row_max) max_value = std::max(max_value, v);
