@@ -5,14 +5,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::control {
 
 namespace {
 
 std::string Describe(const char* field, double value, const char* requirement) {
-  std::ostringstream out;
-  out << "PdControllerConfig." << field << " = " << value << " must be " << requirement;
-  return out.str();
+  return entropy_explorer::Describe(std::string("PdControllerConfig.") + field, value, requirement);
 }
 
 }  // namespace

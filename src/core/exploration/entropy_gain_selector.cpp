@@ -6,20 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/exploration/entropy_layers.h"
 #include "entropy_explorer/core/exploration/frontier_selector.h"
 
 namespace entropy_explorer::exploration {
 namespace {
-
-template <typename T>
-std::string Describe(const char* field, const T& value, const char* requirement) {
-  std::ostringstream out;
-  out << field << " = " << value << " must be " << requirement;
-  return out.str();
-}
-
-bool FiniteAtLeast(double v, double lo) { return std::isfinite(v) && v >= lo; }
 
 const EntropyGainSelectorConfig& Checked(const EntropyGainSelectorConfig& config) {
   const ValidationErrors errors = config.Validate();

@@ -7,17 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::exploration {
 namespace {
-
-template <typename T>
-std::string Describe(const char* field, const T& value, const char* requirement) {
-  std::ostringstream out;
-  out << field << " = " << value << " must be " << requirement;
-  return out.str();
-}
-
-bool FiniteAtLeast(double v, double lo) { return std::isfinite(v) && v >= lo; }
 
 /// Orders candidates best first: higher key, then lower cell index.
 template <typename Key>

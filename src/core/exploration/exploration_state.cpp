@@ -1,5 +1,6 @@
 #include "entropy_explorer/core/exploration/exploration_state.h"
 
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/exploration/frontier_selector.h"
 
 #include <cmath>
@@ -7,17 +8,6 @@
 #include <stdexcept>
 
 namespace entropy_explorer::exploration {
-namespace {
-
-template <typename T>
-std::string Describe(const char* field, const T& value, const char* requirement) {
-  std::ostringstream out;
-  out << field << " = " << value << " must be " << requirement;
-  return out.str();
-}
-
-}  // namespace
-
 ValidationErrors ExplorationConfig::Validate() const {
   ValidationErrors errors;
   if (!std::isfinite(reached_tolerance_m) || reached_tolerance_m <= 0.0) {

@@ -8,18 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::exploration {
-namespace {
-
-template <typename T>
-std::string Describe(const std::string& field, const T& value, const char* requirement) {
-  std::ostringstream out;
-  out << field << " = " << value << " must be " << requirement;
-  return out.str();
-}
-
-}  // namespace
-
 const char* ToString(StopReason reason) {
   switch (reason) {
     case StopReason::kNone:

@@ -7,18 +7,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::planning {
-
-namespace {
-
-template <typename T>
-std::string Describe(const char* what, const T& value, const char* requirement) {
-  std::ostringstream out;
-  out << what << " = " << value << " must be " << requirement;
-  return out.str();
-}
-
-}  // namespace
 
 ValidationErrors PlanningGrid::Validate() const {
   ValidationErrors errors;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/planning/astar_planner.h"
 #include "entropy_explorer/core/planning/grid_moves.h"
 #include "entropy_explorer/core/planning/path_smoothing.h"
@@ -18,9 +19,7 @@ namespace {
 
 template <typename T>
 std::string Describe(const char* field, const T& value, const char* requirement) {
-  std::ostringstream out;
-  out << "RrtConfig." << field << " = " << value << " must be " << requirement;
-  return out.str();
+  return entropy_explorer::Describe(std::string("RrtConfig.") + field, value, requirement);
 }
 
 }  // namespace
