@@ -71,6 +71,38 @@ def ros_env(port):
     return env
 
 
+def roslaunch(cmd, port, timeout_s, log_path=None):
+    """Runs the command `cmd` (a roslaunch with `-p port`) with ros_env(port) until it ends or
+    `timeout_s` wall seconds pass. With `log_path` its output goes to that file (after the
+    command line) and (returncode, None) is returned, else (returncode, output text).
+    returncode -1 = timed out."""
+    note = "\n[timed out after %g s wall]\n" % timeout_s
+    if log_path is None:
+        try:
+            p = subprocess.run(cmd, env=ros_env(port), stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, timeout=timeout_s)
+            return p.returncode, p.stdout.decode(errors="replace")
+        except subprocess.TimeoutExpired as e:
+            return -1, (e.stdout or b"").decode(errors="replace") + note
+    with open(log_path, "w") as log:
+        log.write(" ".join(cmd) + "\n")
+        log.flush()
+        try:
+            return subprocess.run(cmd, env=ros_env(port), stdout=log, stderr=subprocess.STDOUT,
+                                  timeout=timeout_s).returncode, None
+        except subprocess.TimeoutExpired:
+            log.write(note)
+            return -1, None
+
+
+def launch_and_wait(launch_args, timeout_s, launch="explore.launch"):
+    """`roslaunch entropy_explorer <launch> <launch_args...>` (strings "name:=value") on a
+    private master, waited for: (returncode, output text); -1 when it ran past `timeout_s`."""
+    port = free_port()
+    cmd = ["roslaunch", "-p", str(port), "entropy_explorer", launch] + list(launch_args)
+    return roslaunch(cmd, port, timeout_s)
+
+
 def load_json(path):
     try:
         with open(path) as f:
@@ -92,18 +124,8 @@ def run_one(run, reuse=False):
     if os.path.exists(run.results_path):
         os.remove(run.results_path)
     port = free_port()
-    cmd = run.command(port)
     start = time.monotonic()
-    with open(run.log_path, "w") as log:
-        log.write(" ".join(cmd) + "\n")
-        log.flush()
-        try:
-            p = subprocess.run(cmd, env=ros_env(port), stdout=log, stderr=subprocess.STDOUT,
-                               timeout=run.timeout_s)
-            run.returncode = p.returncode
-        except subprocess.TimeoutExpired:
-            run.returncode = -1
-            log.write("\n[ee_runs: timed out after %g s wall]\n" % run.timeout_s)
+    run.returncode, _ = roslaunch(run.command(port), port, run.timeout_s, run.log_path)
     run.wall_s = time.monotonic() - start
     run.results = load_json(run.results_path)
     return run

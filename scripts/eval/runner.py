@@ -1,11 +1,14 @@
-"""Runs explore.launch variants, each `roslaunch -p PORT` on its own free loopback master (as
-scripts/run.sh does), at most `jobs` at a time, and collects the results JSON, bag and map."""
+"""Runs explore.launch variants, each `roslaunch -p PORT` on its own free loopback master
+(ee_runs.roslaunch, as scripts/run.sh does), at most `jobs` at a time, and collects the results
+JSON, bag and map."""
 import concurrent.futures
 import json
 import os
-import socket
-import subprocess
+import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import ee_runs  # noqa: E402
 
 
 class RunSpec:
@@ -53,14 +56,6 @@ class RunSpec:
                 + ["%s:=%s" % (k, v) for k, v in args.items()])
 
 
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
 def _load(spec):
     if os.path.exists(spec.results_path):
         with open(spec.results_path) as f:
@@ -78,23 +73,10 @@ def run(spec, out_dir, reuse=False):
         if spec.results is not None:
             spec.returncode, spec.wall_s = 0, 0.0
             return spec
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port, ROS_HOSTNAME="localhost",
-               PYTHONDONTWRITEBYTECODE="1")
-    env["PATH"] = "/usr/bin:/bin:" + env.get("PATH", "")
-    env.pop("ROS_IP", None)
-    cmd = spec.command(port)
+    port = ee_runs.free_port()
     start = time.monotonic()
-    with open(os.path.join(spec.dir, "launch.log"), "w") as log:
-        log.write(" ".join(cmd) + "\n")
-        log.flush()
-        try:
-            p = subprocess.run(cmd, env=env, stdout=log, stderr=subprocess.STDOUT,
-                               timeout=spec.timeout_s)
-            spec.returncode = p.returncode
-        except subprocess.TimeoutExpired:
-            spec.returncode = -1
-            log.write("\n[evaluate: timed out after %g s]\n" % spec.timeout_s)
+    spec.returncode, _ = ee_runs.roslaunch(spec.command(port), port, spec.timeout_s,
+                                           os.path.join(spec.dir, "launch.log"))
     spec.wall_s = time.monotonic() - start
     _load(spec)
     return spec

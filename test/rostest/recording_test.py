@@ -17,12 +17,15 @@ may not have published before the shutdown: those are checked on every step but 
 """
 import json
 import os
-import socket
 import subprocess
+import sys
 import tempfile
 import unittest
 
 import rosbag
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+import ee_runs  # noqa: E402
 
 MAX_SIM_TIME_S = 20.0
 START_NS = 1000000000  # config/simulator.yaml: start_time_s 1.0, dt_s 0.1, in integer ns
@@ -39,25 +42,8 @@ TF_EVERY_STEP = [("odom", "base_link"), ("map", "base_link_truth")]
 TF_RING = [("map", "odom")]
 
 
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
-def launch(args, timeout_s):
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port, ROS_HOSTNAME="localhost")
-    env.pop("ROS_IP", None)
-    cmd = ["roslaunch", "-p", str(port), "entropy_explorer", "explore.launch"] + args
-    try:
-        p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                           timeout=timeout_s)
-        return p.returncode, p.stdout.decode(errors="replace")
-    except subprocess.TimeoutExpired as e:
-        return -1, (e.stdout or b"").decode(errors="replace") + "\n[timed out]"
+# explore.launch on a private master, waited for: (returncode, output); -1 = timed out.
+launch = ee_runs.launch_and_wait
 
 
 def stamp_ns(msg):
