@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::control {
 
 ValidationErrors OpenLoopControllerConfig::Validate() const {
@@ -21,11 +23,7 @@ ValidationErrors OpenLoopControllerConfig::Validate() const {
 
 OpenLoopController::OpenLoopController(const OpenLoopControllerConfig& config) : config_(config) {
   const ValidationErrors errors = config_.Validate();
-  if (!errors.empty()) {
-    std::string message = "invalid OpenLoopControllerConfig:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(errors, "invalid OpenLoopControllerConfig:");
 }
 
 void OpenLoopController::SetPath(const std::vector<Vec2>& waypoints) {

@@ -2,17 +2,15 @@
 
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::control {
 
 namespace {
 
 const PathFollowerConfig& CheckedConfig(const PathFollowerConfig& config) {
   const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string message = "invalid PathFollowerConfig:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(errors, "invalid PathFollowerConfig:");
   return config;
 }
 

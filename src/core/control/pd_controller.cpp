@@ -32,11 +32,7 @@ ValidationErrors PdControllerConfig::Validate() const {
 
 PdController::PdController(const PdControllerConfig& config) : config_(config) {
   const ValidationErrors errors = config_.Validate();
-  if (!errors.empty()) {
-    std::string message = "invalid PdControllerConfig:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(errors, "invalid PdControllerConfig:");
 }
 
 void PdController::SetPath(const std::vector<Vec2>& waypoints) {

@@ -11,20 +11,6 @@
 #include "entropy_explorer/core/exploration/frontier_selector.h"
 
 namespace entropy_explorer::exploration {
-namespace {
-
-const EntropyGainSelectorConfig& Checked(const EntropyGainSelectorConfig& config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string message = "EntropyGainSelectorConfig is invalid:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
-  return config;
-}
-
-}  // namespace
-
 ValidationErrors EntropyGainSelectorConfig::Validate() const {
   ValidationErrors errors;
   if (!std::isfinite(footprint_radius_m) || footprint_radius_m <= 0.0) {
@@ -50,7 +36,7 @@ ValidationErrors EntropyGainSelectorConfig::Validate() const {
 }
 
 EntropyGainSelector::EntropyGainSelector(const EntropyGainSelectorConfig& config)
-    : config_(Checked(config)), planner_(config.search.astar) {}
+    : config_(Validated(config, "EntropyGainSelectorConfig")), planner_(config.search.astar) {}
 
 void EntropyGainSelector::Blacklist(const Vec2& goal) {
   blacklist_.Add(goal, cycle_, config_.search.blacklist_duration_cycles);

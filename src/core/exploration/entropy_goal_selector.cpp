@@ -58,22 +58,8 @@ ValidationErrors EntropyGoalSelectorConfig::Validate() const {
   return errors;
 }
 
-namespace {
-
-const EntropyGoalSelectorConfig& Checked(const EntropyGoalSelectorConfig& config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string message = "EntropyGoalSelectorConfig is invalid:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
-  return config;
-}
-
-}  // namespace
-
 EntropyGoalSelector::EntropyGoalSelector(const EntropyGoalSelectorConfig& config)
-    : config_(Checked(config)), planner_(config.search.astar) {}
+    : config_(Validated(config, "EntropyGoalSelectorConfig")), planner_(config.search.astar) {}
 
 void EntropyGoalSelector::Blacklist(const Vec2& goal) {
   blacklist_.Add(goal, cycle_, config_.search.blacklist_duration_cycles);

@@ -73,11 +73,7 @@ ExplorationState::ExplorationState(std::unique_ptr<GoalSelector> selector,
     : selector_(std::move(selector)), config_(config) {
   ValidationErrors errors = config_.Validate();
   if (!selector_) errors.push_back("selector must not be null");
-  if (!errors.empty()) {
-    std::string message = "ExplorationState: invalid arguments:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(errors, "ExplorationState: invalid arguments:");
 }
 
 void ExplorationState::ReportUnreachable() {

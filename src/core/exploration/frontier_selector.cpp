@@ -6,21 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::exploration {
-namespace {
-
-const FrontierSelectorConfig& Checked(const FrontierSelectorConfig& config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string message = "FrontierSelectorConfig is invalid:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
-  return config;
-}
-
-}  // namespace
-
 ValidationErrors FrontierSelectorConfig::Validate() const {
   ValidationErrors errors;
   if (min_cluster_size < 1) {
@@ -109,7 +97,7 @@ int CountReachableFrontierCells(const mapping::OccupancyGrid& map,
 }
 
 FrontierSelector::FrontierSelector(const FrontierSelectorConfig& config)
-    : config_(Checked(config)), planner_(config.search.astar) {}
+    : config_(Validated(config, "FrontierSelectorConfig")), planner_(config.search.astar) {}
 
 void FrontierSelector::Blacklist(const Vec2& goal) {
   blacklist_.Add(goal, cycle_, config_.search.blacklist_duration_cycles);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/control/path_tracking.h"
 
 namespace entropy_explorer::metrics {
@@ -76,11 +77,7 @@ bool ReachesSimTimeLimit(std::int64_t step, double dt_s, double max_sim_time_s) 
 RunMetrics::RunMetrics(std::vector<Vec2> true_beacons, const RunMetricsConfig& config)
     : true_beacons_(std::move(true_beacons)), config_(config) {
   const ValidationErrors errors = config_.Validate();
-  if (!errors.empty()) {
-    std::string message = "RunMetrics: invalid config:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(errors, "RunMetrics: invalid config:");
   beacons_ = EvaluateBeacons(true_beacons_, {}, config_.beacon_association_radius_m);
 }
 

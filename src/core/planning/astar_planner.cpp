@@ -10,6 +10,7 @@
 #include <string>
 #include <tuple>
 
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/planning/grid_moves.h"
 #include "entropy_explorer/core/planning/path_smoothing.h"
 
@@ -24,11 +25,7 @@ constexpr double kBlocked = -std::numeric_limits<double>::infinity();
 constexpr double kUnreached = std::numeric_limits<double>::infinity();
 
 void ThrowIfInvalid(const PlanningGrid& grid) {
-  const ValidationErrors errors = grid.Validate();
-  if (errors.empty()) return;
-  std::string message = "A*: invalid PlanningGrid:";
-  for (const std::string& e : errors) message += "\n  " + e;
-  throw std::invalid_argument(message);
+  ThrowIfErrors(grid.Validate(), "A*: invalid PlanningGrid:");
 }
 
 double Octile(int dx, int dy, double resolution) {
@@ -88,11 +85,7 @@ PlanStatus CheckEndpoints(const PlanningGrid& grid, const Cell& start, const Cel
 
 AStarPlanner::AStarPlanner(const AStarConfig& config) : config_(config) {
   const ValidationErrors errors = config_.Validate();
-  if (!errors.empty()) {
-    std::string message = "invalid AStarConfig:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(errors, "invalid AStarConfig:");
 }
 
 void AStarPlanner::PrepareGrid(const PlanningGrid& grid) {

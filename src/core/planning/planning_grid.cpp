@@ -86,11 +86,7 @@ void CheckInputs(const char* caller, const GridInfo& info, const char* mask_name
     errors.push_back(std::string(caller) + ": known has " + std::to_string(known.size()) +
                      " cells, the grid " + std::to_string(cells) + " (or pass it empty)");
   }
-  if (!errors.empty()) {
-    std::string message = std::string(caller) + ": invalid input:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(errors, std::string(caller) + ": invalid input:");
 }
 
 // Sets every cell of `blocked` whose centre lies within the disc radius of an obstacle centre.

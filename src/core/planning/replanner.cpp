@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/planning/path_smoothing.h"
 
 namespace entropy_explorer::planning {
@@ -25,11 +26,7 @@ void AddPrefixed(const std::string& prefix, const ValidationErrors& from, Valida
 
 const ReplannerConfig& CheckedConfig(const ReplannerConfig& config) {
   const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string message = "invalid ReplannerConfig:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(errors, "invalid ReplannerConfig:");
   return config;
 }
 

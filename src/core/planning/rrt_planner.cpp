@@ -39,11 +39,7 @@ ValidationErrors RrtConfig::Validate() const {
 RrtPlanner::RrtPlanner(const RrtConfig& config)
     : config_(config), rng_(DeriveSeed(config.seed, "rrt")) {
   const ValidationErrors errors = config_.Validate();
-  if (!errors.empty()) {
-    std::string message = "invalid RrtConfig:";
-    for (const std::string& e : errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(errors, "invalid RrtConfig:");
 }
 
 bool Reachable(const PlanningGrid& grid, const Cell& start, const Cell& goal) {
@@ -86,11 +82,7 @@ PlanResult RrtPlanner::Plan(const PlanningGrid& grid, const Cell& start, const C
 
 PlanResult RrtPlanner::PlanWorld(const PlanningGrid& grid, const Vec2& start, const Vec2& goal) {
   const ValidationErrors grid_errors = grid.Validate();
-  if (!grid_errors.empty()) {
-    std::string message = "RRT: invalid PlanningGrid:";
-    for (const std::string& e : grid_errors) message += "\n  " + e;
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(grid_errors, "RRT: invalid PlanningGrid:");
   PlanResult result;
   const GridInfo& info = grid.info;
   if (!start.allFinite() || !info.Contains(info.WorldToCell(start))) {

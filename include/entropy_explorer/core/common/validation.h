@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+
+#include "entropy_explorer/core/common/types.h"
 
 namespace entropy_explorer {
 
@@ -18,6 +21,23 @@ std::string Describe(const std::string& field, const T& value, const std::string
 /// True when `value` is finite and at least `lowest` (the common "finite and >= x" check).
 inline bool FiniteAtLeast(double value, double lowest) {
   return std::isfinite(value) && value >= lowest;
+}
+
+/// Throws std::invalid_argument with `heading` followed by every error on its own indented line
+/// when `errors` is not empty (the broken-contract path of constructors and loaders).
+inline void ThrowIfErrors(const ValidationErrors& errors, const std::string& heading) {
+  if (errors.empty()) return;
+  std::string message = heading;
+  for (const std::string& e : errors) message += "\n  " + e;
+  throw std::invalid_argument(message);
+}
+
+/// `config` itself when config.Validate() finds nothing, else throws as ThrowIfErrors with the
+/// heading "<name> is invalid:" (for member initialisers).
+template <typename Config>
+const Config& Validated(const Config& config, const std::string& name) {
+  ThrowIfErrors(config.Validate(), name + " is invalid:");
+  return config;
 }
 
 }  // namespace entropy_explorer
