@@ -35,8 +35,8 @@ class ControllerNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
-    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", 10);
+    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 100);
+    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", 100);
     pose_sub_.subscribe(nh, "pose", config_.sync_queue_size);
     plan_sub_.subscribe(nh, "plan", config_.sync_queue_size);
     sync_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan>>(

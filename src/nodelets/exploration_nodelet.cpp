@@ -42,8 +42,8 @@ class ExplorationNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("exploration/goal", 10);
-    status_pub_ = nh.advertise<ExplorationStatus>("exploration/status", 10, true);
+    goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("exploration/goal", 100);
+    status_pub_ = nh.advertise<ExplorationStatus>("exploration/status", 100, true);
     for (const char* layer : {"entropy", "gradient", "visit", "score"}) {
       layer_pubs_.push_back(nh.advertise<nav_msgs::OccupancyGrid>(
           std::string("exploration/") + layer, 1, true));

@@ -40,12 +40,12 @@ class LocalizationNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 10);
+    pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 100);
     tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
-    map_pub_ = nh.advertise<BeaconMap>("beacons/map", 10);
+    map_pub_ = nh.advertise<BeaconMap>("beacons/map", 100);
     particles_pub_ = nh.advertise<geometry_msgs::PoseArray>("particles", 2);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("beacons/markers", 2);
-    status_pub_ = nh.advertise<LocalizationStatus>("localization/status", 10);
+    status_pub_ = nh.advertise<LocalizationStatus>("localization/status", 100);
 
     const int q = config_.sync_queue_size;
     odom_sub_.subscribe(nh, "odom", q);

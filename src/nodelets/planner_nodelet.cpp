@@ -36,8 +36,8 @@ class PlannerNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    plan_pub_ = nh.advertise<nav_msgs::Path>("plan", 10);
-    status_pub_ = nh.advertise<PlannerStatus>("planner/status", 10);
+    plan_pub_ = nh.advertise<nav_msgs::Path>("plan", 100);
+    status_pub_ = nh.advertise<PlannerStatus>("planner/status", 100);
     map_sub_ = nh.subscribe("map", 1, &PlannerNodelet::OnMap, this);
     pose_sub_.subscribe(nh, "pose", config_.sync_queue_size);
     goal_sub_.subscribe(nh, "exploration/goal", config_.sync_queue_size);

@@ -29,8 +29,8 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
       throw;
     }
     pd_->SetPath(config_.Route());
-    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 10);
-    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", 10);
+    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 100);
+    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", 100);
     path_pub_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
     if (config_.pose_source == "pose") {
       pose_sub_ = nh.subscribe("pose", 10, &RouteFollowerNodelet::OnPose, this);
