@@ -182,7 +182,6 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   auto bin = [](float gradient) {
     return std::min(static_cast<int>(gradient * static_cast<float>(kBins)), kBins - 1);
   };
-  std::array<int, kBins> histogram{};
   const bool limited = config_.top_k > 0;
   for (int y = box.y0; y <= box.y1; ++y) {
     const double dy = info.origin.y() + (y + 0.5) * res - robot.y();
@@ -210,42 +209,74 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
         if (dx2_[x] + dy2 < min_d2) pass[x] = 0;
       }
     }
-    if (limited) {
-      for (int x = xa; x <= xb; ++x) histogram[static_cast<size_t>(bin(g[x]))] += pass[x];
-    }
   }
-  // The lowest bin such that the bins from it up hold at least top_k cells (0 = keep all).
-  int lowest_bin = 0;
-  if (limited) {
-    int above = 0;
-    for (int b = kBins - 1; b >= 0; --b) {
-      above += histogram[static_cast<size_t>(b)];
-      if (above >= config_.top_k) {
-        lowest_bin = b;
-        break;
-      }
-    }
-  }
+  // The cells to rank: with top_k, first those at or above a guess of the top_k-th G (a bit
+  // below last cycle's, which moves little between cycles): when they are at least top_k, the
+  // top_k are among them. Otherwise a histogram of G gives the lowest bin such that the bins
+  // from it up hold at least top_k cells, and the cells of those bins are listed. Either way
+  // nth_element then picks exactly the top_k, so the guess changes only the cost.
   size_t count = 0;
   Eligible* e = eligible_.data();
-  for (int y = box.y0; y <= box.y1; ++y) {
-    const auto [xa, xb] = row_range_[static_cast<size_t>(y - box.y0)];
-    const float* g = layers_.gradient.ptr<float>(y) + box.x0;
-    const std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
-    const int index0 = y * info.width + box.x0;
-    for (int x = xa; x <= xb; ++x) {
-      e[count] = {g[x], index0 + x};
-      count += pass[x] & (bin(g[x]) >= lowest_bin ? 1 : 0);
+  auto for_each_passing = [&](auto&& visit) {
+    for (int y = box.y0; y <= box.y1; ++y) {
+      const auto [xa, xb] = row_range_[static_cast<size_t>(y - box.y0)];
+      const float* g = layers_.gradient.ptr<float>(y) + box.x0;
+      const std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
+      const int index0 = y * info.width + box.x0;
+      for (int x = xa; x <= xb; ++x) visit(pass[x], g[x], index0 + x);
     }
+  };
+  bool listed = false;
+  if (limited && kth_gradient_guess_ > 0.0f) {
+    const float guess = kth_gradient_guess_;
+    for_each_passing([&](std::uint8_t pass, float g, int index) {
+      // G first: few cells reach the guess, so that branch is predictable (pass is not).
+      if (g >= guess) {
+        e[count] = {g, index};
+        count += pass;
+      }
+    });
+    listed = count >= static_cast<size_t>(config_.top_k);
+    if (!listed) count = 0;
+  }
+  if (!listed) {
+    int lowest_bin = 0;
+    if (limited) {
+      std::array<int, kBins> histogram{};
+      for_each_passing([&](std::uint8_t pass, float g, int) {
+        histogram[static_cast<size_t>(bin(g))] += pass;
+      });
+      int above = 0;
+      for (int b = kBins - 1; b >= 0; --b) {
+        above += histogram[static_cast<size_t>(b)];
+        if (above >= config_.top_k) {
+          lowest_bin = b;
+          break;
+        }
+      }
+    }
+    for_each_passing([&](std::uint8_t pass, float g, int index) {
+      e[count] = {g, index};
+      count += pass & (bin(g) >= lowest_bin ? 1 : 0);
+    });
   }
   auto by_gradient = [](const Eligible& a, const Eligible& b) {
     return Better(a.gradient, a.index, b.gradient, b.index);
   };
   const auto first = eligible_.begin();
-  if (config_.top_k > 0 && count > static_cast<size_t>(config_.top_k)) {
+  if (limited && count > static_cast<size_t>(config_.top_k)) {
     std::nth_element(first, first + config_.top_k, first + static_cast<std::ptrdiff_t>(count),
                      by_gradient);
     count = static_cast<size_t>(config_.top_k);
+  }
+  if (limited && count == static_cast<size_t>(config_.top_k)) {
+    float kth = std::numeric_limits<float>::infinity();
+    for (auto it = first; it != first + static_cast<std::ptrdiff_t>(count); ++it) {
+      kth = std::min(kth, it->gradient);
+    }
+    kth_gradient_guess_ = 0.9f * kth;
+  } else {
+    kth_gradient_guess_ = 0.0f;  // fewer than top_k eligible: next cycle lists them all
   }
 
   ranking.candidates.reserve(count);

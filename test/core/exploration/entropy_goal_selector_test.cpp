@@ -341,6 +341,40 @@ TEST(EntropyGoalSelectorTest, TopKIsExactlyTheBestKOfTheUnlimitedRanking) {
   }
 }
 
+// Rank starts listing candidates at a guess from the previous cycle; the ranking must not
+// depend on it: a selector that ranked another map first (its guess too high or too low for
+// the new one) gives the same candidates as a fresh selector.
+TEST(EntropyGoalSelectorTest, TopKDoesNotDependOnThePreviousCycle) {
+  std::mt19937_64 rng(DeriveSeed(6, "top_k_history_test"));
+  auto noisy_map = [&](double scale) {
+    mapping::OccupancyGrid map = UnknownMap(80, 60);
+    for (int y = 0; y < 60; ++y) {
+      for (int x = 0; x < 50; ++x) {
+        map.SetLogOdds(Cell(x, y), static_cast<float>(-scale * NormalSampler::Uniform(rng)));
+      }
+    }
+    return map;
+  };
+  const Vec2 robot(2.5, 3.0);
+  // Rough, then smooth (lower G values overall), then rough again.
+  const std::vector<mapping::OccupancyGrid> maps = {noisy_map(8.0), noisy_map(0.5),
+                                                    noisy_map(8.0)};
+  for (int k : {5, 500}) {
+    EntropyGoalSelectorConfig config;
+    config.top_k = k;
+    EntropyGoalSelector reused(config);
+    for (size_t i = 0; i < maps.size(); ++i) {
+      EntropyGoalSelector fresh(config);
+      const EntropyRanking a = reused.Rank(maps[i], Planning(maps[i]), robot, {});
+      const EntropyRanking b = fresh.Rank(maps[i], Planning(maps[i]), robot, {});
+      ASSERT_EQ(a.candidates.size(), b.candidates.size()) << "k " << k << " map " << i;
+      for (size_t j = 0; j < a.candidates.size(); ++j) {
+        EXPECT_EQ(a.candidates[j].index, b.candidates[j].index) << "k " << k << " map " << i;
+      }
+    }
+  }
+}
+
 TEST(EntropyGoalSelectorTest, ExternalBlacklistExpiresAfterItsDuration) {
   const mapping::OccupancyGrid map = Corridor();
   const planning::PlanningGrid planning_grid = Planning(map);
