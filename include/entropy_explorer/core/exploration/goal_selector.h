@@ -168,9 +168,10 @@ class PlanningGridCache {
 void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
                     std::vector<std::uint8_t>* reachable);
 
-/// ReachableCells as a scanline fill that reports each run of cells it marks, in row `y`
-/// from `x0` to `x1` (inclusive), as soon as it is marked; it stops early when `on_run`
-/// returns false (then `reachable` holds the cells found so far). `on_run` may be empty.
+/// ReachableCells as a breadth-first search over runs (maximal horizontal stretches of free
+/// cells) that reports each run it marks, in row `y` from `x0` to `x1` (inclusive), as soon as
+/// it is marked; it stops early when `on_run` returns false (then `reachable` holds the cells
+/// found so far). `on_run` may be empty.
 void FloodReachable(const planning::PlanningGrid& grid, const Cell& start,
                     std::vector<std::uint8_t>* reachable,
                     const std::function<bool(int y, int x0, int x1)>& on_run);
