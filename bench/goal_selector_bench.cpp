@@ -10,12 +10,10 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <opencv2/imgproc.hpp>
-#include <queue>
 #include <random>
 #include <utility>
 #include <vector>
@@ -190,9 +188,11 @@ BENCHMARK(BM_EntropySelector_LayersAndScoring)->Arg(0)->Arg(1)->Unit(benchmark::
 
 // A full selection cycle in steady state (buffers warm): visit update, ranking, A* to
 // candidates in score order. Reachability prefilter on (the default). Alternating maps.
-void BM_EntropySelector_Select(benchmark::State& state) {
+// Select cycles of a default-configured selector on the alternating maps; the last result.
+template <typename Selector>
+exploration::SelectionResult RunSelectCycles(benchmark::State& state) {
   const Fixture& f = GetFixture();
-  exploration::EntropyGoalSelector selector;
+  Selector selector;
   exploration::SelectionResult r;
   int i = 0;
   for (auto _ : state) {
@@ -201,8 +201,13 @@ void BM_EntropySelector_Select(benchmark::State& state) {
     benchmark::DoNotOptimize(r.goal);
   }
   state.counters["plans"] = r.plans_tried;
-  state.counters["expansions"] = static_cast<double>(r.plan.expansions);
   state.counters["ok"] = r.ok() ? 1 : 0;
+  return r;
+}
+
+void BM_EntropySelector_Select(benchmark::State& state) {
+  const exploration::SelectionResult r = RunSelectCycles<exploration::EntropyGoalSelector>(state);
+  state.counters["expansions"] = static_cast<double>(r.plan.expansions);
 }
 BENCHMARK(BM_EntropySelector_Select)->Unit(benchmark::kMicrosecond);
 
@@ -247,18 +252,8 @@ BENCHMARK(BM_EntropySelector_GoalAStar)->Unit(benchmark::kMicrosecond);
 
 // A full entropy_gain selection cycle in steady state (default config), alternating maps.
 void BM_EntropyGainSelector_Select(benchmark::State& state) {
-  const Fixture& f = GetFixture();
-  exploration::EntropyGainSelector selector;
-  exploration::SelectionResult r;
-  int i = 0;
-  for (auto _ : state) {
-    r = selector.Select(f.Map(i), f.Grid(i), f.Robot(i), f.beacons);
-    ++i;
-    benchmark::DoNotOptimize(r.goal);
-  }
+  const exploration::SelectionResult r = RunSelectCycles<exploration::EntropyGainSelector>(state);
   state.counters["candidates"] = r.candidates;
-  state.counters["plans"] = r.plans_tried;
-  state.counters["ok"] = r.ok() ? 1 : 0;
 }
 BENCHMARK(BM_EntropyGainSelector_Select)->Unit(benchmark::kMicrosecond);
 
@@ -272,49 +267,12 @@ const planning::PlanningGrid& PathLengthGrid(int with_extra) {
   return with_extra ? with_penalty : GetFixture().planning_grid;
 }
 
-// The textbook Dijkstra that EntropyGainSelector used before AStarPlanner::PathLengths, kept
-// as the baseline of BM_PlanningGrid_PathLengths (same grid, start and results).
+// The textbook Dijkstra (AStarReference::PathLengths, what EntropyGainSelector used before
+// AStarPlanner::PathLengths) is the baseline of BM_PlanningGrid_PathLengths (same grid, start
+// and results).
 void TextbookPathLengths(const planning::PlanningGrid& grid, const Cell& start,
                          std::vector<double>* length) {
-  const GridInfo& info = grid.info;
-  const double inf = std::numeric_limits<double>::infinity();
-  length->assign(static_cast<size_t>(info.NumCells()), inf);
-  if (grid.IsBlocked(start)) return;
-  const bool extra = !grid.extra_cost.empty();
-  const double straight = info.resolution_m;
-  const double diagonal = std::sqrt(2.0) * info.resolution_m;
-  const int w = info.width;
-  const int h = info.height;
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  const int s = info.Index(start);
-  (*length)[s] = 0.0;
-  open.push({0.0, s});
-  const std::vector<std::uint8_t>& blocked = grid.blocked;
-  while (!open.empty()) {
-    const auto [d, i] = open.top();
-    open.pop();
-    if (d > (*length)[i]) continue;
-    const int x = i % w;
-    const int y = i / w;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const int nx = x + dx;
-        const int ny = y + dy;
-        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-        const int n = ny * w + nx;
-        if (blocked[n]) continue;
-        if (dx != 0 && dy != 0 && (blocked[y * w + nx] || blocked[ny * w + x])) continue;
-        const double step = (dx != 0 && dy != 0) ? diagonal : straight;
-        const double nd = d + step + (extra ? double{grid.extra_cost[n]} : 0.0);
-        if (nd < (*length)[n]) {
-          (*length)[n] = nd;
-          open.push({nd, n});
-        }
-      }
-    }
-  }
+  planning::AStarReference().PathLengths(grid, start, length);
 }
 
 void PathLengthCounters(benchmark::State& state, const std::vector<double>& length) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/planning/grid_moves.h"
@@ -432,6 +433,33 @@ PlanResult AStarReference::Plan(const PlanningGrid& grid, const Cell& start,
   result.cost = g[goal_index];
   FinishPath(grid, false, &result);
   return result;
+}
+
+void AStarReference::PathLengths(const PlanningGrid& grid, const Cell& start,
+                                 std::vector<double>* length) const {
+  ThrowIfInvalid(grid);
+  const GridInfo& info = grid.info;
+  length->assign(static_cast<std::size_t>(info.NumCells()),
+                 std::numeric_limits<double>::infinity());
+  if (grid.IsBlocked(start)) return;
+  const double resolution = info.resolution_m;
+  using Entry = std::pair<double, int>;  // length, index: smallest first
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  (*length)[info.Index(start)] = 0.0;
+  open.emplace(0.0, info.Index(start));
+  while (!open.empty()) {
+    const auto [d, index] = open.top();
+    open.pop();
+    if (d > (*length)[index]) continue;
+    ForEachMove(grid, info.CellOfIndex(index), [&](int k, const Cell&, int next_index) {
+      double d_next = d + (IsDiagonalMove(k) ? resolution * kSqrt2 : resolution);
+      if (!grid.extra_cost.empty()) d_next += grid.extra_cost[next_index];
+      if (d_next < (*length)[next_index]) {
+        (*length)[next_index] = d_next;
+        open.emplace(d_next, next_index);
+      }
+    });
+  }
 }
 
 }  // namespace entropy_explorer::planning

@@ -1,9 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
 #include <limits>
-#include <queue>
 #include <random>
 #include <stdexcept>
 #include <utility>
@@ -21,46 +19,11 @@ using testing::RandomGrid;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Oracle: a textbook Dijkstra written independently of the planner (the selector's former
-// implementation): std::priority_queue, bounds checks, a length d + step + extra per move.
+// Oracle: the textbook Dijkstra of AStarReference (std::priority_queue, ForEachMove, a length
+// d + step + extra per move), which shares no search code with AStarPlanner.
 std::vector<double> TextbookPathLengths(const PlanningGrid& grid, const Cell& start) {
-  const GridInfo& info = grid.info;
-  std::vector<double> length(static_cast<std::size_t>(info.NumCells()), kInf);
-  if (grid.IsBlocked(start)) return length;
-  const bool extra = !grid.extra_cost.empty();
-  const double straight = info.resolution_m;
-  const double diagonal = std::sqrt(2.0) * info.resolution_m;
-  const int w = info.width;
-  const int h = info.height;
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  const int s = info.Index(start);
-  length[s] = 0.0;
-  open.push({0.0, s});
-  while (!open.empty()) {
-    const auto [d, i] = open.top();
-    open.pop();
-    if (d > length[i]) continue;
-    const int x = i % w;
-    const int y = i / w;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const int nx = x + dx;
-        const int ny = y + dy;
-        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-        const int n = ny * w + nx;
-        if (grid.blocked[n]) continue;
-        if (dx != 0 && dy != 0 && (grid.blocked[y * w + nx] || grid.blocked[ny * w + x])) continue;
-        const double step = (dx != 0 && dy != 0) ? diagonal : straight;
-        const double nd = d + step + (extra ? double{grid.extra_cost[n]} : 0.0);
-        if (nd < length[n]) {
-          length[n] = nd;
-          open.push({nd, n});
-        }
-      }
-    }
-  }
+  std::vector<double> length;
+  AStarReference().PathLengths(grid, start, &length);
   return length;
 }
 

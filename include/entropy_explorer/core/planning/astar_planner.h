@@ -123,6 +123,9 @@ class AStarReference {
   explicit AStarReference(long max_expansions = AStarConfig().max_expansions)
       : max_expansions_(max_expansions) {}
   PlanResult Plan(const PlanningGrid& grid, const Cell& start, const Cell& goal) const;
+  /// Textbook Dijkstra with the same moves and costs (std::priority_queue, ForEachMove): the
+  /// baseline and oracle of AStarPlanner::PathLengths, whose lengths it gives bit for bit.
+  void PathLengths(const PlanningGrid& grid, const Cell& start, std::vector<double>* length) const;
 
  private:
   long max_expansions_;
