@@ -18,6 +18,7 @@
 #include "entropy_explorer/ros/controller_params.h"
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/planning_conversions.h"
+#include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
 
@@ -35,8 +36,8 @@ class ControllerNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 100);
-    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", 100);
+    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", ros_topics::kPerStepQueue);
+    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", ros_topics::kPerStepQueue);
     pose_sub_.subscribe(nh, "pose", config_.sync_queue_size);
     plan_sub_.subscribe(nh, "plan", config_.sync_queue_size);
     sync_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan>>(

@@ -22,6 +22,7 @@
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/exploration_params.h"
 #include "entropy_explorer/ros/grid_messages.h"
+#include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
 
@@ -42,8 +43,8 @@ class ExplorationNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("exploration/goal", 100);
-    status_pub_ = nh.advertise<ExplorationStatus>("exploration/status", 100, true);
+    goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("exploration/goal", ros_topics::kPerStepQueue);
+    status_pub_ = nh.advertise<ExplorationStatus>("exploration/status", ros_topics::kPerStepQueue, true);
     for (const char* layer : {"entropy", "gradient", "visit", "score"}) {
       layer_pubs_.push_back(nh.advertise<nav_msgs::OccupancyGrid>(
           std::string("exploration/") + layer, 1, true));

@@ -23,6 +23,7 @@
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/localization_conversions.h"
 #include "entropy_explorer/ros/localization_params.h"
+#include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
 
@@ -40,12 +41,12 @@ class LocalizationNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", 100);
+    pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", ros_topics::kPerStepQueue);
     tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
-    map_pub_ = nh.advertise<BeaconMap>("beacons/map", 100);
+    map_pub_ = nh.advertise<BeaconMap>("beacons/map", ros_topics::kPerStepQueue);
     particles_pub_ = nh.advertise<geometry_msgs::PoseArray>("particles", 2);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("beacons/markers", 2);
-    status_pub_ = nh.advertise<LocalizationStatus>("localization/status", 100);
+    status_pub_ = nh.advertise<LocalizationStatus>("localization/status", ros_topics::kPerStepQueue);
 
     const int q = config_.sync_queue_size;
     odom_sub_.subscribe(nh, "odom", q);

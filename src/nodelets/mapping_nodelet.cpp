@@ -22,6 +22,7 @@
 #include "entropy_explorer/ros/map_builder.h"
 #include "entropy_explorer/ros/mapping_conversions.h"
 #include "entropy_explorer/ros/mapping_params.h"
+#include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
 
@@ -75,7 +76,7 @@ class MappingNodelet : public nodelet::Nodelet {
         });
     scan_sub_.subscribe(nh, "scan", config_.scan_queue_size);
     // Advertised last: a listener that sees mapping/step knows the scans are subscribed.
-    step_pub_ = nh.advertise<MapStep>("mapping/step", 100);
+    step_pub_ = nh.advertise<MapStep>("mapping/step", ros_topics::kPerStepQueue);
     save_srv_ = getPrivateNodeHandle().advertiseService("save_map", &MappingNodelet::OnSave, this);
     NODELET_INFO("mapping: %s, pose %s <- %s, laser mounted on %s",
                  builder_->HasGrid() ? "grid bounded by the world / bounds" : "grid grows to fit",

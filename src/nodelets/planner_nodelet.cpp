@@ -19,6 +19,7 @@
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/planner_params.h"
 #include "entropy_explorer/ros/planning_conversions.h"
+#include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
 
@@ -36,8 +37,8 @@ class PlannerNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    plan_pub_ = nh.advertise<nav_msgs::Path>("plan", 100);
-    status_pub_ = nh.advertise<PlannerStatus>("planner/status", 100);
+    plan_pub_ = nh.advertise<nav_msgs::Path>("plan", ros_topics::kPerStepQueue);
+    status_pub_ = nh.advertise<PlannerStatus>("planner/status", ros_topics::kPerStepQueue);
     map_sub_ = nh.subscribe("map", 1, &PlannerNodelet::OnMap, this);
     pose_sub_.subscribe(nh, "pose", config_.sync_queue_size);
     goal_sub_.subscribe(nh, "exploration/goal", config_.sync_queue_size);

@@ -14,6 +14,7 @@
 #include "entropy_explorer/core/control/pd_controller.h"
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/route_params.h"
+#include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
 
@@ -29,8 +30,8 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
       throw;
     }
     pd_->SetPath(config_.Route());
-    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 100);
-    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", 100);
+    cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", ros_topics::kPerStepQueue);
+    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", ros_topics::kPerStepQueue);
     path_pub_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
     if (config_.pose_source == "pose") {
       pose_sub_ = nh.subscribe("pose", 10, &RouteFollowerNodelet::OnPose, this);

@@ -28,6 +28,7 @@
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/simulator_params.h"
 #include "entropy_explorer/ros/simulator_messages.h"
+#include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
 
@@ -60,13 +61,13 @@ class SimulatorNodelet : public nodelet::Nodelet {
     gate_ = std::make_unique<sim::LockstepGate>(gate_config);
     stamps_ = ros_msgs::StepClock(config_.start_time_s, config_.sim.dt_s);
 
-    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", ros_topics::kPerStepQueue);
     tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 1000);
-    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 100);
-    truth_pub_ = nh.advertise<nav_msgs::Odometry>("ground_truth", 100);
-    scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 100);
-    beacons_pub_ = nh.advertise<BeaconObservations>("beacons/observed", 100);
-    status_pub_ = nh.advertise<SimulatorStatus>("simulator/status", 100);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", ros_topics::kPerStepQueue);
+    truth_pub_ = nh.advertise<nav_msgs::Odometry>("ground_truth", ros_topics::kPerStepQueue);
+    scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", ros_topics::kPerStepQueue);
+    beacons_pub_ = nh.advertise<BeaconObservations>("beacons/observed", ros_topics::kPerStepQueue);
+    status_pub_ = nh.advertise<SimulatorStatus>("simulator/status", ros_topics::kPerStepQueue);
     world_pub_ = nh.advertise<visualization_msgs::MarkerArray>("world/markers", 1, true);
     world_pub_.publish(ros_msgs::MakeWorldMarkers(sim_->world(), config_.map_frame));
     cmd_sub_ = nh.subscribe("cmd_vel", 10, &SimulatorNodelet::OnTwist, this);
