@@ -139,7 +139,7 @@ void BM_EntropyLayers_Compute(benchmark::State& state) {
   const Fixture& f = GetFixture();
   exploration::EntropyLayers layers;
   for (auto _ : state) {
-    layers.source_log_odds.clear();
+    layers.source_row_stamps.clear();
     exploration::ComputeEntropyLayers(f.map, &layers);
     benchmark::DoNotOptimize(layers.gradient.data);
   }

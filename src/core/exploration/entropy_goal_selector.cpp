@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -162,12 +163,9 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     dx2_[x - box.x0] = dx * dx;
   }
   if (!prefilter) all_reachable_.assign(static_cast<size_t>(info.width), 1);
-  // Per row: the distance filter as column ranges (the cells within max_distance_m, minus those
-  // closer than min_distance_m; dx2_ is convex in x, so each is one interval found from its
-  // ends with the same double comparisons as before), the other filters as a byte mask in a
-  // loop the compiler vectorises, then a branch-free compaction (every cell is written at the
-  // end of the list and kept when its mask is set: the outcomes are unpredictable near
-  // frontiers). eligible_ only grows (a shrink and regrow would value-initialise a box's worth
+  // Per row: the distance filter as a column range (the cells within max_distance_m, minus
+  // those closer than min_distance_m), the other filters as a byte mask in a loop the compiler
+  // vectorises. eligible_ only grows (a shrink and regrow would value-initialise a box's worth
   // of entries each cycle); the first `count` entries are this cycle's.
   const int box_height = std::max(0, box.y1 - box.y0 + 1);
   const size_t box_cells = static_cast<size_t>(box_width) * box_height;
@@ -183,15 +181,26 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     return std::min(static_cast<int>(gradient * static_cast<float>(kBins)), kBins - 1);
   };
   const bool limited = config_.top_k > 0;
+  // Bit 0 of a pass byte: the cell passes the filters; bit 1: it passes and its G reaches the
+  // guess of the top_k-th G, 0.8 x last cycle's (in goal_selector_bench it moves by up to 12 %
+  // between cycles; 0.9 missed one cycle in five there).
+  const float guess = limited && kth_gradient_ > 0.0f ? 0.8f * kth_gradient_
+                                                      : std::numeric_limits<float>::infinity();
+  // dx2_ falls to its minimum at column x_min and rises after it (IEEE rounding is monotone,
+  // so also in doubles): each end of a row's range is a binary search with the same
+  // comparison a scan would make.
+  const int x_min = static_cast<int>(std::min_element(dx2_.begin(), dx2_.end()) - dx2_.begin());
   for (int y = box.y0; y <= box.y1; ++y) {
     const double dy = info.origin.y() + (y + 0.5) * res - robot.y();
     const double dy2 = dy * dy;
-    if (dy2 > max_d2) continue;
-    int xa = 0;
-    int xb = box_width - 1;
-    while (xa <= xb && dx2_[xa] + dy2 > max_d2) ++xa;
-    while (xb >= xa && dx2_[xb] + dy2 > max_d2) --xb;
-    if (xa > xb) continue;
+    if (dy2 > max_d2 || box_width == 0 || dx2_[x_min] + dy2 > max_d2) continue;
+    const auto inside = [&](double dx2) { return !(dx2 + dy2 > max_d2); };
+    const int xa = static_cast<int>(
+        std::partition_point(dx2_.begin(), dx2_.begin() + x_min,
+                             [&](double dx2) { return !inside(dx2); }) -
+        dx2_.begin());
+    const int xb = static_cast<int>(
+        std::partition_point(dx2_.begin() + x_min, dx2_.end(), inside) - dx2_.begin()) - 1;
     row_range_[static_cast<size_t>(y - box.y0)] = {xa, xb};
     const size_t row = static_cast<size_t>(y) * info.width + box.x0;
     const float* g = layers_.gradient.ptr<float>(y) + box.x0;
@@ -201,8 +210,8 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
         prefilter ? reachable_.data() + row : all_reachable_.data() + box.x0;
     std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
     for (int x = xa; x <= xb; ++x) {
-      pass[x] = static_cast<std::uint8_t>((g[x] >= g_floor) & (out[x] == 0) & (in[x] != 0) &
-                                          !(l[x] > max_log_odds_f));
+      const int passes = (g[x] >= g_floor) & (out[x] == 0) & (in[x] != 0) & !(l[x] > max_log_odds_f);
+      pass[x] = static_cast<std::uint8_t>(passes | ((passes & (g[x] >= guess)) << 1));
     }
     if (dy2 < min_d2) {
       for (int x = xa; x <= xb; ++x) {
@@ -210,32 +219,41 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
       }
     }
   }
-  // The cells to rank: with top_k, first those at or above a guess of the top_k-th G (a bit
-  // below last cycle's, which moves little between cycles): when they are at least top_k, the
-  // top_k are among them. Otherwise a histogram of G gives the lowest bin such that the bins
-  // from it up hold at least top_k cells, and the cells of those bins are listed. Either way
-  // nth_element then picks exactly the top_k, so the guess changes only the cost.
+  // The cells to rank: with top_k, first those that reach the guess: when they are at least
+  // top_k, the top_k are among them. Otherwise a histogram of the passing cells' G gives the
+  // lowest bin such that the bins from it up hold at least top_k cells, and the cells of
+  // those bins are listed (all passing cells without top_k). Either way nth_element then picks
+  // exactly the top_k, so the guess changes only the cost. The pass bytes are read eight at
+  // a time: most of the disc passes no filter, and few cells reach the guess.
   size_t count = 0;
   Eligible* e = eligible_.data();
-  auto for_each_passing = [&](auto&& visit) {
-    for (int y = box.y0; y <= box.y1; ++y) {
-      const auto [xa, xb] = row_range_[static_cast<size_t>(y - box.y0)];
-      const float* g = layers_.gradient.ptr<float>(y) + box.x0;
-      const std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
-      const int index0 = y * info.width + box.x0;
-      for (int x = xa; x <= xb; ++x) visit(pass[x], g[x], index0 + x);
+  // Calls visit(i, g_i, index_i) for every column i in row y's range whose pass byte has a bit
+  // of `bits` set.
+  auto for_each_with = [&](int y, std::uint8_t bits, auto&& visit) {
+    const auto [xa, xb] = row_range_[static_cast<size_t>(y - box.y0)];
+    const std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
+    const float* g = layers_.gradient.ptr<float>(y) + box.x0;
+    const int index0 = y * info.width + box.x0;
+    const std::uint64_t mask = 0x0101010101010101ULL * bits;
+    for (int x = xa; x <= xb; x += 8) {
+      const int end = std::min(x + 8, xb + 1);
+      std::uint64_t word = 0;
+      if (end - x == 8) {
+        std::memcpy(&word, pass + x, 8);  // a fixed size: one load
+      } else {
+        std::memcpy(&word, pass + x, static_cast<size_t>(end - x));
+      }
+      if ((word & mask) == 0) continue;
+      for (int i = x; i < end; ++i) {
+        if (pass[i] & bits) visit(g[i], index0 + i);
+      }
     }
   };
   bool listed = false;
-  if (limited && kth_gradient_guess_ > 0.0f) {
-    const float guess = kth_gradient_guess_;
-    for_each_passing([&](std::uint8_t pass, float g, int index) {
-      // G first: few cells reach the guess, so that branch is predictable (pass is not).
-      if (g >= guess) {
-        e[count] = {g, index};
-        count += pass;
-      }
-    });
+  if (guess < std::numeric_limits<float>::infinity()) {
+    for (int y = box.y0; y <= box.y1; ++y) {
+      for_each_with(y, 2, [&](float g, int index) { e[count++] = {g, index}; });
+    }
     listed = count >= static_cast<size_t>(config_.top_k);
     if (!listed) count = 0;
   }
@@ -243,9 +261,9 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     int lowest_bin = 0;
     if (limited) {
       std::array<int, kBins> histogram{};
-      for_each_passing([&](std::uint8_t pass, float g, int) {
-        histogram[static_cast<size_t>(bin(g))] += pass;
-      });
+      for (int y = box.y0; y <= box.y1; ++y) {
+        for_each_with(y, 1, [&](float g, int) { ++histogram[static_cast<size_t>(bin(g))]; });
+      }
       int above = 0;
       for (int b = kBins - 1; b >= 0; --b) {
         above += histogram[static_cast<size_t>(b)];
@@ -255,10 +273,12 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
         }
       }
     }
-    for_each_passing([&](std::uint8_t pass, float g, int index) {
-      e[count] = {g, index};
-      count += pass & (bin(g) >= lowest_bin ? 1 : 0);
-    });
+    for (int y = box.y0; y <= box.y1; ++y) {
+      for_each_with(y, 1, [&](float g, int index) {
+        e[count] = {g, index};
+        count += bin(g) >= lowest_bin ? 1 : 0;
+      });
+    }
   }
   auto by_gradient = [](const Eligible& a, const Eligible& b) {
     return Better(a.gradient, a.index, b.gradient, b.index);
@@ -274,9 +294,9 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     for (auto it = first; it != first + static_cast<std::ptrdiff_t>(count); ++it) {
       kth = std::min(kth, it->gradient);
     }
-    kth_gradient_guess_ = 0.9f * kth;
+    kth_gradient_ = kth;
   } else {
-    kth_gradient_guess_ = 0.0f;  // fewer than top_k eligible: next cycle lists them all
+    kth_gradient_ = 0.0f;  // fewer than top_k eligible
   }
 
   ranking.candidates.reserve(count);

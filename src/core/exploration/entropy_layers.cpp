@@ -58,31 +58,6 @@ float EntropyOfLogOdds(float log_odds) {
 
 namespace {
 
-// The inclusive box of cells whose log-odds differ between `a` and `b` (row-major, width w);
-// empty (x0 > x1) when none do. Compared bit for bit: memcmp first, so unchanged rows cost a
-// memcmp each.
-cv::Rect ChangedBox(const std::vector<float>& a, const std::vector<float>& b, int w, int h) {
-  int x0 = w;
-  int x1 = -1;
-  int y0 = h;
-  int y1 = -1;
-  for (int y = 0; y < h; ++y) {
-    const float* ra = a.data() + static_cast<size_t>(y) * w;
-    const float* rb = b.data() + static_cast<size_t>(y) * w;
-    if (std::memcmp(ra, rb, sizeof(float) * static_cast<size_t>(w)) == 0) continue;
-    int first = 0;
-    while (std::memcmp(ra + first, rb + first, sizeof(float)) == 0) ++first;
-    int last = w - 1;
-    while (std::memcmp(ra + last, rb + last, sizeof(float)) == 0) --last;
-    x0 = std::min(x0, first);
-    x1 = std::max(x1, last);
-    y0 = std::min(y0, y);
-    y1 = y;
-  }
-  if (x1 < x0) return cv::Rect();
-  return cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-}
-
 cv::Rect Grown(const cv::Rect& r, int by, int w, int h) {
   return cv::Rect(r.x - by, r.y - by, r.width + 2 * by, r.height + 2 * by) & cv::Rect(0, 0, w, h);
 }
@@ -99,18 +74,13 @@ void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* laye
   const int w = info.width;
   const int h = info.height;
   const std::vector<float>& log_odds = map.log_odds();
+  const std::vector<uint64_t>& stamps = map.row_stamps();
   const bool incremental = layers->info == info && layers->source_floor == config.gradient_floor &&
+                           layers->source_row_stamps.size() == stamps.size() &&
                            layers->source_log_odds.size() == log_odds.size() &&
                            layers->entropy.rows == h && layers->entropy.cols == w &&
                            static_cast<int>(layers->row_max.size()) == h;
-  cv::Rect changed(0, 0, w, h);
-  if (incremental) {
-    changed = ChangedBox(layers->source_log_odds, log_odds, w, h);
-    if (changed.empty()) {
-      layers->last_recomputed_cells = 0;
-      return;
-    }
-  } else {
+  if (!incremental) {
     layers->info = info;
     layers->source_floor = config.gradient_floor;
     layers->entropy.create(h, w, CV_32FC1);
@@ -120,17 +90,39 @@ void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* laye
     layers->magnitude.create(h, w, CV_32FC1);
     layers->gradient.create(h, w, CV_32FC1);
     layers->row_max.assign(static_cast<size_t>(h), 0.0f);
-    layers->source_log_odds.resize(log_odds.size());
+    layers->source_log_odds = log_odds;
   }
+  // The entropy of the changed cells: rows with a new stamp, compared with the log-odds kept
+  // from the last call bit for bit, from their first to their last changed column.
   const float* table = EntropyTable().data();
-  for (int y = changed.y; y < changed.y + changed.height; ++y) {
+  int first_row = h;
+  int last_row = -1;
+  for (int y = 0; y < h; ++y) {
+    if (incremental && layers->source_row_stamps[static_cast<size_t>(y)] == stamps[static_cast<size_t>(y)]) {
+      continue;
+    }
     const size_t row = static_cast<size_t>(y) * w;
     const float* l = log_odds.data() + row;
+    float* kept = layers->source_log_odds.data() + row;
+    int x0 = 0;
+    int x1 = w - 1;
+    if (incremental) {
+      while (x0 < w && std::memcmp(l + x0, kept + x0, sizeof(float)) == 0) ++x0;
+      if (x0 == w) continue;
+      while (std::memcmp(l + x1, kept + x1, sizeof(float)) == 0) --x1;
+    }
     float* hv = layers->entropy.ptr<float>(y);
-    for (int x = changed.x; x < changed.x + changed.width; ++x) hv[x] = TableEntropy(table, l[x]);
-    std::copy(l + changed.x, l + changed.x + changed.width,
-              layers->source_log_odds.data() + row + changed.x);
+    for (int x = x0; x <= x1; ++x) hv[x] = TableEntropy(table, l[x]);
+    std::copy(l + x0, l + x1 + 1, kept + x0);
+    first_row = std::min(first_row, y);
+    last_row = y;
   }
+  layers->source_row_stamps = stamps;
+  if (last_row < 0) {
+    layers->last_recomputed_cells = 0;
+    return;
+  }
+  const cv::Rect changed(0, first_row, w, last_row - first_row + 1);
 
   // The 3x3 mean as a direct 3x3 correlation with 1/9 weights: the same filter as cv::blur,
   // 3x faster here than its running-sum box filter, and free of running-sum drift. On rows of

@@ -167,15 +167,16 @@ const planning::PlanningGrid& PlanningGridCache::Update(
     const mapping::OccupancyGrid& map, const planning::InflationConfig& inflation) {
   const GridInfo& info = map.info();
   const std::vector<float>& log_odds = map.log_odds();
+  const std::vector<std::uint64_t>& stamps = map.row_stamps();
   const size_t n = log_odds.size();
   if (!valid_ || !(grid_.info == info) || !SameInflation(inflation_, inflation) ||
-      source_.size() != n) {
+      source_stamps_.size() != stamps.size()) {
     valid_ = false;
     obstacle_.assign(n, 0);
     unknown_.assign(inflation.unknown_penalty > 0.0 ? n : 0, 0);
     MasksOfCells(log_odds, inflation, 0, n, &obstacle_, &unknown_);
     grid_ = planning::BuildPlanningGridFromMasks(info, obstacle_, unknown_, inflation);
-    source_ = log_odds;
+    source_stamps_ = stamps;
     inflation_ = inflation;
     valid_ = true;
     last_rebuilt_rows_ = info.height;
@@ -185,11 +186,9 @@ const planning::PlanningGrid& PlanningGridCache::Update(
   int first = info.height;
   int last = -1;
   for (int y = 0; y < info.height; ++y) {
+    if (source_stamps_[static_cast<size_t>(y)] == stamps[static_cast<size_t>(y)]) continue;
+    source_stamps_[static_cast<size_t>(y)] = stamps[static_cast<size_t>(y)];
     const size_t begin = static_cast<size_t>(y) * w;
-    if (std::memcmp(source_.data() + begin, log_odds.data() + begin, w * sizeof(float)) == 0) {
-      continue;
-    }
-    std::copy(log_odds.data() + begin, log_odds.data() + begin + w, source_.data() + begin);
     MasksOfCells(log_odds, inflation, begin, begin + w, &obstacle_, &unknown_);
     first = std::min(first, y);
     last = y;

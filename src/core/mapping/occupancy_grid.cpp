@@ -1,7 +1,9 @@
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +18,12 @@ constexpr double kLn2 = 0.69314718055994530942;
 constexpr double kMaxAbs = OccupancyGridConfig::kMaxAbsLogOdds;
 constexpr double kBinsPerUnit = 128.0;
 constexpr double kFixedScale = 4294967296.0;  // 2^32
+
+/// The source of row stamps, shared by every grid in the process (nodelets run grids on
+/// several threads). 64 bits do not wrap.
+std::atomic<uint64_t> next_row_stamp{1};
+
+uint64_t NewRowStamp() { return next_row_stamp.fetch_add(1, std::memory_order_relaxed); }
 
 double ProbabilityOf(double l) { return 1.0 - 1.0 / (1.0 + std::exp(l)); }
 
@@ -183,6 +191,12 @@ OccupancyGrid::OccupancyGrid(const GridInfo& info, const OccupancyGridConfig& co
   occupancy_level_.assign(n, OccupancyLevel(0.0f));
   touch_mark_.assign(n, 0);
   entropy_sum_fixed_ = EntropyFixed(0.0f) * n;
+  StampAllRows();
+}
+
+void OccupancyGrid::StampAllRows() {
+  row_stamps_.resize(static_cast<size_t>(info_.height));
+  for (uint64_t& stamp : row_stamps_) stamp = NewRowStamp();
 }
 
 GridInfo OccupancyGrid::GridForBounds(const Vec2& min, const Vec2& max, double margin_m,
@@ -212,8 +226,9 @@ GridInfo OccupancyGrid::GridForBounds(const Vec2& min, const Vec2& max, double m
   return info;
 }
 
-void OccupancyGrid::Write(int index, float value) {
+void OccupancyGrid::Write(int index, int y, float value, uint64_t stamp) {
   const float old = log_odds_[index];
+  row_stamps_[static_cast<size_t>(y)] = stamp;
   entropy_sum_fixed_ += EntropyFixed(value);
   entropy_sum_fixed_ -= EntropyFixed(old);
   log_odds_[index] = value;
@@ -246,6 +261,8 @@ ScanIntegrationStats OccupancyGrid::IntegrateScan(const ScanView& scan,
     stats.status = ScanStatus::kOriginOutsideGrid;
     return stats;
   }
+  // One stamp for every row this call changes: no consumer reads the stamps meanwhile.
+  const uint64_t stamp = NewRowStamp();
 
   for (int i = 0; i < scan.count; ++i) {
     double r = scan.ranges[i];
@@ -277,7 +294,7 @@ ScanIntegrationStats OccupancyGrid::IntegrateScan(const ScanView& scan,
       const float value = std::min(std::max(old + delta, l_min_), l_max_);
       ++stats.cells_updated;
       if (value != old) {
-        Write(index, value);
+        Write(index, c.y(), value, stamp);
         if (touched_cells != nullptr && touch_mark_[index] == 0) {
           touch_mark_[index] = 1;
           touched_cells->push_back(index);
@@ -334,6 +351,7 @@ bool OccupancyGrid::GrowToContain(const Vec2& min, const Vec2& max, double slack
   entropy_level_ = std::move(levels);
   occupancy_level_ = std::move(occupancy);
   touch_mark_.assign(n, 0);
+  StampAllRows();
   return true;
 }
 
@@ -347,7 +365,10 @@ double OccupancyGrid::Entropy(const Cell& cell) const { return EntropyOf(LogOdds
 
 void OccupancyGrid::SetLogOdds(const Cell& cell, float log_odds) {
   if (!info_.Contains(cell) || std::isnan(log_odds)) return;
-  Write(info_.Index(cell), std::min(std::max(log_odds, l_min_), l_max_));
+  const int index = info_.Index(cell);
+  const float value = std::min(std::max(log_odds, l_min_), l_max_);
+  if (std::memcmp(&value, &log_odds_[static_cast<size_t>(index)], sizeof(value)) == 0) return;
+  Write(index, cell.y(), value, NewRowStamp());
 }
 
 double OccupancyGrid::NormalizedEntropy() const {
@@ -375,7 +396,8 @@ double OccupancyGrid::Coverage(const std::vector<uint8_t>& true_reachable_free) 
 
 size_t OccupancyGrid::MemoryUsage() const {
   return log_odds_.capacity() * sizeof(float) + entropy_level_.capacity() +
-         occupancy_level_.capacity() + touch_mark_.capacity() + sizeof(*this);
+         occupancy_level_.capacity() + touch_mark_.capacity() +
+         row_stamps_.capacity() * sizeof(uint64_t) + sizeof(*this);
 }
 
 }  // namespace entropy_explorer::mapping

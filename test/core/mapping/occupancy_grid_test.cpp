@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -370,6 +371,90 @@ TEST(OccupancyGridTest, TouchedCellsAreExactlyTheChangedCells) {
     const std::set<int> listed(touched.begin(), touched.end());
     ASSERT_EQ(listed.size(), touched.size()) << "duplicates in touched_cells";
     ASSERT_EQ(listed, changed);
+  }
+}
+
+// The rows whose stamps differ between two stamp vectors of one height.
+std::set<int> RowsWithNewStamps(const std::vector<uint64_t>& before,
+                                const std::vector<uint64_t>& after) {
+  std::set<int> rows;
+  for (size_t y = 0; y < after.size(); ++y) {
+    if (before[y] != after[y]) rows.insert(static_cast<int>(y));
+  }
+  return rows;
+}
+
+TEST(OccupancyGridTest, RowStampsChangeExactlyInRowsWhoseValuesChanged) {
+  OccupancyGrid g(TenMetreGrid());
+  ASSERT_EQ(g.row_stamps().size(), 100u);
+  std::mt19937_64 rng(DeriveSeed(4, "row_stamps"));
+  std::vector<float> ranges(90);
+  for (int scan = 0; scan < 30; ++scan) {
+    for (float& r : ranges) r = static_cast<float>(0.2 + 4.0 * NormalSampler::Uniform(rng));
+    ScanView v;
+    v.origin = Vec2(3.0 + 4.0 * NormalSampler::Uniform(rng),
+                    3.0 + 4.0 * NormalSampler::Uniform(rng));
+    v.angle_min_rad = -M_PI;
+    // Scans 20..29 cover less than a half circle: most rows stay unchanged.
+    v.angle_increment_rad = (scan < 20 ? 2 * M_PI : 0.5) / 90;
+    v.ranges = ranges.data();
+    v.count = 90;
+    v.range_min_m = 0.1;
+    v.range_max_m = 3.5;
+    const std::vector<float> values_before = g.log_odds();
+    const std::vector<uint64_t> stamps_before = g.row_stamps();
+    g.IntegrateScan(v);
+    std::set<int> changed_rows;
+    for (size_t i = 0; i < values_before.size(); ++i) {
+      if (values_before[i] != g.log_odds()[i]) changed_rows.insert(static_cast<int>(i / 100));
+    }
+    ASSERT_EQ(RowsWithNewStamps(stamps_before, g.row_stamps()), changed_rows) << scan;
+  }
+
+  // SetLogOdds: the same value (also after clamping) keeps the stamp, a new one changes only
+  // that row's.
+  const Cell c(7, 42);
+  g.SetLogOdds(c, 3.0f);
+  std::vector<uint64_t> stamps = g.row_stamps();
+  g.SetLogOdds(c, 3.0f);
+  g.SetLogOdds(Cell(8, 43), g.LogOdds(Cell(8, 43)));
+  g.SetLogOdds(Cell(-1, 43), 1.0f);  // outside: ignored
+  g.SetLogOdds(Cell(8, 43), kNaN);   // ignored
+  EXPECT_EQ(g.row_stamps(), stamps);
+  g.SetLogOdds(Cell(9, 44), 99.0f);
+  stamps = g.row_stamps();
+  g.SetLogOdds(Cell(9, 44), 50.0f);  // both clamp to l_max
+  EXPECT_EQ(g.row_stamps(), stamps);
+  g.SetLogOdds(c, -3.0f);
+  EXPECT_EQ(RowsWithNewStamps(stamps, g.row_stamps()), std::set<int>{42});
+}
+
+TEST(OccupancyGridTest, EqualRowStampsMeanEqualRowsAcrossGridsAndCopies) {
+  OccupancyGrid a(TenMetreGrid());
+  const OccupancyGrid b(TenMetreGrid());
+  // Separately built grids share no stamp, even when both are all unknown.
+  for (size_t y = 0; y < 100; ++y) ASSERT_NE(a.row_stamps()[y], b.row_stamps()[y]) << y;
+  a.IntegrateScan(OneBeam{1.0f}.View());
+  OccupancyGrid copy = a;
+  EXPECT_EQ(copy.row_stamps(), a.row_stamps());
+  // The copy and the original changed differently in row 50: neither keeps the shared stamp,
+  // and they differ from each other.
+  const uint64_t shared = a.row_stamps()[50];
+  copy.SetLogOdds(Cell(20, 50), 1.0f);
+  a.SetLogOdds(Cell(20, 50), -1.0f);
+  EXPECT_NE(copy.row_stamps()[50], shared);
+  EXPECT_NE(a.row_stamps()[50], shared);
+  EXPECT_NE(copy.row_stamps()[50], a.row_stamps()[50]);
+  for (size_t y = 0; y < 100; ++y) {
+    if (y == 50) continue;
+    EXPECT_EQ(copy.row_stamps()[y], a.row_stamps()[y]) << y;
+  }
+  // Growing moves rows: every row gets a new stamp.
+  const std::vector<uint64_t> before = a.row_stamps();
+  ASSERT_TRUE(a.GrowToContain(Vec2(-1.0, -1.0), Vec2(1.0, 1.0)));
+  ASSERT_EQ(static_cast<int>(a.row_stamps().size()), a.info().height);
+  for (uint64_t stamp : a.row_stamps()) {
+    EXPECT_EQ(std::count(before.begin(), before.end(), stamp), 0);
   }
 }
 

@@ -120,8 +120,8 @@ class EntropyGoalSelector : public GoalSelector {
   std::vector<double> dx2_;
   std::vector<std::uint8_t> pass_;  ///< the candidate filters' outcome per cell of the box
   std::vector<std::pair<int, int>> row_range_;  ///< per box row: columns within max_distance_m
-  /// 0.9 x the last cycle's top_k-th G: where this cycle's candidate listing starts (0 = all).
-  float kth_gradient_guess_ = 0.0f;
+  /// The last cycle's top_k-th G (0 = none): the levels of this cycle's candidate listing.
+  float kth_gradient_ = 0.0f;
   std::vector<int> scored_;  ///< cells with a score in scores_ (reset to NaN next cycle)
 };
 

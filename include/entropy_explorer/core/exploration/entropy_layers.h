@@ -34,8 +34,10 @@ struct EntropyLayers {
   cv::Mat gradient_y;         ///< Gy (raw)
   cv::Mat magnitude;          ///< sqrt(Gx^2 + Gy^2), 0 at or below the floor (before scaling)
   std::vector<float> row_max; ///< the largest magnitude per row
-  /// The log-odds the layers were computed from and the config's floor: the next call
-  /// recomputes only what changed since (see ComputeEntropyLayers).
+  /// The row stamps (OccupancyGrid::row_stamps) and log-odds of the map the layers were
+  /// computed from and the config's floor: the next call recomputes only what changed since
+  /// (see ComputeEntropyLayers). Clearing source_row_stamps forces a full pass.
+  std::vector<uint64_t> source_row_stamps;
   std::vector<float> source_log_odds;
   double source_floor = -1.0;
   /// Cells recomputed by the last call: the rows holding changed cells, grown by the filters'
@@ -48,8 +50,9 @@ struct EntropyLayers {
 float EntropyOfLogOdds(float log_odds);
 
 /// Computes all layers of `map` into `layers`. When `layers` already holds the layers of a map
-/// with the same GridInfo (and floor), only the rows holding cells whose log-odds changed
-/// since are recomputed (the entropy only over the changed columns), grown by 2 rows (the
+/// with the same GridInfo (and floor), only the rows from the first to the last holding cells
+/// whose log-odds changed since (found through the row stamps, then compared bit for bit) are
+/// recomputed (the entropy only over each row's changed columns), grown by 2 rows (the
 /// reach of the 3x3 mean followed by the 3x3 Sobel): the OpenCV filters run on those rows of
 /// the full images, reading the real rows around them, so every layer equals a full
 /// recomputation's bit for bit (G is rescaled everywhere when the maximum changed; tested).

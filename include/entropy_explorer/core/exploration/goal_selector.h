@@ -140,9 +140,9 @@ planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
                                            const planning::InflationConfig& inflation);
 
 /// PlanningGridFromMap kept up to date across selection cycles: Update rebuilds only the rows
-/// within the inflation radius of rows whose log-odds changed since the previous call
-/// (planning::RebuildPlanningGridRows), and the whole grid for a new GridInfo or inflation
-/// config, so that the grid equals PlanningGridFromMap(map, inflation) after every call
+/// within the inflation radius of rows whose row stamp (OccupancyGrid::row_stamps) changed
+/// since the previous call (planning::RebuildPlanningGridRows), and the whole grid for a new
+/// GridInfo or inflation config, so that the grid equals PlanningGridFromMap(map, inflation) after every call
 /// (tested). Throws as PlanningGridFromMap does. Not thread-safe.
 class PlanningGridCache {
  public:
@@ -155,7 +155,7 @@ class PlanningGridCache {
  private:
   planning::PlanningGrid grid_;
   planning::InflationConfig inflation_;
-  std::vector<float> source_;  ///< the log-odds grid_ was built from
+  std::vector<std::uint64_t> source_stamps_;  ///< row stamps of the map grid_ was built from
   std::vector<std::uint8_t> obstacle_;
   std::vector<std::uint8_t> unknown_;
   bool valid_ = false;

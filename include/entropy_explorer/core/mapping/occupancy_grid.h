@@ -66,7 +66,8 @@ struct ScanIntegrationStats {
 ///
 /// Derived values are cached per cell on write (the nav_msgs occupancy value, the 0..100
 /// entropy level, a running entropy sum), so ToOccupancy(), EntropyLayer() and
-/// NormalizedEntropy() cost no exp/log: a copy, or O(1). Memory: 7 bytes per cell.
+/// NormalizedEntropy() cost no exp/log: a copy, or O(1). Memory: 7 bytes per cell and 8 per
+/// row.
 /// Not thread-safe.
 class OccupancyGrid {
  public:
@@ -130,11 +131,23 @@ class OccupancyGrid {
   const OccupancyGridConfig& config() const { return config_; }
   /// Row-major log-odds of every cell.
   const std::vector<float>& log_odds() const { return log_odds_; }
+  /// One stamp per row (info().height entries) that changes whenever a value in the row
+  /// changes: every change draws a new stamp from one process-wide counter (thread-safe), and
+  /// construction and GrowToContain give every row a new one. So when row y of this grid and
+  /// row y of a grid with the same GridInfo seen earlier (this one, a copy, or a copy's
+  /// source) have equal stamps, they hold the same values: a consumer that keeps the stamps
+  /// it last saw finds the changed rows without comparing values. A write that leaves a cell's
+  /// bits as they were changes nothing; a row written back to old values may still get a new
+  /// stamp (a false "changed", never a missed change).
+  const std::vector<uint64_t>& row_stamps() const { return row_stamps_; }
   /// Bytes held by the grid's per-cell arrays.
   size_t MemoryUsage() const;
 
  private:
-  void Write(int index, float value);
+  /// Stores `value` in cell `index` of row `y` (with the derived caches) and gives the row
+  /// `stamp`.
+  void Write(int index, int y, float value, uint64_t stamp);
+  void StampAllRows();
 
   GridInfo info_;
   OccupancyGridConfig config_;
@@ -145,6 +158,7 @@ class OccupancyGrid {
   std::vector<float> log_odds_;
   std::vector<int8_t> entropy_level_;
   std::vector<int8_t> occupancy_level_;
+  std::vector<uint64_t> row_stamps_;
   /// Sum over cells of H / ln 2 in units of 2^-32.
   uint64_t entropy_sum_fixed_ = 0;
   /// Per-cell "already listed in touched_cells" flags, all zero between calls.
