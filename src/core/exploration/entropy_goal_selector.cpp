@@ -299,7 +299,10 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     kth_gradient_ = 0.0f;  // fewer than top_k eligible
   }
 
-  ranking.candidates.reserve(count);
+  // Scored in the listing's order, then sorted as small keys (score, index, position) and
+  // gathered: cheaper than sorting the candidates themselves.
+  scored_candidates_.clear();
+  sort_keys_.clear();
   for (auto it = first; it != first + static_cast<std::ptrdiff_t>(count); ++it) {
     const Eligible& entry = *it;
     EntropyCandidate c;
@@ -310,12 +313,16 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     scores_.at<float>(c.cell.y(), c.cell.x()) = static_cast<float>(c.terms.score);
     scored_.push_back(c.index);
     max_score_ = std::max(max_score_, c.terms.score);
-    ranking.candidates.push_back(c);
+    sort_keys_.push_back({c.terms.score, c.index, static_cast<int>(scored_candidates_.size())});
+    scored_candidates_.push_back(c);
   }
-  std::sort(ranking.candidates.begin(), ranking.candidates.end(),
-            [](const EntropyCandidate& a, const EntropyCandidate& b) {
-              return Better(a.terms.score, a.index, b.terms.score, b.index);
-            });
+  std::sort(sort_keys_.begin(), sort_keys_.end(), [](const SortKey& a, const SortKey& b) {
+    return Better(a.score, a.index, b.score, b.index);
+  });
+  ranking.candidates.reserve(sort_keys_.size());
+  for (const SortKey& key : sort_keys_) {
+    ranking.candidates.push_back(scored_candidates_[static_cast<size_t>(key.position)]);
+  }
   ranking.status =
       ranking.candidates.empty() ? SelectionStatus::kNoCandidates : SelectionStatus::kOk;
   return ranking;

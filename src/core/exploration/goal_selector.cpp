@@ -215,8 +215,31 @@ std::uint64_t Load8(const std::uint8_t* p) {
   return v;
 }
 
-// True when none of the 8 bytes of v is zero.
-bool NoZeroByte(std::uint64_t v) { return ((v - kOnes) & ~v & kHighs) == 0; }
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "FirstZero/FirstNonZero read the byte at the lowest address as the lowest");
+
+// The first column in [x, w) of `row` whose byte is zero (FirstZero) or not zero
+// (FirstNonZero); w when none is. Eight bytes at a time: the lowest set bit of
+// (v - kOnes) & ~v & kHighs marks v's first zero byte (a borrow only spreads upward from a
+// zero byte, so bits above it may be false, that one is not).
+int FirstZero(const std::uint8_t* row, int x, int w) {
+  for (; x + 8 <= w; x += 8) {
+    const std::uint64_t v = Load8(row + x);
+    const std::uint64_t zeros = (v - kOnes) & ~v & kHighs;
+    if (zeros != 0) return x + (__builtin_ctzll(zeros) >> 3);
+  }
+  while (x < w && row[x] != 0) ++x;
+  return x;
+}
+
+int FirstNonZero(const std::uint8_t* row, int x, int w) {
+  for (; x + 8 <= w; x += 8) {
+    const std::uint64_t v = Load8(row + x);
+    if (v != 0) return x + (__builtin_ctzll(v) >> 3);
+  }
+  while (x < w && row[x] == 0) ++x;
+  return x;
+}
 
 }  // namespace
 
@@ -230,8 +253,7 @@ void FloodReachable(const planning::PlanningGrid& grid, const Cell& start,
   // two orthogonal moves, so A*'s reachable set is exactly the 4-connected component. It is
   // found over runs (maximal horizontal stretches of free cells): two runs in adjacent rows
   // are connected when their columns overlap. A row is cut into runs when the search first
-  // needs it (eight cells at a time through free and blocked stretches), so a search that
-  // stops early reads little of the grid.
+  // needs it (FirstZero, FirstNonZero), so a search that stops early reads little of the grid.
   const int w = info.width;
   const int h = info.height;
   const std::uint8_t* blocked = grid.blocked.data();
@@ -248,15 +270,11 @@ void FloodReachable(const planning::PlanningGrid& grid, const Cell& start,
     if (first_run[static_cast<size_t>(y)] >= 0) return;
     first_run[static_cast<size_t>(y)] = static_cast<int>(runs.size());
     const std::uint8_t* b = blocked + static_cast<size_t>(y) * w;
-    int x = 0;
+    int x = FirstZero(b, 0, w);
     while (x < w) {
-      while (x + 8 <= w && NoZeroByte(Load8(b + x))) x += 8;
-      while (x < w && b[x] != 0) ++x;
-      if (x >= w) break;
-      const int x0 = x;
-      while (x + 8 <= w && Load8(b + x) == 0) x += 8;
-      while (x < w && b[x] == 0) ++x;
-      runs.push_back({x0, x - 1});
+      const int x1 = FirstNonZero(b, x, w);
+      runs.push_back({x, x1 - 1});
+      x = FirstZero(b, x1, w);
     }
     end_run[static_cast<size_t>(y)] = static_cast<int>(runs.size());
     seen.resize(runs.size(), 0);

@@ -123,6 +123,13 @@ class EntropyGoalSelector : public GoalSelector {
   /// The last cycle's top_k-th G (0 = none): the levels of this cycle's candidate listing.
   float kth_gradient_ = 0.0f;
   std::vector<int> scored_;  ///< cells with a score in scores_ (reset to NaN next cycle)
+  struct SortKey {
+    double score;
+    int index;
+    int position;  ///< in scored_candidates_
+  };
+  std::vector<SortKey> sort_keys_;
+  std::vector<EntropyCandidate> scored_candidates_;
 };
 
 }  // namespace entropy_explorer::exploration
