@@ -194,6 +194,19 @@ TEST(EntropyLayersTest, IncrementalUpdatesEqualAFullRecomputation) {
   EntropyLayers fresh;
   ComputeEntropyLayers(map, &fresh);
   expect_same(layers, fresh, "flattened");
+  // Two copies that diverge, in turns (the exploration benchmarks alternate two maps): the
+  // row stamps tell the shared rows from the changed ones in both directions.
+  mapping::OccupancyGrid twin = map;
+  FillBox(&twin, 30, 5, 35, 8, testing::kOccupied);
+  FillBox(&map, 2, 40, 6, 42, testing::kOccupied);
+  for (int turn = 0; turn < 4; ++turn) {
+    const mapping::OccupancyGrid& current = turn % 2 ? map : twin;
+    ComputeEntropyLayers(current, &layers);
+    EXPECT_LT(layers.last_recomputed_cells, 61 * 47) << turn;  // not a full pass
+    EntropyLayers fresh_turn;
+    ComputeEntropyLayers(current, &fresh_turn);
+    expect_same(layers, fresh_turn, "turn " + std::to_string(turn));
+  }
   // Another GridInfo: a full pass.
   const mapping::OccupancyGrid other = UnknownMap(20, 10);
   ComputeEntropyLayers(other, &layers);

@@ -148,6 +148,21 @@ TEST(PlanningGridCacheTest, EqualsAFreshBuildAfterEveryChange) {
     check("penalty");
     EXPECT_EQ(cache.last_rebuilt_rows(), 41);
   }
+  // Two copies that diverge, in turns: the row stamps tell the shared rows from the changed
+  // ones in both directions.
+  inflation = planning::InflationConfig();
+  check("default inflation");
+  const mapping::OccupancyGrid original = map;
+  testing::FillBox(&map, 5, 30, 9, 31, testing::kOccupied);
+  mapping::OccupancyGrid changed = map;
+  map = original;
+  testing::FillBox(&map, 40, 3, 44, 4, testing::kOccupied);
+  for (int turn = 0; turn < 4; ++turn) {
+    if (turn % 2 == 0) std::swap(map, changed);
+    check("turn " + std::to_string(turn));
+    EXPECT_LT(cache.last_rebuilt_rows(), 41) << turn;
+    if (turn % 2 == 0) std::swap(map, changed);
+  }
   map = testing::UnknownMap(20, 30);
   check("new grid");
   EXPECT_EQ(cache.last_rebuilt_rows(), 30);
