@@ -346,21 +346,27 @@ TEST(OccupancyGridTest, InvalidScansAreRejected) {
   EXPECT_NEAR(g.NormalizedEntropy(), 1.0, 1e-12);
 }
 
+// A scan of ranges->size() rays over `span_rad` from -pi, from a random origin in [3, 7]^2 with
+// random ranges in [0.2, 4.2] m (range_max 3.5 m: some rays return nothing).
+ScanView RandomScan(std::mt19937_64* rng, double span_rad, std::vector<float>* ranges) {
+  for (float& r : *ranges) r = static_cast<float>(0.2 + 4.0 * NormalSampler::Uniform(*rng));
+  ScanView v;
+  v.origin = Vec2(3.0 + 4.0 * NormalSampler::Uniform(*rng), 3.0 + 4.0 * NormalSampler::Uniform(*rng));
+  v.angle_min_rad = -M_PI;
+  v.angle_increment_rad = span_rad / static_cast<double>(ranges->size());
+  v.ranges = ranges->data();
+  v.count = static_cast<int>(ranges->size());
+  v.range_min_m = 0.1;
+  v.range_max_m = 3.5;
+  return v;
+}
+
 TEST(OccupancyGridTest, TouchedCellsAreExactlyTheChangedCells) {
   OccupancyGrid g(TenMetreGrid());
   std::mt19937_64 rng(DeriveSeed(3, "touched"));
   std::vector<float> ranges(90);
   for (int scan = 0; scan < 30; ++scan) {
-    for (float& r : ranges) r = static_cast<float>(0.2 + 4.0 * NormalSampler::Uniform(rng));
-    ScanView v;
-    v.origin = Vec2(3.0 + 4.0 * NormalSampler::Uniform(rng),
-                    3.0 + 4.0 * NormalSampler::Uniform(rng));
-    v.angle_min_rad = -M_PI;
-    v.angle_increment_rad = 2 * M_PI / 90;
-    v.ranges = ranges.data();
-    v.count = 90;
-    v.range_min_m = 0.1;
-    v.range_max_m = 3.5;
+    const ScanView v = RandomScan(&rng, 2 * M_PI, &ranges);
     const std::vector<float> before = g.log_odds();
     std::vector<int> touched;
     g.IntegrateScan(v, &touched);
@@ -390,17 +396,8 @@ TEST(OccupancyGridTest, RowStampsChangeExactlyInRowsWhoseValuesChanged) {
   std::mt19937_64 rng(DeriveSeed(4, "row_stamps"));
   std::vector<float> ranges(90);
   for (int scan = 0; scan < 30; ++scan) {
-    for (float& r : ranges) r = static_cast<float>(0.2 + 4.0 * NormalSampler::Uniform(rng));
-    ScanView v;
-    v.origin = Vec2(3.0 + 4.0 * NormalSampler::Uniform(rng),
-                    3.0 + 4.0 * NormalSampler::Uniform(rng));
-    v.angle_min_rad = -M_PI;
     // Scans 20..29 cover less than a half circle: most rows stay unchanged.
-    v.angle_increment_rad = (scan < 20 ? 2 * M_PI : 0.5) / 90;
-    v.ranges = ranges.data();
-    v.count = 90;
-    v.range_min_m = 0.1;
-    v.range_max_m = 3.5;
+    const ScanView v = RandomScan(&rng, scan < 20 ? 2 * M_PI : 0.5, &ranges);
     const std::vector<float> values_before = g.log_odds();
     const std::vector<uint64_t> stamps_before = g.row_stamps();
     g.IntegrateScan(v);
