@@ -36,19 +36,14 @@ ValidationErrors EntropyGainSelectorConfig::Validate() const {
 }
 
 EntropyGainSelector::EntropyGainSelector(const EntropyGainSelectorConfig& config)
-    : config_(Validated(config, "EntropyGainSelectorConfig")), planner_(config.search.astar) {}
-
-void EntropyGainSelector::Blacklist(const Vec2& goal) {
-  blacklist_.Add(goal, cycle_, config_.search.blacklist_duration_cycles);
-}
+    : SearchingGoalSelector(Validated(config, "EntropyGainSelectorConfig").search),
+      config_(config) {}
 
 SelectionResult EntropyGainSelector::Select(const mapping::OccupancyGrid& map,
                                             const planning::PlanningGrid& planning_grid,
                                             const Vec2& robot, const std::vector<Vec2>&) {
-  RequireMatchingGrids(map, planning_grid, "EntropyGainSelector");
+  BeginCycle(map, planning_grid);
   const GridInfo& info = map.info();
-  blacklist_.Expire(cycle_);
-  ++cycle_;
 
   SelectionResult result;
   Cell start = Cell::Zero();
@@ -84,9 +79,9 @@ SelectionResult EntropyGainSelector::Select(const mapping::OccupancyGrid& map,
   cv::Mat centroids;
   cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
 
-  planner_.PathLengths(planning_grid, start, &path_length_);
+  planner().PathLengths(planning_grid, start, &path_length_);
   blacklisted_.assign(static_cast<size_t>(info.NumCells()), 0);
-  blacklist_.Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
+  blacklist().Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
 
   struct Option {
     double utility;
@@ -122,20 +117,13 @@ SelectionResult EntropyGainSelector::Select(const mapping::OccupancyGrid& map,
     return a.utility > b.utility || (a.utility == b.utility && a.index < b.index);
   });
 
-  const double radius = config_.search.blacklist_radius_m;
   result.status = SelectionStatus::kNoReachableCandidate;
   for (const Option& o : options) {
     if (result.plans_tried >= config_.search.max_plans_per_cycle) break;
     const Cell cell = info.CellOfIndex(o.index);
+    std::optional<planning::PlanResult> plan = TryCandidate(planning_grid, start, cell, &result);
+    if (!plan) continue;
     const Vec2 center = info.CellCenter(cell);
-    if (result.blacklisted > 0 && blacklist_.Contains(center, radius)) continue;
-    ++result.plans_tried;
-    planning::PlanResult plan = planner_.Plan(planning_grid, start, cell);
-    if (!plan.ok()) {
-      blacklist_.Add(center, cycle_, config_.search.blacklist_duration_cycles);
-      ++result.blacklisted;
-      continue;
-    }
     result.status = SelectionStatus::kOk;
     result.goal_cell = cell;
     result.goal = center;
@@ -143,7 +131,7 @@ SelectionResult EntropyGainSelector::Select(const mapping::OccupancyGrid& map,
     result.terms.gradient = o.gain / full_gain;
     result.terms.distance_m = path_length_[o.index];
     result.terms.score = o.utility;
-    result.plan = std::move(plan);
+    result.plan = std::move(*plan);
     has_previous_goal_ = true;
     previous_goal_ = center;
     break;

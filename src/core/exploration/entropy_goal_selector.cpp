@@ -60,11 +60,8 @@ ValidationErrors EntropyGoalSelectorConfig::Validate() const {
 }
 
 EntropyGoalSelector::EntropyGoalSelector(const EntropyGoalSelectorConfig& config)
-    : config_(Validated(config, "EntropyGoalSelectorConfig")), planner_(config.search.astar) {}
-
-void EntropyGoalSelector::Blacklist(const Vec2& goal) {
-  blacklist_.Add(goal, cycle_, config_.search.blacklist_duration_cycles);
-}
+    : SearchingGoalSelector(Validated(config, "EntropyGoalSelectorConfig").search),
+      config_(config) {}
 
 GoalScore EntropyGoalSelector::Score(double gradient, double visit, const Vec2& cell_center,
                                      const Vec2& robot, const std::vector<Vec2>& beacons) const {
@@ -115,7 +112,7 @@ void EntropyGoalSelector::UpdateVisits(const GridInfo& info, const Vec2& robot) 
 EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
                                          const planning::PlanningGrid& planning_grid,
                                          const Vec2& robot, const std::vector<Vec2>& beacons) {
-  RequireMatchingGrids(map, planning_grid, "goal selector");
+  RequireMatchingGrids(map, planning_grid, name());
   const GridInfo& info = map.info();
   ComputeEntropyLayers(map, &layers_, config_.layers);
   if (scores_.rows != info.height || scores_.cols != info.width) {
@@ -135,7 +132,7 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   const bool prefilter = config_.search.reachability_prefilter;
   if (prefilter) ReachableCells(planning_grid, ranking.start, &reachable_);
   blacklisted_.assign(static_cast<size_t>(info.NumCells()), 0);
-  blacklist_.Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
+  blacklist().Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
   const bool have_visits = visit_info_ == info;
 
   // The distance filter bounds the scan to a box around the robot.
@@ -195,12 +192,12 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     const double dy2 = dy * dy;
     if (dy2 > max_d2 || box_width == 0 || dx2_[x_min] + dy2 > max_d2) continue;
     const auto inside = [&](double dx2) { return !(dx2 + dy2 > max_d2); };
-    const int xa = static_cast<int>(
-        std::partition_point(dx2_.begin(), dx2_.begin() + x_min,
-                             [&](double dx2) { return !inside(dx2); }) -
-        dx2_.begin());
-    const int xb = static_cast<int>(
-        std::partition_point(dx2_.begin() + x_min, dx2_.end(), inside) - dx2_.begin()) - 1;
+    const auto begin = dx2_.begin();
+    const auto first_inside =
+        std::partition_point(begin, begin + x_min, [&](double dx2) { return !inside(dx2); });
+    const auto first_outside_after = std::partition_point(begin + x_min, dx2_.end(), inside);
+    const int xa = static_cast<int>(first_inside - begin);
+    const int xb = static_cast<int>(first_outside_after - begin) - 1;
     row_range_[static_cast<size_t>(y - box.y0)] = {xa, xb};
     const size_t row = static_cast<size_t>(y) * info.width + box.x0;
     const float* g = layers_.gradient.ptr<float>(y) + box.x0;
@@ -210,7 +207,8 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
         prefilter ? reachable_.data() + row : all_reachable_.data() + box.x0;
     std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
     for (int x = xa; x <= xb; ++x) {
-      const int passes = (g[x] >= g_floor) & (out[x] == 0) & (in[x] != 0) & !(l[x] > max_log_odds_f);
+      const int passes =
+          (g[x] >= g_floor) & (out[x] == 0) & (in[x] != 0) & !(l[x] > max_log_odds_f);
       pass[x] = static_cast<std::uint8_t>(passes | ((passes & (g[x] >= guess)) << 1));
     }
     if (dy2 < min_d2) {
@@ -331,11 +329,9 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
 SelectionResult EntropyGoalSelector::Select(const mapping::OccupancyGrid& map,
                                             const planning::PlanningGrid& planning_grid,
                                             const Vec2& robot, const std::vector<Vec2>& beacons) {
-  RequireMatchingGrids(map, planning_grid, "goal selector");
-  blacklist_.Expire(cycle_);
+  BeginCycle(map, planning_grid);
   UpdateVisits(map.info(), robot);
   const EntropyRanking ranking = Rank(map, planning_grid, robot, beacons);
-  ++cycle_;
 
   SelectionResult result;
   result.status = ranking.status;
@@ -347,24 +343,17 @@ SelectionResult EntropyGoalSelector::Select(const mapping::OccupancyGrid& map,
   if (ranking.status != SelectionStatus::kOk) return result;
 
   const GridInfo& info = map.info();
-  const double radius = config_.search.blacklist_radius_m;
   result.status = SelectionStatus::kNoReachableCandidate;
   for (const EntropyCandidate& c : ranking.candidates) {
     if (result.plans_tried >= config_.search.max_plans_per_cycle) break;
-    const Vec2 center = info.CellCenter(c.cell);
-    if (result.blacklisted > 0 && blacklist_.Contains(center, radius)) continue;
-    ++result.plans_tried;
-    planning::PlanResult plan = planner_.Plan(planning_grid, ranking.start, c.cell);
-    if (!plan.ok()) {
-      blacklist_.Add(center, cycle_, config_.search.blacklist_duration_cycles);
-      ++result.blacklisted;
-      continue;
-    }
+    std::optional<planning::PlanResult> plan =
+        TryCandidate(planning_grid, ranking.start, c.cell, &result);
+    if (!plan) continue;
     result.status = SelectionStatus::kOk;
     result.goal_cell = c.cell;
-    result.goal = center;
+    result.goal = info.CellCenter(c.cell);
     result.terms = c.terms;
-    result.plan = std::move(plan);
+    result.plan = std::move(*plan);
     break;
   }
   return result;

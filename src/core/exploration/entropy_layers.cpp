@@ -98,7 +98,8 @@ void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* laye
   int first_row = h;
   int last_row = -1;
   for (int y = 0; y < h; ++y) {
-    if (incremental && layers->source_row_stamps[static_cast<size_t>(y)] == stamps[static_cast<size_t>(y)]) {
+    if (incremental &&
+        layers->source_row_stamps[static_cast<size_t>(y)] == stamps[static_cast<size_t>(y)]) {
       continue;
     }
     const size_t row = static_cast<size_t>(y) * w;

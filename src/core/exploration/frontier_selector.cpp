@@ -97,19 +97,13 @@ int CountReachableFrontierCells(const mapping::OccupancyGrid& map,
 }
 
 FrontierSelector::FrontierSelector(const FrontierSelectorConfig& config)
-    : config_(Validated(config, "FrontierSelectorConfig")), planner_(config.search.astar) {}
-
-void FrontierSelector::Blacklist(const Vec2& goal) {
-  blacklist_.Add(goal, cycle_, config_.search.blacklist_duration_cycles);
-}
+    : SearchingGoalSelector(Validated(config, "FrontierSelectorConfig").search), config_(config) {}
 
 SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
                                          const planning::PlanningGrid& planning_grid,
                                          const Vec2& robot, const std::vector<Vec2>&) {
-  RequireMatchingGrids(map, planning_grid, "FrontierSelector");
+  BeginCycle(map, planning_grid);
   const GridInfo& info = map.info();
-  blacklist_.Expire(cycle_);
-  ++cycle_;
   clusters_.clear();
   FrontierMask(map, &frontier_);
 
@@ -120,7 +114,7 @@ SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
   const bool prefilter = config_.search.reachability_prefilter;
   if (prefilter) ReachableCells(planning_grid, start, &reachable_);
   blacklisted_.assign(static_cast<size_t>(info.NumCells()), 0);
-  blacklist_.Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
+  blacklist().Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
   const double min_d2 = config_.min_distance_m * config_.min_distance_m;
 
   // 8-connected components of the frontier mask, seeded in index order.
@@ -213,26 +207,17 @@ SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
     return a.bound < b.bound || (a.bound == b.bound && a.index < b.index);
   });
 
-  const double radius = config_.search.blacklist_radius_m;
   double best_length = std::numeric_limits<double>::infinity();
   int best_cluster = -1;
   for (const Option& o : options) {
     if (o.bound >= best_length) break;
     if (result.plans_tried >= config_.search.max_plans_per_cycle) break;
-    const FrontierCluster& cluster = clusters_[o.cluster];
-    const Vec2 goal = info.CellCenter(cluster.goal_cell);
-    if (result.blacklisted > 0 && blacklist_.Contains(goal, radius)) continue;
-    ++result.plans_tried;
-    planning::PlanResult plan = planner_.Plan(planning_grid, start, cluster.goal_cell);
-    if (!plan.ok()) {
-      blacklist_.Add(goal, cycle_, config_.search.blacklist_duration_cycles);
-      ++result.blacklisted;
-      continue;
-    }
-    if (plan.raw_length_m < best_length) {
-      best_length = plan.raw_length_m;
+    std::optional<planning::PlanResult> plan =
+        TryCandidate(planning_grid, start, clusters_[o.cluster].goal_cell, &result);
+    if (plan && plan->raw_length_m < best_length) {
+      best_length = plan->raw_length_m;
       best_cluster = o.cluster;
-      result.plan = std::move(plan);
+      result.plan = std::move(*plan);
     }
   }
   if (best_cluster < 0) {

@@ -360,6 +360,37 @@ SelectionStatus ResolveStart(const planning::PlanningGrid& grid, const Vec2& rob
   return SelectionStatus::kOk;
 }
 
+SearchingGoalSelector::SearchingGoalSelector(const GoalSearchConfig& search)
+    : search_(search), planner_(search.astar) {}
+
+void SearchingGoalSelector::Blacklist(const Vec2& goal) {
+  blacklist_.Add(goal, cycle_, search_.blacklist_duration_cycles);
+}
+
+void SearchingGoalSelector::BeginCycle(const mapping::OccupancyGrid& map,
+                                       const planning::PlanningGrid& planning_grid) {
+  RequireMatchingGrids(map, planning_grid, name());
+  blacklist_.Expire(cycle_);
+  ++cycle_;
+}
+
+std::optional<planning::PlanResult> SearchingGoalSelector::TryCandidate(
+    const planning::PlanningGrid& planning_grid, const Cell& start, const Cell& cell,
+    SelectionResult* result) {
+  const Vec2 center = planning_grid.info.CellCenter(cell);
+  if (result->blacklisted > 0 && blacklist_.Contains(center, search_.blacklist_radius_m)) {
+    return std::nullopt;
+  }
+  ++result->plans_tried;
+  planning::PlanResult plan = planner_.Plan(planning_grid, start, cell);
+  if (!plan.ok()) {
+    blacklist_.Add(center, cycle_, search_.blacklist_duration_cycles);
+    ++result->blacklisted;
+    return std::nullopt;
+  }
+  return plan;
+}
+
 void RequireMatchingGrids(const mapping::OccupancyGrid& map,
                           const planning::PlanningGrid& planning_grid, const char* selector) {
   if (!(planning_grid.info == map.info()) ||

@@ -351,7 +351,8 @@ TEST(OccupancyGridTest, InvalidScansAreRejected) {
 ScanView RandomScan(std::mt19937_64* rng, double span_rad, std::vector<float>* ranges) {
   for (float& r : *ranges) r = static_cast<float>(0.2 + 4.0 * NormalSampler::Uniform(*rng));
   ScanView v;
-  v.origin = Vec2(3.0 + 4.0 * NormalSampler::Uniform(*rng), 3.0 + 4.0 * NormalSampler::Uniform(*rng));
+  v.origin =
+      Vec2(3.0 + 4.0 * NormalSampler::Uniform(*rng), 3.0 + 4.0 * NormalSampler::Uniform(*rng));
   v.angle_min_rad = -M_PI;
   v.angle_increment_rad = span_rad / static_cast<double>(ranges->size());
   v.ranges = ranges->data();

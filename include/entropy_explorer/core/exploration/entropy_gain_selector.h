@@ -55,7 +55,7 @@ struct EntropyGainSelectorConfig {
 /// Score terms: distance_m = D_c, score = U_c, gradient = I_c / (ln 2 (2r+1)^2) (the share
 /// of the footprint that is unknown), visit = beacon_term = 0.
 /// Not thread-safe.
-class EntropyGainSelector : public GoalSelector {
+class EntropyGainSelector : public SearchingGoalSelector {
  public:
   /// Throws std::invalid_argument listing every problem when `config` is invalid.
   explicit EntropyGainSelector(const EntropyGainSelectorConfig& config = {});
@@ -63,8 +63,6 @@ class EntropyGainSelector : public GoalSelector {
   SelectionResult Select(const mapping::OccupancyGrid& map,
                          const planning::PlanningGrid& planning_grid, const Vec2& robot,
                          const std::vector<Vec2>& beacons) override;
-  void Blacklist(const Vec2& goal) override;
-  int cycle() const override { return cycle_; }
   const char* name() const override { return "entropy_gain"; }
 
   const EntropyGainSelectorConfig& config() const { return config_; }
@@ -76,9 +74,6 @@ class EntropyGainSelector : public GoalSelector {
 
  private:
   EntropyGainSelectorConfig config_;
-  planning::AStarPlanner planner_;
-  GoalBlacklist blacklist_;
-  int cycle_ = 0;
   bool has_previous_goal_ = false;
   Vec2 previous_goal_ = Vec2::Zero();
   cv::Mat entropy_;
@@ -90,6 +85,5 @@ class EntropyGainSelector : public GoalSelector {
   std::vector<std::uint8_t> in_cluster_;
   std::vector<std::uint8_t> blacklisted_;
 };
-
 
 }  // namespace entropy_explorer::exploration

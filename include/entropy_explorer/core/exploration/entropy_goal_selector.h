@@ -62,7 +62,7 @@ struct EntropyRanking {
 /// The filters come before the top-k cut (the report scores "a subset of cells with high G"):
 /// otherwise distant edges of equal G would fill the subset and leave no candidate in range.
 /// Not thread-safe.
-class EntropyGoalSelector : public GoalSelector {
+class EntropyGoalSelector : public SearchingGoalSelector {
  public:
   /// Throws std::invalid_argument listing every problem when `config` is invalid.
   explicit EntropyGoalSelector(const EntropyGoalSelectorConfig& config = {});
@@ -71,8 +71,6 @@ class EntropyGoalSelector : public GoalSelector {
   SelectionResult Select(const mapping::OccupancyGrid& map,
                          const planning::PlanningGrid& planning_grid, const Vec2& robot,
                          const std::vector<Vec2>& beacons) override;
-  void Blacklist(const Vec2& goal) override;
-  int cycle() const override { return cycle_; }
   const char* name() const override { return "entropy"; }
 
   /// Step 4: aligns V with `info` (values kept by position when the grid grew; reset when the
@@ -100,9 +98,6 @@ class EntropyGoalSelector : public GoalSelector {
 
  private:
   EntropyGoalSelectorConfig config_;
-  planning::AStarPlanner planner_;
-  GoalBlacklist blacklist_;
-  int cycle_ = 0;
   EntropyLayers layers_;
   GridInfo visit_info_;
   cv::Mat visits_;

@@ -37,7 +37,7 @@ struct FrontierCluster {
 /// of the path length), and the search stops once that bound reaches the best path found, so
 /// the answer is exact whenever it finishes within search.max_plans_per_cycle A* calls.
 /// Clusters A* cannot reach are blacklisted. Not thread-safe.
-class FrontierSelector : public GoalSelector {
+class FrontierSelector : public SearchingGoalSelector {
  public:
   /// Throws std::invalid_argument listing every problem when `config` is invalid.
   explicit FrontierSelector(const FrontierSelectorConfig& config = {});
@@ -45,8 +45,6 @@ class FrontierSelector : public GoalSelector {
   SelectionResult Select(const mapping::OccupancyGrid& map,
                          const planning::PlanningGrid& planning_grid, const Vec2& robot,
                          const std::vector<Vec2>& beacons) override;
-  void Blacklist(const Vec2& goal) override;
-  int cycle() const override { return cycle_; }
   const char* name() const override { return "frontier"; }
 
   const FrontierSelectorConfig& config() const { return config_; }
@@ -58,9 +56,6 @@ class FrontierSelector : public GoalSelector {
 
  private:
   FrontierSelectorConfig config_;
-  planning::AStarPlanner planner_;
-  GoalBlacklist blacklist_;
-  int cycle_ = 0;
   std::vector<std::uint8_t> frontier_;
   std::vector<std::uint8_t> visited_;
   std::vector<std::uint8_t> reachable_;

@@ -133,6 +133,39 @@ class GoalBlacklist {
   std::vector<Entry> entries_;
 };
 
+/// What the selectors share (entropy, frontier, entropy_gain): the A* planner of their
+/// reachability check, the blacklist and the cycle count, with GoalSearchConfig's rules.
+/// Not thread-safe.
+class SearchingGoalSelector : public GoalSelector {
+ public:
+  void Blacklist(const Vec2& goal) override;
+  int cycle() const override { return cycle_; }
+
+ protected:
+  /// `search` must be valid: the derived class validates its whole config first, so that its
+  /// error lists every problem.
+  explicit SearchingGoalSelector(const GoalSearchConfig& search);
+
+  /// Starts a selection cycle: throws std::invalid_argument (naming name()) when the grids do
+  /// not match, drops expired blacklist entries and counts the cycle.
+  void BeginCycle(const mapping::OccupancyGrid& map, const planning::PlanningGrid& planning_grid);
+  /// One A* attempt from `start` at the candidate `cell`, counted in result->plans_tried: the
+  /// plan when A* reached it. A failure is blacklisted (counted in result->blacklisted). A
+  /// cell near a goal blacklisted earlier in this cycle is skipped without a plan (nullopt,
+  /// not counted).
+  std::optional<planning::PlanResult> TryCandidate(const planning::PlanningGrid& planning_grid,
+                                                   const Cell& start, const Cell& cell,
+                                                   SelectionResult* result);
+  const GoalBlacklist& blacklist() const { return blacklist_; }
+  planning::AStarPlanner& planner() { return planner_; }
+
+ private:
+  GoalSearchConfig search_;
+  planning::AStarPlanner planner_;
+  GoalBlacklist blacklist_;
+  int cycle_ = 0;
+};
+
 /// The planning grid of an occupancy grid: planning::BuildPlanningGrid with `inflation` (throws
 /// as that does), obstacles where P > occupied_threshold (compared on log-odds, no exp per
 /// cell), unknown = never observed (L == 0).
@@ -142,8 +175,8 @@ planning::PlanningGrid PlanningGridFromMap(const mapping::OccupancyGrid& map,
 /// PlanningGridFromMap kept up to date across selection cycles: Update rebuilds only the rows
 /// within the inflation radius of rows whose row stamp (OccupancyGrid::row_stamps) changed
 /// since the previous call (planning::RebuildPlanningGridRows), and the whole grid for a new
-/// GridInfo or inflation config, so that the grid equals PlanningGridFromMap(map, inflation) after every call
-/// (tested). Throws as PlanningGridFromMap does. Not thread-safe.
+/// GridInfo or inflation config, so that the grid equals PlanningGridFromMap(map, inflation)
+/// after every call (tested). Throws as PlanningGridFromMap does. Not thread-safe.
 class PlanningGridCache {
  public:
   const planning::PlanningGrid& Update(const mapping::OccupancyGrid& map,
