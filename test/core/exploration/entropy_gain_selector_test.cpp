@@ -15,14 +15,9 @@ using testing::FillBox;
 using testing::kFree;
 using testing::kOccupied;
 using testing::MapFromRows;
+using testing::ThinPlanning;
 using testing::UnknownMap;
 
-// Robot radius only, no margin: the 1-cell walls of the test maps block one cell on each side.
-planning::PlanningGrid Planning(const mapping::OccupancyGrid& map) {
-  planning::InflationConfig inflation;
-  inflation.margin_m = 0.0;
-  return PlanningGridFromMap(map, inflation);
-}
 
 // H of a converged cell (|L| = 10), by the formula.
 double ConvergedEntropy() {
@@ -56,7 +51,7 @@ TEST(EntropyGainSelectorTest, GainIsTheFootprintEntropySum) {
   EntropyGainSelectorConfig config;
   config.footprint_radius_m = 1.0;  // 21 x 21 cells: every row of the 11-row map
   EntropyGainSelector selector(config);
-  ASSERT_TRUE(selector.Select(map, Planning(map), Vec2(2.05, 0.55), {}).ok());
+  ASSERT_TRUE(selector.Select(map, ThinPlanning(map), Vec2(2.05, 0.55), {}).ok());
   const double h = ConvergedEntropy();
   // The tolerance is the lookup table's 1e-6 per cell (EntropyOfLogOdds) plus float
   // summation, 1e-5 relative.
@@ -70,7 +65,7 @@ TEST(EntropyGainSelectorTest, GainIsTheFootprintEntropySum) {
 
 TEST(EntropyGainSelectorTest, PathCostTradesGainAgainstDistance) {
   const mapping::OccupancyGrid map = Corridor();
-  const planning::PlanningGrid planning_grid = Planning(map);
+  const planning::PlanningGrid planning_grid = ThinPlanning(map);
   const Vec2 robot(2.05, 0.55);  // cell (20, 5): 1.0 m to the left frontier, 2.9 m to the right
   const double h = ConvergedEntropy();
   const double left = LeftGain(h);
@@ -100,7 +95,7 @@ TEST(EntropyGainSelectorTest, PathCostTradesGainAgainstDistance) {
 
 TEST(EntropyGainSelectorTest, CommitBonusKeepsThePreviousFrontier) {
   const mapping::OccupancyGrid map = Corridor();
-  const planning::PlanningGrid planning_grid = Planning(map);
+  const planning::PlanningGrid planning_grid = ThinPlanning(map);
   const Vec2 robot(3.05, 0.55);
   const double h = ConvergedEntropy();
   const double left = LeftGain(h);
@@ -152,7 +147,7 @@ TEST(EntropyGainSelectorTest, UnreachableAndSmallFrontiersAreIgnored) {
   config.min_cluster_size = 4;
   config.min_distance_m = 0.0;  // the gap is 0.4 m from the robot
   EntropyGainSelector selector(config);
-  const SelectionResult r = selector.Select(map, Planning(map), Vec2(1.55, 0.55), {});
+  const SelectionResult r = selector.Select(map, ThinPlanning(map), Vec2(1.55, 0.55), {});
   ASSERT_TRUE(r.ok()) << ToString(r.status);
   EXPECT_EQ(r.goal_cell.x(), 19);
   EXPECT_EQ(r.cluster_size, 6);
@@ -170,11 +165,11 @@ TEST(EntropyGainSelectorTest, NothingLeftMeansNoCandidates) {
   mapping::OccupancyGrid map = UnknownMap(20, 20);
   FillBox(&map, 0, 0, 19, 19, kFree);
   EntropyGainSelector selector;
-  const SelectionResult known = selector.Select(map, Planning(map), Vec2(1.0, 1.0), {});
+  const SelectionResult known = selector.Select(map, ThinPlanning(map), Vec2(1.0, 1.0), {});
   EXPECT_EQ(known.status, SelectionStatus::kNoCandidates);
   EXPECT_EQ(known.stop_reason, StopReason::kNoCandidates);
   const mapping::OccupancyGrid unknown = UnknownMap(20, 20);  // no known free cell
-  EXPECT_EQ(selector.Select(unknown, Planning(unknown), Vec2(1.0, 1.0), {}).status,
+  EXPECT_EQ(selector.Select(unknown, ThinPlanning(unknown), Vec2(1.0, 1.0), {}).status,
             SelectionStatus::kNoCandidates);
   EXPECT_EQ(selector.cycle(), 2);
 }
@@ -182,21 +177,21 @@ TEST(EntropyGainSelectorTest, NothingLeftMeansNoCandidates) {
 TEST(EntropyGainSelectorTest, RobotOutsideOrBlockedAndGridMismatch) {
   const mapping::OccupancyGrid map = Corridor();
   EntropyGainSelector selector;
-  EXPECT_EQ(selector.Select(map, Planning(map), Vec2(-3.0, 0.5), {}).status,
+  EXPECT_EQ(selector.Select(map, ThinPlanning(map), Vec2(-3.0, 0.5), {}).status,
             SelectionStatus::kRobotOutsideMap);
-  EXPECT_EQ(selector.Select(map, Planning(map), Vec2(std::nan(""), 0.5), {}).status,
+  EXPECT_EQ(selector.Select(map, ThinPlanning(map), Vec2(std::nan(""), 0.5), {}).status,
             SelectionStatus::kRobotOutsideMap);
   mapping::OccupancyGrid solid = UnknownMap(20, 20);
   FillBox(&solid, 0, 0, 19, 19, kOccupied);
-  EXPECT_EQ(selector.Select(solid, Planning(solid), Vec2(1.0, 1.0), {}).status,
+  EXPECT_EQ(selector.Select(solid, ThinPlanning(solid), Vec2(1.0, 1.0), {}).status,
             SelectionStatus::kRobotBlocked);
   const mapping::OccupancyGrid other = UnknownMap(10, 10);
-  EXPECT_THROW(selector.Select(map, Planning(other), Vec2(2.0, 0.5), {}), std::invalid_argument);
+  EXPECT_THROW(selector.Select(map, ThinPlanning(other), Vec2(2.0, 0.5), {}), std::invalid_argument);
 }
 
 TEST(EntropyGainSelectorTest, DeterministicAcrossInstances) {
   const mapping::OccupancyGrid map = Corridor();
-  const planning::PlanningGrid planning_grid = Planning(map);
+  const planning::PlanningGrid planning_grid = ThinPlanning(map);
   EntropyGainSelector a;
   EntropyGainSelector b;
   for (double x : {1.55, 2.55, 3.55}) {

@@ -17,14 +17,9 @@ using testing::FillBox;
 using testing::kFree;
 using testing::kOccupied;
 using testing::MapFromRows;
+using testing::ThinPlanning;
 using testing::UnknownMap;
 
-// A thin inflation (robot radius only) so that narrow gaps keep free cells.
-planning::PlanningGrid Planning(const mapping::OccupancyGrid& map) {
-  planning::InflationConfig inflation;
-  inflation.margin_m = 0.0;
-  return PlanningGridFromMap(map, inflation);
-}
 
 // 10 m x 4 m: unknown for x < 1 m and x >= 8 m. The known room between has walls on all sides
 // with gaps into the unknown: a 4-cell gap C in the left wall (rows 18..21), and two 8-cell
@@ -56,7 +51,7 @@ TEST(FrontierMaskTest, KnownAnswer) {
   config.min_cluster_size = 1;
   config.min_distance_m = 0.0;
   FrontierSelector selector(config);
-  selector.Select(map, Planning(map), Vec2(0.25, 0.25), {});
+  selector.Select(map, ThinPlanning(map), Vec2(0.25, 0.25), {});
   ASSERT_EQ(selector.clusters().size(), 2u);
   EXPECT_EQ(selector.clusters()[0].size, 4);  // seeded at (2,0); (4,2)-(3,3) touch diagonally
   EXPECT_EQ(selector.clusters()[1].size, 2);
@@ -109,7 +104,7 @@ TEST(FrontierMaskTest, RandomMapsAgreeWithTheDefinitionAndTheCountedFill) {
 
 TEST(FrontierMaskTest, CountWithAMismatchedPlanningGridIsAnError) {
   const mapping::OccupancyGrid map = UnknownMap(10, 10);
-  const planning::PlanningGrid grid = Planning(UnknownMap(11, 10));
+  const planning::PlanningGrid grid = ThinPlanning(UnknownMap(11, 10));
   std::vector<std::uint8_t> scratch;
   EXPECT_THROW(CountReachableFrontierCells(map, grid, Cell(1, 1), 5, &scratch),
                std::invalid_argument);
@@ -117,7 +112,7 @@ TEST(FrontierMaskTest, CountWithAMismatchedPlanningGridIsAnError) {
 
 TEST(FrontierSelectorTest, PicksTheNearestClusterAndSnapsToItsCentre) {
   const mapping::OccupancyGrid map = TwoGaps();
-  const planning::PlanningGrid planning_grid = Planning(map);
+  const planning::PlanningGrid planning_grid = ThinPlanning(map);
   FrontierSelector selector;
   const SelectionResult low = selector.Select(map, planning_grid, Vec2(6.0, 1.0), {});
   ASSERT_TRUE(low.ok()) << ToString(low.status);
@@ -136,7 +131,7 @@ TEST(FrontierSelectorTest, PicksTheNearestClusterAndSnapsToItsCentre) {
 
 TEST(FrontierSelectorTest, IgnoresClustersBelowTheMinimumSize) {
   const mapping::OccupancyGrid map = TwoGaps();
-  const planning::PlanningGrid planning_grid = Planning(map);
+  const planning::PlanningGrid planning_grid = ThinPlanning(map);
   const Vec2 robot(1.6, 1.5);  // next to the small gap C
   FrontierSelector selector;   // min_cluster_size 5
   const SelectionResult r = selector.Select(map, planning_grid, robot, {});
@@ -166,7 +161,7 @@ mapping::OccupancyGrid WallWithBlobs() {
 
 TEST(FrontierSelectorTest, NearestByPathLengthNotStraightLine) {
   const mapping::OccupancyGrid map = WallWithBlobs();
-  const planning::PlanningGrid planning_grid = Planning(map);
+  const planning::PlanningGrid planning_grid = ThinPlanning(map);
   FrontierSelector selector;
   const Vec2 robot(1.5, 0.5);
   const SelectionResult r = selector.Select(map, planning_grid, robot, {});
@@ -184,7 +179,7 @@ TEST(FrontierSelectorTest, EnclosedClusterIsSkippedOrBlacklisted) {
   FillBox(&map, 6, 6, 16, 16, kOccupied);
   FillBox(&map, 7, 7, 15, 15, kFree);
   FillBox(&map, 9, 9, 13, 13, 0.0f);
-  const planning::PlanningGrid planning_grid = Planning(map);
+  const planning::PlanningGrid planning_grid = ThinPlanning(map);
   const Vec2 robot(0.4, 0.4);  // the box goal is the nearest in a straight line
   FrontierSelector selector;
   const SelectionResult r = selector.Select(map, planning_grid, robot, {});
@@ -206,22 +201,22 @@ TEST(FrontierSelectorTest, NoFrontierMeansNoCandidates) {
   FillBox(&map, 0, 0, 39, 29, kOccupied);
   FillBox(&map, 1, 1, 38, 28, kFree);
   FrontierSelector selector;
-  const SelectionResult r = selector.Select(map, Planning(map), Vec2(2.0, 1.5), {});
+  const SelectionResult r = selector.Select(map, ThinPlanning(map), Vec2(2.0, 1.5), {});
   EXPECT_EQ(r.status, SelectionStatus::kNoCandidates);
   EXPECT_EQ(r.stop_reason, StopReason::kNoCandidates);
   // Unknown outside the grid is not a frontier: a fully known grid edge is closed.
   mapping::OccupancyGrid open = UnknownMap(40, 30);
   FillBox(&open, 0, 0, 39, 29, kFree);
-  EXPECT_EQ(selector.Select(open, Planning(open), Vec2(2.0, 1.5), {}).status,
+  EXPECT_EQ(selector.Select(open, ThinPlanning(open), Vec2(2.0, 1.5), {}).status,
             SelectionStatus::kNoCandidates);
 }
 
 TEST(FrontierSelectorTest, RobotOutsideAndBadInputs) {
   const mapping::OccupancyGrid map = TwoGaps();
   FrontierSelector selector;
-  EXPECT_EQ(selector.Select(map, Planning(map), Vec2(-5.0, 1.0), {}).status,
+  EXPECT_EQ(selector.Select(map, ThinPlanning(map), Vec2(-5.0, 1.0), {}).status,
             SelectionStatus::kRobotOutsideMap);
-  EXPECT_THROW(selector.Select(map, Planning(WallWithBlobs()), Vec2(6.0, 1.0), {}),
+  EXPECT_THROW(selector.Select(map, ThinPlanning(WallWithBlobs()), Vec2(6.0, 1.0), {}),
                std::invalid_argument);
 }
 

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "entropy_explorer/core/exploration/goal_selector.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
 
 namespace entropy_explorer::exploration::testing {
@@ -44,6 +45,14 @@ inline mapping::OccupancyGrid UnknownMap(int width, int height, double resolutio
   info.height = height;
   info.resolution_m = resolution;
   return mapping::OccupancyGrid(info);
+}
+
+/// The planning grid with the robot radius only, no margin: the 1-cell walls of the test maps
+/// block one cell on each side and narrow gaps keep free cells.
+inline planning::PlanningGrid ThinPlanning(const mapping::OccupancyGrid& map) {
+  planning::InflationConfig inflation;
+  inflation.margin_m = 0.0;
+  return PlanningGridFromMap(map, inflation);
 }
 
 }  // namespace entropy_explorer::exploration::testing
