@@ -166,7 +166,10 @@ visualization_msgs::MarkerArrayPtr MakeBeaconMarkers(const ros::Time& stamp,
     text.pose.position = ToPoint(b.position + Vec2(0.0, 0.3));
     text.pose.orientation.w = 1.0;
     text.scale.z = 0.25;
-    text.color.r = text.color.g = text.color.b = 1.0f;
+    // Dark blue, like the ellipse: the map under it is drawn white where it is free.
+    text.color.r = 0.05f;
+    text.color.g = 0.15f;
+    text.color.b = 0.5f;
     text.color.a = 1.0f;
     text.text = std::to_string(b.id) + " (" + std::to_string(b.observation_count) + ")";
     msg->markers.push_back(text);
