@@ -16,8 +16,9 @@ never meet another ROS system. The environment must already have the workspace s
 Run(name, args, out_dir, launch="explore.launch", timeout_s=900): `args` are launch arguments
 (name -> value); `results:=<out_dir>/results.json` is added; the launch output goes to
 <out_dir>/launch.log. After run_one / run_all: returncode (-1 on timeout), wall_s, results
-(the parsed JSON, or None when none was written). A run whose results.json already exists is
-not run again when `reuse=True` (resuming an interrupted batch).
+(the parsed JSON, or None when none was written or `usable` refuses it). A run whose
+results.json already exists (and is usable) is not run again when `reuse=True` (resuming an
+interrupted batch). Subclasses may override `command` and `usable` (scripts/eval/runner.py).
 """
 import concurrent.futures
 import json
@@ -51,6 +52,10 @@ class Run:
         args = dict(self.args, results=os.path.abspath(self.results_path))
         return (["roslaunch", "-p", str(port), "entropy_explorer", self.launch]
                 + ["%s:=%s" % (k, v) for k, v in args.items()])
+
+    def usable(self, results):
+        """Whether a parsed results JSON counts as this run's outcome."""
+        return results is not None
 
 
 def free_port():
@@ -116,6 +121,8 @@ def run_one(run, reuse=False):
     os.makedirs(run.out_dir, exist_ok=True)
     if reuse:
         run.results = load_json(run.results_path)
+        if not run.usable(run.results):
+            run.results = None
         if run.results is not None:
             run.reused = True
             run.returncode = 0
@@ -127,7 +134,8 @@ def run_one(run, reuse=False):
     start = time.monotonic()
     run.returncode, _ = roslaunch(run.command(port), port, run.timeout_s, run.log_path)
     run.wall_s = time.monotonic() - start
-    run.results = load_json(run.results_path)
+    results = load_json(run.results_path)
+    run.results = results if run.usable(results) else None
     return run
 
 
