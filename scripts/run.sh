@@ -121,6 +121,10 @@ echo "==== summary ===="
 if [ -f "$out/results.json" ]; then
   /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print("stop reason:      %s after %.1f s sim (%.1fx real time)" % (d["stop_reason"], d["sim_time_s"], d["real_time_factor"])); print("coverage:         %.3f (95%% at %s s)" % (d["coverage"], d["time_to_coverage_s"]["0.95"]))' "$out/results.json" || true
   echo "results:          $out/results.json"
+elif [ "$launch_file" = explore.launch ]; then
+  # roslaunch exits 0 even when the nodelet manager died; the missing results tell.
+  echo "results:          NONE written: the run did not finish (see $out/launch.log)"
+  [ "$status" -eq 0 ] && status=1
 fi
 ls "$out"/map.pgm > /dev/null 2>&1 && echo "map:              $out/map.pgm, map.yaml, map.bt"
 
