@@ -68,6 +68,7 @@ class MetricsNodelet : public nodelet::Nodelet {
       throw;
     }
     clock_ = ros_msgs::StepClock(config_.start_time_s, config_.dt_s);
+    stop_ = metrics::StopTracker(config_.shutdown_on_stop);
     const int q = config_.queue_size;
     metrics_pub_ = nh.advertise<Metrics>("metrics", q);
     truth_sub_ = nh.subscribe<nav_msgs::Odometry>("ground_truth", q, [this](const auto& m) {
@@ -129,16 +130,14 @@ class MetricsNodelet : public nodelet::Nodelet {
           {
             // Written once the stop step is complete, see Record(). The step is the message's
             // own (not the step open when this callback runs, which depends on thread timing),
-            // and it is set before this message's part can complete that step.
+            // and it is reported before this message's part can complete that step.
             std::lock_guard<std::mutex> lock(mutex_);
-            if (!stop_reason_) stop_reason_ = m->stop_reason;
-            if (config_.shutdown_on_stop && stop_step_ < 0)
-              stop_step_ = std::max<std::int64_t>(0, clock_.StepOf(m->header.stamp));
+            stop_.OnStop(clock_.StepOf(m->header.stamp), m->stop_reason);
           }
           State(m->header.stamp, [&](Part* p) { p->stop_reason = m->stop_reason; });
           std::lock_guard<std::mutex> lock(mutex_);
           // The stop step may have completed before its status arrived: write now.
-          if (stop_step_ >= 0 && last_done_step_ >= stop_step_ && !final_written_) {
+          if (stop_.Ended() && !final_written_) {
             WriteFinalLocked(Ending::kStopped);
             ros::requestShutdown();
           }
@@ -173,12 +172,11 @@ class MetricsNodelet : public nodelet::Nodelet {
   void Record(const std::optional<metrics::StepRecord>& done) {
     wall_last_ = ros::WallTime::now();
     if (!done) return;
-    last_done_step_ = static_cast<std::int64_t>(done->step);
     const std::optional<metrics::StepMetrics> m = run_->AddStep(*done);
     if (m && m->step % config_.publish_every_n_steps == 0) {
       metrics_pub_.publish(ros_conv::ToMetricsMsg(*m, clock_.StampOf(m->step)));
     }
-    if (stop_step_ >= 0 && done->step >= stop_step_) {
+    if (stop_.OnStepDone(static_cast<std::int64_t>(done->step))) {
       WriteFinalLocked(Ending::kStopped);
       ros::requestShutdown();
     }
@@ -188,7 +186,7 @@ class MetricsNodelet : public nodelet::Nodelet {
   metrics::RunSummary Summary() const {
     metrics::RunSummary s = run_->Summarize();
     // The stop status can arrive after its step's record was complete; its reason still counts.
-    if (!s.stop_reason && stop_reason_) s.stop_reason = stop_reason_;
+    if (!s.stop_reason && stop_.reason()) s.stop_reason = stop_.reason();
     s.world = world_name_;
     s.seed = config_.seed;
     s.config = config_.config;
@@ -256,9 +254,7 @@ class MetricsNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   bool final_written_ = false;
   std::uint32_t planner_queries_ = 0;
-  std::optional<std::string> stop_reason_;  // the first stop reason exploration published
-  std::int64_t last_done_step_ = -1;  // the last step whose record was complete
-  std::int64_t stop_step_ = -1;  // with shutdown_on_stop: the step exploration stopped at
+  metrics::StopTracker stop_{false};  // set from config_.shutdown_on_stop in onInit
   std::optional<ros::WallTime> wall_start_, wall_last_;
 };
 

@@ -1,5 +1,6 @@
 #include "entropy_explorer/core/metrics/run_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -72,6 +73,17 @@ StepRecord KeepSimulatorFields(const StepRecord& record) {
 
 bool ReachesSimTimeLimit(std::int64_t step, double dt_s, double max_sim_time_s) {
   return max_sim_time_s > 0.0 && static_cast<double>(step) * dt_s >= max_sim_time_s - 1e-9;
+}
+
+void StopTracker::OnStop(std::int64_t step, const std::string& reason) {
+  if (reason_) return;
+  reason_ = reason;
+  stop_step_ = std::max<std::int64_t>(0, step);
+}
+
+bool StopTracker::OnStepDone(std::int64_t step) {
+  last_done_step_ = std::max(last_done_step_, step);
+  return Ended();
 }
 
 RunMetrics::RunMetrics(std::vector<Vec2> true_beacons, const RunMetricsConfig& config)

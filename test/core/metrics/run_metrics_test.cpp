@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace entropy_explorer::metrics {
 namespace {
@@ -251,6 +253,39 @@ TEST(StepRecord, KeepSimulatorFieldsDropsTheRingOutputs) {
   EXPECT_EQ(*k.collisions, 1u);
   EXPECT_FALSE(k.estimated_position || k.coverage || k.normalized_entropy || k.mapped_beacons ||
                k.plan || k.planning_time_ms || k.stop_reason);
+}
+
+TEST(StopTrackerTest, EndsWhenTheStopStepIsCompleteInEitherOrder) {
+  // The stop report first: the run ends when its step's record completes, not before.
+  StopTracker report_first(true);
+  EXPECT_FALSE(report_first.OnStepDone(40));
+  report_first.OnStop(42, "no_candidates");
+  EXPECT_FALSE(report_first.Ended());
+  EXPECT_FALSE(report_first.OnStepDone(41));
+  EXPECT_TRUE(report_first.OnStepDone(42));
+  EXPECT_EQ(report_first.reason(), std::optional<std::string>("no_candidates"));
+
+  // The record of the stop step completed before the report arrived: ended at the report.
+  StopTracker record_first(true);
+  EXPECT_FALSE(record_first.OnStepDone(42));
+  EXPECT_FALSE(record_first.OnStepDone(43));
+  record_first.OnStop(42, "coverage_reached");
+  EXPECT_TRUE(record_first.Ended());
+}
+
+TEST(StopTrackerTest, FirstReportCountsAndWithoutEndOnStopNothingEnds) {
+  StopTracker t(true);
+  EXPECT_FALSE(t.reason().has_value());
+  t.OnStop(-3, "stopped_by_user");  // before the first step: step 0
+  t.OnStop(1, "no_candidates");     // ignored
+  EXPECT_EQ(t.reason(), std::optional<std::string>("stopped_by_user"));
+  EXPECT_TRUE(t.OnStepDone(0));
+
+  StopTracker keep_running(false);
+  keep_running.OnStop(5, "no_candidates");
+  EXPECT_FALSE(keep_running.OnStepDone(5));
+  EXPECT_FALSE(keep_running.OnStepDone(100));
+  EXPECT_EQ(keep_running.reason(), std::optional<std::string>("no_candidates"));
 }
 
 }  // namespace

@@ -64,6 +64,32 @@ StepRecord KeepSimulatorFields(const StepRecord& record);
 /// the simulator's own test, step * dt_s >= max_sim_time_s - 1e-9. False when there is no limit.
 bool ReachesSimTimeLimit(std::int64_t step, double dt_s, double max_sim_time_s);
 
+/// When a run ends because exploration stopped (the metrics nodelet's rule): the first stop
+/// reason reported counts, and with end_on_stop the run ends once the record of the step
+/// exploration stopped at is complete, whichever comes last of that record and the stop
+/// report (on a ring, the report of step k can arrive after step k's record completed). Steps
+/// are ring step indices, completed in order. Not thread-safe.
+class StopTracker {
+ public:
+  explicit StopTracker(bool end_on_stop) : end_on_stop_(end_on_stop) {}
+
+  /// Exploration reported `reason` at `step` (a negative step counts as 0). Only the first
+  /// report counts.
+  void OnStop(std::int64_t step, const std::string& reason);
+  /// The record of `step` is complete. Returns Ended().
+  bool OnStepDone(std::int64_t step);
+  /// end_on_stop, a stop was reported, and the record of its step is complete.
+  bool Ended() const { return end_on_stop_ && stop_step_ >= 0 && last_done_step_ >= stop_step_; }
+  /// The first reason reported, if any (also without end_on_stop).
+  const std::optional<std::string>& reason() const { return reason_; }
+
+ private:
+  bool end_on_stop_;
+  std::optional<std::string> reason_;
+  std::int64_t stop_step_ = -1;
+  std::int64_t last_done_step_ = -1;
+};
+
 /// The metrics of one step (what the `metrics` topic carries). NaN = not available.
 struct StepMetrics {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
