@@ -5,18 +5,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/world/world_loader.h"
 #include "entropy_explorer/core/world/world_raster.h"
 #include "entropy_explorer/ros/params.h"
 
 namespace entropy_explorer::ros_params {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 bool ToDouble(XmlRpc::XmlRpcValue& v, double* out) {
   if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) {

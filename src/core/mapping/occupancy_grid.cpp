@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/mapping/bresenham.h"
 
 namespace entropy_explorer::mapping {
@@ -136,12 +137,6 @@ int8_t OccupancyLevel(float l) {
 
 int8_t EntropyLevel(float l) {
   return static_cast<int8_t>(EntropyLevels().Count(-std::abs(static_cast<double>(l))));
-}
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
 }
 
 }  // namespace

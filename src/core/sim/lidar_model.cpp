@@ -5,16 +5,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::sim {
-namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-}  // namespace
 
 ValidationErrors LidarConfig::Validate() const {
   ValidationErrors errors;

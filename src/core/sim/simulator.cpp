@@ -4,14 +4,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::sim {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 const SimulatorConfig& CheckedConfig(const SimulatorConfig& config) {
   const ValidationErrors errors = config.Validate();

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/common/validation.h"
 
 namespace entropy_explorer::world {
 namespace {
@@ -20,12 +21,6 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kJitter = 0.15;
 // A doorway keeps this gap to the perpendicular walls of its room, metres.
 constexpr double kDoorMargin = 0.3;
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
 
 std::string Exact(double v) {
   char buf[40];

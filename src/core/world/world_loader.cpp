@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/world/world_generator.h"
 #include "entropy_explorer/core/world/world_raster.h"
 
@@ -24,14 +25,6 @@ namespace fs = std::filesystem;
 
 const char* const kTopLevelKeys[] = {"name",    "boundary",       "start", "obstacles",
                                      "beacons", "random_beacons", "image"};
-
-std::string Num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
 
 std::string Pt(const Vec2& p) { return "(" + Num(p.x()) + ", " + Num(p.y()) + ")"; }
 

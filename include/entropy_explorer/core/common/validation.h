@@ -18,6 +18,16 @@ std::string Describe(const std::string& field, const T& value, const std::string
   return out.str();
 }
 
+/// A number as error messages write it: 6 significant digits (printf's %g), and "nan", "inf",
+/// "-inf".
+inline std::string Num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 /// True when `value` is finite and at least `lowest` (the common "finite and >= x" check).
 inline bool FiniteAtLeast(double value, double lowest) {
   return std::isfinite(value) && value >= lowest;
