@@ -230,12 +230,7 @@ TEST(EntropyGainSelectorTest, BadConfigsAreNamed) {
       "footprint_radius_m",        "path_cost_per_m", "min_distance_m",
       "min_cluster_size",          "commit_radius_m", "commit_bonus",
       "search.max_plans_per_cycle"};
-  EXPECT_EQ(errors.size(), fields.size());
-  for (const std::string& field : fields) {
-    bool found = false;
-    for (const std::string& e : errors) found = found || e.rfind(field + " = ", 0) == 0;
-    EXPECT_TRUE(found) << field;
-  }
+  testing::ExpectOneErrorPerField(errors, fields);
   try {
     EntropyGainSelector selector(config);
     ADD_FAILURE() << "no exception";

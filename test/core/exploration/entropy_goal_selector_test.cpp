@@ -474,12 +474,7 @@ TEST(EntropyGoalSelectorTest, BadConfigsAreNamed) {
                                            "search.blacklist_duration_cycles",
                                            "search.blacklist_radius_m",
                                            "search.start_search_radius_m"};
-  EXPECT_EQ(errors.size(), fields.size());
-  for (const std::string& field : fields) {
-    bool found = false;
-    for (const std::string& e : errors) found = found || e.rfind(field + " = ", 0) == 0;
-    EXPECT_TRUE(found) << field;
-  }
+  testing::ExpectOneErrorPerField(errors, fields);
   try {
     EntropyGoalSelector selector(config);
     ADD_FAILURE() << "no exception";

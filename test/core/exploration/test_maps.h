@@ -1,5 +1,7 @@
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <string>
 #include <vector>
 
@@ -53,6 +55,17 @@ inline planning::PlanningGrid ThinPlanning(const mapping::OccupancyGrid& map) {
   planning::InflationConfig inflation;
   inflation.margin_m = 0.0;
   return PlanningGridFromMap(map, inflation);
+}
+
+/// `errors` holds one entry per name in `fields`, each starting "<field> = " (Describe's form).
+inline void ExpectOneErrorPerField(const ValidationErrors& errors,
+                                   const std::vector<std::string>& fields) {
+  EXPECT_EQ(errors.size(), fields.size());
+  for (const std::string& field : fields) {
+    bool found = false;
+    for (const std::string& e : errors) found = found || e.rfind(field + " = ", 0) == 0;
+    EXPECT_TRUE(found) << field;
+  }
 }
 
 }  // namespace entropy_explorer::exploration::testing
