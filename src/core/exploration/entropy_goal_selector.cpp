@@ -225,8 +225,8 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   // a time: most of the disc passes no filter, and few cells reach the guess.
   size_t count = 0;
   Eligible* e = eligible_.data();
-  // Calls visit(i, g_i, index_i) for every column i in row y's range whose pass byte has a bit
-  // of `bits` set.
+  // Calls visit(G, cell index) for every cell in row y's range whose pass byte has a bit of
+  // `bits` set.
   auto for_each_with = [&](int y, std::uint8_t bits, auto&& visit) {
     const auto [xa, xb] = row_range_[static_cast<size_t>(y - box.y0)];
     const std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
