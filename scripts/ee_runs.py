@@ -18,7 +18,8 @@ Run(name, args, out_dir, launch="explore.launch", timeout_s=900): `args` are lau
 <out_dir>/launch.log. After run_one / run_all: returncode (-1 on timeout), wall_s, results
 (the parsed JSON, or None when none was written or `usable` refuses it). A run whose
 results.json already exists (and is usable) is not run again when `reuse=True` (resuming an
-interrupted batch). Subclasses may override `command` and `usable` (scripts/eval/runner.py).
+interrupted batch). Subclasses may override `launch_args`, `launch_target` and `usable`
+(scripts/eval/runner.py).
 """
 import concurrent.futures
 import json
@@ -48,10 +49,17 @@ class Run:
     def log_path(self):
         return os.path.join(self.out_dir, "launch.log")
 
+    def launch_args(self):
+        """The launch arguments (name -> value) of the run: `args` and results:=."""
+        return dict(self.args, results=os.path.abspath(self.results_path))
+
+    def launch_target(self):
+        """What roslaunch starts: [package, launch file] (or [path])."""
+        return ["entropy_explorer", self.launch]
+
     def command(self, port):
-        args = dict(self.args, results=os.path.abspath(self.results_path))
-        return (["roslaunch", "-p", str(port), "entropy_explorer", self.launch]
-                + ["%s:=%s" % (k, v) for k, v in args.items()])
+        return (["roslaunch", "-p", str(port)] + self.launch_target()
+                + ["%s:=%s" % (k, v) for k, v in self.launch_args().items()])
 
     def usable(self, results):
         """Whether a parsed results JSON counts as this run's outcome."""

@@ -30,8 +30,8 @@ class RunSpec(ee_runs.Run):
     def map_yaml(self):
         return os.path.join(self.dir, "map.yaml")
 
-    def command(self, port):
-        args = dict(self.args, results=os.path.abspath(self.results_path))
+    def launch_args(self):
+        args = super().launch_args()
         # EE_EVAL_EXTRA_ARGS: launch arguments added to every run, e.g. "real_time_factor:=5".
         for item in os.environ.get("EE_EVAL_EXTRA_ARGS", "").split():
             key, _, value = item.partition(":=")
@@ -40,11 +40,12 @@ class RunSpec(ee_runs.Run):
             args["record"] = self.bag_path
         if self.save_map:
             args["save_map"] = os.path.join(self.dir, "map")
+        return args
+
+    def launch_target(self):
         # EE_EVAL_LAUNCH: another launch file with explore.launch's arguments (development).
         launch = os.environ.get("EE_EVAL_LAUNCH")
-        target = [launch] if launch else ["entropy_explorer", "explore.launch"]
-        return (["roslaunch", "-p", str(port)] + target
-                + ["%s:=%s" % (k, v) for k, v in args.items()])
+        return [launch] if launch else super().launch_target()
 
     def usable(self, results):
         # A run that stopped before its first step, or lost its bag, is a failed run.

@@ -120,9 +120,11 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     scores_.setTo(std::numeric_limits<float>::quiet_NaN());
   } else {
     float* s = scores_.ptr<float>(0);
-    for (int i : scored_) s[i] = std::numeric_limits<float>::quiet_NaN();
+    for (const EntropyCandidate& c : scored_candidates_) {
+      s[c.index] = std::numeric_limits<float>::quiet_NaN();
+    }
   }
-  scored_.clear();
+  scored_candidates_.clear();
   max_score_ = 0.0;
 
   EntropyRanking ranking;
@@ -299,7 +301,6 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
 
   // Scored in the listing's order, then sorted as small keys (score, index, position) and
   // gathered: cheaper than sorting the candidates themselves.
-  scored_candidates_.clear();
   sort_keys_.clear();
   for (auto it = first; it != first + static_cast<std::ptrdiff_t>(count); ++it) {
     const Eligible& entry = *it;
@@ -309,7 +310,6 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     const double visit = have_visits ? visits_.at<float>(c.cell.y(), c.cell.x()) : 0.0;
     c.terms = Score(entry.gradient, visit, info.CellCenter(c.cell), robot, beacons);
     scores_.at<float>(c.cell.y(), c.cell.x()) = static_cast<float>(c.terms.score);
-    scored_.push_back(c.index);
     max_score_ = std::max(max_score_, c.terms.score);
     sort_keys_.push_back({c.terms.score, c.index, static_cast<int>(scored_candidates_.size())});
     scored_candidates_.push_back(c);

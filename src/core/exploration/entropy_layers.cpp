@@ -114,7 +114,7 @@ void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* laye
     }
     float* hv = layers->entropy.ptr<float>(y);
     for (int x = x0; x <= x1; ++x) hv[x] = TableEntropy(table, l[x]);
-    std::copy(l + x0, l + x1 + 1, kept + x0);
+    if (incremental) std::copy(l + x0, l + x1 + 1, kept + x0);  // a full pass copied them all
     first_row = std::min(first_row, y);
     last_row = y;
   }

@@ -117,13 +117,14 @@ class EntropyGoalSelector : public SearchingGoalSelector {
   std::vector<std::pair<int, int>> row_range_;  ///< per box row: columns within max_distance_m
   /// The last cycle's top_k-th G (0 = none): the levels of this cycle's candidate listing.
   float kth_gradient_ = 0.0f;
-  std::vector<int> scored_;  ///< cells with a score in scores_ (reset to NaN next cycle)
   struct SortKey {
     double score;
     int index;
     int position;  ///< in scored_candidates_
   };
   std::vector<SortKey> sort_keys_;
+  /// The candidates scored by the last Rank, in listing order: their cells hold a score in
+  /// scores_ (reset to NaN by the next Rank).
   std::vector<EntropyCandidate> scored_candidates_;
 };
 
