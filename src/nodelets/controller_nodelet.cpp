@@ -37,7 +37,8 @@ class ControllerNodelet : public nodelet::Nodelet {
       throw;
     }
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", ros_topics::kPerStepQueue);
-    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", ros_topics::kPerStepQueue);
+    cmd_stamped_pub_ =
+        nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", ros_topics::kPerStepQueue);
     pose_sub_.subscribe(nh, "pose", config_.sync_queue_size);
     plan_sub_.subscribe(nh, "plan", config_.sync_queue_size);
     sync_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan>>(

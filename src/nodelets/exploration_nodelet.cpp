@@ -43,8 +43,10 @@ class ExplorationNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("exploration/goal", ros_topics::kPerStepQueue);
-    status_pub_ = nh.advertise<ExplorationStatus>("exploration/status", ros_topics::kPerStepQueue, true);
+    goal_pub_ =
+        nh.advertise<geometry_msgs::PoseStamped>("exploration/goal", ros_topics::kPerStepQueue);
+    status_pub_ =
+        nh.advertise<ExplorationStatus>("exploration/status", ros_topics::kPerStepQueue, true);
     for (const char* layer : {"entropy", "gradient", "visit", "score"}) {
       layer_pubs_.push_back(nh.advertise<nav_msgs::OccupancyGrid>(
           std::string("exploration/") + layer, 1, true));

@@ -41,12 +41,14 @@ class LocalizationNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", ros_topics::kPerStepQueue);
+    pose_pub_ =
+        nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", ros_topics::kPerStepQueue);
     tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
     map_pub_ = nh.advertise<BeaconMap>("beacons/map", ros_topics::kPerStepQueue);
     particles_pub_ = nh.advertise<geometry_msgs::PoseArray>("particles", 2);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("beacons/markers", 2);
-    status_pub_ = nh.advertise<LocalizationStatus>("localization/status", ros_topics::kPerStepQueue);
+    status_pub_ =
+        nh.advertise<LocalizationStatus>("localization/status", ros_topics::kPerStepQueue);
 
     const int q = config_.sync_queue_size;
     odom_sub_.subscribe(nh, "odom", q);

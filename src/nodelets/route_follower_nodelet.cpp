@@ -31,7 +31,8 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
     }
     pd_->SetPath(config_.Route());
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", ros_topics::kPerStepQueue);
-    cmd_stamped_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", ros_topics::kPerStepQueue);
+    cmd_stamped_pub_ =
+        nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", ros_topics::kPerStepQueue);
     path_pub_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
     if (config_.pose_source == "pose") {
       pose_sub_ = nh.subscribe("pose", 10, &RouteFollowerNodelet::OnPose, this);
