@@ -8,6 +8,7 @@
 
 #include "entropy_explorer/core/common/random.h"
 #include "entropy_explorer/core/localization/fast_slam.h"
+#include "entropy_explorer/core/localization/likelihood_field.h"
 #include "entropy_explorer/core/localization/particle_filter.h"
 #include "entropy_explorer/core/localization/slam.h"
 
@@ -208,5 +209,115 @@ BENCHMARK_CAPTURE(BM_Slam_Step, fastslam, std::string("fastslam"))->Unit(benchma
 
 }  // namespace
 }  // namespace entropy_explorer::localization
+
+/// A 20 x 14 m room (walls and three boxes, every cell certain) in a 0.1 m log-odds grid, its
+/// likelihood field, and 30 beams of a scan from (10, 7) ray-marched through it.
+struct LidarScene {
+  LidarScene() : grid(Info()), field(LikelihoodFieldConfig()) {
+    auto wall = [this](double x0, double y0, double x1, double y1) {
+      for (double x = x0; x <= x1 + 1e-9; x += 0.05) {
+        for (double y = y0; y <= y1 + 1e-9; y += 0.05) {
+          grid.SetLogOdds(grid.info().WorldToCell(Vec2(x, y)), 8.0f);
+        }
+      }
+    };
+    for (int i = 0; i < grid.info().NumCells(); ++i) {
+      grid.SetLogOdds(grid.info().CellOfIndex(i), -5.0f);
+    }
+    wall(0.0, 0.0, 20.0, 0.0);
+    wall(0.0, 14.0, 20.0, 14.0);
+    wall(0.0, 0.0, 0.0, 14.0);
+    wall(20.0, 0.0, 20.0, 14.0);
+    wall(6.0, 5.0, 7.0, 9.0);
+    wall(12.0, 2.0, 14.0, 3.0);
+    wall(13.0, 8.0, 13.5, 12.0);
+    field.Update(grid, nullptr);
+    const Vec2 origin(10.0, 7.0);
+    for (int j = 0; j < 30; ++j) {
+      const double a = -M_PI + j * 2.0 * M_PI / 30.0;
+      const Vec2 dir(std::cos(a), std::sin(a));
+      for (double r = 0.1; r < 5.0; r += 0.01) {
+        const Cell c = grid.info().WorldToCell(origin + r * dir);
+        if (grid.LogOdds(c) >= 2.0f) {
+          beams.x.push_back(r * dir.x());
+          beams.y.push_back(r * dir.y());
+          break;
+        }
+      }
+    }
+  }
+  static GridInfo Info() {
+    GridInfo info;
+    info.width = 210;
+    info.height = 150;
+    info.resolution_m = 0.1;
+    info.origin = Vec2(-0.5, -0.5);
+    return info;
+  }
+  mapping::OccupancyGrid grid;
+  LikelihoodField field;
+  BeamEndpoints beams;
+};
+
+/// One step of the filter with both sensors: predict, the LiDAR term of 30 beams for 1000
+/// particles from the likelihood field's table, and the correction against 10 beacons with it.
+template <bool kNaive>
+void ParticleFilterUpdateLidar(benchmark::State& state) {
+  const Scene scene = MakeScene(10, 10);
+  static const LidarScene lidar;
+  ParticleFilter pf(BenchConfig());
+  pf.Initialize(Vec2(10.0, 7.0));
+  std::vector<double> ll(kParticles);
+  int f = 0;
+  for (auto _ : state) {
+    pf.Predict(Vec2::Zero());
+    if (kNaive) {
+      lidar.field.LogLikelihoodsBruteForce(pf.x().data(), pf.y().data(), kParticles, 0.0,
+                                           lidar.beams, ll.data());
+    } else {
+      lidar.field.LogLikelihoods(pf.x().data(), pf.y().data(), kParticles, 0.0, nullptr,
+                                 lidar.beams, ll.data());
+    }
+    const CorrectionStats s = pf.Correct(scene.frames[f], scene.beacons, kCameraCov, &ll);
+    benchmark::DoNotOptimize(s);
+    f = (f + 1) % kFrames;
+  }
+  state.counters["beams"] = lidar.beams.size();
+  state.counters["particle_updates_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kParticles, benchmark::Counter::kIsRate);
+}
+
+void BM_ParticleFilter_UpdateLidar(benchmark::State& state) {
+  ParticleFilterUpdateLidar<false>(state);
+}
+BENCHMARK(BM_ParticleFilter_UpdateLidar)->Unit(benchmark::kMicrosecond);
+
+/// The same step with each endpoint's nearest obstacle found by a brute-force search over every
+/// obstacle cell (per beam, per particle): the baseline of the table.
+void BM_ParticleFilter_UpdateLidarNaive(benchmark::State& state) {
+  ParticleFilterUpdateLidar<true>(state);
+}
+BENCHMARK(BM_ParticleFilter_UpdateLidarNaive)->Unit(benchmark::kMicrosecond);
+
+/// One incremental likelihood field update after a scan-sized burst of obstacle edits, against
+/// the full rebuild it replaces (same grid).
+void BM_LikelihoodField_Update(benchmark::State& state) {
+  const bool incremental = state.range(0) != 0;
+  LidarScene scene;
+  std::vector<int> touched;
+  int k = 0;
+  for (auto _ : state) {
+    touched.clear();
+    for (int i = 0; i < 20; ++i) {
+      const Cell c(60 + (k + i) % 40, 40 + (k * 7 + i) % 30);
+      scene.grid.SetLogOdds(c, (k + i) % 2 ? 8.0f : -5.0f);
+      touched.push_back(scene.grid.info().Index(c));
+    }
+    scene.field.Update(scene.grid, incremental ? &touched : nullptr);
+    ++k;
+  }
+}
+BENCHMARK(BM_LikelihoodField_Update)->Arg(1)->Arg(0)->ArgNames({"incremental"})
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

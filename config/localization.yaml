@@ -23,3 +23,31 @@ particles_every_n_steps: 5    # the PoseArray of N poses is large: publish every
 markers_every_n_steps: 10     # beacons/markers every 10th step
 markers_sigma_scale: 2.0      # ellipse half-axes = 2 sigma (86.5 % of a 2D Gaussian)
 sync_queue_size: 50           # ExactTime odom + beacons/observed (+ ground_truth) queue
+# The LiDAR in the filter (SPEC section 9): likelihood field against the filter's own log-odds
+# map, built from the scans at the estimate while tracking. beacons reproduces the report.
+sensors: both                 # beacons | lidar | both
+lidar:
+  beams: 30                   # beams scored per scan (evenly spaced over the 120)
+  beam_weight: 0.3            # per-beam exponent (< 1: neighbouring beams are correlated)
+  sigma_hit_m: 0.1            # endpoint spread around the nearest obstacle
+  z_hit: 0.9                  # mixture: hit Gaussian
+  z_rand: 0.1                 # mixture: uniform random returns over [0, z_max_m]
+  z_max_m: 5.0                # the LiDAR's range
+  max_distance_m: 0.5         # distance transform clamp
+  occupied_log_odds: 2.0      # obstacle cells: L >= 2 (P >= 0.88)
+  known_log_odds: 1.0         # endpoints on cells neither obstacles nor free with L <= -1 ...
+  unknown_distance_m: 0.2     # ... as if this far from an obstacle
+  min_obstacle_cells: 100     # the LiDAR weighs only once the map has this many obstacle cells
+  map_resolution_m: 0.1       # cell size of the filter's own map
+recovery:                     # augmented MCL (Probabilistic Robotics 8.3.5), with the LiDAR only
+  enabled: true
+  alpha_slow: 0.001           # amcl recovery_alpha_slow
+  alpha_fast: 0.1             # amcl recovery_alpha_fast
+  uncertain_p: 0.3            # p = 1 - w_fast / w_slow above this: uncertain (maps not extended)
+  recover_p: 0.5              # above this: recovering, p * N particles injected per step
+  warmup_steps: 50            # steps before the averages may raise an alarm
+  scan_candidates: 2000       # random known-free cells scored per recovering step ...
+  keep_candidates: 20         # ... with every (beacon - observation) pair; the best 20 seed ...
+  injection_std_m: 0.1        # ... the injected particles with this spread
+  candidate_clearance_m: 0.1  # candidate cells at least this far from mapped obstacles
+  gate_chi2: 9.21             # beacon term of a candidate capped at -0.5 * this

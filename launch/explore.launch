@@ -11,6 +11,8 @@
   <arg name="real_time_factor" default="0" doc="sim s per wall s; 0 = as fast as possible"/>
   <arg name="max_sim_time" default="900" doc="time limit of the run, sim seconds"/>
   <arg name="beacon_mapper" default="kalman" doc="kalman | particle | hybrid | fastslam"/>
+  <arg name="localization_sensors" default="both" doc="beacons (the report) | lidar | both: what weighs the particles"/>
+  <arg name="localization_params" default="" doc="YAML of localization parameters loaded over config/localization.yaml (e.g. lidar: {beams: 60}); empty = none"/>
   <arg name="goal_selector" default="entropy" doc="entropy | frontier | entropy_gain"/>
   <arg name="exploration_params" default="" doc="YAML of exploration parameters loaded over config/exploration.yaml (e.g. entropy_gain: {path_cost_per_m: 0.25}); empty = none"/>
   <arg name="planner" default="astar" doc="astar | rrt"/>
@@ -42,6 +44,8 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="mode" value="$(arg localization)"/>
     <arg name="beacon_mapper" value="$(arg beacon_mapper)"/>
+    <arg name="sensors" value="$(arg localization_sensors)"/>
+    <arg name="localization_params" value="$(arg localization_params)"/>
   </include>
   <include file="$(find entropy_explorer)/launch/include/mapping.launch.xml">
     <arg name="manager" value="manager"/>
@@ -83,6 +87,7 @@
     <arg name="planner" value="$(arg planner)"/>
     <arg name="controller" value="$(arg controller)"/>
     <arg name="localization" value="$(arg localization)"/>
+    <arg name="localization_sensors" value="$(arg localization_sensors)"/>
   </include>
   <include if="$(arg rviz)" file="$(find entropy_explorer)/launch/include/rviz.launch.xml"/>
   <include if="$(eval arg('record') != '')" file="$(find entropy_explorer)/launch/include/recorder.launch.xml">

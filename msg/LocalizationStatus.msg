@@ -25,3 +25,20 @@ uint32 resamples
 uint32 degenerate_corrections
 float64 n_eff
 uint32 beacons_mapped
+# beacons | lidar | both: what weighs the particles (~sensors).
+string sensors
+# tracking | uncertain | recovering (augmented MCL, SPEC section 9), the injection probability
+# p = max(0, 1 - w_fast / w_slow) and the short/long averages of the per-term likelihood.
+string tracking_state
+float64 injection_probability
+float64 w_fast
+float64 w_slow
+# Steps weighed with the LiDAR, steps spent uncertain / recovering, particles injected.
+uint32 lidar_steps
+uint32 uncertain_steps
+uint32 recovering_steps
+uint64 injected_particles
+# Particles in the filter after this step.
+uint32 particles
+# Scans refused (wrong frame, bad geometry); such a step runs without the LiDAR.
+uint32 rejected_scans

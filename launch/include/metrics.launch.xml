@@ -16,6 +16,7 @@
   <arg name="planner" default=""/>
   <arg name="controller" default=""/>
   <arg name="localization" default=""/>
+  <arg name="localization_sensors" default=""/>
   <node pkg="nodelet" type="nodelet" name="metrics" args="load entropy_explorer/Metrics $(arg manager) --no-bond"
         required="true" output="screen">
     <param name="world_file" value="$(arg world_file)"/>
@@ -36,5 +37,6 @@
     <param name="config/planner" type="str" value="$(arg planner)"/>
     <param name="config/controller" type="str" value="$(arg controller)"/>
     <param name="config/localization" type="str" value="$(arg localization)"/>
+    <param name="config/localization_sensors" type="str" value="$(arg localization_sensors)"/>
   </node>
 </launch>

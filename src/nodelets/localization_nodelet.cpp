@@ -8,6 +8,7 @@
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -23,6 +24,7 @@
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/localization_conversions.h"
 #include "entropy_explorer/ros/localization_params.h"
+#include "entropy_explorer/ros/mapping_conversions.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
@@ -31,6 +33,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
  private:
   using Odometry = nav_msgs::Odometry;
   using Observations = BeaconObservations;
+  using Scan = sensor_msgs::LaserScan;
 
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -57,15 +60,29 @@ class LocalizationNodelet : public nodelet::Nodelet {
     if (config_.localizer.mode == localization::LocalizationMode::kGroundTruth) {
       truth_sub_.subscribe(nh, "ground_truth", q);
       sync3_ = std::make_unique<Sync3>(odom_sub_, obs_sub_, truth_sub_, q);
-      sync3_->registerCallback(boost::bind(&LocalizationNodelet::OnStep, this, _1, _2, _3));
+      sync3_->registerCallback(
+          boost::bind(&LocalizationNodelet::OnStep, this, _1, _2, _3, Scan::ConstPtr()));
+    } else if (UsesScan()) {
+      scan_sub_.subscribe(nh, "scan", q);
+      sync_scan_ = std::make_unique<SyncScan>(odom_sub_, obs_sub_, scan_sub_, q);
+      sync_scan_->registerCallback(
+          boost::bind(&LocalizationNodelet::OnStep, this, _1, _2, Odometry::ConstPtr(), _3));
     } else {
       sync2_ = std::make_unique<Sync2>(odom_sub_, obs_sub_, q);
-      sync2_->registerCallback(
-          boost::bind(&LocalizationNodelet::OnStep, this, _1, _2, Odometry::ConstPtr()));
+      sync2_->registerCallback(boost::bind(&LocalizationNodelet::OnStep, this, _1, _2,
+                                           Odometry::ConstPtr(), Scan::ConstPtr()));
     }
-    NODELET_INFO("localization: mode %s, beacon mapper %s, %d particles, start (%.2f, %.2f)",
-                 config_.mode_name.c_str(), MapperName().c_str(),
+    NODELET_INFO("localization: mode %s, sensors %s, beacon mapper %s, %d particles, start "
+                 "(%.2f, %.2f)",
+                 config_.mode_name.c_str(), config_.sensors_name.c_str(), MapperName().c_str(),
                  config_.localizer.slam.pf.num_particles, config_.start.x(), config_.start.y());
+  }
+
+  // The particle filter weighs with the LiDAR unless it runs FastSLAM or beacons only.
+  bool UsesScan() const {
+    const localization::SlamConfig& s = config_.localizer.slam;
+    return config_.localizer.mode == localization::LocalizationMode::kParticleFilter &&
+           s.sensors != localization::Sensors::kBeacons && s.mapper.type != "fastslam";
   }
 
   std::string MapperName() const {
@@ -75,7 +92,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
   }
 
   void OnStep(const Odometry::ConstPtr& odom, const Observations::ConstPtr& obs,
-              const Odometry::ConstPtr& truth) {
+              const Odometry::ConstPtr& truth, const Scan::ConstPtr& scan) {
     const ros::Time stamp = odom->header.stamp;
     // A re-sent step (lockstep watchdog) gets the stored answer; an older one is dropped.
     if (has_last_ && stamp <= last_stamp_) {
@@ -116,8 +133,28 @@ class LocalizationNodelet : public nodelet::Nodelet {
                             config_.base_frame.c_str());
     } else {
       if (observations_.empty()) ++empty_steps_;
+      // The scan must be in the base frame, which is map-aligned here (the robot does not
+      // rotate); the view points into the message, alive for this call.
+      mapping::ScanView scan_view;
+      const mapping::ScanView* view = nullptr;
+      if (scan) {
+        std::string problem = ros_conv::LaserScanProblem(*scan);
+        if (problem.empty() && scan->header.frame_id != config_.base_frame) {
+          problem = "frame '" + scan->header.frame_id + "', expected '" + config_.base_frame + "'";
+        }
+        if (problem.empty()) {
+          scan_view = ros_conv::ToScanView(*scan, ros_conv::LaserPose2D());
+          view = &scan_view;
+        } else {
+          ++rejected_scans_;
+          NODELET_WARN_THROTTLE(1.0,
+                                "localization: scan rejected: %s; step weighs without the "
+                                "LiDAR (%u so far)",
+                                problem.c_str(), rejected_scans_);
+        }
+      }
       const localization::StepStatus status =
-          localizer_->Step(odom_position, observations_, camera_cov_, truth_position);
+          localizer_->Step(odom_position, observations_, camera_cov_, truth_position, view);
       accepted = status == localization::StepStatus::kOk;
       if (!accepted) {
         ++rejected_odometry_;
@@ -197,19 +234,36 @@ class LocalizationNodelet : public nodelet::Nodelet {
         static_cast<std::uint32_t>(localizer_->stats().degenerate_corrections);
     s->n_eff = localizer_->NEff();
     s->beacons_mapped = static_cast<std::uint32_t>(map_msg_->beacons.size());
+    s->sensors = config_.sensors_name;
+    s->tracking_state = localization::ToString(localizer_->tracking_state());
+    s->injection_probability = localizer_->injection_probability();
+    if (const localization::AugmentedMcl* r = localizer_->recovery()) {
+      s->w_fast = r->w_fast();
+      s->w_slow = r->w_slow();
+    }
+    const localization::SlamStats& st = localizer_->stats();
+    s->lidar_steps = static_cast<std::uint32_t>(st.lidar_steps);
+    s->uncertain_steps = static_cast<std::uint32_t>(st.uncertain_steps);
+    s->recovering_steps = static_cast<std::uint32_t>(st.recovering_steps);
+    s->injected_particles = static_cast<std::uint64_t>(st.injected_particles);
+    s->particles = static_cast<std::uint32_t>(localizer_->NumParticles());
+    s->rejected_scans = rejected_scans_;
     status_pub_.publish(s);
   }
 
   using Sync2 = message_filters::TimeSynchronizer<Odometry, Observations>;
   using Sync3 = message_filters::TimeSynchronizer<Odometry, Observations, Odometry>;
+  using SyncScan = message_filters::TimeSynchronizer<Odometry, Observations, Scan>;
 
   ros_params::LocalizationNodeConfig config_;
   std::unique_ptr<localization::Localizer> localizer_;
   ros::Publisher pose_pub_, tf_pub_, map_pub_, particles_pub_, markers_pub_, status_pub_;
   message_filters::Subscriber<Odometry> odom_sub_, truth_sub_;
   message_filters::Subscriber<Observations> obs_sub_;
+  message_filters::Subscriber<Scan> scan_sub_;
   std::unique_ptr<Sync2> sync2_;
   std::unique_ptr<Sync3> sync3_;
+  std::unique_ptr<SyncScan> sync_scan_;
 
   bool has_last_ = false;
   ros::Time last_stamp_;
@@ -220,7 +274,8 @@ class LocalizationNodelet : public nodelet::Nodelet {
   tf2_msgs::TFMessageConstPtr tf_msg_;
   BeaconMapConstPtr map_msg_;
   std::uint32_t steps_ = 0, empty_steps_ = 0, rejected_nonfinite_ = 0, rejected_covariance_ = 0,
-                rejected_frame_ = 0, rejected_odometry_ = 0, resent_steps_ = 0, old_stamps_ = 0;
+                rejected_frame_ = 0, rejected_odometry_ = 0, resent_steps_ = 0, old_stamps_ = 0,
+                rejected_scans_ = 0;
 };
 
 }  // namespace entropy_explorer

@@ -49,6 +49,8 @@ ValidationErrors LocalizationNodeConfig::Validate() const {
   };
   check(localization::ParseLocalizationMode(mode_name).has_value(),
         "parameter 'mode' must be one of pf, odometry, ground_truth; got '" + mode_name + "'");
+  check(localization::ParseSensors(sensors_name).has_value(),
+        "parameter 'sensors' must be one of beacons, lidar, both; got '" + sensors_name + "'");
   check(resample_name == "adaptive" || resample_name == "always",
         "parameter 'resample' must be one of adaptive, always; got '" + resample_name + "'");
   for (const std::string& e : localizer.Validate()) errors.push_back(e);
@@ -96,6 +98,34 @@ LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "mapper/fastslam_gate_chi2", &s.mapper.fastslam_gate_chi2, &e);
   Read(pnh, "mapper/fastslam_new_landmark_chi2", &s.mapper.fastslam_new_landmark_chi2, &e);
   Read(pnh, "ground_truth_std_m", &c.localizer.ground_truth_std_m, &e);
+  // The LiDAR likelihood field, the filter's own map, and the recovery (SPEC section 9).
+  Read(pnh, "sensors", &c.sensors_name, &e);
+  if (const auto sensors = localization::ParseSensors(c.sensors_name)) s.sensors = *sensors;
+  localization::LikelihoodFieldConfig& l = s.lidar;
+  Read(pnh, "lidar/sigma_hit_m", &l.sigma_hit_m, &e);
+  Read(pnh, "lidar/z_hit", &l.z_hit, &e);
+  Read(pnh, "lidar/z_rand", &l.z_rand, &e);
+  Read(pnh, "lidar/z_max_m", &l.z_max_m, &e);
+  Read(pnh, "lidar/max_distance_m", &l.max_distance_m, &e);
+  Read(pnh, "lidar/occupied_log_odds", &l.occupied_log_odds, &e);
+  Read(pnh, "lidar/known_log_odds", &l.known_log_odds, &e);
+  Read(pnh, "lidar/unknown_distance_m", &l.unknown_distance_m, &e);
+  Read(pnh, "lidar/min_obstacle_cells", &l.min_obstacle_cells, &e);
+  Read(pnh, "lidar/beams", &l.beams, &e);
+  Read(pnh, "lidar/beam_weight", &l.beam_weight, &e);
+  Read(pnh, "lidar/map_resolution_m", &s.lidar_map_resolution_m, &e);
+  localization::RecoveryConfig& r = s.recovery;
+  Read(pnh, "recovery/enabled", &r.enabled, &e);
+  Read(pnh, "recovery/alpha_slow", &r.alpha_slow, &e);
+  Read(pnh, "recovery/alpha_fast", &r.alpha_fast, &e);
+  Read(pnh, "recovery/uncertain_p", &r.uncertain_p, &e);
+  Read(pnh, "recovery/recover_p", &r.recover_p, &e);
+  Read(pnh, "recovery/warmup_steps", &r.warmup_steps, &e);
+  Read(pnh, "recovery/scan_candidates", &r.scan_candidates, &e);
+  Read(pnh, "recovery/keep_candidates", &r.keep_candidates, &e);
+  Read(pnh, "recovery/injection_std_m", &r.injection_std_m, &e);
+  Read(pnh, "recovery/candidate_clearance_m", &r.candidate_clearance_m, &e);
+  Read(pnh, "recovery/gate_chi2", &s.recovery_gate_chi2, &e);
   Read(pnh, "world_file", &c.world_file, &e);
   c.has_start = ReadStart(pnh, &c.start, &e);
   Read(pnh, "map_frame", &c.map_frame, &e);

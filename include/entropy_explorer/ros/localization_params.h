@@ -20,6 +20,9 @@ struct LocalizationNodeConfig {
   /// DeriveSeed(seed, "beacon_reservoir"), independent of the simulator's streams.
   localization::LocalizerConfig localizer;
   std::string mode_name = "pf";
+  /// ~sensors (beacons | lidar | both), ~lidar/* (the likelihood field, ~lidar/map_resolution_m)
+  /// and ~recovery/* (augmented MCL): see config/localization.yaml.
+  std::string sensors_name = "both";
   std::string resample_name = "adaptive";
   /// The known start (map frame): ~start [x, y] when set, else the start of ~world_file.
   std::string world_file;

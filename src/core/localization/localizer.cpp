@@ -58,12 +58,13 @@ Localizer::Localizer(const LocalizerConfig& config, const Vec2& start) : config_
 
 StepStatus Localizer::Step(const Vec2& odom_position_m,
                            const std::vector<Vec2>& relative_observations, const Mat2& camera_cov,
-                           const Vec2& true_position_m) {
+                           const Vec2& true_position_m,
+                           const mapping::ScanView* scan) {
   // R_cam only matters with observations; an empty "nothing in view" step may carry any.
   const Mat2 cam = relative_observations.empty() ? Mat2::Identity() : camera_cov;
   if (slam_) {
     const Vec2 displacement = last_odom_ ? Vec2(odom_position_m - *last_odom_) : Vec2(Vec2::Zero());
-    const StepStatus status = slam_->Step(displacement, relative_observations, cam);
+    const StepStatus status = slam_->Step(displacement, relative_observations, cam, scan);
     if (status == StepStatus::kOk) last_odom_ = odom_position_m;
     return status;
   }

@@ -131,13 +131,26 @@ void ParticleFilter::Predict(const Vec2& displacement_m) {
   }
 }
 
+CorrectionStats ParticleFilter::WithReweight(CorrectionStats stats,
+                                             const std::vector<double>& log_likelihoods) {
+  const CorrectionStats reweight = Reweight(log_likelihoods);
+  stats.degenerate_corrections = reweight.degenerate_corrections;
+  stats.resampled = reweight.resampled;
+  stats.n_eff = reweight.n_eff;
+  stats.log_mean_likelihood = reweight.log_mean_likelihood;
+  return stats;
+}
+
 CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observations,
-                                        const BeaconSet& mapped_beacons, const Mat2& camera_cov) {
+                                        const BeaconSet& mapped_beacons, const Mat2& camera_cov,
+                                        const std::vector<double>* extra_log_likelihoods) {
   CorrectionStats stats;
   const int n = NumParticles();
   const double r2 = config_.association_radius_m * config_.association_radius_m;
+  const bool extra = extra_log_likelihoods != nullptr;
   if (relative_observations.empty() || mapped_beacons.empty()) {
     stats.new_beacon_observations = static_cast<int>(relative_observations.size());
+    if (extra) return WithReweight(stats, *extra_log_likelihoods);
     double sum_w2 = 0.0;
     for (double lw : log_w_) sum_w2 += std::exp(2.0 * lw);
     stats.n_eff = 1.0 / sum_w2;
@@ -272,6 +285,7 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
   }
 
   if (stats.associated_observations == 0) {
+    if (extra) return WithReweight(stats, *extra_log_likelihoods);
     double sum_w2 = 0.0;
     for (double lw : log_w_) sum_w2 += std::exp(2.0 * lw);
     stats.n_eff = 1.0 / sum_w2;
@@ -294,11 +308,11 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
       ll[i] = ha * dx * dx - q_b * dx * dy + hc * dy * dy - g_x * dx - g_y * dy + k;
     }
   }
-  const CorrectionStats reweight = Reweight(obs_ll_);
-  stats.degenerate_corrections = reweight.degenerate_corrections;
-  stats.resampled = reweight.resampled;
-  stats.n_eff = reweight.n_eff;
-  return stats;
+  if (extra) {
+    const double* e = extra_log_likelihoods->data();
+    for (int i = 0; i < n; ++i) ll[i] += e[i];
+  }
+  return WithReweight(stats, obs_ll_);
 }
 
 CorrectionStats ParticleFilter::Reweight(const std::vector<double>& log_likelihoods) {
@@ -332,6 +346,7 @@ CorrectionStats ParticleFilter::Reweight(const std::vector<double>& log_likeliho
   const double inv_sum = 1.0 / sum;
   const double sum_w2 = wa.matrix().squaredNorm() * inv_sum * inv_sum;
   stats.n_eff = 1.0 / sum_w2;
+  stats.log_mean_likelihood = m + std::log(sum);
   if (config_.resample == ParticleFilterConfig::Resample::kAlways ||
       stats.n_eff < config_.resample_threshold * n) {
     Resample();
@@ -358,6 +373,22 @@ void ParticleFilter::Resample() {
   x_.swap(x_tmp_);
   y_.swap(y_tmp_);
   log_w_.assign(n, -std::log(static_cast<double>(n)));
+  ++resample_count_;
+}
+
+void ParticleFilter::ReplaceParticles(const std::vector<int>& indices,
+                                      const std::vector<Vec2>& positions) {
+  const int n = NumParticles();
+  const double uniform = -std::log(static_cast<double>(n));
+  for (size_t k = 0; k < indices.size(); ++k) {
+    const int i = indices[k];
+    x_[i] = positions[k].x();
+    y_[i] = positions[k].y();
+    log_w_[i] = uniform;
+    ancestors_[i] = i;
+  }
+  const double shift = LogSumExp(log_w_);
+  for (double& lw : log_w_) lw -= shift;
   ++resample_count_;
 }
 

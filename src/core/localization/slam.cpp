@@ -1,14 +1,67 @@
 #include "entropy_explorer/core/localization/slam.h"
 
+#include <algorithm>
+#include <cmath>
+#include <numeric>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/random.h"
+
 namespace entropy_explorer::localization {
+
+const char* ToString(Sensors sensors) {
+  switch (sensors) {
+    case Sensors::kBeacons:
+      return "beacons";
+    case Sensors::kLidar:
+      return "lidar";
+    case Sensors::kBoth:
+      return "both";
+  }
+  return "unknown";
+}
+
+std::optional<Sensors> ParseSensors(const std::string& name) {
+  for (Sensors s : {Sensors::kBeacons, Sensors::kLidar, Sensors::kBoth}) {
+    if (name == ToString(s)) return s;
+  }
+  return std::nullopt;
+}
 
 ValidationErrors SlamConfig::Validate() const {
   ValidationErrors errors = pf.Validate();
   for (const std::string& e : mapper.Validate()) errors.push_back(e);
+  for (const std::string& e : lidar.Validate()) errors.push_back(e);
+  for (const std::string& e : lidar_map.Validate()) errors.push_back("lidar_map: " + e);
+  for (const std::string& e : recovery.Validate()) errors.push_back(e);
+  if (!(std::isfinite(lidar_map_resolution_m) && lidar_map_resolution_m >= 0.01 &&
+        lidar_map_resolution_m <= 1.0)) {
+    errors.push_back("lidar_map_resolution_m = " + std::to_string(lidar_map_resolution_m) +
+                     ": must be in [0.01, 1]");
+  }
+  if (!(std::isfinite(recovery_gate_chi2) && recovery_gate_chi2 > 0.0)) {
+    errors.push_back("recovery_gate_chi2 = " + std::to_string(recovery_gate_chi2) +
+                     ": must be > 0");
+  }
+  if (sensors != Sensors::kBeacons && sensors != Sensors::kLidar && sensors != Sensors::kBoth) {
+    errors.push_back("sensors: must be beacons, lidar or both");
+  }
   return errors;
 }
+
+namespace {
+
+const SlamConfig& Validated(const SlamConfig& config) {
+  const ValidationErrors errors = config.Validate();
+  if (!errors.empty()) {
+    std::string joined;
+    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
+    throw std::invalid_argument("invalid SlamConfig: " + joined);
+  }
+  return config;
+}
+
+}  // namespace
 
 const char* ToString(StepStatus status) {
   switch (status) {
@@ -24,13 +77,11 @@ const char* ToString(StepStatus status) {
   return "unknown";
 }
 
-Slam::Slam(const SlamConfig& config, const Vec2& start) : config_(config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string joined;
-    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
-    throw std::invalid_argument("invalid SlamConfig: " + joined);
-  }
+Slam::Slam(const SlamConfig& config, const Vec2& start)
+    : config_(Validated(config)),
+      field_(config.lidar),
+      mcl_(config.recovery),
+      recovery_rng_(DeriveSeed(config.pf.seed, "recovery")) {
   if (!start.allFinite()) throw std::invalid_argument("Slam: non-finite start position");
   if (config.mapper.type == "fastslam") {
     fastslam_ = std::make_unique<FastSlam>(config.pf, config.mapper);
@@ -43,7 +94,8 @@ Slam::Slam(const SlamConfig& config, const Vec2& start) : config_(config) {
 }
 
 StepStatus Slam::Step(const Vec2& odom_displacement_m,
-                      const std::vector<Vec2>& relative_observations, const Mat2& camera_cov) {
+                      const std::vector<Vec2>& relative_observations, const Mat2& camera_cov,
+                      const mapping::ScanView* scan) {
   StepStatus status = StepStatus::kOk;
   if (!odom_displacement_m.allFinite()) {
     status = StepStatus::kNonFiniteOdometry;
@@ -64,9 +116,42 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
     fastslam_->Predict(odom_displacement_m);
     c = fastslam_->Correct(relative_observations, camera_cov);
   } else {
+    const bool lidar = scan != nullptr && config_.sensors != Sensors::kBeacons;
+    const BeamEndpoints beams = lidar ? SelectBeams(*scan, config_.lidar.beams) : BeamEndpoints();
+    const bool weigh_lidar = lidar && field_.Active() && beams.size() > 0;
     pf_->Predict(odom_displacement_m);
-    c = pf_->Correct(relative_observations, mapper_->Beacons(), camera_cov);
-    mapper_->Update(relative_observations, *pf_, camera_cov);
+    if (weigh_lidar) LidarWeights(beams);
+    const BeaconSet beacons = mapper_->Beacons();
+    const BeaconSet none;
+    c = pf_->Correct(relative_observations, config_.sensors == Sensors::kLidar ? none : beacons,
+                     camera_cov, weigh_lidar ? &lidar_ll_ : nullptr);
+    if (weigh_lidar) {
+      ++stats_.lidar_steps;
+      // The average likelihood per informative term: endpoints on unknown cells (judged at
+      // the mean) add the same constant to every particle and say nothing about the fit.
+      const Vec2 mean = pf_->Mean();
+      int known = 0;
+      for (int j = 0; j < beams.size(); ++j) {
+        known += field_.KnownAt(mean + Vec2(beams.x[j], beams.y[j]));
+      }
+      const int unknown = beams.size() - known;
+      const int terms = known + (config_.sensors == Sensors::kLidar ? 0 : c.associated_observations);
+      if (known >= 5 && std::isfinite(c.log_mean_likelihood)) {
+        mcl_.Update((c.log_mean_likelihood -
+                     unknown * config_.lidar.beam_weight * field_.unknown_value()) /
+                    terms);
+      }
+      if (mcl_.state() == TrackingState::kRecovering) {
+        Recover(beams, relative_observations, beacons, camera_cov);
+      }
+      stats_.uncertain_steps += mcl_.state() == TrackingState::kUncertain;
+      stats_.recovering_steps += mcl_.state() == TrackingState::kRecovering;
+    }
+    // The maps grow only from a pose the measurements agree with.
+    if (mcl_.state() == TrackingState::kTracking) {
+      mapper_->Update(relative_observations, *pf_, camera_cov);
+      if (lidar) IntegrateScan(*scan);
+    }
   }
   ++stats_.steps;
   stats_.associated_observations += c.associated_observations;
@@ -75,6 +160,61 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
   stats_.resamples += c.resampled;
   stats_.last = c;
   return StepStatus::kOk;
+}
+
+void Slam::LidarWeights(const BeamEndpoints& beams) {
+  const int n = pf_->NumParticles();
+  lidar_ll_.resize(n);
+  field_.LogLikelihoods(pf_->x().data(), pf_->y().data(), n, 0.0, nullptr, beams,
+                        lidar_ll_.data());
+}
+
+void Slam::Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative_observations,
+                   const BeaconSet& beacons, const Mat2& camera_cov) {
+  const int n = pf_->NumParticles();
+  const int k = static_cast<int>(std::lround(mcl_.InjectionProbability() * n));
+  if (k <= 0) return;
+  const std::vector<Candidate> candidates =
+      ProposePoses(config_.recovery, field_, beams, relative_observations,
+                   config_.sensors == Sensors::kLidar ? BeaconSet() : beacons, camera_cov,
+                   config_.recovery_gate_chi2, recovery_rng_);
+  if (candidates.empty()) return;
+  // The k particles of lowest weight (ties: lowest index) move to the best candidates.
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  const std::vector<double>& lw = pf_->log_weights();
+  std::stable_sort(order.begin(), order.end(), [&lw](int a, int b) { return lw[a] < lw[b]; });
+  order.resize(k);
+  const int keep = std::min<int>(config_.recovery.keep_candidates, candidates.size());
+  std::vector<Vec2> positions(k);
+  const double s = config_.recovery.injection_std_m;
+  for (int i = 0; i < k; ++i) {
+    const double u1 = std::max(NormalSampler::Uniform(recovery_rng_), 1e-300);
+    const double u2 = NormalSampler::Uniform(recovery_rng_);
+    const double r = s * std::sqrt(-2.0 * std::log(u1));
+    positions[i] = candidates[i % keep].position +
+                   Vec2(r * std::cos(2.0 * M_PI * u2), r * std::sin(2.0 * M_PI * u2));
+  }
+  pf_->ReplaceParticles(order, positions);
+  stats_.injected_particles += k;
+}
+
+void Slam::IntegrateScan(const mapping::ScanView& scan) {
+  mapping::ScanView at_mean = scan;
+  at_mean.origin = pf_->Mean();
+  const double reach = scan.range_max_m + 1.0;
+  const Vec2 lo = at_mean.origin - Vec2(reach, reach), hi = at_mean.origin + Vec2(reach, reach);
+  if (!lidar_map_) {
+    const GridInfo info =
+        mapping::OccupancyGrid::GridForBounds(lo, hi, 5.0, config_.lidar_map_resolution_m);
+    if (info.NumCells() == 0) return;
+    lidar_map_ = std::make_unique<mapping::OccupancyGrid>(info, config_.lidar_map);
+  }
+  if (!lidar_map_->GrowToContain(lo, hi, 5.0)) return;
+  const GridInfo before = field_.info();
+  const mapping::ScanIntegrationStats st = lidar_map_->IntegrateScan(at_mean, &touched_);
+  if (st.status != mapping::ScanStatus::kOk) return;
+  field_.Update(*lidar_map_, before == lidar_map_->info() ? &touched_ : nullptr);
 }
 
 const ParticleFilter& Slam::filter() const { return fastslam_ ? fastslam_->particles() : *pf_; }

@@ -387,7 +387,8 @@ TEST(WorldLoaderTest, EveryShippedWorldLoadsAndIsExplorable) {
     ASSERT_TRUE(r.ok()) << Join(r.errors);
     const World& w = *r.world;
     EXPECT_FALSE(w.name.empty());
-    EXPECT_GE(w.beacons.size(), 6u);
+    // Every world has beacons to map, but the one built to have none (LiDAR-only localization).
+    if (w.name != "no_beacons") EXPECT_GE(w.beacons.size(), 6u);
     EXPECT_GE(w.DistanceToWalls(w.start), 0.5);
     // A 0.1 m robot with 0.3 m inflation must reach (almost) all of the free space that is
     // 0.4 m from walls: a closed-off room or a doorway under 0.8 m would leave a whole room

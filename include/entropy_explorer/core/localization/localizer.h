@@ -54,9 +54,19 @@ class Localizer {
 
   /// One step. `odom_position_m`: the odometry position (odom frame); `relative_observations`:
   /// beacons relative to the robot (may be empty); `camera_cov`: R_cam, m^2; `true_position_m`:
-  /// used only in kGroundTruth.
+  /// used only in kGroundTruth; `scan`: this step's LiDAR scan (kParticleFilter, optional).
   StepStatus Step(const Vec2& odom_position_m, const std::vector<Vec2>& relative_observations,
-                  const Mat2& camera_cov, const Vec2& true_position_m = Vec2::Zero());
+                  const Mat2& camera_cov, const Vec2& true_position_m = Vec2::Zero(),
+                  const mapping::ScanView* scan = nullptr);
+  /// The filter's tracking state (always kTracking in the oracle modes).
+  TrackingState tracking_state() const {
+    return slam_ ? slam_->tracking_state() : TrackingState::kTracking;
+  }
+  double injection_probability() const { return slam_ ? slam_->injection_probability() : 0.0; }
+  /// The recovery's averages (kParticleFilter), nullptr in the oracle modes.
+  const AugmentedMcl* recovery() const { return slam_ ? &slam_->recovery() : nullptr; }
+  /// Particles in the filter (1 in the oracle modes).
+  int NumParticles() const { return slam_ ? slam_->filter().NumParticles() : 1; }
 
   /// Map frame estimate, metres, and its covariance, m^2.
   Vec2 Mean() const;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct CorrectionStats {
   int resampled = 0;
   /// Effective sample size 1 / sum w_i^2 after the correction (before resampling).
   double n_eff = 0.0;
+  /// log sum_i w_i p_i: the log of the weighted mean likelihood of this correction's
+  /// measurements (weights before it); NaN when nothing was weighted.
+  double log_mean_likelihood = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Log of sum(exp(v)), stable for large |v|. -inf entries contribute nothing; an empty or all -inf
@@ -81,13 +85,21 @@ class ParticleFilter {
   /// unchanged). Inputs must be finite (Slam checks them).
   /// Observations whose particles all associate one beacon (the usual case) are summed into one
   /// quadratic form in the particle position, so the cost per particle does not grow with them.
+  /// `extra_log_likelihoods` (size NumParticles(), or nullptr): further per-particle
+  /// log-likelihoods of this step (the LiDAR term), added before the one normalisation; with
+  /// them the filter is reweighted even when no observation associates.
   CorrectionStats Correct(const std::vector<Vec2>& relative_observations,
-                          const BeaconSet& mapped_beacons, const Mat2& camera_cov);
+                          const BeaconSet& mapped_beacons, const Mat2& camera_cov,
+                          const std::vector<double>* extra_log_likelihoods = nullptr);
 
   /// Adds log_likelihoods[i] to particle i's log-weight, normalises, and resamples per the config.
   /// The shared back end of Correct() and of FastSlam. Size must equal NumParticles().
   CorrectionStats Reweight(const std::vector<double>& log_likelihoods);
 
+  /// Moves particles `indices[k]` to `positions[k]` (recovery's injection), gives each the
+  /// weight 1 / N before renormalising, and makes them their own ancestors. Sizes must match,
+  /// indices be in range.
+  void ReplaceParticles(const std::vector<int>& indices, const std::vector<Vec2>& positions);
   /// Weighted mean and covariance (sum w_i (p_i - mean)(p_i - mean)^T) of the particles.
   Vec2 Mean() const;
   Mat2 Covariance() const;
@@ -107,6 +119,7 @@ class ParticleFilter {
 
  private:
   void Resample();
+  CorrectionStats WithReweight(CorrectionStats stats, const std::vector<double>& log_likelihoods);
 
   ParticleFilterConfig config_;
   BlockMt19937_64 rng_;

@@ -1,18 +1,46 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "entropy_explorer/core/localization/beacon_mapper.h"
 #include "entropy_explorer/core/localization/fast_slam.h"
+#include "entropy_explorer/core/localization/likelihood_field.h"
 #include "entropy_explorer/core/localization/particle_filter.h"
+#include "entropy_explorer/core/localization/recovery.h"
+#include "entropy_explorer/core/mapping/occupancy_grid.h"
 
 namespace entropy_explorer::localization {
 
+/// Which measurements weigh the particles (`localization_sensors:=`).
+enum class Sensors {
+  kBeacons,  ///< the report: beacon observations only, no recovery
+  kLidar,    ///< the LiDAR against the robot's own map (beacons are still mapped)
+  kBoth,
+};
+const char* ToString(Sensors sensors);
+/// "beacons", "lidar" or "both"; nullopt for anything else.
+std::optional<Sensors> ParseSensors(const std::string& name);
+
 struct SlamConfig {
   ParticleFilterConfig pf;
-  /// mapper.type == "fastslam" runs FastSlam as the whole filter (with pf's particle settings).
+  /// mapper.type == "fastslam" runs FastSlam as the whole filter (with pf's particle settings);
+  /// FastSLAM weighs with its beacons only.
   BeaconMapperConfig mapper;
+  Sensors sensors = Sensors::kBoth;
+  /// The LiDAR model and the filter's own log-odds map it is weighed against (built from the
+  /// scans at the estimate, only while tracking), cell size in metres.
+  LikelihoodFieldConfig lidar;
+  mapping::OccupancyGridConfig lidar_map;
+  double lidar_map_resolution_m = 0.1;
+  /// Divergence detection and particle injection (with the LiDAR only).
+  RecoveryConfig recovery;
+  /// Gate of the candidate scoring during recovery (chi-square, 2 dof).
+  double recovery_gate_chi2 = 9.21;
 
   /// Every problem of both parts.
   ValidationErrors Validate() const;
@@ -35,6 +63,11 @@ struct SlamStats {
   int new_beacon_observations = 0;
   int degenerate_corrections = 0;
   int resamples = 0;
+  /// Steps weighed with the LiDAR, steps in each non-tracking state, particles injected.
+  int lidar_steps = 0;
+  int uncertain_steps = 0;
+  int recovering_steps = 0;
+  int64_t injected_particles = 0;
   /// The correction of the last accepted step.
   CorrectionStats last;
 };
@@ -52,8 +85,11 @@ class Slam {
   /// `relative_observations` the beacons seen now relative to the robot (may be empty: nothing
   /// in view); `camera_cov` their noise covariance R_cam, m^2. Non-finite input or an invalid
   /// covariance is refused with a status and changes nothing.
+  /// `scan` (optional; its origin is ignored, the estimate is used) is the LiDAR scan of this
+  /// step in the sensor frame, which is map-aligned here (yaw 0); used unless sensors is
+  /// kBeacons or FastSLAM runs.
   StepStatus Step(const Vec2& odom_displacement_m, const std::vector<Vec2>& relative_observations,
-                  const Mat2& camera_cov);
+                  const Mat2& camera_cov, const mapping::ScanView* scan = nullptr);
 
   Vec2 Mean() const;
   Mat2 Covariance() const;
@@ -64,13 +100,31 @@ class Slam {
   const SlamStats& stats() const { return stats_; }
   const SlamConfig& config() const { return config_; }
   bool fastslam_mode() const { return fastslam_ != nullptr; }
+  TrackingState tracking_state() const { return mcl_.state(); }
+  const AugmentedMcl& recovery() const { return mcl_; }
+  /// The recovery's injection probability max(0, 1 - w_fast / w_slow) after the last step.
+  double injection_probability() const { return mcl_.InjectionProbability(); }
+  /// The filter's own LiDAR map (null until the first scan) and its likelihood field.
+  const mapping::OccupancyGrid* lidar_map() const { return lidar_map_.get(); }
+  const LikelihoodField& likelihood_field() const { return field_; }
 
  private:
+  void LidarWeights(const BeamEndpoints& beams);
+  void Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative_observations,
+               const BeaconSet& beacons, const Mat2& camera_cov);
+  void IntegrateScan(const mapping::ScanView& scan);
+
   SlamConfig config_;
   std::unique_ptr<ParticleFilter> pf_;
   std::unique_ptr<BeaconMapper> mapper_;
   std::unique_ptr<FastSlam> fastslam_;
   SlamStats stats_;
+  LikelihoodField field_;
+  AugmentedMcl mcl_;
+  std::unique_ptr<mapping::OccupancyGrid> lidar_map_;
+  std::mt19937_64 recovery_rng_;
+  std::vector<double> lidar_ll_;
+  std::vector<int> touched_;
 };
 
 }  // namespace entropy_explorer::localization

@@ -1,0 +1,131 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "entropy_explorer/core/common/grid_info.h"
+#include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/mapping/occupancy_grid.h"
+
+namespace entropy_explorer::localization {
+
+/// The LiDAR likelihood field model (Probabilistic Robotics, 6.4; amcl's `likelihood_field`),
+/// against the robot's own log-odds map (SPEC section 9).
+struct LikelihoodFieldConfig {
+  /// sigma_hit: standard deviation of a beam endpoint around the nearest obstacle, metres (the
+  /// map's cell size and the sensor noise both count).
+  double sigma_hit_m = 0.1;
+  /// Mixture weights of the hit Gaussian and of the uniform random-return density over
+  /// [0, z_max]; both >= 0 and z_rand > 0 (so no endpoint has probability 0).
+  double z_hit = 0.9;
+  double z_rand = 0.1;
+  /// z_max of z_rand / z_max: the sensor's range, metres.
+  double z_max_m = 5.0;
+  /// Distances are clamped here, metres (beyond it N(d) is below z_rand / z_max anyway); it
+  /// also bounds the window an incremental update recomputes.
+  double max_distance_m = 0.5;
+  /// A cell is an obstacle when its log-odds L >= this (L = 2: P = 0.88, i.e. at least three
+  /// hits more than misses with the report's increments). The map is built from the estimate
+  /// itself, so weak evidence must not weigh.
+  double occupied_log_odds = 2.0;
+  /// A cell is known when it is an obstacle or free with L <= -known_log_odds; endpoints on
+  /// other cells (unknown, or evidence of a hit too weak to be an obstacle yet) and outside the
+  /// grid score as if at `unknown_distance_m` from an obstacle: neither confirmed nor refuted.
+  /// (Scoring a fresh wall cell by its distance to the nearest confirmed obstacle would punish
+  /// the particles that see the wall where it is.)
+  double known_log_odds = 1.0;
+  double unknown_distance_m = 0.2;
+  /// The field is used only once the map holds at least this many obstacle cells.
+  int min_obstacle_cells = 100;
+  /// Beams scored per scan (evenly spaced over the scan), and the weight of each beam's
+  /// log-likelihood (< 1: neighbouring beams are correlated, not independent evidence).
+  int beams = 30;
+  double beam_weight = 0.3;
+  ValidationErrors Validate() const;
+};
+
+/// Beam endpoints in the sensor frame, metres: the subsample of one scan that is scored.
+struct BeamEndpoints {
+  std::vector<double> x;
+  std::vector<double> y;
+  int size() const { return static_cast<int>(x.size()); }
+};
+
+/// Picks `config.beams` evenly spaced rays of a scan (ScanView conventions: angles in the
+/// sensor frame, REP 117 ranges) and returns the endpoints of those that returned: +Inf, NaN,
+/// -Inf and ranges outside [range_min, range_max) carry no information here and are skipped.
+BeamEndpoints SelectBeams(const mapping::ScanView& scan, int beams);
+
+/// The per-cell log-likelihood table log(z_hit N(d; 0, sigma_hit^2) + z_rand / z_max) of a
+/// log-odds map, d the Euclidean distance from the cell's centre to the nearest obstacle cell's
+/// centre (cv::distanceTransform, exact L2, clamped at max_distance_m). Update() keeps it up to
+/// date: only cells whose obstacle or known state changed are looked at, and the distance
+/// transform is recomputed on their bounding box grown by max_distance (from the obstacles in
+/// that window grown once more), which equals a full transform because clamped distances only
+/// depend on obstacles within max_distance. Not thread-safe.
+class LikelihoodField {
+ public:
+  /// Throws std::invalid_argument listing every problem when `config` does not validate.
+  explicit LikelihoodField(const LikelihoodFieldConfig& config);
+
+  /// Brings the field up to `grid`. `touched_cells` are the cells changed since the last
+  /// call (OccupancyGrid::IntegrateScan's list); nullptr, a first call or a grid whose
+  /// GridInfo changed (growth) rebuild everything.
+  void Update(const mapping::OccupancyGrid& grid, const std::vector<int>* touched_cells);
+
+  /// True once the map holds min_obstacle_cells obstacle cells.
+  bool Active() const { return obstacle_cells_ >= config_.min_obstacle_cells; }
+  int obstacle_cells() const { return obstacle_cells_; }
+
+  /// out[i] = beam_weight * sum over beams of the cell table at the endpoint of pose i
+  /// (x[i], y[i], yaw: the same heading for every pose, or yaw_per_pose[i] when given).
+  /// Poses are in the map frame; `beams` in the sensor frame, which is the pose's frame.
+  void LogLikelihoods(const double* x, const double* y, int n, double yaw,
+                      const double* yaw_per_pose, const BeamEndpoints& beams,
+                      double* out) const;
+
+  /// The same sum computed without the table: for each endpoint, a brute-force search over
+  /// every obstacle cell of the last Update's grid. The reference for tests and benchmarks.
+  void LogLikelihoodsBruteForce(const double* x, const double* y, int n, double yaw,
+                                const BeamEndpoints& beams, double* out) const;
+
+  /// Log-likelihood of one endpoint at clamped distance d, metres (the table's formula).
+  double LogLikelihoodAt(double distance_m) const;
+  /// The table value at a map-frame point (unknown value outside the grid).
+  double LogLikelihoodAtPoint(const Vec2& p) const;
+  /// The per-beam log-likelihood of an endpoint on an unknown cell (before beam_weight).
+  float unknown_value() const { return unknown_value_; }
+  /// True when the point lies on a known cell of the field's grid.
+  bool KnownAt(const Vec2& p) const;
+  /// Clamped distance from cell `c`'s centre to the nearest obstacle, metres
+  /// (max_distance_m outside the grid or without obstacles in range).
+  double Distance(const Cell& c) const;
+
+  /// Indices of the known cells that are no obstacle and at least `clearance_m` from every
+  /// obstacle (clearances beyond max_distance_m count as max_distance_m).
+  std::vector<int> KnownFreeCells(double clearance_m) const;
+
+  const GridInfo& info() const { return info_; }
+  const LikelihoodFieldConfig& config() const { return config_; }
+
+ private:
+  void Rebuild(const mapping::OccupancyGrid& grid);
+  /// Recomputes distances and table in cells [x0, x1) x [y0, y1) from the obstacle mask.
+  void RecomputeWindow(int x0, int y0, int x1, int y1);
+  float TableValue(int index) const;
+
+  LikelihoodFieldConfig config_;
+  GridInfo info_;
+  bool initialised_ = false;
+  float occupied_threshold_;
+  float known_threshold_;
+  float unknown_value_;
+  /// 0 where an obstacle is, 255 elsewhere (cv::distanceTransform's input convention).
+  std::vector<std::uint8_t> free_mask_;
+  std::vector<std::uint8_t> known_;
+  std::vector<float> distance_m_;
+  std::vector<float> table_;
+  int obstacle_cells_ = 0;
+};
+
+}  // namespace entropy_explorer::localization

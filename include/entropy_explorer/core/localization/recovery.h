@@ -1,0 +1,82 @@
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/localization/beacon.h"
+#include "entropy_explorer/core/localization/likelihood_field.h"
+
+namespace entropy_explorer::localization {
+
+/// What the filter believes about itself (`localization/status`).
+enum class TrackingState {
+  kTracking,    ///< measurements fit as well as they have on average
+  kUncertain,   ///< they fit clearly worse: the maps are not extended, nothing injected yet
+  kRecovering,  ///< they fit much worse: particles are injected at poses the observations propose
+};
+const char* ToString(TrackingState state);
+
+/// Augmented MCL (Probabilistic Robotics 8.3.5; amcl's recovery_alpha_slow / _fast).
+struct RecoveryConfig {
+  bool enabled = true;
+  double alpha_slow = 0.001;
+  double alpha_fast = 0.1;
+  /// p = max(0, 1 - w_fast / w_slow). Above uncertain_p the state is kUncertain; above
+  /// recover_p it is kRecovering and p * N particles are injected per step.
+  double uncertain_p = 0.3;
+  double recover_p = 0.5;
+  /// Steps after construction (or a recovery) before the averages may raise an alarm: w_slow
+  /// needs time to learn what fitting looks like.
+  int warmup_steps = 50;
+  /// Candidate poses scored per recovering step: every (mapped beacon - observation) pair plus
+  /// this many known-free cells of the LiDAR map drawn at random.
+  int scan_candidates = 2000;
+  /// Injected particles are drawn around the best `keep_candidates` candidates with this spread.
+  int keep_candidates = 20;
+  double injection_std_m = 0.1;
+  /// Candidate cells must be this far from mapped obstacles (the robot's radius), metres.
+  double candidate_clearance_m = 0.1;
+  ValidationErrors Validate() const;
+};
+
+/// The short- and long-term averages of the per-term measurement likelihood and the state they
+/// imply. Not thread-safe.
+class AugmentedMcl {
+ public:
+  explicit AugmentedMcl(const RecoveryConfig& config);
+  /// One correction's average log-likelihood per measurement term (log of the weighted mean
+  /// likelihood divided by the number of informative terms). NaN: nothing was measured, the
+  /// averages and state stay.
+  void Update(double log_likelihood_per_term);
+  /// p = max(0, 1 - w_fast / w_slow), 0 during warm-up.
+  double InjectionProbability() const;
+  TrackingState state() const { return state_; }
+  double w_slow() const { return w_slow_; }
+  double w_fast() const { return w_fast_; }
+
+ private:
+  RecoveryConfig config_;
+  double w_slow_ = 0.0;
+  double w_fast_ = 0.0;
+  int steps_ = 0;
+  TrackingState state_ = TrackingState::kTracking;
+};
+
+/// Candidate robot positions consistent with the current observations, best first, each with
+/// its log-likelihood: positions b - z for every mapped beacon b and observation z, and random
+/// known-free cells of `field` (clearance from mapped obstacles >= candidate_clearance_m),
+/// scored by the LiDAR field (when active) plus the beacon observations (each matched to its
+/// nearest beacon, -0.5 d^T S^-1 d with S = P_b + camera_cov, capped at -0.5 gate_chi2).
+struct Candidate {
+  Vec2 position;
+  double log_likelihood;
+};
+std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const LikelihoodField& field,
+                                    const BeamEndpoints& beams,
+                                    const std::vector<Vec2>& relative_observations,
+                                    const BeaconSet& beacons, const Mat2& camera_cov,
+                                    double gate_chi2, std::mt19937_64& rng);
+
+}  // namespace entropy_explorer::localization

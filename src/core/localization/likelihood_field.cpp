@@ -1,0 +1,249 @@
+#include "entropy_explorer/core/localization/likelihood_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace entropy_explorer::localization {
+namespace {
+
+void Bad(ValidationErrors* errors, const std::string& field, double value,
+         const std::string& rule) {
+  std::ostringstream out;
+  out << "lidar." << field << " = " << value << ": " << rule;
+  errors->push_back(out.str());
+}
+
+bool Finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+ValidationErrors LikelihoodFieldConfig::Validate() const {
+  ValidationErrors e;
+  if (!(Finite(sigma_hit_m) && sigma_hit_m > 0.0)) Bad(&e, "sigma_hit_m", sigma_hit_m, "must be > 0");
+  if (!(Finite(z_hit) && z_hit >= 0.0)) Bad(&e, "z_hit", z_hit, "must be >= 0");
+  if (!(Finite(z_rand) && z_rand > 0.0)) Bad(&e, "z_rand", z_rand, "must be > 0");
+  if (!(Finite(z_max_m) && z_max_m > 0.0)) Bad(&e, "z_max_m", z_max_m, "must be > 0");
+  if (!(Finite(max_distance_m) && max_distance_m > 0.0 && max_distance_m <= 10.0))
+    Bad(&e, "max_distance_m", max_distance_m, "must be in (0, 10]");
+  if (!(Finite(known_log_odds) && known_log_odds > 0.0))
+    Bad(&e, "known_log_odds", known_log_odds, "must be > 0");
+  if (!(Finite(occupied_log_odds) && occupied_log_odds >= known_log_odds))
+    Bad(&e, "occupied_log_odds", occupied_log_odds, "must be >= known_log_odds");
+  if (!(Finite(unknown_distance_m) && unknown_distance_m >= 0.0))
+    Bad(&e, "unknown_distance_m", unknown_distance_m, "must be >= 0");
+  if (min_obstacle_cells < 0) Bad(&e, "min_obstacle_cells", min_obstacle_cells, "must be >= 0");
+  if (beams < 1) Bad(&e, "beams", beams, "must be >= 1");
+  if (!(Finite(beam_weight) && beam_weight > 0.0 && beam_weight <= 1.0))
+    Bad(&e, "beam_weight", beam_weight, "must be in (0, 1]");
+  return e;
+}
+
+BeamEndpoints SelectBeams(const mapping::ScanView& scan, int beams) {
+  BeamEndpoints out;
+  if (scan.ranges == nullptr || scan.count <= 0 || beams <= 0) return out;
+  const int take = std::min(beams, scan.count);
+  out.x.reserve(take);
+  out.y.reserve(take);
+  for (int k = 0; k < take; ++k) {
+    const int i = static_cast<int>(static_cast<int64_t>(k) * scan.count / take);
+    const double r = scan.ranges[i];
+    if (!std::isfinite(r) || r < scan.range_min_m || r >= scan.range_max_m) continue;
+    const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
+    out.x.push_back(r * std::cos(a));
+    out.y.push_back(r * std::sin(a));
+  }
+  return out;
+}
+
+LikelihoodField::LikelihoodField(const LikelihoodFieldConfig& config) : config_(config) {
+  const ValidationErrors errors = config.Validate();
+  if (!errors.empty()) {
+    std::string joined;
+    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
+    throw std::invalid_argument("invalid LikelihoodFieldConfig: " + joined);
+  }
+  occupied_threshold_ = static_cast<float>(config.occupied_log_odds);
+  known_threshold_ = static_cast<float>(config.known_log_odds);
+  unknown_value_ = static_cast<float>(LogLikelihoodAt(config.unknown_distance_m));
+}
+
+double LikelihoodField::LogLikelihoodAt(double distance_m) const {
+  const double d = std::min(distance_m, config_.max_distance_m);
+  const double s = config_.sigma_hit_m;
+  const double gauss = std::exp(-0.5 * d * d / (s * s)) / (std::sqrt(2.0 * M_PI) * s);
+  return std::log(config_.z_hit * gauss + config_.z_rand / config_.z_max_m);
+}
+
+float LikelihoodField::TableValue(int index) const {
+  return known_[index] ? static_cast<float>(LogLikelihoodAt(distance_m_[index])) : unknown_value_;
+}
+
+void LikelihoodField::Rebuild(const mapping::OccupancyGrid& grid) {
+  info_ = grid.info();
+  const int n = info_.NumCells();
+  const std::vector<float>& l = grid.log_odds();
+  free_mask_.assign(n, 255);
+  known_.assign(n, 0);
+  distance_m_.assign(n, static_cast<float>(config_.max_distance_m));
+  table_.assign(n, unknown_value_);
+  obstacle_cells_ = 0;
+  for (int i = 0; i < n; ++i) {
+    if (l[i] >= occupied_threshold_) {
+      free_mask_[i] = 0;
+      ++obstacle_cells_;
+    }
+    known_[i] = free_mask_[i] == 0 || l[i] <= -known_threshold_;
+  }
+  if (n > 0) RecomputeWindow(0, 0, info_.width, info_.height);
+  initialised_ = true;
+}
+
+void LikelihoodField::RecomputeWindow(int x0, int y0, int x1, int y1) {
+  const int cap = static_cast<int>(std::ceil(config_.max_distance_m / info_.resolution_m));
+  const int sx0 = std::max(0, x0 - cap), sy0 = std::max(0, y0 - cap);
+  const int sx1 = std::min(info_.width, x1 + cap), sy1 = std::min(info_.height, y1 + cap);
+  const cv::Mat mask(info_.height, info_.width, CV_8U, free_mask_.data());
+  cv::Mat dist;
+  cv::distanceTransform(mask(cv::Rect(sx0, sy0, sx1 - sx0, sy1 - sy0)), dist, cv::DIST_L2,
+                        cv::DIST_MASK_PRECISE, CV_32F);
+  const float res = static_cast<float>(info_.resolution_m);
+  const float max_d = static_cast<float>(config_.max_distance_m);
+  for (int y = y0; y < y1; ++y) {
+    const float* row = dist.ptr<float>(y - sy0);
+    for (int x = x0; x < x1; ++x) {
+      const int index = y * info_.width + x;
+      distance_m_[index] = std::min(row[x - sx0] * res, max_d);
+      table_[index] = TableValue(index);
+    }
+  }
+}
+
+void LikelihoodField::Update(const mapping::OccupancyGrid& grid,
+                             const std::vector<int>* touched_cells) {
+  if (!initialised_ || touched_cells == nullptr || !(grid.info() == info_)) {
+    Rebuild(grid);
+    return;
+  }
+  const std::vector<float>& l = grid.log_odds();
+  int x0 = info_.width, y0 = info_.height, x1 = -1, y1 = -1;
+  for (int index : *touched_cells) {
+    const float v = l[index];
+    const bool obstacle = v >= occupied_threshold_;
+    const bool known = obstacle || v <= -known_threshold_;
+    if (obstacle != (free_mask_[index] == 0)) {
+      free_mask_[index] = obstacle ? 0 : 255;
+      obstacle_cells_ += obstacle ? 1 : -1;
+      const int x = index % info_.width, y = index / info_.width;
+      x0 = std::min(x0, x);
+      y0 = std::min(y0, y);
+      x1 = std::max(x1, x);
+      y1 = std::max(y1, y);
+    }
+    if (known != static_cast<bool>(known_[index])) {
+      known_[index] = known;
+      table_[index] = TableValue(index);
+    }
+  }
+  if (x1 < 0) return;
+  const int cap = static_cast<int>(std::ceil(config_.max_distance_m / info_.resolution_m));
+  RecomputeWindow(std::max(0, x0 - cap), std::max(0, y0 - cap),
+                  std::min(info_.width, x1 + 1 + cap), std::min(info_.height, y1 + 1 + cap));
+}
+
+bool LikelihoodField::KnownAt(const Vec2& p) const {
+  if (!initialised_) return false;
+  const Cell c = info_.WorldToCell(p);
+  return info_.Contains(c) && known_[info_.Index(c)];
+}
+
+double LikelihoodField::Distance(const Cell& c) const {
+  if (!initialised_ || !info_.Contains(c)) return config_.max_distance_m;
+  return distance_m_[info_.Index(c)];
+}
+
+std::vector<int> LikelihoodField::KnownFreeCells(double clearance_m) const {
+  std::vector<int> out;
+  if (!initialised_) return out;
+  const float c = static_cast<float>(std::min(clearance_m, config_.max_distance_m));
+  for (int i = 0; i < info_.NumCells(); ++i) {
+    if (known_[i] && free_mask_[i] != 0 && distance_m_[i] >= c) out.push_back(i);
+  }
+  return out;
+}
+
+double LikelihoodField::LogLikelihoodAtPoint(const Vec2& p) const {
+  if (!initialised_) return unknown_value_;
+  const Cell c = info_.WorldToCell(p);
+  return info_.Contains(c) ? table_[info_.Index(c)] : unknown_value_;
+}
+
+void LikelihoodField::LogLikelihoods(const double* x, const double* y, int n, double yaw,
+                                     const double* yaw_per_pose, const BeamEndpoints& beams,
+                                     double* out) const {
+  const int m = beams.size();
+  if (!initialised_ || m == 0) {
+    std::fill(out, out + n, m * config_.beam_weight * static_cast<double>(unknown_value_));
+    return;
+  }
+  const double inv_res = 1.0 / info_.resolution_m;
+  const double ox = info_.origin.x(), oy = info_.origin.y();
+  const int w = info_.width, h = info_.height;
+  const float* table = table_.data();
+  const float unknown = unknown_value_;
+  const double weight = config_.beam_weight;
+  // Endpoints relative to the pose in grid units, rotated once when the heading is shared.
+  std::vector<double> bx(m), by(m);
+  auto rotate = [&](double heading) {
+    const double c = std::cos(heading), s = std::sin(heading);
+    for (int j = 0; j < m; ++j) {
+      bx[j] = (c * beams.x[j] - s * beams.y[j]) * inv_res;
+      by[j] = (s * beams.x[j] + c * beams.y[j]) * inv_res;
+    }
+  };
+  if (yaw_per_pose == nullptr) rotate(yaw);
+  for (int i = 0; i < n; ++i) {
+    if (yaw_per_pose != nullptr) rotate(yaw_per_pose[i]);
+    const double px = (x[i] - ox) * inv_res;
+    const double py = (y[i] - oy) * inv_res;
+    double sum = 0.0;
+    for (int j = 0; j < m; ++j) {
+      const int cx = static_cast<int>(std::floor(px + bx[j]));
+      const int cy = static_cast<int>(std::floor(py + by[j]));
+      const bool inside = cx >= 0 && cy >= 0 && cx < w && cy < h;
+      sum += inside ? table[cy * w + cx] : unknown;
+    }
+    out[i] = weight * sum;
+  }
+}
+
+void LikelihoodField::LogLikelihoodsBruteForce(const double* x, const double* y, int n,
+                                               double yaw, const BeamEndpoints& beams,
+                                               double* out) const {
+  std::vector<Vec2> obstacles;
+  for (int i = 0; i < info_.NumCells(); ++i) {
+    if (initialised_ && free_mask_[i] == 0) obstacles.push_back(info_.CellCenter(info_.CellOfIndex(i)));
+  }
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < beams.size(); ++j) {
+      const Vec2 e(x[i] + c * beams.x[j] - s * beams.y[j], y[i] + s * beams.x[j] + c * beams.y[j]);
+      const Cell cell = info_.WorldToCell(e);
+      if (!initialised_ || !info_.Contains(cell) || !known_[info_.Index(cell)]) {
+        sum += unknown_value_;
+        continue;
+      }
+      const Vec2 centre = info_.CellCenter(cell);
+      double best = std::numeric_limits<double>::infinity();
+      for (const Vec2& o : obstacles) best = std::min(best, (o - centre).squaredNorm());
+      sum += LogLikelihoodAt(std::sqrt(best));
+    }
+    out[i] = config_.beam_weight * sum;
+  }
+}
+
+}  // namespace entropy_explorer::localization

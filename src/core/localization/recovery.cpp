@@ -1,0 +1,130 @@
+#include "entropy_explorer/core/localization/recovery.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "entropy_explorer/core/common/random.h"
+
+namespace entropy_explorer::localization {
+
+const char* ToString(TrackingState state) {
+  switch (state) {
+    case TrackingState::kTracking:
+      return "tracking";
+    case TrackingState::kUncertain:
+      return "uncertain";
+    case TrackingState::kRecovering:
+      return "recovering";
+  }
+  return "unknown";
+}
+
+ValidationErrors RecoveryConfig::Validate() const {
+  ValidationErrors e;
+  auto bad = [&e](const std::string& field, double value, const std::string& rule) {
+    std::ostringstream out;
+    out << "recovery." << field << " = " << value << ": " << rule;
+    e.push_back(out.str());
+  };
+  if (!(alpha_slow > 0.0 && alpha_slow < 1.0)) bad("alpha_slow", alpha_slow, "must be in (0, 1)");
+  if (!(alpha_fast > alpha_slow && alpha_fast <= 1.0))
+    bad("alpha_fast", alpha_fast, "must be in (alpha_slow, 1]");
+  if (!(uncertain_p > 0.0 && uncertain_p < 1.0))
+    bad("uncertain_p", uncertain_p, "must be in (0, 1)");
+  if (!(recover_p >= uncertain_p && recover_p < 1.0))
+    bad("recover_p", recover_p, "must be in [uncertain_p, 1)");
+  if (warmup_steps < 0) bad("warmup_steps", warmup_steps, "must be >= 0");
+  if (scan_candidates < 0) bad("scan_candidates", scan_candidates, "must be >= 0");
+  if (keep_candidates < 1) bad("keep_candidates", keep_candidates, "must be >= 1");
+  if (!(std::isfinite(injection_std_m) && injection_std_m >= 0.0))
+    bad("injection_std_m", injection_std_m, "must be >= 0");
+  if (!(std::isfinite(candidate_clearance_m) && candidate_clearance_m >= 0.0))
+    bad("candidate_clearance_m", candidate_clearance_m, "must be >= 0");
+  return e;
+}
+
+AugmentedMcl::AugmentedMcl(const RecoveryConfig& config) : config_(config) {
+  const ValidationErrors errors = config.Validate();
+  if (!errors.empty()) {
+    std::string joined;
+    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
+    throw std::invalid_argument("invalid RecoveryConfig: " + joined);
+  }
+}
+
+void AugmentedMcl::Update(double log_likelihood_per_term) {
+  if (!std::isfinite(log_likelihood_per_term)) return;
+  const double w_avg = std::exp(log_likelihood_per_term);
+  if (steps_ == 0) {
+    w_slow_ = w_avg;
+    w_fast_ = w_avg;
+  } else {
+    w_slow_ += config_.alpha_slow * (w_avg - w_slow_);
+    w_fast_ += config_.alpha_fast * (w_avg - w_fast_);
+  }
+  ++steps_;
+  const double p = InjectionProbability();
+  state_ = !config_.enabled || p <= config_.uncertain_p ? TrackingState::kTracking
+           : p <= config_.recover_p                     ? TrackingState::kUncertain
+                                                        : TrackingState::kRecovering;
+}
+
+double AugmentedMcl::InjectionProbability() const {
+  if (steps_ <= config_.warmup_steps || !(w_slow_ > 0.0)) return 0.0;
+  return std::max(0.0, 1.0 - w_fast_ / w_slow_);
+}
+
+std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const LikelihoodField& field,
+                                    const BeamEndpoints& beams,
+                                    const std::vector<Vec2>& relative_observations,
+                                    const BeaconSet& beacons, const Mat2& camera_cov,
+                                    double gate_chi2, std::mt19937_64& rng) {
+  std::vector<Vec2> positions;
+  for (const BeaconEstimate& b : beacons) {
+    for (const Vec2& z : relative_observations) positions.push_back(b.position - z);
+  }
+  if (field.Active() && config.scan_candidates > 0) {
+    const std::vector<int> free = field.KnownFreeCells(config.candidate_clearance_m);
+    const GridInfo& info = field.info();
+    for (int k = 0; k < config.scan_candidates && !free.empty(); ++k) {
+      const int index = free[rng() % free.size()];
+      const Vec2 jitter(NormalSampler::Uniform(rng) - 0.5, NormalSampler::Uniform(rng) - 0.5);
+      positions.push_back(info.CellCenter(info.CellOfIndex(index)) + info.resolution_m * jitter);
+    }
+  }
+  const int n = static_cast<int>(positions.size());
+  std::vector<double> x(n), y(n), ll(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    x[i] = positions[i].x();
+    y[i] = positions[i].y();
+  }
+  if (field.Active() && beams.size() > 0) {
+    field.LogLikelihoods(x.data(), y.data(), n, 0.0, nullptr, beams, ll.data());
+  }
+  if (!beacons.empty()) {
+    std::vector<Mat2> s_inv(beacons.size());
+    for (size_t j = 0; j < beacons.size(); ++j) s_inv[j] = (beacons[j].covariance + camera_cov).inverse();
+    for (int i = 0; i < n; ++i) {
+      for (const Vec2& z : relative_observations) {
+        const Vec2 q = positions[i] + z;
+        double best = gate_chi2;
+        for (size_t j = 0; j < beacons.size(); ++j) {
+          const Vec2 d = q - beacons[j].position;
+          best = std::min(best, d.dot(s_inv[j] * d));
+        }
+        ll[i] += -0.5 * best;
+      }
+    }
+  }
+  std::vector<Candidate> out(n);
+  for (int i = 0; i < n; ++i) out[i] = Candidate{positions[i], ll[i]};
+  std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
+    return a.log_likelihood > b.log_likelihood;
+  });
+  return out;
+}
+
+}  // namespace entropy_explorer::localization

@@ -1,0 +1,215 @@
+#include "entropy_explorer/core/localization/likelihood_field.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace entropy_explorer::localization {
+namespace {
+
+mapping::OccupancyGrid MakeGrid(int w, int h) {
+  GridInfo info;
+  info.width = w;
+  info.height = h;
+  info.resolution_m = 0.1;
+  info.origin = Vec2(-1.0, -2.0);
+  return mapping::OccupancyGrid(info);
+}
+
+// Writes `value` to `cell` and records the index as touched (as IntegrateScan would).
+void Set(mapping::OccupancyGrid* grid, const Cell& cell, float value, std::vector<int>* touched) {
+  grid->SetLogOdds(cell, value);
+  touched->push_back(grid->info().Index(cell));
+}
+
+double BruteForceDistance(const mapping::OccupancyGrid& grid, const Cell& c, double threshold,
+                          double cap) {
+  double best = cap;
+  const GridInfo& info = grid.info();
+  for (int i = 0; i < info.NumCells(); ++i) {
+    if (grid.log_odds()[i] < threshold) continue;
+    best = std::min(best, (info.CellCenter(info.CellOfIndex(i)) - info.CellCenter(c)).norm());
+  }
+  return best;
+}
+
+TEST(LikelihoodFieldConfigTest, DefaultsValidateAndEveryBadValueIsNamed) {
+  EXPECT_TRUE(LikelihoodFieldConfig().Validate().empty());
+  LikelihoodFieldConfig c;
+  c.sigma_hit_m = 0.0;
+  c.z_rand = 0.0;
+  c.beams = 0;
+  c.beam_weight = 1.5;
+  c.occupied_log_odds = 0.5;  // below known_log_odds
+  c.max_distance_m = -1.0;
+  const ValidationErrors e = c.Validate();
+  ASSERT_EQ(e.size(), 6u);
+  for (const char* field : {"sigma_hit_m", "z_rand", "beams", "beam_weight", "occupied_log_odds",
+                            "max_distance_m"}) {
+    bool found = false;
+    for (const std::string& m : e) found |= m.find(field) != std::string::npos;
+    EXPECT_TRUE(found) << field;
+  }
+  EXPECT_THROW(LikelihoodField{c}, std::invalid_argument);
+}
+
+TEST(LikelihoodFieldTest, DistancesMatchABruteForceNearestObstacleSearch) {
+  mapping::OccupancyGrid grid = MakeGrid(40, 30);
+  std::mt19937_64 rng(3);
+  std::vector<int> touched;
+  for (int k = 0; k < 25; ++k) {
+    Set(&grid, Cell(rng() % 40, rng() % 30), 5.0f, &touched);
+  }
+  LikelihoodFieldConfig config;
+  LikelihoodField field(config);
+  field.Update(grid, nullptr);
+  EXPECT_EQ(field.obstacle_cells(), [&] {
+    int n = 0;
+    for (float v : grid.log_odds()) n += v >= config.occupied_log_odds;
+    return n;
+  }());
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 40; ++x) {
+      EXPECT_NEAR(field.Distance(Cell(x, y)),
+                  BruteForceDistance(grid, Cell(x, y), config.occupied_log_odds,
+                                     config.max_distance_m),
+                  1e-5)
+          << x << ", " << y;
+    }
+  }
+}
+
+TEST(LikelihoodFieldTest, IncrementalUpdatesEqualAFullRebuildAfterRandomEdits) {
+  mapping::OccupancyGrid grid = MakeGrid(60, 50);
+  LikelihoodFieldConfig config;
+  LikelihoodField incremental(config);
+  incremental.Update(grid, nullptr);
+  std::mt19937_64 rng(11);
+  for (int round = 0; round < 40; ++round) {
+    std::vector<int> touched;
+    // A burst of edits in one region (as a scan makes), some clearing earlier obstacles.
+    const int cx = rng() % 60, cy = rng() % 50;
+    for (int k = 0; k < 15; ++k) {
+      const Cell c(std::clamp<int>(cx + static_cast<int>(rng() % 11) - 5, 0, 59),
+                   std::clamp<int>(cy + static_cast<int>(rng() % 11) - 5, 0, 49));
+      const float values[] = {5.0f, 2.5f, 1.5f, -3.0f, 0.0f};
+      Set(&grid, c, values[rng() % 5], &touched);
+    }
+    incremental.Update(grid, &touched);
+    LikelihoodField full(config);
+    full.Update(grid, nullptr);
+    ASSERT_EQ(incremental.obstacle_cells(), full.obstacle_cells());
+    for (int y = 0; y < 50; ++y) {
+      for (int x = 0; x < 60; ++x) {
+        ASSERT_EQ(incremental.Distance(Cell(x, y)), full.Distance(Cell(x, y)))
+            << "round " << round << " cell " << x << ", " << y;
+        const Vec2 p = grid.info().CellCenter(Cell(x, y));
+        ASSERT_EQ(incremental.LogLikelihoodAtPoint(p), full.LogLikelihoodAtPoint(p));
+      }
+    }
+  }
+}
+
+TEST(LikelihoodFieldTest, TableFollowsTheMixtureAndUnknownCellsScoreTheUnknownValue) {
+  mapping::OccupancyGrid grid = MakeGrid(20, 20);
+  std::vector<int> touched;
+  Set(&grid, Cell(10, 10), 5.0f, &touched);
+  for (int x = 11; x <= 14; ++x) Set(&grid, Cell(x, 10), -3.0f, &touched);
+  LikelihoodFieldConfig config;
+  LikelihoodField field(config);
+  field.Update(grid, nullptr);
+  const GridInfo& info = grid.info();
+  const double s = config.sigma_hit_m;
+  for (int x = 10; x <= 14; ++x) {
+    const double d = std::min((x - 10) * 0.1, config.max_distance_m);
+    const double expected = std::log(config.z_hit * std::exp(-0.5 * d * d / (s * s)) /
+                                         (std::sqrt(2.0 * M_PI) * s) +
+                                     config.z_rand / config.z_max_m);
+    EXPECT_NEAR(field.LogLikelihoodAtPoint(info.CellCenter(Cell(x, 10))), expected, 1e-5);
+  }
+  const double unknown = field.LogLikelihoodAt(config.unknown_distance_m);
+  EXPECT_NEAR(field.LogLikelihoodAtPoint(info.CellCenter(Cell(10, 12))), unknown, 1e-6);
+  EXPECT_NEAR(field.LogLikelihoodAtPoint(Vec2(100.0, 100.0)), unknown, 1e-6);
+  EXPECT_FALSE(field.KnownAt(info.CellCenter(Cell(10, 12))));
+  EXPECT_TRUE(field.KnownAt(info.CellCenter(Cell(12, 10))));
+}
+
+TEST(LikelihoodFieldTest, BatchScoresEqualTheBruteForceReferenceForAnyHeading) {
+  mapping::OccupancyGrid grid = MakeGrid(80, 80);
+  std::mt19937_64 rng(5);
+  std::vector<int> touched;
+  for (int i = 0; i < 80; ++i) {
+    Set(&grid, Cell(i, 5), 6.0f, &touched);   // a wall
+    Set(&grid, Cell(70, i), 6.0f, &touched);  // another
+  }
+  for (int k = 0; k < 2000; ++k) Set(&grid, Cell(rng() % 80, rng() % 80), -2.0f, &touched);
+  LikelihoodFieldConfig config;
+  config.min_obstacle_cells = 0;
+  LikelihoodField field(config);
+  field.Update(grid, nullptr);
+  BeamEndpoints beams;
+  for (int j = 0; j < 30; ++j) {
+    const double a = j * 2.0 * M_PI / 30.0;
+    const double r = 0.5 + 0.1 * (rng() % 40);
+    beams.x.push_back(r * std::cos(a));
+    beams.y.push_back(r * std::sin(a));
+  }
+  const int n = 50;
+  std::vector<double> x(n), y(n), fast(n), slow(n);
+  for (int i = 0; i < n; ++i) {
+    // Off the cell boundaries, where the two floor() computations may round differently.
+    x[i] = 1.0123 + 0.05 * (rng() % 100);
+    y[i] = -0.9871 + 0.05 * (rng() % 100);
+  }
+  for (double yaw : {0.0, 0.7, -2.5}) {
+    field.LogLikelihoods(x.data(), y.data(), n, yaw, nullptr, beams, fast.data());
+    field.LogLikelihoodsBruteForce(x.data(), y.data(), n, yaw, beams, slow.data());
+    for (int i = 0; i < n; ++i) EXPECT_NEAR(fast[i], slow[i], 1e-4) << "yaw " << yaw;
+    std::vector<double> yaws(n, yaw), per_pose(n);
+    field.LogLikelihoods(x.data(), y.data(), n, 0.0, yaws.data(), beams, per_pose.data());
+    for (int i = 0; i < n; ++i) EXPECT_DOUBLE_EQ(per_pose[i], fast[i]);
+  }
+}
+
+TEST(LikelihoodFieldTest, ActiveOnlyOnceTheMapHasEnoughObstacleCells) {
+  mapping::OccupancyGrid grid = MakeGrid(30, 30);
+  LikelihoodFieldConfig config;
+  config.min_obstacle_cells = 10;
+  LikelihoodField field(config);
+  std::vector<int> touched;
+  for (int x = 0; x < 9; ++x) Set(&grid, Cell(x, 3), 5.0f, &touched);
+  Set(&grid, Cell(9, 3), 1.5f, &touched);  // known, but too weak to be an obstacle
+  field.Update(grid, nullptr);
+  EXPECT_FALSE(field.Active());
+  touched.clear();
+  Set(&grid, Cell(9, 3), 2.5f, &touched);
+  field.Update(grid, &touched);
+  EXPECT_TRUE(field.Active());
+}
+
+TEST(SelectBeamsTest, EvenlySpacedAndSkipsBeamsWithoutAReturn) {
+  std::vector<float> ranges(120, 2.0f);
+  ranges[0] = std::numeric_limits<float>::infinity();
+  ranges[4] = std::numeric_limits<float>::quiet_NaN();
+  ranges[8] = 0.05f;  // below range_min
+  ranges[12] = 5.0f;  // at range_max: no return
+  mapping::ScanView scan;
+  scan.ranges = ranges.data();
+  scan.count = 120;
+  scan.angle_min_rad = -M_PI;
+  scan.angle_increment_rad = 2.0 * M_PI / 120.0;
+  scan.range_min_m = 0.1;
+  scan.range_max_m = 5.0;
+  const BeamEndpoints b = SelectBeams(scan, 30);
+  EXPECT_EQ(b.size(), 26);
+  // Ray 16 (the fifth picked) at -pi + 16 * 3 degrees.
+  const double a = -M_PI + 16 * 2.0 * M_PI / 120.0;
+  EXPECT_NEAR(b.x[0], 2.0 * std::cos(a), 1e-9);
+  EXPECT_NEAR(b.y[0], 2.0 * std::sin(a), 1e-9);
+  EXPECT_EQ(SelectBeams(scan, 500).size(), 116);
+}
+
+}  // namespace
+}  // namespace entropy_explorer::localization

@@ -1,0 +1,164 @@
+#include "entropy_explorer/core/localization/recovery.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "entropy_explorer/core/localization/slam.h"
+#include "entropy_explorer/core/sim/simulator.h"
+#include "../sim/test_worlds.h"
+
+namespace entropy_explorer::localization {
+namespace {
+
+using sim::testing::BoxWorld;
+using sim::testing::Rect;
+
+TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
+  EXPECT_TRUE(RecoveryConfig().Validate().empty());
+  RecoveryConfig c;
+  c.alpha_slow = 0.0;
+  c.alpha_fast = 2.0;
+  c.recover_p = 0.1;  // below uncertain_p
+  c.keep_candidates = 0;
+  const ValidationErrors e = c.Validate();
+  ASSERT_EQ(e.size(), 4u);
+  EXPECT_NE(e[0].find("alpha_slow"), std::string::npos);
+  EXPECT_NE(e[1].find("alpha_fast"), std::string::npos);
+  EXPECT_NE(e[2].find("recover_p"), std::string::npos);
+  EXPECT_NE(e[3].find("keep_candidates"), std::string::npos);
+  EXPECT_THROW(AugmentedMcl{c}, std::invalid_argument);
+}
+
+TEST(AugmentedMclTest, AlarmOnlyWhenTheShortAverageFallsWellBelowTheLongOne) {
+  RecoveryConfig config;
+  config.warmup_steps = 10;
+  AugmentedMcl mcl(config);
+  for (int k = 0; k < 200; ++k) mcl.Update(std::log(1.0 + 0.1 * (k % 3)));  // steady, noisy
+  EXPECT_EQ(mcl.state(), TrackingState::kTracking);
+  EXPECT_LT(mcl.InjectionProbability(), config.uncertain_p);
+  mcl.Update(std::nan(""));  // nothing measured: no change
+  EXPECT_EQ(mcl.state(), TrackingState::kTracking);
+  int steps = 0;
+  while (mcl.state() != TrackingState::kRecovering && steps < 100) {
+    mcl.Update(std::log(0.2));  // the fit collapses
+    ++steps;
+  }
+  EXPECT_EQ(mcl.state(), TrackingState::kRecovering);
+  EXPECT_LE(steps, 15);  // alpha_fast = 0.1: w_fast halves in about 7 steps
+  EXPECT_GT(mcl.InjectionProbability(), config.recover_p);
+}
+
+// A 20 x 14 m room with furniture and four beacons.
+world::World Room() {
+  world::World w = BoxWorld(20.0, 14.0);
+  w.start = Vec2(3.0, 3.0);
+  w.obstacles.push_back(Rect(6.0, 5.0, 7.0, 9.0));
+  w.obstacles.push_back(Rect(12.0, 1.0, 14.0, 2.2));
+  w.obstacles.push_back(Rect(13.0, 6.5, 13.5, 9.5));
+  w.beacons = {Vec2(1.0, 1.0), Vec2(19.0, 1.0), Vec2(10.0, 13.0), Vec2(4.0, 11.0)};
+  return w;
+}
+
+// Drives a loop (3,3) -> (17,3) -> (17,11) -> (3,11) -> (3,3) at 1 m/s. At step `kidnap_step`
+// the odometry is told of a jump `jump` that did not happen (to the filter, the same as a
+// kidnap by -jump). Returns the error after each step and the state log.
+struct RunLog {
+  std::vector<double> error;
+  std::vector<TrackingState> state;
+  SlamStats stats;
+};
+
+RunLog Drive(Sensors sensors, int steps, int kidnap_step, const Vec2& jump, std::uint64_t seed) {
+  sim::SimulatorConfig sc;
+  sc.seed = seed;
+  sim::Simulator simulator(Room(), sc);
+  SlamConfig config;
+  config.sensors = sensors;
+  config.pf.seed = seed;
+  config.mapper.seed = seed;
+  Slam slam(config, simulator.true_position());
+  const std::vector<Vec2> corners = {Vec2(17, 3), Vec2(17, 11), Vec2(3, 11), Vec2(3, 3)};
+  int target = 0;
+  std::vector<float> ranges;
+  std::vector<Vec2> observations;
+  Vec2 last_odom = simulator.odom_position();
+  RunLog log;
+  for (int k = 0; k < steps; ++k) {
+    const Vec2 to = corners[target] - simulator.true_position();
+    if (to.norm() < 0.3) target = (target + 1) % corners.size();
+    const Vec2 u = to.norm() > 1.0 ? Vec2(to.normalized()) : to;
+    simulator.Step(u);
+    Vec2 odom = simulator.odom_position();
+    Vec2 displacement = odom - last_odom;
+    last_odom = odom;
+    if (k == kidnap_step) displacement += jump;
+    simulator.Scan(&ranges);
+    simulator.ObserveBeacons(&observations);
+    mapping::ScanView scan;
+    scan.ranges = ranges.data();
+    scan.count = static_cast<int>(ranges.size());
+    scan.angle_min_rad = simulator.lidar().angle_min_rad;
+    scan.angle_increment_rad = simulator.lidar().angle_increment_rad;
+    scan.range_min_m = simulator.lidar().min_range_m;
+    scan.range_max_m = simulator.lidar().max_range_m;
+    EXPECT_EQ(slam.Step(displacement, observations, simulator.camera_covariance(), &scan),
+              StepStatus::kOk);
+    log.error.push_back((slam.Mean() - simulator.true_position()).norm());
+    log.state.push_back(slam.tracking_state());
+  }
+  log.stats = slam.stats();
+  return log;
+}
+
+TEST(SlamRecoveryTest, NormalTrackingNeverInjects) {
+  for (std::uint64_t seed : {1u, 2u}) {
+    const RunLog log = Drive(Sensors::kBoth, 1200, -1, Vec2::Zero(), seed);
+    EXPECT_GT(log.stats.lidar_steps, 1000);
+    EXPECT_EQ(log.stats.recovering_steps, 0) << "seed " << seed;
+    EXPECT_EQ(log.stats.injected_particles, 0) << "seed " << seed;
+    double max_error = 0.0;
+    for (double e : log.error) max_error = std::max(max_error, e);
+    EXPECT_LT(max_error, 0.3) << "seed " << seed;
+  }
+}
+
+TEST(SlamRecoveryTest, AKidnapIsDetectedAndRecoveredFrom) {
+  for (std::uint64_t seed : {1u, 2u}) {
+    const int kidnap = 700;  // on the way back along y = 11, the room mapped
+    const RunLog log = Drive(Sensors::kBoth, 1100, kidnap, Vec2(3.0, -4.0), seed);
+    EXPECT_GT(log.error[kidnap], 2.0);
+    int first_alarm = -1, recovered = -1;
+    for (int k = kidnap; k < static_cast<int>(log.error.size()); ++k) {
+      if (first_alarm < 0 && log.state[k] == TrackingState::kRecovering) first_alarm = k;
+      if (recovered < 0 && log.error[k] < 0.2) recovered = k;
+    }
+    ASSERT_GE(first_alarm, 0) << "seed " << seed;
+    EXPECT_LE(first_alarm - kidnap, 30) << "seed " << seed;
+    ASSERT_GE(recovered, 0) << "seed " << seed;
+    EXPECT_LE(recovered - kidnap, 150) << "seed " << seed;  // 15 s
+    EXPECT_GT(log.stats.injected_particles, 0);
+    double after = 0.0;
+    for (int k = recovered + 50; k < static_cast<int>(log.error.size()); ++k) {
+      after = std::max(after, log.error[k]);
+    }
+    EXPECT_LT(after, 0.3) << "seed " << seed;
+  }
+}
+
+TEST(SlamRecoveryTest, BeaconsOnlyModeIgnoresTheScan) {
+  const RunLog log = Drive(Sensors::kBeacons, 200, -1, Vec2::Zero(), 1);
+  EXPECT_EQ(log.stats.lidar_steps, 0);
+  EXPECT_EQ(log.stats.recovering_steps, 0);
+}
+
+TEST(SensorsTest, NamesRoundTripAndUnknownNamesAreRefused) {
+  for (Sensors s : {Sensors::kBeacons, Sensors::kLidar, Sensors::kBoth}) {
+    EXPECT_EQ(ParseSensors(ToString(s)), s);
+  }
+  EXPECT_FALSE(ParseSensors("camera").has_value());
+}
+
+}  // namespace
+}  // namespace entropy_explorer::localization
