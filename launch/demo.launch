@@ -11,6 +11,8 @@
   <arg name="max_sim_time" default="0" doc="stop after this much sim time (s); 0 = when the route ends"/>
   <arg name="pose_source" default="odom" doc="what the route follower steers by: odom | ground_truth"/>
   <arg name="world_file" value="$(eval arg('world') if '/' in arg('world') else find('entropy_explorer') + '/config/worlds/' + arg('world') + '.yaml')"/>
+  <arg name="faults" default="" doc="faults to inject: a name in config/faults/ or a path to a fault YAML; empty = none"/>
+  <arg name="faults_file" value="$(eval '' if arg('faults') == '' else arg('faults') if '/' in arg('faults') else find('entropy_explorer') + '/config/faults/' + arg('faults') + '.yaml')"/>
   <arg name="route_file" value="$(eval arg('route') if '/' in arg('route') else find('entropy_explorer') + '/config/routes/' + arg('route') + '.yaml')"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -20,6 +22,7 @@
   <include file="$(find entropy_explorer)/launch/include/simulator.launch.xml">
     <arg name="manager" value="manager"/>
     <arg name="world_file" value="$(arg world_file)"/>
+    <arg name="faults_file" value="$(arg faults_file)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="max_sim_time" value="$(arg max_sim_time)"/>

@@ -18,6 +18,8 @@
   <arg name="localization" default="pf" doc="pf | odometry | ground_truth"/>
   <arg name="route" default="$(arg world)" doc="route for controller:=waypoints (config/routes/NAME.yaml or a path)"/>
   <arg name="world_file" value="$(eval arg('world') if '/' in arg('world') else find('entropy_explorer') + '/config/worlds/' + arg('world') + '.yaml')"/>
+  <arg name="faults" default="" doc="faults to inject: a name in config/faults/ or a path to a fault YAML; empty = none"/>
+  <arg name="faults_file" value="$(eval '' if arg('faults') == '' else arg('faults') if '/' in arg('faults') else find('entropy_explorer') + '/config/faults/' + arg('faults') + '.yaml')"/>
   <arg name="save_map" default="" doc="prefix to save the map to at the end (PREFIX.pgm/.yaml/.bt); empty = no save"/>
   <arg name="route_file" value="$(eval arg('route') if '/' in arg('route') else find('entropy_explorer') + '/config/routes/' + arg('route') + '.yaml')"/>
   <arg name="explore" value="$(eval arg('controller') != 'waypoints')"/>
@@ -29,6 +31,7 @@
   <include file="$(find entropy_explorer)/launch/include/simulator.launch.xml">
     <arg name="manager" value="manager"/>
     <arg name="world_file" value="$(arg world_file)"/>
+    <arg name="faults_file" value="$(arg faults_file)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="max_sim_time" value="$(arg max_sim_time)"/>
@@ -74,6 +77,7 @@
   <include file="$(find entropy_explorer)/launch/include/metrics.launch.xml">
     <arg name="manager" value="manager"/>
     <arg name="world_file" value="$(arg world_file)"/>
+    <arg name="faults_file" value="$(arg faults_file)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="results" value="$(arg results)"/>
     <arg name="max_sim_time" value="$(arg max_sim_time)"/>

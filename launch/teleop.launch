@@ -9,12 +9,15 @@
   <arg name="teleop" default="true"/>
   <arg name="record" default="" doc="bag path to record to; empty = no recording"/>
   <arg name="world_file" value="$(eval arg('world') if '/' in arg('world') else find('entropy_explorer') + '/config/worlds/' + arg('world') + '.yaml')"/>
+  <arg name="faults" default="" doc="faults to inject: a name in config/faults/ or a path to a fault YAML; empty = none"/>
+  <arg name="faults_file" value="$(eval '' if arg('faults') == '' else arg('faults') if '/' in arg('faults') else find('entropy_explorer') + '/config/faults/' + arg('faults') + '.yaml')"/>
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="nodelet" type="nodelet" name="manager" args="manager" required="true" output="screen"/>
   <include file="$(find entropy_explorer)/launch/include/simulator.launch.xml">
     <arg name="manager" value="manager"/>
     <arg name="world_file" value="$(arg world_file)"/>
+    <arg name="faults_file" value="$(arg faults_file)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="real_time_factor" value="1.0"/>
     <arg name="lockstep" value="false"/>

@@ -8,3 +8,10 @@ uint32 rejected_commands
 uint32 watchdog_resends
 uint32 watchdog_advances
 float64 path_length_m
+# Injected faults (~faults_file) acting at this step: their kinds ("kidnap", "beacon_blackout",
+# "lidar_dropout", "odometry_bias", "beam_noise") and their indices in the file's list. A kidnap
+# is listed at the one step it is applied.
+string[] active_faults
+uint32[] active_fault_indices
+# Kidnaps applied so far.
+uint32 kidnaps

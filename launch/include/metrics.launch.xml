@@ -3,6 +3,7 @@
 <launch>
   <arg name="manager"/>
   <arg name="world_file"/>
+  <arg name="faults_file" default="" doc="the simulator's fault schedule: each fault's recovery goes into the results"/>
   <arg name="seed" default="0"/>
   <arg name="results" default="" doc="results JSON path; empty = none"/>
   <arg name="max_sim_time" default="0" doc="the simulator's limit, s: names the stop reason 'max_sim_time'"/>
@@ -19,6 +20,7 @@
   <node pkg="nodelet" type="nodelet" name="metrics" args="load entropy_explorer/Metrics $(arg manager) --no-bond"
         required="true" output="screen">
     <param name="world_file" value="$(arg world_file)"/>
+    <param name="faults_file" value="$(arg faults_file)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="results" value="$(arg results)"/>
     <param name="max_sim_time_s" value="$(arg max_sim_time)"/>

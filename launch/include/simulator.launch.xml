@@ -2,6 +2,7 @@
 <launch>
   <arg name="manager"/>
   <arg name="world_file"/>
+  <arg name="faults_file" default="" doc="fault schedule YAML (kidnap, beacon_blackout, ...); empty = no faults"/>
   <arg name="seed" default="0"/>
   <arg name="real_time_factor" default="0"/>
   <arg name="lockstep" default="true"/>
@@ -13,6 +14,7 @@
         required="true" output="screen">
     <rosparam file="$(find entropy_explorer)/config/simulator.yaml" command="load"/>
     <param name="world_file" value="$(arg world_file)"/>
+    <param name="faults_file" value="$(arg faults_file)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="lockstep" value="$(arg lockstep)"/>

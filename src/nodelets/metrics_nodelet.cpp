@@ -59,6 +59,8 @@ class MetricsNodelet : public nodelet::Nodelet {
       config_ = ros_params::LoadMetricsNodeConfig(getPrivateNodeHandle());
       world::World world = ros_params::LoadWorldOrThrow(config_.world_file);
       world_name_ = world.name;
+      config_.run.faults = ros_params::ToFaultWindows(
+          ros_params::LoadFaultsOrThrow(config_.faults_file, world, config_.robot_radius_m));
       run_ = std::make_unique<metrics::RunMetrics>(world.beacons, config_.run);
       coverage_ =
           std::make_unique<metrics::CoverageEvaluator>(std::move(world), config_.robot_radius_m);

@@ -46,8 +46,10 @@ class SimulatorNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try {
       config_ = ros_params::LoadSimulatorNodeConfig(pnh);
-      sim_ = std::make_unique<sim::Simulator>(ros_params::LoadWorldOrThrow(config_.world_file),
-                                              config_.sim);
+      world::World world = ros_params::LoadWorldOrThrow(config_.world_file);
+      sim::FaultSchedule faults =
+          ros_params::LoadFaultsOrThrow(config_.faults_file, world, config_.sim.robot_radius_m);
+      sim_ = std::make_unique<sim::Simulator>(std::move(world), config_.sim, std::move(faults));
     } catch (const std::exception& e) {
       NODELET_FATAL("%s", e.what());
       throw;
@@ -77,6 +79,10 @@ class SimulatorNodelet : public nodelet::Nodelet {
                  sim_->world().name.c_str(), config_.world_file.c_str(),
                  static_cast<unsigned long>(config_.sim.seed), config_.sim.dt_s,
                  config_.lockstep ? "lockstep" : "free-running", config_.real_time_factor);
+    if (!sim_->faults().empty()) {
+      NODELET_INFO("simulator: %zu faults from %s", sim_->faults().faults().size(),
+                   config_.faults_file.c_str());
+    }
     running_ = true;
     loop_ = std::thread(&SimulatorNodelet::Loop, this);
   }
@@ -248,6 +254,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
     status->watchdog_resends = watchdog_resends_;
     status->watchdog_advances = watchdog_advances_;
     status->path_length_m = sim_->path_length_m();
+    status->kidnaps = static_cast<std::uint32_t>(sim_->kidnaps());
+    for (const std::size_t i : sim_->active_faults()) {
+      status->active_faults.push_back(sim::FaultKindName(sim_->faults().faults()[i].kind));
+      status->active_fault_indices.push_back(static_cast<std::uint32_t>(i));
+    }
     status_pub_.publish(status);
     gate_->OnPublished(sim_->step(), ros::WallTime::now().toSec());
   }

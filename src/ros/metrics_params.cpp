@@ -76,6 +76,7 @@ MetricsNodeConfig LoadMetricsNodeConfig(const ros::NodeHandle& pnh) {
   MetricsNodeConfig c;
   ValidationErrors e;
   Read(pnh, "world_file", &c.world_file, &e);
+  Read(pnh, "faults_file", &c.faults_file, &e);
   Read(pnh, "seed", &c.seed, &e);
   Read(pnh, "results", &c.results, &e);
   Read(pnh, "robot_radius_m", &c.robot_radius_m, &e);
@@ -94,6 +95,14 @@ MetricsNodeConfig LoadMetricsNodeConfig(const ros::NodeHandle& pnh) {
   e.insert(e.end(), v.begin(), v.end());
   ThrowIfInvalid("metrics (" + pnh.getNamespace() + ")", e);
   return c;
+}
+
+std::vector<metrics::FaultWindow> ToFaultWindows(const sim::FaultSchedule& schedule) {
+  std::vector<metrics::FaultWindow> windows;
+  for (const sim::Fault& f : schedule.faults()) {
+    windows.push_back({sim::FaultKindName(f.kind), f.from_s, f.to_s});
+  }
+  return windows;
 }
 
 }  // namespace entropy_explorer::ros_params

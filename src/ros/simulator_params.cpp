@@ -1,7 +1,9 @@
 #include "entropy_explorer/ros/simulator_params.h"
 
 #include <cmath>
+#include <stdexcept>
 
+#include "entropy_explorer/core/sim/fault_loader.h"
 #include "entropy_explorer/core/world/world_loader.h"
 #include "entropy_explorer/ros/params.h"
 
@@ -42,6 +44,7 @@ SimulatorNodeConfig LoadSimulatorNodeConfig(const ros::NodeHandle& pnh) {
   SimulatorNodeConfig c;
   ValidationErrors e;
   Read(pnh, "world_file", &c.world_file, &e);
+  Read(pnh, "faults_file", &c.faults_file, &e);
   Read(pnh, "seed", &c.sim.seed, &e);
   Read(pnh, "dt_s", &c.sim.dt_s, &e);
   Read(pnh, "control_noise_std_mps", &c.sim.control_noise_std_mps, &e);
@@ -84,6 +87,16 @@ world::World LoadWorldOrThrow(const std::string& path) {
                                              : r.errors);
   }
   return *r.world;
+}
+
+sim::FaultSchedule LoadFaultsOrThrow(const std::string& path, const world::World& world,
+                                     double robot_radius_m) {
+  if (path.empty()) return {};
+  try {
+    return sim::LoadFaultFile(path, world, robot_radius_m);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 }  // namespace entropy_explorer::ros_params

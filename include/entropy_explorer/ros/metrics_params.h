@@ -7,12 +7,16 @@
 #include <string>
 
 #include "entropy_explorer/core/metrics/run_metrics.h"
+#include "entropy_explorer/core/sim/fault_schedule.h"
 
 namespace entropy_explorer::ros_params {
 
 /// Everything the metrics nodelet is configured with (private parameters, SI units).
 struct MetricsNodeConfig {
   std::string world_file;       ///< ~world_file, required: true beacons, reachable raster
+  /// ~faults_file: the simulator's fault schedule (empty = none); each fault's recovery is
+  /// reported in the results.
+  std::string faults_file;
   std::uint64_t seed = 0;       ///< ~seed, echoed into the results
   std::string results;          ///< ~results: JSON path; empty = write none
   double robot_radius_m = 0.1;  ///< ~robot_radius_m: clearance of the reachable cells
@@ -33,5 +37,9 @@ struct MetricsNodeConfig {
 
 /// Reads the metrics nodelet's private parameters; throws ConfigError listing every problem.
 MetricsNodeConfig LoadMetricsNodeConfig(const ros::NodeHandle& pnh);
+
+/// The faults of `schedule` as the results report them, in file order: kind name and window
+/// (a kidnap's start_s = end_s = at_s).
+std::vector<metrics::FaultWindow> ToFaultWindows(const sim::FaultSchedule& schedule);
 
 }  // namespace entropy_explorer::ros_params

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "entropy_explorer/core/sim/fault_schedule.h"
 #include "entropy_explorer/core/sim/simulator.h"
 #include "entropy_explorer/core/world/world.h"
 
@@ -12,6 +13,7 @@ namespace entropy_explorer::ros_params {
 /// Everything the simulator nodelet is configured with (private parameters, SI units).
 struct SimulatorNodeConfig {
   std::string world_file;               // ~world_file, required
+  std::string faults_file;              // ~faults_file: fault schedule YAML; "" = none
   sim::SimulatorConfig sim;             // ~dt_s, ~control_noise_std_mps, ~lidar/..., ~camera/..., ~seed
   double real_time_factor = 0.0;        // 1 = wall-clock pace, 5 = five times faster, 0 = unpaced
   bool lockstep = true;                 // advance only when the command for the step has arrived
@@ -38,5 +40,11 @@ SimulatorNodeConfig LoadSimulatorNodeConfig(const ros::NodeHandle& pnh);
 
 /// Loads and validates the world file; throws ConfigError with every error the loader found.
 world::World LoadWorldOrThrow(const std::string& path);
+
+/// The fault schedule of `path` checked against `world` and `robot_radius_m` (sim::LoadFaultFile);
+/// an empty schedule when `path` is empty. Throws ConfigError with every error the loader found,
+/// each naming the file, the line, the entry and the key.
+sim::FaultSchedule LoadFaultsOrThrow(const std::string& path, const world::World& world,
+                                     double robot_radius_m);
 
 }  // namespace entropy_explorer::ros_params

@@ -38,6 +38,21 @@ std::string MeanStd(const SummaryStats& s) {
   return Inline({{"mean", JsonNumber(s.mean)}, {"std", JsonNumber(s.stddev)}});
 }
 
+// [{"kind", "start_s", "end_s", "max_error_m", "recovered_after_s"}, ...] on one line.
+std::string Faults(const std::vector<FaultRecovery>& faults) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    const FaultRecovery& f = faults[i];
+    if (i > 0) out += ", ";
+    out += Inline({{"kind", JsonString(f.fault.kind)},
+                   {"start_s", JsonNumber(f.fault.start_s)},
+                   {"end_s", JsonNumber(f.fault.end_s)},
+                   {"max_error_m", JsonNumber(f.max_error_m)},
+                   {"recovered_after_s", Optional(f.recovered_after_s)}});
+  }
+  return out + "]";
+}
+
 std::string Errors(const ErrorSummary& e, std::int64_t split_step) {
   if (e.all.count == 0) return "null";
   const std::string n = std::to_string(split_step);
@@ -150,6 +165,7 @@ std::string ResultsJson(const RunSummary& s, const ResultsJsonOptions& options) 
                                                  {"mean", JsonNumber(s.planning_time_ms.mean)},
                                                  {"max", JsonNumber(s.planning_time_ms.max)}}));
   }
+  if (!s.faults.empty()) top.emplace_back("faults", Faults(s.faults));
   Members config;
   for (const auto& [key, value] : s.config) config.emplace_back(key, JsonString(value));
   top.emplace_back("config", Inline(config));

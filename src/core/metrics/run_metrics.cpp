@@ -43,6 +43,14 @@ ValidationErrors RunMetricsConfig::Validate() const {
   if (!std::isfinite(max_sim_time_s) || max_sim_time_s < 0.0) {
     e.push_back("max_sim_time_s must be finite and >= 0, got " + str(max_sim_time_s));
   }
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    const FaultWindow& f = faults[i];
+    if (!std::isfinite(f.start_s) || !std::isfinite(f.end_s) || f.start_s > f.end_s) {
+      e.push_back("faults[" + std::to_string(i) + "] (" + f.kind + ") must have finite times " +
+                  "with start_s <= end_s, got [" + str(f.start_s) + ", " + str(f.end_s) + "]");
+    }
+  }
+  for (const std::string& r : recovery.Validate()) e.push_back("recovery." + r);
   return e;
 }
 
@@ -120,6 +128,7 @@ std::optional<StepMetrics> RunMetrics::AddStep(const StepRecord& r) {
   if (has_truth && r.estimated_position && r.estimated_position->allFinite()) {
     m.localization_error_m = (*r.estimated_position - *r.true_position).norm();
     localization_steps_.push_back(r.step);
+    localization_times_s_.push_back(r.time_s);
     localization_errors_.push_back(m.localization_error_m);
   }
   if (has_truth && r.odom_position && r.odom_position->allFinite()) {
@@ -172,6 +181,10 @@ RunSummary RunMetrics::Summarize() const {
   s.beacons = beacons_;
   s.collisions = collisions_;
   s.cross_track_error_m = metrics::Summarize(cross_track_errors_);
+  for (const FaultWindow& f : config_.faults) {
+    s.faults.push_back(
+        EvaluateFaultRecovery(f, localization_times_s_, localization_errors_, config_.recovery));
+  }
   return s;
 }
 

@@ -1,5 +1,6 @@
 #include "entropy_explorer/core/sim/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +18,13 @@ const SimulatorConfig& CheckedConfig(const SimulatorConfig& config) {
     throw std::invalid_argument(what);
   }
   return config;
+}
+
+FaultSchedule CheckedFaults(FaultSchedule faults, const world::World& world,
+                            const SimulatorConfig& config) {
+  ThrowIfErrors(ValidateFaults(faults.faults(), world, config.robot_radius_m),
+                "invalid fault schedule:");
+  return faults;
 }
 
 }  // namespace
@@ -41,12 +49,13 @@ ValidationErrors SimulatorConfig::Validate() const {
   return errors;
 }
 
-Simulator::Simulator(world::World world, const SimulatorConfig& config)
+Simulator::Simulator(world::World world, const SimulatorConfig& config, FaultSchedule faults)
     : world_(std::move(world)),
       config_(CheckedConfig(config)),
       index_(world_.WallSegments()),
       lidar_(config_.lidar),
-      camera_(config_.camera) {
+      camera_(config_.camera),
+      faults_(CheckedFaults(std::move(faults), world_, config_)) {
   Reset();
 }
 
@@ -57,11 +66,28 @@ void Simulator::Reset() {
   motion_normal_ = NormalSampler();
   lidar_normal_ = NormalSampler();
   camera_normal_ = NormalSampler();
+  faults_rng_.seed(DeriveSeed(config_.seed, "faults"));
+  faults_normal_ = NormalSampler();
   step_ = 0;
   true_position_ = world_.start;
   odom_position_ = world_.start;
   collisions_ = 0;
   path_length_m_ = 0.0;
+  kidnaps_ = 0;
+  EnterStep(-1.0);
+}
+
+void Simulator::EnterStep(double previous_time_s) {
+  const double now = time_s();
+  active_faults_ = faults_.ActiveAt(now);
+  const std::vector<std::size_t> kidnaps = faults_.KidnapsBetween(previous_time_s, now);
+  for (const std::size_t i : kidnaps) {
+    true_position_ = faults_.faults()[i].to;
+    ++kidnaps_;
+  }
+  if (kidnaps.empty()) return;
+  active_faults_.insert(active_faults_.end(), kidnaps.begin(), kidnaps.end());
+  std::sort(active_faults_.begin(), active_faults_.end());
 }
 
 StepResult Simulator::Step(const Vec2& command_mps) {
@@ -83,17 +109,26 @@ StepResult Simulator::Step(const Vec2& command_mps) {
   }
   path_length_m_ += (next - true_position_).norm();
   true_position_ = next;
-  odom_position_ += u * config_.dt_s;
+  const double previous_time_s = time_s();
+  odom_position_ += faults_.OdometryIncrement(previous_time_s, u, config_.dt_s);
   ++step_;
+  EnterStep(previous_time_s);
   return result;
 }
 
 void Simulator::Scan(std::vector<float>* ranges) {
   lidar_.Scan(index_, true_position_, lidar_rng_, lidar_normal_, ranges);
+  const double noise_std_m = faults_.BeamNoiseStd(time_s());
+  if (noise_std_m > 0.0) {
+    AddBeamNoise(noise_std_m, lidar_.config(), faults_rng_, faults_normal_, ranges);
+  }
+  const double dropout = faults_.DropoutFraction(time_s());
+  if (dropout > 0.0) DropRays(dropout, faults_rng_, ranges);
 }
 
 void Simulator::ObserveBeacons(std::vector<Vec2>* relative) {
   camera_.Observe(index_, world_.beacons, true_position_, camera_rng_, camera_normal_, relative);
+  if (faults_.BeaconsBlackedOut(time_s())) relative->clear();
 }
 
 }  // namespace entropy_explorer::sim

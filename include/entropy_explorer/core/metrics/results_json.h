@@ -21,8 +21,9 @@ struct ResultsJsonOptions {
 /// "first_<N>_steps" {"mean", "std"}, "after_<N>_steps" {"mean", "std"}} with N = split_step
 /// (null as a whole when there is no sample, e.g. localization off), "beacons" {"true",
 /// "mapped", "mse_m2", "missed", "spurious"}, "collisions", "cross_track_error_m" {"samples",
-/// "mean", "median"}, "planning_time_ms" {"count", "mean", "max"}, "config" {key: string, in
-/// key order}.
+/// "mean", "median"}, "planning_time_ms" {"count", "mean", "max"}, "faults" (only when the
+/// run had faults: a list of {"kind", "start_s", "end_s", "max_error_m", "recovered_after_s"},
+/// see FaultRecovery), "config" {key: string, in key order}.
 ///
 /// Formatting is fixed: two-space indentation, one top-level key per line, nested objects on
 /// one line, a final newline. Numbers are the shortest of %.15g / %.16g / %.17g (C locale) that

@@ -10,6 +10,7 @@
 
 #include "entropy_explorer/core/common/types.h"
 #include "entropy_explorer/core/metrics/beacon_metrics.h"
+#include "entropy_explorer/core/metrics/fault_recovery.h"
 #include "entropy_explorer/core/metrics/summary_stats.h"
 
 namespace entropy_explorer::metrics {
@@ -26,6 +27,10 @@ struct RunMetricsConfig {
   /// The simulator's time limit, s (0 = none): a run whose last step reaches it, and whose
   /// exploration reported no stop reason, stopped for "max_sim_time". >= 0.
   double max_sim_time_s = 0.0;
+  /// The faults injected into the run (finite times, start_s <= end_s), each evaluated with
+  /// `recovery` into RunSummary::faults.
+  std::vector<FaultWindow> faults;
+  FaultRecoveryConfig recovery;
 
   /// Every problem found, each naming the field and its value; empty when valid.
   ValidationErrors Validate() const;
@@ -158,6 +163,9 @@ struct RunSummary {
   BeaconMetrics beacons;  ///< of the latest beacon map (none yet: all true beacons missed)
   std::optional<std::uint32_t> collisions;
   SummaryStats cross_track_error_m;
+  /// One per RunMetricsConfig::faults entry, in its order (EvaluateFaultRecovery over the
+  /// localization error series).
+  std::vector<FaultRecovery> faults;
 };
 
 /// Accumulates the evaluation metrics of a run against ground truth (SPEC section 6,
@@ -192,6 +200,7 @@ class RunMetrics {
   std::int64_t last_step_ = -1;
   double last_time_s_ = StepMetrics::kNaN;
   std::vector<std::int64_t> localization_steps_;
+  std::vector<double> localization_times_s_;
   std::vector<double> localization_errors_;
   std::vector<std::int64_t> odometry_steps_;
   std::vector<double> odometry_errors_;
