@@ -136,7 +136,7 @@ TEST(FaultLoaderTest, WrongTypesAreNamed) {
   ExpectOneError(Parse("faults:\n  - kidnap\n"), 2, "faults[0]", "expected a map");
   ExpectOneError(Parse("faults: {kind: kidnap}\n"), 1, "faults", "expected a list");
   ExpectOneError(Parse("- {kind: kidnap}\n"), 1, "faults", "expected a map with a list 'faults'");
-  ExpectOneError(Parse("other: 1\n"), 1, "faults", "missing");
+  ExpectOneError(Parse("{}\n"), 1, "faults", "missing");
 }
 
 TEST(FaultLoaderTest, NegativeTimesAreRefused) {

@@ -193,7 +193,9 @@ TEST(SimulatorFaultsTest, DropoutLosesTheFractionOfRays) {
     if (k < 3) {
       EXPECT_EQ(CountInf(r), 30) << k;
       for (std::size_t i = 0; i < r.size(); ++i) {
-        if (!std::isinf(r[i])) EXPECT_EQ(r[i], r_clean[i]);
+        if (!std::isinf(r[i])) {
+          EXPECT_EQ(r[i], r_clean[i]);
+        }
       }
     } else {
       EXPECT_EQ(r, r_clean) << k;
@@ -266,7 +268,10 @@ TEST(SimulatorFaultsTest, SameSeedSameRunAndNoFaultsChangesNothing) {
   EXPECT_NE(run({d, n}, 3), run({d, n}, 4));
   EXPECT_NE(run({d, n}, 3), run({}, 3));
   // A window that never comes leaves the run as without faults.
-  EXPECT_EQ(run({Window(FaultKind::kBeamNoise, 100.0, 200.0)}, 3), run({}, 3));
+  Fault later = n;
+  later.from_s = 100.0;
+  later.to_s = 200.0;
+  EXPECT_EQ(run({later}, 3), run({}, 3));
 }
 
 TEST(SimulatorFaultsTest, InvalidScheduleIsRefused) {
