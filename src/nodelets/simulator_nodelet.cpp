@@ -239,7 +239,10 @@ class SimulatorNodelet : public nodelet::Nodelet {
     const ros::Time stamp = stamps_.StampOf(sim_->step());
     // A re-send (watchdog) publishes the step's messages again as they were: drawing the sensor
     // noise again would move the noise streams on, and same-seed runs would differ after it.
-    if (!step_msgs_ || step_msgs_->step != sim_->step()) step_msgs_ = MakeStepMessages(stamp);
+    if (!step_msgs_ || step_msgs_->step != sim_->step()) {
+      step_msgs_ = MakeStepMessages(stamp);
+      LogKidnaps();
+    }
     clock_pub_.publish(step_msgs_->clock);
     tf_pub_.publish(step_msgs_->tf);
     odom_pub_.publish(step_msgs_->odom);
@@ -261,6 +264,15 @@ class SimulatorNodelet : public nodelet::Nodelet {
     }
     status_pub_.publish(status);
     gate_->OnPublished(sim_->step(), ros::WallTime::now().toSec());
+  }
+
+  void LogKidnaps() {
+    for (const std::size_t i : sim_->active_faults()) {
+      const sim::Fault& f = sim_->faults().faults()[i];
+      if (f.kind != sim::FaultKind::kKidnap) continue;
+      NODELET_INFO("simulator: faults[%zu] kidnap at %.2f s: the robot is now at (%.2f, %.2f)", i,
+                   sim_->time_s(), f.to.x(), f.to.y());
+    }
   }
 
   // One step's sensor messages, built once per step. Called with mutex_ held.

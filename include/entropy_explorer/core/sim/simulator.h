@@ -98,6 +98,9 @@ class Simulator {
   const SegmentIndex& index() const { return index_; }
 
  private:
+  // Applies the kidnaps due between the previous step's time and now; updates active_faults_.
+  void EnterStep(double previous_time_s);
+
   world::World world_;
   SimulatorConfig config_;
   SegmentIndex index_;
@@ -121,9 +124,6 @@ class Simulator {
   double path_length_m_ = 0.0;
   int kidnaps_ = 0;
   std::vector<std::size_t> active_faults_;
-
-  // Applies the kidnaps due between the previous step's time and now; updates active_faults_.
-  void EnterStep(double previous_time_s);
 };
 
 }  // namespace entropy_explorer::sim
