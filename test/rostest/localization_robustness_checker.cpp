@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
 
 #include <cmath>
 #include <limits>
@@ -28,13 +29,38 @@ constexpr double kVx = 1.0, kDt = 0.1;  // 0.1 m per step: a lost odometry incre
 const double kStartX = 1.0, kStartY = 2.0;
 const std::vector<std::pair<double, double>> kBeacons = {{3.0, 4.0}, {6.0, 0.5}, {0.0, 5.0}};
 
-enum class Bad { kNone, kNaNPosition, kInfPosition, kCovariance, kFrame, kEmpty };
+enum class Bad {
+  kNone, kNaNPosition, kInfPosition, kCovariance, kFrame, kEmpty, kScanFrame, kScanGeometry
+};
+
+// A 120-ray 360 degree scan from (x, y) inside the room [-1, 9] x [-1, 5] (ranges up to 5 m,
+// +Inf beyond), noise-free.
+sensor_msgs::LaserScanPtr RoomScan(double x, double y) {
+  sensor_msgs::LaserScanPtr scan(new sensor_msgs::LaserScan);
+  scan->angle_min = -M_PI;
+  scan->angle_increment = 2.0 * M_PI / 120.0;
+  scan->angle_max = scan->angle_min + 119 * scan->angle_increment;
+  scan->range_min = 0.1;
+  scan->range_max = 5.0;
+  for (int i = 0; i < 120; ++i) {
+    const double a = scan->angle_min + i * scan->angle_increment;
+    const double c = std::cos(a), s = std::sin(a);
+    double t = std::numeric_limits<double>::infinity();
+    if (c > 1e-9) t = std::min(t, (9.0 - x) / c);
+    if (c < -1e-9) t = std::min(t, (-1.0 - x) / c);
+    if (s > 1e-9) t = std::min(t, (5.0 - y) / s);
+    if (s < -1e-9) t = std::min(t, (-1.0 - y) / s);
+    scan->ranges.push_back(t < 5.0 ? static_cast<float>(t) : std::numeric_limits<float>::infinity());
+  }
+  return scan;
+}
 
 class Harness {
  public:
   Harness() {
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
     obs_pub_ = nh_.advertise<BeaconObservations>("beacons/observed", 10);
+    scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 10);
     pose_sub_ = nh_.subscribe<PoseMsg>("pose", 100, [this](const PoseMsg::ConstPtr& m) {
       poses_[m->header.stamp.toNSec()].push_back(m);
       ++pose_count_;
@@ -48,6 +74,7 @@ class Harness {
     const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(30.0);
     while (ros::ok() && ros::WallTime::now() < give_up) {
       if (odom_pub_.getNumSubscribers() > 0 && obs_pub_.getNumSubscribers() > 0 &&
+          scan_pub_.getNumSubscribers() > 0 &&
           pose_sub_.getNumPublishers() > 0 && status_sub_.getNumPublishers() > 0) {
         ros::WallDuration(0.5).sleep();  // let the other direction's connections settle
         return true;
@@ -89,8 +116,13 @@ class Harness {
     if (bad == Bad::kNaNPosition) obs->positions[1].y = kBadNaN;
     if (bad == Bad::kInfPosition) obs->positions[0].x = kBadInf;
     if (bad == Bad::kCovariance) obs->covariance = {0.01, 0.02, 0.02, 0.01};  // det < 0
+    sensor_msgs::LaserScanPtr scan = RoomScan(TrueX(k), kStartY);
+    scan->header.stamp = stamp;
+    scan->header.frame_id = bad == Bad::kScanFrame ? "laser" : "base_link";
+    if (bad == Bad::kScanGeometry) scan->angle_increment = std::numeric_limits<float>::quiet_NaN();
     odom_pub_.publish(odom);
     obs_pub_.publish(obs);
+    scan_pub_.publish(scan);
     const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(wait_s);
     while (ros::ok() && ros::WallTime::now() < give_up) {
       ros::spinOnce();
@@ -111,7 +143,7 @@ class Harness {
 
  private:
   ros::NodeHandle nh_;
-  ros::Publisher odom_pub_, obs_pub_;
+  ros::Publisher odom_pub_, obs_pub_, scan_pub_;
   ros::Subscriber pose_sub_, status_sub_;
   std::map<std::uint64_t, std::vector<PoseMsg::ConstPtr>> poses_;
   LocalizationStatus::ConstPtr last_status_;
@@ -128,7 +160,8 @@ TEST(LocalizationRobustness, BadObservationsAreCountedAndChangeNothing) {
   ASSERT_TRUE(h.WaitConnected()) << "localization nodelet did not connect";
   const std::map<int, Bad> bad = {
       {10, Bad::kNaNPosition}, {12, Bad::kInfPosition}, {14, Bad::kCovariance}, {16, Bad::kFrame},
-      {17, Bad::kNaNPosition}, {18, Bad::kEmpty},       {19, Bad::kEmpty}};
+      {17, Bad::kNaNPosition}, {18, Bad::kEmpty},       {19, Bad::kEmpty},
+      {30, Bad::kScanFrame},   {32, Bad::kScanGeometry}};
   const int steps = 40;
   for (int k = 0; k < steps; ++k) {
     const auto it = bad.find(k);
@@ -138,11 +171,12 @@ TEST(LocalizationRobustness, BadObservationsAreCountedAndChangeNothing) {
     ASSERT_TRUE(std::isfinite(pose.pose.pose.position.x) &&
                 std::isfinite(pose.pose.pose.position.y));
     EXPECT_EQ(pose.header.frame_id, "map");
-    if (kind != Bad::kNone && kind != Bad::kEmpty) {
+    const bool scan_only = kind == Bad::kScanFrame || kind == Bad::kScanGeometry;
+    if (kind != Bad::kNone && kind != Bad::kEmpty && !scan_only) {
       // Rejected: the estimate of the previous step, bit for bit (no predict, no correction).
       EXPECT_TRUE(SamePose(pose, h.PoseAt(k - 1))) << "state changed at rejected step " << k;
     } else if (k > 0) {
-      // Accepted: the estimate moved with the whole odometry displacement since the last
+      // Accepted (a refused scan only leaves the LiDAR out): the estimate moved with the whole odometry displacement since the last
       // accepted step (0.1 m per step; after a rejection 0.2 or 0.3 m). Exact observations of
       // mapped beacons keep it within a few cm of the truth: the particle spread is
       // sigma_p = 0.01 m per step, and the map itself was built from the estimate.
@@ -173,6 +207,14 @@ TEST(LocalizationRobustness, BadObservationsAreCountedAndChangeNothing) {
   EXPECT_EQ(s->old_stamps_dropped, 1u);
   EXPECT_EQ(s->beacons_mapped, kBeacons.size());
   EXPECT_EQ(h.pose_count(), steps + 1);  // one per step, plus the re-sent one
+  // The scans weighed the particles once the filter's own map had enough walls; the two bad
+  // ones were refused and counted; nothing looked like a divergence.
+  EXPECT_EQ(s->sensors, "both");
+  EXPECT_EQ(s->rejected_scans, 2u);
+  EXPECT_GT(s->lidar_steps, 0u);
+  EXPECT_EQ(s->tracking_state, "tracking");
+  EXPECT_EQ(s->recovering_steps, 0u);
+  EXPECT_EQ(s->particles, 1000u);
 }
 
 }  // namespace
