@@ -207,11 +207,9 @@ BENCHMARK_CAPTURE(BM_Slam_Step, particle, std::string("particle"))->Unit(benchma
 BENCHMARK_CAPTURE(BM_Slam_Step, hybrid, std::string("hybrid"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Slam_Step, fastslam, std::string("fastslam"))->Unit(benchmark::kMicrosecond);
 
-}  // namespace
-}  // namespace entropy_explorer::localization
-
 /// A 20 x 14 m room (walls and three boxes, every cell certain) in a 0.1 m log-odds grid, its
-/// likelihood field, and 30 beams of a scan from (10, 7) ray-marched through it.
+/// likelihood field, and 30 beams of a scan from (10, 7) ray-marched through it (up to 15 m, so
+/// that all 30 return).
 struct LidarScene {
   LidarScene() : grid(Info()), field(LikelihoodFieldConfig()) {
     auto wall = [this](double x0, double y0, double x1, double y1) {
@@ -236,7 +234,7 @@ struct LidarScene {
     for (int j = 0; j < 30; ++j) {
       const double a = -M_PI + j * 2.0 * M_PI / 30.0;
       const Vec2 dir(std::cos(a), std::sin(a));
-      for (double r = 0.1; r < 5.0; r += 0.01) {
+      for (double r = 0.1; r < 15.0; r += 0.01) {
         const Cell c = grid.info().WorldToCell(origin + r * dir);
         if (grid.LogOdds(c) >= 2.0f) {
           beams.x.push_back(r * dir.x());
@@ -309,15 +307,20 @@ void BM_LikelihoodField_Update(benchmark::State& state) {
   for (auto _ : state) {
     touched.clear();
     for (int i = 0; i < 20; ++i) {
-      const Cell c(60 + (k + i) % 40, 40 + (k * 7 + i) % 30);
-      scene.grid.SetLogOdds(c, (k + i) % 2 ? 8.0f : -5.0f);
+      // 20 cells in a 4 x 3 m patch, each flipped between obstacle and free.
+      const Cell c(60 + (k * 13 + i * 3) % 40, 40 + (k * 7 + i) % 30);
+      scene.grid.SetLogOdds(c, scene.grid.LogOdds(c) >= 2.0f ? -5.0f : 8.0f);
       touched.push_back(scene.grid.info().Index(c));
     }
     scene.field.Update(scene.grid, incremental ? &touched : nullptr);
     ++k;
   }
+  state.counters["obstacle_cells"] = scene.field.obstacle_cells();
 }
 BENCHMARK(BM_LikelihoodField_Update)->Arg(1)->Arg(0)->ArgNames({"incremental"})
     ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace entropy_explorer::localization
 
 BENCHMARK_MAIN();
