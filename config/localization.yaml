@@ -9,6 +9,13 @@ process_noise_std_m: 0.01     # sigma_p = sigma_u * dt = 0.1 m/s * 0.1 s
 association_radius_m: 1.0     # r_b, for the filter's association and the mapper
 resample: adaptive            # adaptive (when N_eff < resample_threshold * N) | always (report)
 resample_threshold: 0.5
+kld:                          # KLD-sampling (Fox 2003): the count adapts at each resampling
+  enabled: true               # (FastSLAM keeps num_particles: a landmark map per particle)
+  epsilon: 0.01               # amcl kld_err
+  z: 2.33                     # upper normal quantile of 0.99 (amcl kld_z = 0.99 means this)
+  min_particles: 100
+  max_particles: 5000
+  bin_size_m: 0.1             # support bins, x and y
 mapper:
   reservoir_size: 4096        # particle / hybrid: points kept per beacon
   vote_fraction: 0.5          # particle / hybrid: share of the cluster a beacon needs to win it

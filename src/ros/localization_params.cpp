@@ -92,6 +92,12 @@ LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
   s.pf.resample = c.resample_name == "always" ? ParticleFilterConfig::Resample::kAlways
                                               : ParticleFilterConfig::Resample::kAdaptive;
   Read(pnh, "resample_threshold", &s.pf.resample_threshold, &e);
+  Read(pnh, "kld/enabled", &s.pf.kld.enabled, &e);
+  Read(pnh, "kld/epsilon", &s.pf.kld.epsilon, &e);
+  Read(pnh, "kld/z", &s.pf.kld.z, &e);
+  Read(pnh, "kld/min_particles", &s.pf.kld.min_particles, &e);
+  Read(pnh, "kld/max_particles", &s.pf.kld.max_particles, &e);
+  Read(pnh, "kld/bin_size_m", &s.pf.kld.bin_size_m, &e);
   Read(pnh, "mapper/reservoir_size", &s.mapper.reservoir_size, &e);
   Read(pnh, "mapper/vote_fraction", &s.mapper.vote_fraction, &e);
   Read(pnh, "mapper/hybrid_switch_count", &s.mapper.hybrid_switch_count, &e);

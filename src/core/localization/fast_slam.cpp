@@ -20,7 +20,10 @@ ParticleFilterConfig Checked(const ParticleFilterConfig& pf_config,
     for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
     throw std::invalid_argument("invalid FastSlam config: " + joined);
   }
-  return pf_config;
+  // Each particle carries its own landmark map, indexed like the particles: the count is fixed.
+  ParticleFilterConfig fixed = pf_config;
+  fixed.kld.enabled = false;
+  return fixed;
 }
 
 void MakeOwned(std::shared_ptr<FastSlam::LandmarkMap>* map) {

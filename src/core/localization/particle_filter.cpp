@@ -40,7 +40,25 @@ ValidationErrors ParticleFilterConfig::Validate() const {
     bad("resample", static_cast<int>(resample), "must be adaptive or always");
   if (!(resample_threshold > 0.0 && resample_threshold <= 1.0))
     bad("resample_threshold", resample_threshold, "must be in (0, 1]");
+  if (kld.enabled) {
+    if (!(std::isfinite(kld.epsilon) && kld.epsilon > 0.0 && kld.epsilon < 1.0))
+      bad("kld.epsilon", kld.epsilon, "must be in (0, 1)");
+    if (!(std::isfinite(kld.z) && kld.z > 0.0))
+      bad("kld.z", kld.z, "must be > 0 (a normal quantile, e.g. 2.33 for 99 %)");
+    if (kld.min_particles < 1) bad("kld.min_particles", kld.min_particles, "must be >= 1");
+    if (kld.max_particles < kld.min_particles)
+      bad("kld.max_particles", kld.max_particles, "must be >= kld.min_particles");
+    if (!(std::isfinite(kld.bin_size_m) && kld.bin_size_m > 0.0))
+      bad("kld.bin_size_m", kld.bin_size_m, "must be > 0");
+  }
   return errors;
+}
+
+int KldSampleCount(int k, double epsilon, double z) {
+  if (k < 2) return 0;
+  const double a = 2.0 / (9.0 * (k - 1));
+  const double b = 1.0 - a + std::sqrt(a) * z;
+  return static_cast<int>(std::ceil((k - 1) / (2.0 * epsilon) * b * b * b));
 }
 
 double LogSumExp(const std::vector<double>& v) {
@@ -358,21 +376,61 @@ CorrectionStats ParticleFilter::Reweight(const std::vector<double>& log_likeliho
   return stats;
 }
 
+int ParticleFilter::KldCount(double total_weight) const {
+  const KldConfig& kld = config_.kld;
+  // The support of the resampled set: bins of the particles that a draw of max_particles would
+  // give at least half a copy.
+  const double keep = 0.5 * total_weight / kld.max_particles;
+  const double inv_bin = 1.0 / kld.bin_size_m;
+  std::vector<std::int64_t> bins;
+  bins.reserve(x_.size());
+  for (size_t i = 0; i < x_.size(); ++i) {
+    if (weights_[i] < keep) continue;
+    const std::int64_t bx = static_cast<std::int64_t>(std::floor(x_[i] * inv_bin));
+    const std::int64_t by = static_cast<std::int64_t>(std::floor(y_[i] * inv_bin));
+    bins.push_back(bx * 4294967296LL + by);
+  }
+  std::sort(bins.begin(), bins.end());
+  const int k = static_cast<int>(std::unique(bins.begin(), bins.end()) - bins.begin());
+  return std::clamp(KldSampleCount(k, kld.epsilon, kld.z), kld.min_particles, kld.max_particles);
+}
+
 void ParticleFilter::Resample() {
   const int n = NumParticles();
-  resampled_.resize(n + 1);
-  SystematicResampleInto(weights_.data(), n, NormalSampler::Uniform(rng_), resampled_.data());
-  ancestors_.assign(resampled_.begin(), resampled_.begin() + n);
-  x_tmp_.resize(n);
-  y_tmp_.resize(n);
+  const double u0 = NormalSampler::Uniform(rng_);
+  int m = n;
+  if (config_.kld.enabled) {
+    double total = 0.0;
+    for (int i = 0; i < n; ++i) total += weights_[i];
+    m = KldCount(total);
+  }
+  resampled_.resize(std::max(n, m) + 1);
+  if (m == n) {
+    SystematicResampleInto(weights_.data(), n, u0, resampled_.data());
+  } else {
+    // Systematic resampling with m pointers (k + u0) / m on the cumulative weights.
+    double total = 0.0;
+    for (int i = 0; i < n; ++i) total += weights_[i];
+    const double step = total / m;
+    double cumulative = weights_[0];
+    int i = 0;
+    for (int k = 0; k < m; ++k) {
+      const double pointer = (k + u0) * step;
+      while (pointer >= cumulative && i < n - 1) cumulative += weights_[++i];
+      resampled_[k] = i;
+    }
+  }
+  ancestors_.assign(resampled_.begin(), resampled_.begin() + m);
+  x_tmp_.resize(m);
+  y_tmp_.resize(m);
   const int* a = resampled_.data();
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < m; ++k) {
     x_tmp_[k] = x_[a[k]];
     y_tmp_[k] = y_[a[k]];
   }
   x_.swap(x_tmp_);
   y_.swap(y_tmp_);
-  log_w_.assign(n, -std::log(static_cast<double>(n)));
+  log_w_.assign(m, -std::log(static_cast<double>(m)));
   ++resample_count_;
 }
 
@@ -386,6 +444,20 @@ void ParticleFilter::ReplaceParticles(const std::vector<int>& indices,
     y_[i] = positions[k].y();
     log_w_[i] = uniform;
     ancestors_[i] = i;
+  }
+  const double shift = LogSumExp(log_w_);
+  for (double& lw : log_w_) lw -= shift;
+  ++resample_count_;
+}
+
+void ParticleFilter::AppendParticles(const std::vector<Vec2>& positions) {
+  if (positions.empty()) return;
+  const double uniform = -std::log(static_cast<double>(NumParticles()));
+  for (const Vec2& p : positions) {
+    ancestors_.push_back(NumParticles());
+    x_.push_back(p.x());
+    y_.push_back(p.y());
+    log_w_.push_back(uniform);
   }
   const double shift = LogSumExp(log_w_);
   for (double& lw : log_w_) lw -= shift;

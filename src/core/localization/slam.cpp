@@ -171,8 +171,12 @@ void Slam::LidarWeights(const BeamEndpoints& beams) {
 
 void Slam::Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative_observations,
                    const BeaconSet& beacons, const Mat2& camera_cov) {
+  // p of the particles move to proposed poses; a filter that KLD-sampling shrank below
+  // num_particles first grows back by the difference (a lost filter needs the numbers).
   const int n = pf_->NumParticles();
-  const int k = static_cast<int>(std::lround(mcl_.InjectionProbability() * n));
+  const double p = mcl_.InjectionProbability();
+  const int k = static_cast<int>(std::lround(p * std::max(n, config_.pf.num_particles)));
+  const int replace = std::min(k, static_cast<int>(std::lround(p * n)));
   if (k <= 0) return;
   const std::vector<Candidate> candidates =
       ProposePoses(config_.recovery, field_, beams, relative_observations,
@@ -184,7 +188,7 @@ void Slam::Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative
   std::iota(order.begin(), order.end(), 0);
   const std::vector<double>& lw = pf_->log_weights();
   std::stable_sort(order.begin(), order.end(), [&lw](int a, int b) { return lw[a] < lw[b]; });
-  order.resize(k);
+  order.resize(replace);
   const int keep = std::min<int>(config_.recovery.keep_candidates, candidates.size());
   std::vector<Vec2> positions(k);
   const double s = config_.recovery.injection_std_m;
@@ -195,7 +199,8 @@ void Slam::Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative
     positions[i] = candidates[i % keep].position +
                    Vec2(r * std::cos(2.0 * M_PI * u2), r * std::sin(2.0 * M_PI * u2));
   }
-  pf_->ReplaceParticles(order, positions);
+  pf_->ReplaceParticles(order, std::vector<Vec2>(positions.begin(), positions.begin() + replace));
+  pf_->AppendParticles(std::vector<Vec2>(positions.begin() + replace, positions.end()));
   stats_.injected_particles += k;
 }
 

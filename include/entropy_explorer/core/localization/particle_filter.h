@@ -11,6 +11,25 @@
 
 namespace entropy_explorer::localization {
 
+/// KLD-sampling (Fox 2003; amcl's kld_err / kld_z, pf_min/max_particles): each resampling
+/// draws as many particles as bound the K-L divergence between the sample and the posterior by
+/// `epsilon` with probability 1 - delta, the posterior's support counted in bins.
+struct KldConfig {
+  bool enabled = false;
+  double epsilon = 0.01;
+  /// The upper 1 - delta quantile of the standard normal: 2.33 for delta = 0.01 (not 0.99, the
+  /// probability itself: navigation2#4190).
+  double z = 2.33;
+  int min_particles = 100;
+  int max_particles = 5000;
+  /// Bin edge for counting the support k, metres (x and y).
+  double bin_size_m = 0.1;
+};
+
+/// Fox's bound: n = (k - 1) / (2 epsilon) (1 - 2 / (9 (k - 1)) + sqrt(2 / (9 (k - 1))) z)^3
+/// for k >= 2 bins; 0 for k < 2 (the caller's minimum applies). Rounded up.
+int KldSampleCount(int k, double epsilon, double z);
+
 struct ParticleFilterConfig {
   enum class Resample { kAdaptive, kAlways };
 
@@ -24,6 +43,9 @@ struct ParticleFilterConfig {
   /// kAdaptive resamples when N_eff < resample_threshold * N; kAlways every correction (report).
   Resample resample = Resample::kAdaptive;
   double resample_threshold = 0.5;
+  /// Off: every resampling keeps num_particles (the report). On: the count adapts per
+  /// resampling, starting from num_particles.
+  KldConfig kld;
   /// Master seed; the filter draws from DeriveSeed(seed, "particle_filter").
   std::uint64_t seed = 0;
 
@@ -100,6 +122,9 @@ class ParticleFilter {
   /// weight 1 / N before renormalising, and makes them their own ancestors. Sizes must match,
   /// indices be in range.
   void ReplaceParticles(const std::vector<int>& indices, const std::vector<Vec2>& positions);
+  /// Appends particles at `positions` (recovery with a KLD-shrunk filter), each with the weight
+  /// 1 / N of the filter before, then renormalises; they are their own ancestors.
+  void AppendParticles(const std::vector<Vec2>& positions);
   /// Weighted mean and covariance (sum w_i (p_i - mean)(p_i - mean)^T) of the particles.
   Vec2 Mean() const;
   Mat2 Covariance() const;
@@ -119,6 +144,8 @@ class ParticleFilter {
 
  private:
   void Resample();
+  /// KLD-sampling's count for the current weights_ (unnormalised, of the current particles).
+  int KldCount(double total_weight) const;
   CorrectionStats WithReweight(CorrectionStats stats, const std::vector<double>& log_likelihoods);
 
   ParticleFilterConfig config_;
