@@ -121,7 +121,8 @@ SelectionResult EntropyGainSelector::Select(const mapping::OccupancyGrid& map,
   for (const Option& o : options) {
     if (result.plans_tried >= config_.search.max_plans_per_cycle) break;
     const Cell cell = info.CellOfIndex(o.index);
-    std::optional<planning::PlanResult> plan = TryCandidate(planning_grid, start, cell, &result);
+    std::optional<planning::PlanResult> plan =
+        TryCandidate(map, planning_grid, start, cell, &result);
     if (!plan) continue;
     const Vec2 center = info.CellCenter(cell);
     result.status = SelectionStatus::kOk;

@@ -44,6 +44,13 @@ ValidationErrors EntropyGoalSelectorConfig::Validate() const {
       << " must be finite and > min_distance_m = " << min_distance_m;
     errors.push_back(s.str());
   }
+  if (wider_max_distance_m != 0.0 &&
+      !(std::isfinite(wider_max_distance_m) && wider_max_distance_m > max_distance_m)) {
+    std::ostringstream s;
+    s << "wider_max_distance_m = " << wider_max_distance_m
+      << " must be 0 (off) or finite and > max_distance_m = " << max_distance_m;
+    errors.push_back(s.str());
+  }
   if (!FiniteAtLeast(w_info, 0.0)) errors.push_back(Describe("w_info", w_info, "finite and >= 0"));
   if (!(w_visit >= 0.0 && w_visit <= 1.0)) {
     errors.push_back(Describe("w_visit", w_visit, "in [0, 1]"));
@@ -111,8 +118,10 @@ void EntropyGoalSelector::UpdateVisits(const GridInfo& info, const Vec2& robot) 
 
 EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
                                          const planning::PlanningGrid& planning_grid,
-                                         const Vec2& robot, const std::vector<Vec2>& beacons) {
+                                         const Vec2& robot, const std::vector<Vec2>& beacons,
+                                         std::optional<double> max_distance_m) {
   RequireMatchingGrids(map, planning_grid, name());
+  const double max_distance = max_distance_m.value_or(config_.max_distance_m);
   const GridInfo& info = map.info();
   ComputeEntropyLayers(map, &layers_, config_.layers);
   if (scores_.rows != info.height || scores_.cols != info.width) {
@@ -138,10 +147,10 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   const bool have_visits = visit_info_ == info;
 
   // The distance filter bounds the scan to a box around the robot.
-  const CellRange box = CellsAround(info, robot, config_.max_distance_m);
+  const CellRange box = CellsAround(info, robot, max_distance);
   const float g_min = static_cast<float>(config_.g_min);
   const double min_d2 = config_.min_distance_m * config_.min_distance_m;
-  const double max_d2 = config_.max_distance_m * config_.max_distance_m;
+  const double max_d2 = max_distance * max_distance;
   const std::vector<float>& log_odds = map.log_odds();
   // P > max_occupancy  <=>  L > logit(max_occupancy): no exp per cell. For a float L and a
   // double t, L > t exactly when L > the largest float <= t, so the scan compares floats.
@@ -331,9 +340,13 @@ SelectionResult EntropyGoalSelector::Select(const mapping::OccupancyGrid& map,
                                             const Vec2& robot, const std::vector<Vec2>& beacons) {
   BeginCycle(map, planning_grid);
   UpdateVisits(map.info(), robot);
-  const EntropyRanking ranking = Rank(map, planning_grid, robot, beacons);
-
+  EntropyRanking ranking = Rank(map, planning_grid, robot, beacons);
   SelectionResult result;
+  if (ranking.status == SelectionStatus::kNoCandidates && config_.wider_max_distance_m > 0.0) {
+    ranking = Rank(map, planning_grid, robot, beacons, config_.wider_max_distance_m);
+    result.source = SelectionSource::kWiderWindow;
+  }
+
   result.status = ranking.status;
   result.candidates = static_cast<int>(ranking.candidates.size());
   if (ranking.status == SelectionStatus::kNoCandidates) {
@@ -347,7 +360,7 @@ SelectionResult EntropyGoalSelector::Select(const mapping::OccupancyGrid& map,
   for (const EntropyCandidate& c : ranking.candidates) {
     if (result.plans_tried >= config_.search.max_plans_per_cycle) break;
     std::optional<planning::PlanResult> plan =
-        TryCandidate(planning_grid, ranking.start, c.cell, &result);
+        TryCandidate(map, planning_grid, ranking.start, c.cell, &result);
     if (!plan) continue;
     result.status = SelectionStatus::kOk;
     result.goal_cell = c.cell;

@@ -1,11 +1,13 @@
 #include "entropy_explorer/core/exploration/exploration_state.h"
 
-#include "entropy_explorer/core/common/validation.h"
-#include "entropy_explorer/core/exploration/frontier_selector.h"
-
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+
+#include "entropy_explorer/core/common/validation.h"
+#include "entropy_explorer/core/exploration/frontier_selector.h"
 
 namespace entropy_explorer::exploration {
 ValidationErrors ExplorationConfig::Validate() const {
@@ -34,6 +36,10 @@ ValidationErrors ExplorationConfig::Validate() const {
   if (!std::isfinite(retry_period_s) || retry_period_s < 0.0) {
     errors.push_back(Describe("retry_period_s", retry_period_s, "finite and >= 0"));
   }
+  if (!FiniteAtLeast(goal_move_radius_m, 0.0)) {
+    errors.push_back(Describe("goal_move_radius_m", goal_move_radius_m, "finite and >= 0"));
+  }
+  for (const std::string& e : fallback.Validate()) errors.push_back("fallback." + e);
   for (const std::string& e : inflation.Validate()) errors.push_back("inflation: " + e);
   return errors;
 }
@@ -74,6 +80,7 @@ ExplorationState::ExplorationState(std::unique_ptr<GoalSelector> selector,
   ValidationErrors errors = config_.Validate();
   if (!selector_) errors.push_back("selector must not be null");
   ThrowIfErrors(errors, "ExplorationState: invalid arguments:");
+  fallback_ = std::make_unique<FrontierSelector>(config_.fallback);
 }
 
 void ExplorationState::ReportUnreachable() {
@@ -104,6 +111,8 @@ ExplorationStep ExplorationState::Snapshot() const {
   s.has_goal = has_goal_;
   s.goal = goal_;
   s.terms = terms_;
+  s.source = source_;
+  s.reachable_frontier_cells = reachable_frontier_cells_;
   return s;
 }
 
@@ -129,11 +138,88 @@ int ExplorationState::ReachableFrontierCells(const mapping::OccupancyGrid& map,
                                              const planning::PlanningGrid& planning_grid,
                                              const Vec2& robot) {
   Cell start;
-  if (ResolveStart(planning_grid, robot, kFrontierStartSearchRadiusM, &start) != SelectionStatus::kOk) {
+  if (ResolveStart(planning_grid, robot, kFrontierStartSearchRadiusM, &start) !=
+      SelectionStatus::kOk) {
     return 0;
   }
-  return CountReachableFrontierCells(map, planning_grid, start,
-                                     config_.min_reachable_frontier_cells, &reachable_);
+  return CountReachableFrontierCells(map, planning_grid, start, std::numeric_limits<int>::max(),
+                                     &reachable_);
+}
+
+bool ExplorationState::GoalNearObstacle(const mapping::OccupancyGrid& map) const {
+  const GridInfo& info = map.info();
+  const planning::InflationConfig& inflation = config_.inflation;
+  // The planning grid's rule (planning::BuildPlanningGrid): blocked when an obstacle centre
+  // lies within the inflation disc, P > occupied_threshold compared as L > the largest float
+  // <= logit(threshold).
+  const double r = (inflation.robot_radius_m + inflation.margin_m) / info.resolution_m + 1e-4;
+  const int reach = static_cast<int>(std::floor(r));
+  const double t = inflation.occupied_threshold;
+  const double logit =
+      t <= 0.0 ? -std::numeric_limits<double>::infinity() : std::log(t / (1.0 - t));
+  float threshold = static_cast<float>(logit);
+  if (double{threshold} > logit) threshold = std::nextafter(threshold, -INFINITY);
+  const Cell c = info.WorldToCell(goal_);
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const Cell n(c.x() + dx, c.y() + dy);
+      if (static_cast<double>(dx * dx + dy * dy) > r * r || !info.Contains(n)) continue;
+      if (map.LogOdds(n) > threshold) return true;
+    }
+  }
+  return false;
+}
+
+ExplorationState::GoalCheck ExplorationState::MoveGoalOutOfObstacles(
+    const mapping::OccupancyGrid& map, const Vec2& robot) {
+  if (config_.goal_move_radius_m <= 0.0 || !GoalNearObstacle(map)) return GoalCheck::kUnchanged;
+  const planning::PlanningGrid& grid = planning_grid_.Update(map, config_.inflation);
+  const GridInfo& info = grid.info;
+  const Cell goal_cell = info.WorldToCell(goal_);
+  if (info.Contains(goal_cell) && !grid.IsBlocked(goal_cell)) return GoalCheck::kUnchanged;
+  Cell start;
+  if (ResolveStart(grid, robot, kFrontierStartSearchRadiusM, &start) != SelectionStatus::kOk) {
+    return GoalCheck::kUnreachable;
+  }
+  ReachableCells(grid, start, &reachable_);
+  const std::optional<Cell> moved = NearestReachableCell(
+      info, reachable_, goal_cell,
+      static_cast<int>(std::floor(config_.goal_move_radius_m / info.resolution_m)));
+  if (!moved) return GoalCheck::kUnreachable;
+  goal_ = info.CellCenter(*moved);
+  ++goals_moved_;
+  return GoalCheck::kMoved;
+}
+
+SelectionResult ExplorationState::SelectWithFallback(const mapping::OccupancyGrid& map,
+                                                     const planning::PlanningGrid& planning_grid,
+                                                     const Vec2& robot,
+                                                     const std::vector<Vec2>& beacons) {
+  SelectionResult selection;
+  if (config_.min_reachable_frontier_cells == 0) {
+    return selector_->Select(map, planning_grid, robot, beacons);
+  }
+  reachable_frontier_cells_ = ReachableFrontierCells(map, planning_grid, robot);
+  if (reachable_frontier_cells_ < config_.min_reachable_frontier_cells) {
+    selection.status = SelectionStatus::kNoCandidates;
+    selection.stop_reason = StopReason::kNoCandidates;
+    return selection;
+  }
+  selection = selector_->Select(map, planning_grid, robot, beacons);
+  if (selection.status != SelectionStatus::kNoCandidates) return selection;
+  // The selector's window is empty, but reachable frontier is left: the nearest cluster.
+  SelectionResult nearest = fallback_->Select(map, planning_grid, robot, beacons);
+  nearest.blacklisted += selection.blacklisted;
+  nearest.plans_tried += selection.plans_tried;
+  if (nearest.ok()) {
+    nearest.source = SelectionSource::kNearestFrontier;
+    return nearest;
+  }
+  // Nothing eligible even there (every reachable cluster blacklisted, or too close): no goal
+  // this cycle, but not empty; blacklist entries expire and are retried.
+  nearest.status = SelectionStatus::kNoReachableCandidate;
+  nearest.stop_reason = StopReason::kNone;
+  return nearest;
 }
 
 ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGrid& map,
@@ -144,12 +230,14 @@ ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGr
     started_ = true;
     start_time_s_ = time_s;
   }
-  if (config_.time_limit_s > 0.0 && time_s - start_time_s_ >= config_.time_limit_s) {
-    StopWith(StopReason::kTimeLimit);
-    return Snapshot();
-  }
-  if (config_.coverage_target > 0.0 && coverage >= config_.coverage_target) {
-    StopWith(StopReason::kCoverageReached);
+  const bool time_up = config_.time_limit_s > 0.0 && time_s - start_time_s_ >= config_.time_limit_s;
+  const bool covered = config_.coverage_target > 0.0 && coverage >= config_.coverage_target;
+  if (time_up || covered) {
+    if (config_.min_reachable_frontier_cells > 0) {
+      reachable_frontier_cells_ =
+          ReachableFrontierCells(map, planning_grid_.Update(map, config_.inflation), robot);
+    }
+    StopWith(time_up ? StopReason::kTimeLimit : StopReason::kCoverageReached);
     return Snapshot();
   }
   if (phase_ == ExplorationPhase::kPaused) return Snapshot();
@@ -167,34 +255,43 @@ ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGr
     reason = ReselectReason::kTimeout;
   }
   unreachable_reported_ = false;
+  // A goal the map now puts in the inflation band (the planner's "goal blocked") moves.
+  if (has_goal_ && (reason == ReselectReason::kNone || reason == ReselectReason::kUnreachable)) {
+    const GoalCheck check = MoveGoalOutOfObstacles(map, robot);
+    if (check == GoalCheck::kMoved) {
+      ExplorationStep step = Snapshot();
+      step.goal_changed = true;
+      step.goal_moved = true;
+      return step;
+    }
+    if (check == GoalCheck::kUnreachable) reason = ReselectReason::kUnreachable;
+  }
   if (reason == ReselectReason::kNone) return Snapshot();
 
   if (reason == ReselectReason::kUnreachable || reason == ReselectReason::kTimeout) {
     selector_->Blacklist(goal_);
+    if (source_ == SelectionSource::kNearestFrontier) fallback_->Blacklist(goal_);
     ++goals_blacklisted_;
   }
   const planning::PlanningGrid& planning_grid = planning_grid_.Update(map, config_.inflation);
-  SelectionResult selection;
-  if (config_.min_reachable_frontier_cells > 0 &&
-      ReachableFrontierCells(map, planning_grid, robot) < config_.min_reachable_frontier_cells) {
-    selection.status = SelectionStatus::kNoCandidates;
-    selection.stop_reason = StopReason::kNoCandidates;
-  } else {
-    selection = selector_->Select(map, planning_grid, robot, beacons);
-  }
+  SelectionResult selection = SelectWithFallback(map, planning_grid, robot, beacons);
   goals_blacklisted_ += selection.blacklisted;
 
   if (selection.ok()) {
     has_goal_ = true;
     goal_ = selection.goal;
     terms_ = selection.terms;
+    source_ = selection.source;
     goal_time_s_ = time_s;
     goal_had_unknown_ = UnknownCellsNearGoal(map) > 0;
     empty_cycles_ = 0;
     ++goals_selected_;
+    if (source_ == SelectionSource::kWiderWindow) ++wider_window_selections_;
+    if (source_ == SelectionSource::kNearestFrontier) ++nearest_frontier_selections_;
   } else {
     has_goal_ = false;
     terms_ = GoalScore();
+    source_ = SelectionSource::kSelector;
     next_try_time_s_ = time_s + config_.retry_period_s;
     if (selection.status == SelectionStatus::kNoCandidates) {
       if (++empty_cycles_ >= config_.empty_cycles_to_stop) StopWith(StopReason::kNoCandidates);

@@ -213,7 +213,7 @@ SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
     if (o.bound >= best_length) break;
     if (result.plans_tried >= config_.search.max_plans_per_cycle) break;
     std::optional<planning::PlanResult> plan =
-        TryCandidate(planning_grid, start, clusters_[o.cluster].goal_cell, &result);
+        TryCandidate(map, planning_grid, start, clusters_[o.cluster].goal_cell, &result);
     if (plan && plan->raw_length_m < best_length) {
       best_length = plan->raw_length_m;
       best_cluster = o.cluster;

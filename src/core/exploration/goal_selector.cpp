@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "entropy_explorer/core/common/validation.h"
 
@@ -43,6 +44,18 @@ const char* ToString(SelectionStatus status) {
   return "";
 }
 
+const char* ToString(SelectionSource source) {
+  switch (source) {
+    case SelectionSource::kSelector:
+      return "selector";
+    case SelectionSource::kWiderWindow:
+      return "wider_window";
+    case SelectionSource::kNearestFrontier:
+      return "nearest_frontier";
+  }
+  return "";
+}
+
 ValidationErrors GoalSearchConfig::Validate(const std::string& prefix) const {
   ValidationErrors errors;
   if (max_plans_per_cycle < 1) {
@@ -55,6 +68,14 @@ ValidationErrors GoalSearchConfig::Validate(const std::string& prefix) const {
   if (!std::isfinite(blacklist_radius_m) || blacklist_radius_m < 0.0) {
     errors.push_back(
         Describe(prefix + "blacklist_radius_m", blacklist_radius_m, "finite and >= 0"));
+  }
+  if (blacklist_changed_cells < 0) {
+    errors.push_back(Describe(prefix + "blacklist_changed_cells", blacklist_changed_cells,
+                              ">= 0 (0 = off)"));
+  }
+  if (!std::isfinite(blacklist_change_radius_m) || blacklist_change_radius_m <= 0.0) {
+    errors.push_back(Describe(prefix + "blacklist_change_radius_m", blacklist_change_radius_m,
+                              "finite and > 0"));
   }
   if (!std::isfinite(start_search_radius_m) || start_search_radius_m < 0.0) {
     errors.push_back(
@@ -89,7 +110,79 @@ CellRange CellsAround(const GridInfo& info, const Vec2& p, double radius_m) {
 
 void GoalBlacklist::Add(const Vec2& position, int current_cycle, int duration_cycles) {
   if (!position.allFinite()) return;
-  entries_.push_back({position, current_cycle + duration_cycles});
+  Entry entry;
+  entry.position = position;
+  entry.expires_at_cycle = current_cycle + duration_cycles;
+  entries_.push_back(std::move(entry));
+}
+
+void GoalBlacklist::Add(const Vec2& position, int current_cycle, int duration_cycles,
+                        const mapping::OccupancyGrid& map, double change_radius_m) {
+  const int before = size();
+  Add(position, current_cycle, duration_cycles);
+  if (size() > before) Record(map, change_radius_m, &entries_.back());
+}
+
+namespace {
+
+// 0 unknown (never observed, or outside the grid), 1 free, 2 occupied.
+std::uint8_t CellState(const mapping::OccupancyGrid& map, const Cell& c) {
+  if (!map.info().Contains(c)) return 0;
+  const float l = map.LogOdds(c);
+  return l == 0.0f ? 0 : (l < 0.0f ? 1 : 2);
+}
+
+}  // namespace
+
+void GoalBlacklist::Record(const mapping::OccupancyGrid& map, double radius_m, Entry* entry) {
+  const GridInfo& info = map.info();
+  entry->resolution_m = info.resolution_m;
+  entry->half = static_cast<int>(std::ceil(radius_m / info.resolution_m));
+  const int side = 2 * entry->half + 1;
+  entry->states.assign(static_cast<size_t>(side) * side, 0);
+  const Cell centre = info.WorldToCell(entry->position);
+  for (int dy = -entry->half; dy <= entry->half; ++dy) {
+    for (int dx = -entry->half; dx <= entry->half; ++dx) {
+      entry->states[static_cast<size_t>(dy + entry->half) * side + (dx + entry->half)] =
+          CellState(map, Cell(centre.x() + dx, centre.y() + dy));
+    }
+  }
+}
+
+int GoalBlacklist::ChangedCells(const mapping::OccupancyGrid& map, double radius_m,
+                                const Entry& entry) {
+  const GridInfo& info = map.info();
+  const double r_cells = radius_m / info.resolution_m;
+  const double r2 = r_cells * r_cells;
+  const int half = std::min(entry.half, static_cast<int>(std::ceil(r_cells)));
+  const int side = 2 * entry.half + 1;
+  const Cell centre = info.WorldToCell(entry.position);
+  int changed = 0;
+  for (int dy = -half; dy <= half; ++dy) {
+    for (int dx = -half; dx <= half; ++dx) {
+      if (static_cast<double>(dx * dx + dy * dy) > r2) continue;
+      const std::uint8_t was =
+          entry.states[static_cast<size_t>(dy + entry.half) * side + (dx + entry.half)];
+      if (CellState(map, Cell(centre.x() + dx, centre.y() + dy)) != was) ++changed;
+    }
+  }
+  return changed;
+}
+
+int GoalBlacklist::ExpireChanged(const mapping::OccupancyGrid& map, double radius_m,
+                                 int min_changed_cells) {
+  const size_t before = entries_.size();
+  const double resolution = map.info().resolution_m;
+  entries_.erase(std::remove_if(entries_.begin(), entries_.end(),
+                                [&](Entry& e) {
+                                  if (e.states.empty() || e.resolution_m != resolution) {
+                                    Record(map, radius_m, &e);
+                                    return false;
+                                  }
+                                  return ChangedCells(map, radius_m, e) >= min_changed_cells;
+                                }),
+                 entries_.end());
+  return static_cast<int>(before - entries_.size());
 }
 
 void GoalBlacklist::Expire(int current_cycle) {
@@ -318,6 +411,32 @@ void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
   FloodReachable(grid, start, reachable, nullptr);
 }
 
+std::optional<Cell> NearestReachableCell(const GridInfo& info,
+                                         const std::vector<std::uint8_t>& reachable,
+                                         const Cell& cell, int radius_cells) {
+  std::optional<Cell> best;
+  long best_d2 = 0;
+  int best_index = 0;
+  const long r2 = static_cast<long>(radius_cells) * radius_cells;
+  if (reachable.size() != static_cast<size_t>(info.NumCells())) return best;
+  for (int dy = -radius_cells; dy <= radius_cells; ++dy) {
+    for (int dx = -radius_cells; dx <= radius_cells; ++dx) {
+      const long d2 = static_cast<long>(dx) * dx + static_cast<long>(dy) * dy;
+      if (d2 > r2) continue;
+      const Cell c(cell.x() + dx, cell.y() + dy);
+      if (!info.Contains(c)) continue;
+      const int index = info.Index(c);
+      if (!reachable[static_cast<size_t>(index)]) continue;
+      if (!best || d2 < best_d2 || (d2 == best_d2 && index < best_index)) {
+        best = c;
+        best_d2 = d2;
+        best_index = index;
+      }
+    }
+  }
+  return best;
+}
+
 std::optional<Cell> NearestFreeCell(const planning::PlanningGrid& grid, const Cell& cell,
                                     int radius_cells) {
   if (!grid.IsBlocked(cell)) return cell;
@@ -371,12 +490,16 @@ void SearchingGoalSelector::BeginCycle(const mapping::OccupancyGrid& map,
                                        const planning::PlanningGrid& planning_grid) {
   RequireMatchingGrids(map, planning_grid, name());
   blacklist_.Expire(cycle_);
+  if (search_.blacklist_changed_cells > 0) {
+    blacklist_.ExpireChanged(map, search_.blacklist_change_radius_m,
+                             search_.blacklist_changed_cells);
+  }
   ++cycle_;
 }
 
 std::optional<planning::PlanResult> SearchingGoalSelector::TryCandidate(
-    const planning::PlanningGrid& planning_grid, const Cell& start, const Cell& cell,
-    SelectionResult* result) {
+    const mapping::OccupancyGrid& map, const planning::PlanningGrid& planning_grid,
+    const Cell& start, const Cell& cell, SelectionResult* result) {
   const Vec2 center = planning_grid.info.CellCenter(cell);
   if (result->blacklisted > 0 && blacklist_.Contains(center, search_.blacklist_radius_m)) {
     return std::nullopt;
@@ -384,7 +507,8 @@ std::optional<planning::PlanResult> SearchingGoalSelector::TryCandidate(
   ++result->plans_tried;
   planning::PlanResult plan = planner_.Plan(planning_grid, start, cell);
   if (!plan.ok()) {
-    blacklist_.Add(center, cycle_, search_.blacklist_duration_cycles);
+    blacklist_.Add(center, cycle_, search_.blacklist_duration_cycles, map,
+                   search_.blacklist_change_radius_m);
     ++result->blacklisted;
     return std::nullopt;
   }

@@ -299,9 +299,17 @@ TEST(EntropyGoalSelectorTest, FiltersHold) {
 
   config.top_k = 500;
   config.max_distance_m = 1.0;  // the edge is 2+ m away
+  config.wider_max_distance_m = 0.0;
   EntropyGoalSelector near_only(config);
   EXPECT_EQ(near_only.Select(Corridor(), Planning(Corridor()), Vec2(1.0, 2.0), {}).status,
             SelectionStatus::kNoCandidates);
+  // The wider window (2 m) reaches it.
+  config.wider_max_distance_m = 3.5;
+  EntropyGoalSelector wider(config);
+  const SelectionResult r = wider.Select(Corridor(), Planning(Corridor()), Vec2(1.0, 2.0), {});
+  ASSERT_TRUE(r.ok()) << ToString(r.status);
+  EXPECT_EQ(r.source, SelectionSource::kWiderWindow);
+  EXPECT_LE(r.terms.distance_m, 3.5);
 }
 
 // top_k keeps exactly the k best cells by G (ties by lower index) of the unlimited ranking,

@@ -189,6 +189,9 @@ TEST_F(ExplorationStateTest, StopsAfterEmptyCyclesSpacedByTheRetryPeriod) {
   ExplorationConfig config;
   config.empty_cycles_to_stop = 3;
   config.retry_period_s = 1.0;
+  // The selector alone decides (KnownMap has reachable frontier, which would otherwise send
+  // the empty cycles to the nearest-frontier fallback).
+  config.min_reachable_frontier_cells = 0;
   ExplorationState state = Make({Status(SelectionStatus::kNoCandidates),
                                  Status(SelectionStatus::kNoReachableCandidate)},
                                 config);
@@ -230,6 +233,78 @@ TEST_F(ExplorationStateTest, PauseResumeAndStopByUser) {
   EXPECT_EQ(log_.selects, 2);
 }
 
+// A goal the map puts in the inflation band moves to the nearest cell reachable from the robot
+// (brute force over the planning grid here) instead of failing.
+TEST_F(ExplorationStateTest, GoalInTheInflationBandMovesToTheNearestReachableFreeCell) {
+  ExplorationState state = Make({Goal(2.05, 2.05), Goal(1.0, 3.0)});
+  ASSERT_TRUE(state.Step(1.0, map_, far_, {}).goal_changed);
+  mapping::OccupancyGrid walled = map_;
+  FillBox(&walled, 21, 15, 21, 25, kOccupied);  // a wall 0.1 m beside the goal
+  ExplorationStep s = state.Step(1.25, walled, far_, {});
+  EXPECT_FALSE(s.selection_ran);
+  EXPECT_TRUE(s.goal_changed);
+  EXPECT_TRUE(s.goal_moved);
+  EXPECT_EQ(state.goals_moved(), 1);
+  EXPECT_TRUE(log_.blacklisted.empty());
+  EXPECT_EQ(state.goals_blacklisted(), 0);
+
+  const planning::PlanningGrid grid = PlanningGridFromMap(walled, ExplorationConfig().inflation);
+  const GridInfo& info = grid.info;
+  const Cell moved = info.WorldToCell(s.goal);
+  EXPECT_FALSE(grid.IsBlocked(moved));
+  std::vector<std::uint8_t> reachable;
+  ReachableCells(grid, info.WorldToCell(far_), &reachable);
+  EXPECT_EQ(reachable[info.Index(moved)], 1);
+  const Cell original = info.WorldToCell(Vec2(2.05, 2.05));
+  const double moved_d = (moved - original).cast<double>().matrix().norm();
+  EXPECT_LE(moved_d * info.resolution_m, ExplorationConfig().goal_move_radius_m);
+  for (int i = 0; i < info.NumCells(); ++i) {
+    if (!reachable[i]) continue;
+    const double d = (info.CellOfIndex(i) - original).cast<double>().matrix().norm();
+    ASSERT_GE(d, moved_d) << "a reachable cell nearer than the moved goal: " << i;
+  }
+  EXPECT_EQ(s.goal.x(), info.CellCenter(moved).x());
+  // Held afterwards: the moved goal is free, nothing runs.
+  EXPECT_FALSE(state.Step(1.5, walled, far_, {}).goal_changed);
+
+  // The planner's "goal blocked" report for a goal the map now blocks also moves it.
+  ExplorationState reported = Make({Goal(2.05, 2.05), Goal(1.0, 3.0)});
+  ExplorationConfig off;
+  off.goal_move_radius_m = 0.0;
+  ExplorationState fails = Make({Goal(2.05, 2.05), Goal(1.0, 3.0)}, off);
+  reported.Step(1.0, map_, far_, {});
+  fails.Step(1.0, map_, far_, {});
+  log_.blacklisted.clear();
+  reported.ReportUnreachable();
+  s = reported.Step(1.25, walled, far_, {});
+  EXPECT_TRUE(s.goal_moved);
+  EXPECT_FALSE(s.selection_ran);
+  EXPECT_TRUE(log_.blacklisted.empty());
+  // Off: the blocked goal stays until the planner reports it, then it is blacklisted.
+  EXPECT_FALSE(fails.Step(1.25, walled, far_, {}).goal_changed);
+  fails.ReportUnreachable();
+  s = fails.Step(1.5, walled, far_, {});
+  EXPECT_EQ(s.reason, ReselectReason::kUnreachable);
+  EXPECT_EQ(log_.blacklisted.size(), 1u);
+  EXPECT_EQ(fails.goals_moved(), 0);
+}
+
+TEST_F(ExplorationStateTest, GoalWithNoReachableCellNearbyIsBlacklisted) {
+  ExplorationConfig config;
+  config.goal_move_radius_m = 0.3;
+  ExplorationState state = Make({Goal(2.05, 2.05), Goal(1.0, 3.0)}, config);
+  state.Step(1.0, map_, far_, {});
+  mapping::OccupancyGrid boxed = map_;
+  FillBox(&boxed, 16, 16, 24, 24, kOccupied);  // the goal inside a 0.9 m box
+  const ExplorationStep s = state.Step(1.25, boxed, far_, {});
+  EXPECT_TRUE(s.selection_ran);
+  EXPECT_EQ(s.reason, ReselectReason::kUnreachable);
+  EXPECT_FALSE(s.goal_moved);
+  ASSERT_EQ(log_.blacklisted.size(), 1u);
+  EXPECT_EQ(log_.blacklisted[0], Vec2(2.05, 2.05));
+  EXPECT_EQ(s.goal, Vec2(1.0, 3.0));
+}
+
 TEST(ExplorationStateStringsTest, Names) {
   EXPECT_STREQ(ToString(ExplorationPhase::kExploring), "exploring");
   EXPECT_STREQ(ToString(ExplorationPhase::kStopped), "stopped");
@@ -251,11 +326,14 @@ TEST(ExplorationStateConfigTest, BadConfigsAndNullSelectorAreNamed) {
   config.time_limit_s = -2.0;
   config.empty_cycles_to_stop = 0;
   config.retry_period_s = std::numeric_limits<double>::infinity();
+  config.goal_move_radius_m = -0.5;
+  config.fallback.min_cluster_size = 0;
   config.inflation.robot_radius_m = -1.0;
   const ValidationErrors errors = config.Validate();
   const std::vector<std::string> fields = {
       "reached_tolerance_m", "goal_timeout_s", "goal_known_radius_m", "coverage_target",
-      "time_limit_s", "empty_cycles_to_stop", "retry_period_s", "inflation: "};
+      "time_limit_s", "empty_cycles_to_stop", "retry_period_s", "goal_move_radius_m = -0.5",
+      "fallback.min_cluster_size = 0", "inflation: "};
   ASSERT_EQ(errors.size(), fields.size());
   for (size_t i = 0; i < fields.size(); ++i) {
     EXPECT_EQ(errors[i].rfind(fields[i], 0), 0u) << errors[i];

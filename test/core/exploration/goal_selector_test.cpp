@@ -224,6 +224,51 @@ TEST(GoalBlacklistTest, AddExpireContainsRasterize) {
   EXPECT_EQ(empty, std::vector<std::uint8_t>(400, 0));
 }
 
+TEST(GoalBlacklistTest, ExpiresWhereTheMapChanged) {
+  mapping::OccupancyGrid map = testing::UnknownMap(40, 40);
+  testing::FillBox(&map, 0, 0, 39, 39, testing::kFree);
+  GoalBlacklist blacklist;
+  const Vec2 goal(2.05, 2.05);  // cell (20, 20)
+  blacklist.Add(goal, 0, 1000, map, 1.0);
+  blacklist.Add(Vec2(0.55, 0.55), 0, 1000);  // recorded by the first ExpireChanged
+  EXPECT_EQ(blacklist.ExpireChanged(map, 1.0, 20), 0);
+  EXPECT_EQ(blacklist.size(), 2);
+  // 18 cells within 1 m change, and one farther out: not yet.
+  testing::FillBox(&map, 21, 20, 29, 21, testing::kOccupied);
+  map.SetLogOdds(Cell(35, 35), testing::kOccupied);
+  EXPECT_EQ(blacklist.ExpireChanged(map, 1.0, 20), 0);
+  // A change of value within a state (free stays free) is no change.
+  testing::FillBox(&map, 15, 15, 18, 18, -2.0f);
+  EXPECT_EQ(blacklist.ExpireChanged(map, 1.0, 20), 0);
+  // The 19th and 20th (unknown counts as a state too).
+  map.SetLogOdds(Cell(20, 22), 0.0f);
+  map.SetLogOdds(Cell(20, 23), 0.0f);
+  EXPECT_EQ(blacklist.ExpireChanged(map, 1.0, 20), 1);
+  EXPECT_EQ(blacklist.size(), 1);
+  EXPECT_FALSE(blacklist.Contains(goal, 0.1));
+  EXPECT_TRUE(blacklist.Contains(Vec2(0.55, 0.55), 0.1));
+  // The grid grows (new cells unknown, as outside counted): no change for the remaining entry.
+  mapping::OccupancyGrid grown = map;
+  ASSERT_TRUE(grown.GrowToContain(Vec2(-3.0, -3.0), Vec2(1.0, 1.0)));
+  EXPECT_EQ(blacklist.ExpireChanged(grown, 1.0, 1), 0);
+  EXPECT_EQ(blacklist.size(), 1);
+}
+
+TEST(NearestReachableCellTest, KnownAnswers) {
+  GridInfo info;
+  info.width = 5;
+  info.height = 5;
+  info.resolution_m = 1.0;
+  std::vector<std::uint8_t> reachable(25, 0);
+  reachable[info.Index(Cell(4, 2))] = 1;
+  reachable[info.Index(Cell(2, 4))] = 1;
+  // Both two away from (2, 2): the lower index wins.
+  EXPECT_EQ(NearestReachableCell(info, reachable, Cell(2, 2), 2)->matrix(), Cell(4, 2).matrix());
+  EXPECT_FALSE(NearestReachableCell(info, reachable, Cell(2, 2), 1).has_value());
+  EXPECT_EQ(NearestReachableCell(info, reachable, Cell(3, 4), 1)->matrix(), Cell(2, 4).matrix());
+  EXPECT_FALSE(NearestReachableCell(info, {}, Cell(2, 2), 5).has_value());  // wrong size
+}
+
 TEST(CellsAroundTest, ClipsAndRejects) {
   GridInfo info;
   info.width = 10;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -23,6 +24,10 @@ struct EntropyGoalSelectorConfig {
   double max_occupancy = 0.7;    ///< skip cells with P > this; in [0, 1]
   double min_distance_m = 0.5;   ///< skip cells closer to the robot than this
   double max_distance_m = 12.0;  ///< and farther than this; > min_distance_m
+  /// When no cell passes the filters within max_distance_m, the cycle ranks again with this
+  /// distance limit (the result's source is then kWiderWindow), m; 0 = off, else finite and
+  /// > max_distance_m.
+  double wider_max_distance_m = 36.0;
   double w_info = 1.0;           ///< weight of the information term G / d; >= 0
   double w_visit = 0.8;          ///< visit penalty (1 - w_visit V); in [0, 1] so the factor is >= 0
   double w_beacon = 0.05;        ///< weight of Omega; >= 0
@@ -59,6 +64,8 @@ struct EntropyRanking {
 /// The goal is the best-scoring candidate A* reaches: candidates are tried in score order (ties
 /// by lower cell index) with at most search.max_plans_per_cycle A* calls; each one A* cannot
 /// reach is blacklisted (search.blacklist_*), and candidates near it are skipped.
+/// When no cell passes the filters, the candidates are ranked again with wider_max_distance_m
+/// instead of max_distance_m (SelectionResult::source = kWiderWindow).
 /// The filters come before the top-k cut (the report scores "a subset of cells with high G"):
 /// otherwise distant edges of equal G would fill the subset and leave no candidate in range.
 /// Not thread-safe.
@@ -78,9 +85,11 @@ class EntropyGoalSelector : public SearchingGoalSelector {
   void UpdateVisits(const GridInfo& info, const Vec2& robot);
   /// Steps 1-3, 5, 6 without A* and without changing the visit memory or the cycle: computes
   /// the layers and returns the scored candidates, best first. Same contract as Select.
+  /// `max_distance_m` replaces config().max_distance_m when given (> min_distance_m).
   EntropyRanking Rank(const mapping::OccupancyGrid& map,
                       const planning::PlanningGrid& planning_grid, const Vec2& robot,
-                      const std::vector<Vec2>& beacons);
+                      const std::vector<Vec2>& beacons,
+                      std::optional<double> max_distance_m = std::nullopt);
   /// Step 6 for one cell: the score terms of a cell with gradient G and visit value V.
   GoalScore Score(double gradient, double visit, const Vec2& cell_center, const Vec2& robot,
                   const std::vector<Vec2>& beacons) const;

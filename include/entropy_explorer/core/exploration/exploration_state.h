@@ -6,11 +6,20 @@
 #include <vector>
 
 #include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/exploration/frontier_selector.h"
 #include "entropy_explorer/core/exploration/goal_selector.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
 #include "entropy_explorer/core/planning/planning_grid.h"
 
 namespace entropy_explorer::exploration {
+
+/// The nearest-frontier fallback's defaults: min_cluster_size 1, the other
+/// FrontierSelectorConfig defaults.
+inline FrontierSelectorConfig DefaultFallbackConfig() {
+  FrontierSelectorConfig config;
+  config.min_cluster_size = 1;
+  return config;
+}
 
 /// When to choose a new goal and when to stop (SPEC section 6, step 7). Times are the ring's
 /// step stamps, seconds.
@@ -27,11 +36,26 @@ struct ExplorationConfig {
   /// Consecutive selection cycles without candidates before stopping with kNoCandidates
   /// (one empty cycle can be a map that is still filling in); >= 1.
   int empty_cycles_to_stop = 3;
-  /// A selection cycle counts as empty (no candidates) when fewer than this many frontier
-  /// cells (FrontierMask) are reachable from the robot in the planning grid: every gradient
-  /// left is then a pocket behind walls (obstacle interiors, the margin outside the boundary)
-  /// that no sensor can ever observe. Truth-free, so it also ends real runs. 0 = off; >= 0.
-  int min_reachable_frontier_cells = 5;
+  /// The truthful stop. Every selection cycle counts the frontier cells (FrontierMask)
+  /// reachable from the robot in the planning grid, the whole map at any distance (one flood
+  /// fill). A cycle is empty (no candidates) exactly when fewer than this many are left: every
+  /// gradient left is then a pocket behind walls (obstacle interiors, the margin outside the
+  /// boundary) that no sensor can ever observe. While at least this many are left, a selector
+  /// that finds nothing in its own window (kNoCandidates: distance window, P filter,
+  /// blacklist, cluster size) falls back to the nearest reachable frontier cluster
+  /// (`fallback`), and a cycle without a goal is never empty. Truth-free, so it also ends
+  /// real runs. 1 = stop only when no reachable frontier cell is left; 0 = off (the selector
+  /// alone decides, no fallback: the report's way); >= 0.
+  int min_reachable_frontier_cells = 1;
+  /// The nearest-frontier fallback: clusters of at least fallback.min_cluster_size cells (1:
+  /// every reachable frontier cell counts, as the stop rule does), with its own blacklist
+  /// (goals it chose that failed), not the main selector's.
+  FrontierSelectorConfig fallback = DefaultFallbackConfig();
+  /// A goal whose cell the map now puts in the planning grid's inflation band (or on an
+  /// obstacle) moves to the nearest reachable free cell within this radius (checked every
+  /// step, also when the planner reports the goal unreachable) instead of being blacklisted,
+  /// m; 0 = off (the goal fails and is blacklisted); >= 0.
+  double goal_move_radius_m = 1.0;
   /// After a cycle that produced no goal, the next attempt waits this long; >= 0.
   double retry_period_s = 1.0;
   /// Inflation of the planning grid the selector checks reachability on (use the planner's).
@@ -55,20 +79,26 @@ struct ExplorationStep {
   StopReason stop_reason = StopReason::kNone;
   bool selection_ran = false;  ///< a selection cycle (the heavy work) ran on this step
   ReselectReason reason = ReselectReason::kNone;  ///< why it ran
-  bool goal_changed = false;   ///< this step produced a new goal
+  bool goal_changed = false;   ///< this step produced a new goal (or moved the goal)
+  bool goal_moved = false;     ///< the goal moved out of the inflation band at this step
   bool has_goal = false;
   Vec2 goal = Vec2::Zero();    ///< map frame, m
   GoalScore terms;             ///< of the current goal
+  SelectionSource source = SelectionSource::kSelector;  ///< of the current goal
+  /// Frontier cells reachable from the robot at the last selection cycle (or at the stop);
+  /// -1 = not counted yet (or min_reachable_frontier_cells = 0).
+  int reachable_frontier_cells = -1;
   /// The cycle's result when selection_ran (its plan is the path to a new goal).
   SelectionResult selection;
 };
 
 /// The re-selection state machine around a GoalSelector: a selection cycle runs when there is
 /// no goal (at most every retry_period_s), when the goal is reached, became known, was
-/// reported unreachable, or timed out (the last two blacklist it first). Stops, with a
-/// reason, on the time limit, the coverage target, empty_cycles_to_stop empty cycles, or
-/// Stop(). Decisions depend only on the inputs (stamps, not wall time): deterministic.
-/// Not thread-safe.
+/// reported unreachable, or timed out (the last two blacklist it first). A goal the map puts
+/// in the inflation band moves to the nearest reachable free cell (goal_move_radius_m).
+/// Stops, with a reason, on the time limit, the coverage target, empty_cycles_to_stop empty
+/// cycles (no reachable frontier left: min_reachable_frontier_cells), or Stop(). Decisions
+/// depend only on the inputs (stamps, not wall time): deterministic. Not thread-safe.
 class ExplorationState {
  public:
   /// Throws std::invalid_argument when `config` is invalid or `selector` is null.
@@ -96,16 +126,35 @@ class ExplorationState {
   const GoalScore& goal_terms() const { return terms_; }
   int goals_selected() const { return goals_selected_; }
   int goals_blacklisted() const { return goals_blacklisted_; }
+  /// Goals chosen by the selector's wider window / by the nearest-frontier fallback.
+  int wider_window_selections() const { return wider_window_selections_; }
+  int nearest_frontier_selections() const { return nearest_frontier_selections_; }
+  /// Goals moved out of the inflation band.
+  int goals_moved() const { return goals_moved_; }
+  /// As ExplorationStep::reachable_frontier_cells.
+  int reachable_frontier_cells() const { return reachable_frontier_cells_; }
   const GoalSelector& selector() const { return *selector_; }
   GoalSelector& selector() { return *selector_; }
   const ExplorationConfig& config() const { return config_; }
 
  private:
   int UnknownCellsNearGoal(const mapping::OccupancyGrid& map) const;
-  /// Frontier cells reachable from the robot with A*'s moves in `planning_grid`, counted up to
-  /// min_reachable_frontier_cells.
+  /// Frontier cells reachable from the robot with A*'s moves in `planning_grid`, all of them.
   int ReachableFrontierCells(const mapping::OccupancyGrid& map,
                              const planning::PlanningGrid& planning_grid, const Vec2& robot);
+  /// True when an obstacle cell of `map` lies within the inflation radius of the goal's cell
+  /// (the planning grid's rule, on a few cells): the test before the planning grid is brought
+  /// up to date.
+  bool GoalNearObstacle(const mapping::OccupancyGrid& map) const;
+  /// When the goal's cell is blocked in the planning grid of `map`: moves the goal to the
+  /// nearest cell reachable from `robot` within goal_move_radius_m and returns kMoved, or
+  /// kUnreachable when there is none. kUnchanged when the goal's cell is free.
+  enum class GoalCheck { kUnchanged, kMoved, kUnreachable };
+  GoalCheck MoveGoalOutOfObstacles(const mapping::OccupancyGrid& map, const Vec2& robot);
+  /// The selector's cycle, with the nearest-frontier fallback when its window is empty.
+  SelectionResult SelectWithFallback(const mapping::OccupancyGrid& map,
+                                     const planning::PlanningGrid& planning_grid,
+                                     const Vec2& robot, const std::vector<Vec2>& beacons);
   static constexpr double kFrontierStartSearchRadiusM = 0.5;
   std::vector<std::uint8_t> reachable_;
   PlanningGridCache planning_grid_;  ///< rebuilt where the map changed, once per cycle
@@ -114,6 +163,7 @@ class ExplorationState {
 
   std::unique_ptr<GoalSelector> selector_;
   ExplorationConfig config_;
+  std::unique_ptr<FrontierSelector> fallback_;
   ExplorationPhase phase_ = ExplorationPhase::kExploring;
   StopReason stop_reason_ = StopReason::kNone;
   bool started_ = false;
@@ -128,6 +178,11 @@ class ExplorationState {
   int empty_cycles_ = 0;
   int goals_selected_ = 0;
   int goals_blacklisted_ = 0;
+  SelectionSource source_ = SelectionSource::kSelector;
+  int wider_window_selections_ = 0;
+  int nearest_frontier_selections_ = 0;
+  int goals_moved_ = 0;
+  int reachable_frontier_cells_ = -1;
 };
 
 }  // namespace entropy_explorer::exploration

@@ -35,6 +35,17 @@ enum class SelectionStatus {
 /// "ok", "no_candidates", "no_reachable_candidate", "robot_outside_map", "robot_blocked".
 const char* ToString(SelectionStatus status);
 
+/// Where a goal came from.
+enum class SelectionSource {
+  kSelector,         ///< the selector's own window (the normal case)
+  kWiderWindow,      ///< the selector's window was empty; its wider window had a candidate
+  kNearestFrontier,  ///< the selector found nothing while reachable frontier was left: the
+                     ///< nearest reachable frontier cluster (ExplorationState's fallback)
+};
+
+/// "selector", "wider_window", "nearest_frontier" (ExplorationStatus.selection_source).
+const char* ToString(SelectionSource source);
+
 /// The terms a goal was scored with (entropy selector: SPEC section 6 step 6; frontier
 /// selector: gradient = 0, visit = 0, beacon_term = 0, score = -path length).
 struct GoalScore {
@@ -48,6 +59,7 @@ struct GoalScore {
 /// Result of GoalSelector::Select.
 struct SelectionResult {
   SelectionStatus status = SelectionStatus::kNoCandidates;
+  SelectionSource source = SelectionSource::kSelector;  ///< of the goal, when status is kOk
   /// kNoCandidates when status is kNoCandidates, else kNone (the selector's view; the
   /// ExplorationState decides when to actually stop).
   StopReason stop_reason = StopReason::kNone;
@@ -76,6 +88,12 @@ struct GoalSearchConfig {
   bool reachability_prefilter = true;
   int blacklist_duration_cycles = 20;  ///< selection cycles a blacklisted goal stays out; >= 1
   double blacklist_radius_m = 0.5;     ///< candidates this close to a blacklisted goal are out
+  /// A blacklist entry also expires (and its goal is tried again) once at least
+  /// blacklist_changed_cells cells within blacklist_change_radius_m of it changed state
+  /// (unknown / free / occupied) since it was blacklisted: the map that made it unreachable is
+  /// not the map any more. Cells; 0 = off (only the cycle count expires entries); >= 0.
+  int blacklist_changed_cells = 20;
+  double blacklist_change_radius_m = 1.0;  ///< m; > 0
   /// When the robot's own cell is blocked (inside the inflation), plans start from the
   /// nearest free cell within this radius.
   double start_search_radius_m = 0.5;
@@ -109,15 +127,25 @@ class GoalSelector {
   virtual const char* name() const = 0;
 };
 
-/// Goals kept out of selection for a number of cycles, by position (survives grid growth).
-/// Not thread-safe.
+/// Goals kept out of selection for a number of cycles, by position (survives grid growth), or
+/// until the map around them changed. Not thread-safe.
 class GoalBlacklist {
  public:
   /// Keeps `position` out until cycle current_cycle + duration_cycles; non-finite positions
-  /// are ignored.
+  /// are ignored. The map around it is recorded by the next ExpireChanged (or by the overload
+  /// with a map).
   void Add(const Vec2& position, int current_cycle, int duration_cycles);
+  /// As Add, recording the state of `map`'s cells within `change_radius_m` of `position` now.
+  void Add(const Vec2& position, int current_cycle, int duration_cycles,
+           const mapping::OccupancyGrid& map, double change_radius_m);
   /// Drops entries whose time is up (expire at cycle added + duration).
   void Expire(int current_cycle);
+  /// Drops entries around which at least `min_changed_cells` (>= 1) cells of `map` within
+  /// `radius_m` (between cell centres and the entry's cell centre) changed state (unknown L ==
+  /// 0, free L < 0, occupied L > 0; cells outside the grid count as unknown) since the entry's
+  /// map was recorded; records the map of entries that have none yet (or whose resolution
+  /// differs). Returns the number dropped.
+  int ExpireChanged(const mapping::OccupancyGrid& map, double radius_m, int min_changed_cells);
   /// True when `p` is within `radius_m` of an active entry.
   bool Contains(const Vec2& p, double radius_m) const;
   /// Marks (sets to 1) every cell of `mask` (row-major over `info`) whose centre lies within
@@ -129,7 +157,14 @@ class GoalBlacklist {
   struct Entry {
     Vec2 position;
     int expires_at_cycle;
+    /// Cell states (0 unknown, 1 free, 2 occupied) of the square of half side `half` cells
+    /// around the entry's cell, row-major; empty = not recorded yet.
+    std::vector<std::uint8_t> states;
+    int half = 0;
+    double resolution_m = 0.0;
   };
+  static void Record(const mapping::OccupancyGrid& map, double radius_m, Entry* entry);
+  static int ChangedCells(const mapping::OccupancyGrid& map, double radius_m, const Entry& entry);
   std::vector<Entry> entries_;
 };
 
@@ -147,13 +182,15 @@ class SearchingGoalSelector : public GoalSelector {
   explicit SearchingGoalSelector(const GoalSearchConfig& search);
 
   /// Starts a selection cycle: throws std::invalid_argument (naming name()) when the grids do
-  /// not match, drops expired blacklist entries and counts the cycle.
+  /// not match, drops expired blacklist entries (by cycles and, with
+  /// search.blacklist_changed_cells, where the map changed) and counts the cycle.
   void BeginCycle(const mapping::OccupancyGrid& map, const planning::PlanningGrid& planning_grid);
   /// One A* attempt from `start` at the candidate `cell`, counted in result->plans_tried: the
-  /// plan when A* reached it. A failure is blacklisted (counted in result->blacklisted). A
-  /// cell near a goal blacklisted earlier in this cycle is skipped without a plan (nullopt,
-  /// not counted).
-  std::optional<planning::PlanResult> TryCandidate(const planning::PlanningGrid& planning_grid,
+  /// plan when A* reached it. A failure is blacklisted (counted in result->blacklisted) with
+  /// `map` as the map it failed on. A cell near a goal blacklisted earlier in this cycle is
+  /// skipped without a plan (nullopt, not counted).
+  std::optional<planning::PlanResult> TryCandidate(const mapping::OccupancyGrid& map,
+                                                   const planning::PlanningGrid& planning_grid,
                                                    const Cell& start, const Cell& cell,
                                                    SelectionResult* result);
   const GoalBlacklist& blacklist() const { return blacklist_; }
@@ -213,6 +250,13 @@ void FloodReachable(const planning::PlanningGrid& grid, const Cell& start,
 /// `radius_cells`; `cell` itself when free; nullopt when none.
 std::optional<Cell> NearestFreeCell(const planning::PlanningGrid& grid, const Cell& cell,
                                     int radius_cells);
+
+/// The cell nearest to `cell` (Euclidean between centres, ties by lower index) within
+/// `radius_cells` whose entry in `reachable` (ReachableCells over `info`) is set; nullopt when
+/// none is.
+std::optional<Cell> NearestReachableCell(const GridInfo& info,
+                                         const std::vector<std::uint8_t>& reachable,
+                                         const Cell& cell, int radius_cells);
 
 /// Inclusive cell range x0..x1, y0..y1; empty when x0 > x1.
 struct CellRange {
