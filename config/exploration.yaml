@@ -9,6 +9,7 @@ entropy:
   max_occupancy: 0.7          # skip candidates with P > this
   min_distance_m: 0.5
   max_distance_m: 12.0
+  wider_max_distance_m: 36.0  # window empty within max_distance_m: rank again within this (0 = off)
   w_info: 1.0                 # s = w_info (G/d)(1 - w_visit V) + w_beacon Omega
   w_visit: 0.8
   w_beacon: 0.05
@@ -28,13 +29,23 @@ search:
   blacklist_duration_cycles: 20
   blacklist_radius_m: 0.5
   start_search_radius_m: 0.5
+  blacklist_changed_cells: 20     # an entry expires once this many cells (0 = off) ...
+  blacklist_change_radius_m: 1.0  # ... within this radius of it changed state
+fallback:                     # nearest reachable frontier cluster when a selector's window is empty
+  min_cluster_size: 1         # cells (1: every reachable frontier cell, as the stop rule counts)
+  min_distance_m: 0.5
 reached_tolerance_m: 0.3      # goal reached when this close
 goal_timeout_s: 30.0          # sim seconds before an unreached goal is blacklisted
 goal_known_radius_m: 0.2
 time_limit_s: 0.0             # 0 = none (the simulator's max_sim_time still ends the run)
 empty_cycles_to_stop: 3       # selection cycles without candidates before stopping
 retry_period_s: 1.0
-min_reachable_frontier_cells: 5  # fewer reachable frontier cells = nothing left to explore (0 = off)
+# no_candidates only when fewer frontier cells than this are reachable in the whole map (0 = off:
+# the selector alone decides, no fallback)
+min_reachable_frontier_cells: 1
+# a goal the map puts in the inflation band moves to the nearest reachable free cell within this
+# radius, m (0 = off: it fails and is blacklisted)
+goal_move_radius_m: 1.0
 inflation:                    # the planner's inflation (config/planner.yaml) should match
   robot_radius_m: 0.1
   margin_m: 0.2

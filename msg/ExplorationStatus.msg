@@ -16,3 +16,14 @@ float64 goal_visit
 float64 goal_beacon_term
 uint32 goals_selected
 uint32 goals_blacklisted
+# Where the current goal came from: "selector" (the selector's own window), "wider_window" (its
+# wider distance window, when the own one was empty), "nearest_frontier" (the nearest reachable
+# frontier cluster, when the selector found nothing while reachable frontier was left).
+string selection_source
+uint32 wider_window_selections
+uint32 nearest_frontier_selections
+# Goals moved out of the inflation band to the nearest reachable free cell.
+uint32 goals_moved
+# Frontier cells reachable from the robot (whole map) at the last selection cycle or at the stop;
+# -1 = not counted yet. no_candidates means this fell below min_reachable_frontier_cells.
+int32 reachable_frontier_cells

@@ -109,9 +109,12 @@ class ExplorationNodelet : public nodelet::Nodelet {
     }
     if (last_.phase == exploration::ExplorationPhase::kStopped && !stop_logged_) {
       stop_logged_ = true;
-      NODELET_INFO("exploration: stopped at t = %.1f s: %s (%d goals, %d blacklisted)",
+      NODELET_INFO("exploration: stopped at t = %.1f s: %s (%d goals, %d blacklisted, %d moved, "
+                   "%d wider window, %d nearest frontier; %d reachable frontier cells)",
                    stamp.toSec(), exploration::ToString(last_.stop_reason),
-                   state_->goals_selected(), state_->goals_blacklisted());
+                   state_->goals_selected(), state_->goals_blacklisted(), state_->goals_moved(),
+                   state_->wider_window_selections(), state_->nearest_frontier_selections(),
+                   last_.reachable_frontier_cells);
     }
     Publish(stamp);
     if (last_.selection_ran && config_.publish_layers) PublishLayers(stamp);
@@ -143,6 +146,11 @@ class ExplorationNodelet : public nodelet::Nodelet {
     status->goal_beacon_term = last_.terms.beacon_term;
     status->goals_selected = state_->goals_selected();
     status->goals_blacklisted = state_->goals_blacklisted();
+    status->selection_source = exploration::ToString(last_.source);
+    status->wider_window_selections = state_->wider_window_selections();
+    status->nearest_frontier_selections = state_->nearest_frontier_selections();
+    status->goals_moved = state_->goals_moved();
+    status->reachable_frontier_cells = last_.reachable_frontier_cells;
     status_pub_.publish(status);
   }
 

@@ -39,6 +39,7 @@ ExplorationNodeConfig LoadExplorationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "entropy/max_occupancy", &en.max_occupancy, &e);
   Read(pnh, "entropy/min_distance_m", &en.min_distance_m, &e);
   Read(pnh, "entropy/max_distance_m", &en.max_distance_m, &e);
+  Read(pnh, "entropy/wider_max_distance_m", &en.wider_max_distance_m, &e);
   Read(pnh, "entropy/w_info", &en.w_info, &e);
   Read(pnh, "entropy/w_visit", &en.w_visit, &e);
   Read(pnh, "entropy/w_beacon", &en.w_beacon, &e);
@@ -59,9 +60,15 @@ ExplorationNodeConfig LoadExplorationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "search/blacklist_duration_cycles", &search.blacklist_duration_cycles, &e);
   Read(pnh, "search/blacklist_radius_m", &search.blacklist_radius_m, &e);
   Read(pnh, "search/start_search_radius_m", &search.start_search_radius_m, &e);
+  Read(pnh, "search/blacklist_changed_cells", &search.blacklist_changed_cells, &e);
+  Read(pnh, "search/blacklist_change_radius_m", &search.blacklist_change_radius_m, &e);
   en.search = search;
   fr.search = search;
   eg.search = search;
+  auto& fb = c.exploration.fallback;
+  Read(pnh, "fallback/min_cluster_size", &fb.min_cluster_size, &e);
+  Read(pnh, "fallback/min_distance_m", &fb.min_distance_m, &e);
+  fb.search = search;
   auto& ex = c.exploration;
   Read(pnh, "reached_tolerance_m", &ex.reached_tolerance_m, &e);
   Read(pnh, "goal_timeout_s", &ex.goal_timeout_s, &e);
@@ -70,6 +77,7 @@ ExplorationNodeConfig LoadExplorationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "empty_cycles_to_stop", &ex.empty_cycles_to_stop, &e);
   Read(pnh, "retry_period_s", &ex.retry_period_s, &e);
   Read(pnh, "min_reachable_frontier_cells", &ex.min_reachable_frontier_cells, &e);
+  Read(pnh, "goal_move_radius_m", &ex.goal_move_radius_m, &e);
   Read(pnh, "inflation/robot_radius_m", &ex.inflation.robot_radius_m, &e);
   Read(pnh, "inflation/margin_m", &ex.inflation.margin_m, &e);
   Read(pnh, "inflation/occupied_threshold", &ex.inflation.occupied_threshold, &e);
