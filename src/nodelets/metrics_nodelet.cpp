@@ -126,15 +126,22 @@ class MetricsNodelet : public nodelet::Nodelet {
     });
     exploration_sub_ =
         nh.subscribe<ExplorationStatus>("exploration/status", q, [this](const auto& m) {
-          if (m->stop_reason.empty()) return;
-          {
+          const bool stopped = !m->stop_reason.empty();
+          if (stopped) {
             // Written once the stop step is complete, see Record(). The step is the message's
             // own (not the step open when this callback runs, which depends on thread timing),
             // and it is reported before this message's part can complete that step.
             std::lock_guard<std::mutex> lock(mutex_);
             stop_.OnStop(clock_.StepOf(m->header.stamp), m->stop_reason);
           }
-          State(m->header.stamp, [&](Part* p) { p->stop_reason = m->stop_reason; });
+          State(m->header.stamp, [&](Part* p) {
+            p->goals_blacklisted = m->goals_blacklisted;
+            if (m->reachable_frontier_cells >= 0) {
+              p->reachable_frontier_cells = m->reachable_frontier_cells;
+            }
+            if (stopped) p->stop_reason = m->stop_reason;
+          });
+          if (!stopped) return;
           std::lock_guard<std::mutex> lock(mutex_);
           // The stop step may have completed before its status arrived: write now.
           if (stop_.Ended() && !final_written_) {

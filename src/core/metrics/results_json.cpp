@@ -122,6 +122,12 @@ std::string ResultsJson(const RunSummary& s, const ResultsJsonOptions& options) 
   }
   top.emplace_back("steps", Integer(s.steps));
   top.emplace_back("stop_reason", s.stop_reason ? JsonString(*s.stop_reason) : "null");
+  top.emplace_back("reachable_frontier_cells_at_stop",
+                   s.reachable_frontier_cells_at_stop
+                       ? Integer(*s.reachable_frontier_cells_at_stop)
+                       : "null");
+  top.emplace_back("goals_blacklisted",
+                   s.goals_blacklisted ? Integer(*s.goals_blacklisted) : "null");
   top.emplace_back("coverage", JsonNumber(s.coverage));
   Members times, lengths;
   for (const CoverageMilestone& m : s.coverage_milestones) {

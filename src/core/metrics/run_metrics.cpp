@@ -58,6 +58,8 @@ void StepRecord::MergeFrom(const StepRecord& other) {
   Take(other.plan, &plan);
   Take(other.planning_time_ms, &planning_time_ms);
   Take(other.stop_reason, &stop_reason);
+  Take(other.reachable_frontier_cells, &reachable_frontier_cells);
+  Take(other.goals_blacklisted, &goals_blacklisted);
 }
 
 StepRecord KeepSimulatorFields(const StepRecord& record) {
@@ -112,6 +114,8 @@ std::optional<StepMetrics> RunMetrics::AddStep(const StepRecord& r) {
   }
   if (r.plan) plan_ = *r.plan;
   if (r.stop_reason && !r.stop_reason->empty() && !stop_reason_) stop_reason_ = r.stop_reason;
+  Take(r.reachable_frontier_cells, &reachable_frontier_cells_);
+  Take(r.goals_blacklisted, &goals_blacklisted_);
 
   StepMetrics m;
   m.step = r.step;
@@ -159,6 +163,8 @@ RunSummary RunMetrics::Summarize() const {
       last_time_s_ >= config_.max_sim_time_s - 1e-6) {
     s.stop_reason = "max_sim_time";
   }
+  s.reachable_frontier_cells_at_stop = reachable_frontier_cells_;
+  s.goals_blacklisted = goals_blacklisted_;
   s.steps = steps_;
   s.split_step = config_.split_step;
   s.sim_time_s = last_time_s_;

@@ -23,6 +23,8 @@ RunSummary SmallSummary() {
   s.real_time_factor = 5.0;
   s.steps = 26;
   s.stop_reason = "no_candidates";
+  s.reachable_frontier_cells_at_stop = 0;
+  s.goals_blacklisted = 3;
   s.coverage = 0.925;
   s.coverage_milestones[0].time_s = 2.0;
   s.coverage_milestones[0].path_length_m = 1.75;
@@ -59,6 +61,8 @@ TEST(ResultsJson, GoldenSmallSummary) {
       "  \"real_time_factor\": 5,\n"
       "  \"steps\": 26,\n"
       "  \"stop_reason\": \"no_candidates\",\n"
+      "  \"reachable_frontier_cells_at_stop\": 0,\n"
+      "  \"goals_blacklisted\": 3,\n"
       "  \"coverage\": 0.925,\n"
       "  \"time_to_coverage_s\": {\"0.9\": 2, \"0.95\": null, \"0.99\": null},\n"
       "  \"path_length_to_coverage_m\": {\"0.9\": 1.75, \"0.95\": null, \"0.99\": null},\n"
@@ -106,6 +110,8 @@ TEST(ResultsJson, NaNInfAndUnsetAreNull) {
   EXPECT_NE(j.find("\"mse_m2\": null,"), std::string::npos);
   EXPECT_NE(j.find("\"stop_reason\": null,"), std::string::npos);
   EXPECT_NE(j.find("\"collisions\": null,"), std::string::npos);
+  EXPECT_NE(j.find("\"reachable_frontier_cells_at_stop\": null,"), std::string::npos);
+  EXPECT_NE(j.find("\"goals_blacklisted\": null,"), std::string::npos);
   EXPECT_NE(j.find("\"sim_time_s\": null,"), std::string::npos);
   EXPECT_NE(j.find("\"localization_error_m\": null,"), std::string::npos);
   EXPECT_NE(j.find("\"config\": {}\n"), std::string::npos);

@@ -184,7 +184,28 @@ TEST(RunMetrics, NothingReportedGivesNaNAndUnset) {
   EXPECT_TRUE(std::isnan(s.entropy_start));
   EXPECT_FALSE(s.collisions);
   EXPECT_FALSE(s.stop_reason);
+  EXPECT_FALSE(s.reachable_frontier_cells_at_stop);
+  EXPECT_FALSE(s.goals_blacklisted);
   EXPECT_EQ(s.beacons.missed, 1);
+}
+
+TEST(RunMetrics, ExplorationCountsAreTheLastReported) {
+  RunMetrics metrics({});
+  StepRecord a = At(1);
+  a.reachable_frontier_cells = 120;
+  a.goals_blacklisted = 2u;
+  metrics.AddStep(a);
+  StepRecord b = At(2);
+  b.reachable_frontier_cells = 0;
+  metrics.AddStep(b);
+  metrics.AddStep(At(3));  // nothing reported: the last values stay
+  const RunSummary s = metrics.Summarize();
+  EXPECT_EQ(*s.reachable_frontier_cells_at_stop, 0);
+  EXPECT_EQ(*s.goals_blacklisted, 2u);
+  StepRecord merged = At(4);
+  merged.MergeFrom(a);
+  EXPECT_EQ(*merged.reachable_frontier_cells, 120);
+  EXPECT_EQ(*merged.goals_blacklisted, 2u);
 }
 
 TEST(RunMetrics, StopReasonFirstReportedElseMaxSimTime) {

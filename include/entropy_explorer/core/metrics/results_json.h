@@ -15,7 +15,8 @@ struct ResultsJsonOptions {
 
 /// The results of a run as JSON (SPEC section 7), keys in this order:
 /// "world", "seed", "sim_time_s", "wall_time_s", "real_time_factor", "steps", "stop_reason",
-/// "coverage", "time_to_coverage_s" {"0.9", "0.95", "0.99"}, "path_length_to_coverage_m"
+/// "reachable_frontier_cells_at_stop", "goals_blacklisted", "coverage", "time_to_coverage_s"
+/// {"0.9", "0.95", "0.99"}, "path_length_to_coverage_m"
 /// {same keys}, "path_length_m", "normalized_entropy" {"start", "final"},
 /// "localization_error_m" and "odometry_error_m" {"samples", "mean", "rmse", "max",
 /// "first_<N>_steps" {"mean", "std"}, "after_<N>_steps" {"mean", "std"}} with N = split_step

@@ -49,6 +49,9 @@ struct StepRecord {
   std::optional<std::vector<Vec2>> plan;                ///< state: current plan (empty = none)
   std::optional<double> planning_time_ms;  ///< wall time of a plan computed at this step
   std::optional<std::string> stop_reason;  ///< state: exploration's stop reason, non-empty
+  /// state: frontier cells reachable from the robot at exploration's last selection cycle
+  std::optional<std::int64_t> reachable_frontier_cells;
+  std::optional<std::uint32_t> goals_blacklisted;  ///< state: cumulative, from exploration
 
   /// Copies every field that `other` has set over this record's (not step and time_s).
   void MergeFrom(const StepRecord& other);
@@ -144,6 +147,10 @@ struct RunSummary {
   SummaryStats planning_time_ms;   ///< wall time of the planner (from the step records)
 
   std::optional<std::string> stop_reason;
+  /// Exploration's last reports (unset = never reported): the frontier cells still reachable
+  /// when the run ended (0 with a truthful no_candidates) and the goals it blacklisted.
+  std::optional<std::int64_t> reachable_frontier_cells_at_stop;
+  std::optional<std::uint32_t> goals_blacklisted;
   std::int64_t steps = 0;  ///< steps recorded
   std::int64_t split_step = 20;
   double sim_time_s = kNaN;  ///< time_s of the last step
@@ -205,6 +212,8 @@ class RunMetrics {
   std::vector<Vec2> plan_;
   BeaconMetrics beacons_;
   std::optional<std::string> stop_reason_;
+  std::optional<std::int64_t> reachable_frontier_cells_;
+  std::optional<std::uint32_t> goals_blacklisted_;
   std::array<CoverageMilestone, kCoverageThresholds.size()> milestones_ = UnreachedMilestones();
 };
 
