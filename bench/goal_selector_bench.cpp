@@ -447,6 +447,81 @@ void BM_FrontierSelector_Select(benchmark::State& state) {
 }
 BENCHMARK(BM_FrontierSelector_Select)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// A 100 m x 100 m building floor at 0.1 m (1000 x 1000 cells): 5 m x 5 m rooms whose walls
+// (0.2 m) have a 1 m door in the middle of each side, observed for x < 62.5 m (mid-room) and
+// unknown beyond: the frontier crosses 20 rooms. Unknown is free to the planner, so the
+// robot's component spans the unknown part too.
+struct BuildingFixture {
+  mapping::OccupancyGrid map;
+  planning::PlanningGrid planning_grid;
+  Vec2 robot = Vec2(2.5, 2.5);
+
+  BuildingFixture() : map(Info()) {
+    const int n = 1000;
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) {
+        const bool wall_x = x % 50 < 2 && !(y % 50 >= 20 && y % 50 < 30);
+        const bool wall_y = y % 50 < 2 && !(x % 50 >= 20 && x % 50 < 30);
+        const bool border = x == 0 || y == 0 || x == n - 1 || y == n - 1;
+        if (border || wall_x || wall_y) {
+          map.SetLogOdds(Cell(x, y), 5.0f);
+        } else if (x < 625) {
+          map.SetLogOdds(Cell(x, y), -3.0f);
+        }
+      }
+    }
+    planning_grid = exploration::PlanningGridFromMap(map, planning::InflationConfig());
+  }
+  static GridInfo Info() {
+    GridInfo info;
+    info.width = 1000;
+    info.height = 1000;
+    info.resolution_m = 0.1;
+    return info;
+  }
+};
+
+const BuildingFixture& GetBuilding() {
+  static const BuildingFixture fixture;
+  return fixture;
+}
+
+// The truthful stop's count, once per selection cycle: a flood fill over the robot's whole
+// component of the 1000 x 1000 floor and the frontier test on its runs that touch unknown.
+void BM_TruthfulStop_ReachableFrontierCells_1000x1000(benchmark::State& state) {
+  const BuildingFixture& f = GetBuilding();
+  std::vector<std::uint8_t> reachable;
+  const Cell start = f.map.info().WorldToCell(f.robot);
+  int count = 0;
+  for (auto _ : state) {
+    count = exploration::CountReachableFrontierCells(f.map, f.planning_grid, start,
+                                                     std::numeric_limits<int>::max(), &reachable);
+    benchmark::DoNotOptimize(count);
+  }
+  long component = 0;
+  for (std::uint8_t r : reachable) component += r;
+  state.counters["frontier_cells"] = count;
+  state.counters["component_share"] = static_cast<double>(component) / f.map.info().NumCells();
+}
+BENCHMARK(BM_TruthfulStop_ReachableFrontierCells_1000x1000)->Unit(benchmark::kMillisecond);
+
+// The nearest-frontier fallback (min_cluster_size 1) on the same floor: frontier mask,
+// clusters, the reachability fill and A* to the nearest cluster.
+void BM_TruthfulStop_NearestFrontierFallback_1000x1000(benchmark::State& state) {
+  const BuildingFixture& f = GetBuilding();
+  exploration::SelectionResult r;
+  for (auto _ : state) {
+    state.PauseTiming();
+    exploration::FrontierSelector selector(exploration::DefaultFallbackConfig());
+    state.ResumeTiming();
+    r = selector.Select(f.map, f.planning_grid, f.robot, {});
+    benchmark::DoNotOptimize(r.goal);
+  }
+  state.counters["ok"] = r.ok() ? 1 : 0;
+  state.counters["path_m"] = r.terms.distance_m;
+}
+BENCHMARK(BM_TruthfulStop_NearestFrontierFallback_1000x1000)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
