@@ -130,6 +130,30 @@ ValidationErrors WorldGeneratorConfig::Validate() const {
   return e;
 }
 
+std::optional<RoomGrid> RoomGridFor(int rooms, double width_m, double height_m) {
+  constexpr int kMaxSide = 20;
+  if (rooms < 1 || rooms > kMaxSide * kMaxSide || !(std::isfinite(width_m) && width_m > 0.0) ||
+      !(std::isfinite(height_m) && height_m > 0.0)) {
+    return std::nullopt;
+  }
+  std::optional<RoomGrid> best;
+  double best_skew = 0.0;
+  int best_count = 0;
+  for (int rx = 1; rx <= kMaxSide; ++rx) {
+    const int ry = (rooms + rx - 1) / rx;
+    if (ry > kMaxSide || rx * ry > rooms + rooms / 4) continue;
+    const double skew = std::abs(std::log((width_m / rx) / (height_m / ry)));
+    const int count = rx * ry;
+    if (!best || skew < best_skew - 1e-12 ||
+        (std::abs(skew - best_skew) <= 1e-12 && count < best_count)) {
+      best = RoomGrid{rx, ry};
+      best_skew = skew;
+      best_count = count;
+    }
+  }
+  return best;
+}
+
 std::optional<std::vector<Vec2>> SampleFreePoints(const World& world, int count, std::uint64_t seed,
                                                   double min_wall_distance_m, long max_attempts) {
   std::mt19937_64 rng(seed);

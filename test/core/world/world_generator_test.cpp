@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -112,6 +113,55 @@ TEST(WorldGeneratorTest, OtherShapesStayValid) {
         EXPECT_TRUE(found) << "seed " << seed << " room at " << centre.transpose();
       }
     }
+  }
+}
+
+TEST(RoomGridForTest, KnownAnswersAndBadInputs) {
+  // 30 rooms on 60 x 60 m: 5 x 6 and 6 x 5 are equally square; fewer columns wins.
+  const std::optional<RoomGrid> building = RoomGridFor(30, 60.0, 60.0);
+  ASSERT_TRUE(building.has_value());
+  EXPECT_EQ(building->rooms_x, 5);
+  EXPECT_EQ(building->rooms_y, 6);
+  // 7 rooms on 20 x 10 m: 4 x 2 (8 rooms of 5 x 5 m) beats 7 x 1 and 1 x 7.
+  const std::optional<RoomGrid> seven = RoomGridFor(7, 20.0, 10.0);
+  ASSERT_TRUE(seven.has_value());
+  EXPECT_EQ(seven->rooms_x, 4);
+  EXPECT_EQ(seven->rooms_y, 2);
+  EXPECT_EQ(RoomGridFor(1, 5.0, 5.0)->rooms_x, 1);
+  EXPECT_EQ(RoomGridFor(400, 100.0, 100.0)->rooms_y, 20);
+  EXPECT_FALSE(RoomGridFor(0, 60.0, 60.0).has_value());
+  EXPECT_FALSE(RoomGridFor(401, 60.0, 60.0).has_value());
+  EXPECT_FALSE(RoomGridFor(30, std::nan(""), 60.0).has_value());
+  EXPECT_FALSE(RoomGridFor(30, 60.0, -1.0).has_value());
+}
+
+// A building-scale world (60 x 60 m, 30 rooms, 1.0 m doors) is valid and every room reachable
+// by a 0.1 m robot with 0.3 m inflation.
+TEST(WorldGeneratorTest, BuildingScaleWorldIsValidAndReachable) {
+  WorldGeneratorConfig c;
+  c.seed = 3;
+  c.width_m = 60.0;
+  c.height_m = 60.0;
+  const RoomGrid grid = *RoomGridFor(30, c.width_m, c.height_m);
+  c.rooms_x = grid.rooms_x;
+  c.rooms_y = grid.rooms_y;
+  c.door_width_m = 1.0;
+  c.clutter_polygons = 30;
+  c.beacons = 40;
+  ASSERT_TRUE(c.Validate().empty()) << Join(c.Validate());
+  const GeneratedWorld gw = GenerateWorldLayout(c);
+  ASSERT_TRUE(ValidateWorld(gw.world, "building").empty());
+  EXPECT_EQ(static_cast<int>(gw.rooms.size()), 30);
+  const GridInfo g = WorldGridInfo(gw.world, 0.1, 1.0);
+  const auto reach = ReachableFreeCells(gw.world, g, 0.4);
+  for (size_t r = 0; r < gw.rooms.size(); ++r) {
+    const Vec2 centre = 0.5 * (gw.rooms[r].min + gw.rooms[r].max);
+    int reached = 0;
+    // Some cell within 1 m of the room centre is reached (clutter may cover the centre).
+    for (int i = 0; i < g.NumCells() && reached == 0; ++i) {
+      if ((g.CellCenter(g.CellOfIndex(i)) - centre).norm() < 1.0) reached += reach[i];
+    }
+    EXPECT_GT(reached, 0) << "room " << r;
   }
 }
 

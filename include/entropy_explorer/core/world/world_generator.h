@@ -53,6 +53,18 @@ struct GeneratedWorld {
   std::optional<Room> corridor;
 };
 
+/// A rooms_x x rooms_y grid of rooms (WorldGeneratorConfig's fields).
+struct RoomGrid {
+  int rooms_x = 1;
+  int rooms_y = 1;
+};
+
+/// The room grid for `rooms` rooms on a width_m x height_m floor (generate_world --rooms): of
+/// the grids of at most 20 x 20 with at least `rooms` and at most rooms + rooms / 4 rooms, the
+/// one whose rooms are closest to square (|log(room width / room height)|), ties by fewer rooms
+/// and then fewer columns. nullopt when rooms is not in 1..400 or a size is not finite and > 0.
+std::optional<RoomGrid> RoomGridFor(int rooms, double width_m, double height_m);
+
 /// A random world that always passes ValidateWorld(): every room reachable through doorways of
 /// door_width_m, clutter never closer than clutter_clearance_m to another wall, doorway or the
 /// start, the start and beacons in free space with the configured wall clearances. The same
