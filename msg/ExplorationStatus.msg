@@ -27,3 +27,6 @@ uint32 goals_moved
 # Frontier cells reachable from the robot (whole map) at the last selection cycle or at the stop;
 # -1 = not counted yet. no_candidates means this fell below min_reachable_frontier_cells.
 int32 reachable_frontier_cells
+# At that count the robot's own cell was in the inflation band (plans start from the nearest free
+# cell): reachable_frontier_cells = 0 then means boxed in by the inflation, not a complete map.
+bool robot_in_inflation

@@ -110,11 +110,12 @@ class ExplorationNodelet : public nodelet::Nodelet {
     if (last_.phase == exploration::ExplorationPhase::kStopped && !stop_logged_) {
       stop_logged_ = true;
       NODELET_INFO("exploration: stopped at t = %.1f s: %s (%d goals, %d blacklisted, %d moved, "
-                   "%d wider window, %d nearest frontier; %d reachable frontier cells)",
+                   "%d wider window, %d nearest frontier; %d reachable frontier cells%s)",
                    stamp.toSec(), exploration::ToString(last_.stop_reason),
                    state_->goals_selected(), state_->goals_blacklisted(), state_->goals_moved(),
                    state_->wider_window_selections(), state_->nearest_frontier_selections(),
-                   last_.reachable_frontier_cells);
+                   last_.reachable_frontier_cells,
+                   last_.robot_in_inflation ? ", the robot in the inflation band" : "");
     }
     Publish(stamp);
     if (last_.selection_ran && config_.publish_layers) PublishLayers(stamp);
@@ -151,6 +152,7 @@ class ExplorationNodelet : public nodelet::Nodelet {
     status->nearest_frontier_selections = state_->nearest_frontier_selections();
     status->goals_moved = state_->goals_moved();
     status->reachable_frontier_cells = last_.reachable_frontier_cells;
+    status->robot_in_inflation = last_.robot_in_inflation;
     status_pub_.publish(status);
   }
 

@@ -113,6 +113,7 @@ ExplorationStep ExplorationState::Snapshot() const {
   s.terms = terms_;
   s.source = source_;
   s.reachable_frontier_cells = reachable_frontier_cells_;
+  s.robot_in_inflation = robot_in_inflation_;
   return s;
 }
 
@@ -138,10 +139,12 @@ int ExplorationState::ReachableFrontierCells(const mapping::OccupancyGrid& map,
                                              const planning::PlanningGrid& planning_grid,
                                              const Vec2& robot) {
   Cell start;
-  if (ResolveStart(planning_grid, robot, kFrontierStartSearchRadiusM, &start) !=
-      SelectionStatus::kOk) {
-    return 0;
-  }
+  const SelectionStatus status =
+      ResolveStart(planning_grid, robot, kFrontierStartSearchRadiusM, &start);
+  robot_in_inflation_ = status == SelectionStatus::kRobotBlocked ||
+                        (status == SelectionStatus::kOk &&
+                         !(start == planning_grid.info.WorldToCell(robot)).all());
+  if (status != SelectionStatus::kOk) return 0;
   return CountReachableFrontierCells(map, planning_grid, start, std::numeric_limits<int>::max(),
                                      &reachable_);
 }

@@ -131,6 +131,7 @@ TEST(TruthfulStop, FrontierOnlyBehindWallsIsNoCandidates) {
     EXPECT_EQ(s.phase, ExplorationPhase::kStopped) << ToString(type);
     EXPECT_EQ(s.stop_reason, StopReason::kNoCandidates) << ToString(type);
     EXPECT_EQ(s.reachable_frontier_cells, 0) << ToString(type);
+    EXPECT_FALSE(s.robot_in_inflation) << ToString(type);
     EXPECT_EQ(state.goals_selected(), 0) << ToString(type);
 
     ExplorationState open(MakeGoalSelector(type), ExplorationConfig());
@@ -139,6 +140,22 @@ TEST(TruthfulStop, FrontierOnlyBehindWallsIsNoCandidates) {
     EXPECT_GT(o.reachable_frontier_cells, 0) << ToString(type);
     EXPECT_GT(o.goal.x(), 3.0) << ToString(type) << ": the goal is in the second room";
   }
+}
+
+// The robot in a 0.5 m passage that the 0.3 m inflation closes (its cell and every cell
+// around it blocked), unknown space at the passage's end: no reachable frontier, and the state
+// says why.
+TEST(TruthfulStop, RobotBoxedInByTheInflationIsFlagged) {
+  mapping::OccupancyGrid map = UnknownMap(60, 12);
+  FillBox(&map, 0, 0, 59, 11, kOccupied);
+  FillBox(&map, 1, 3, 40, 7, kFree);  // rows 3..7: 0.5 m wide
+  FillBox(&map, 41, 3, 58, 7, 0.0f);
+  ExplorationState state(MakeGoalSelector(GoalSelectorType::kFrontier), ExplorationConfig());
+  const ExplorationStep s = RunUntilGoalOrStop(&state, map, Vec2(2.05, 0.55));
+  EXPECT_EQ(s.stop_reason, StopReason::kNoCandidates);
+  EXPECT_EQ(s.reachable_frontier_cells, 0);
+  EXPECT_TRUE(s.robot_in_inflation);
+  EXPECT_TRUE(state.robot_in_inflation());
 }
 
 TEST(TruthfulStop, CountAtTheTimeLimitStop) {

@@ -88,6 +88,11 @@ struct ExplorationStep {
   /// Frontier cells reachable from the robot at the last selection cycle (or at the stop);
   /// -1 = not counted yet (or min_reachable_frontier_cells = 0).
   int reachable_frontier_cells = -1;
+  /// At that count the robot's own cell was blocked in the planning grid (it stands in the
+  /// inflation band; plans start from the nearest free cell): a count of 0 then says the
+  /// robot is boxed in by the inflation (e.g. a passage narrower than the inflated robot), not
+  /// that the map is complete.
+  bool robot_in_inflation = false;
   /// The cycle's result when selection_ran (its plan is the path to a new goal).
   SelectionResult selection;
 };
@@ -133,13 +138,15 @@ class ExplorationState {
   int goals_moved() const { return goals_moved_; }
   /// As ExplorationStep::reachable_frontier_cells.
   int reachable_frontier_cells() const { return reachable_frontier_cells_; }
+  bool robot_in_inflation() const { return robot_in_inflation_; }
   const GoalSelector& selector() const { return *selector_; }
   GoalSelector& selector() { return *selector_; }
   const ExplorationConfig& config() const { return config_; }
 
  private:
   int UnknownCellsNearGoal(const mapping::OccupancyGrid& map) const;
-  /// Frontier cells reachable from the robot with A*'s moves in `planning_grid`, all of them.
+  /// Frontier cells reachable from the robot with A*'s moves in `planning_grid`, all of them;
+  /// sets robot_in_inflation_.
   int ReachableFrontierCells(const mapping::OccupancyGrid& map,
                              const planning::PlanningGrid& planning_grid, const Vec2& robot);
   /// True when an obstacle cell of `map` lies within the inflation radius of the goal's cell
@@ -183,6 +190,7 @@ class ExplorationState {
   int nearest_frontier_selections_ = 0;
   int goals_moved_ = 0;
   int reachable_frontier_cells_ = -1;
+  bool robot_in_inflation_ = false;
 };
 
 }  // namespace entropy_explorer::exploration
