@@ -1,11 +1,29 @@
-# Controller nodelet defaults (SPEC section 6 "PD controller"). Units are in the names. Loaded
-# into the controller's private namespace; the launch argument `controller` overrides the type.
+# Controller nodelet defaults (SPEC section 6 "PD controller", section 9 "Safe following"). Units
+# are in the names. Loaded into the controller's private namespace; the launch argument
+# `controller` overrides the type.
 controller: pd                # pd | open_loop
 pd:
   kp: 1.0                     # 1/s
   kd: 0.1                     # kp dt + kd <= 1: no overshoot at dt = 0.1 s
   max_speed_mps: 1.0          # v_max, |u| is clamped to it
-  waypoint_tolerance_m: 0.2   # advance to the next waypoint when closer than this
+  # progress: next waypoint once the robot's projection on the segment ending at the waypoint
+  # has passed it, or when |e| < waypoint_tolerance_m. tolerance: only |e| < waypoint_tolerance_m
+  # (the report's rule with 0.2 m; it cuts corners towards walls).
+  advance: progress
+  waypoint_tolerance_m: 0.05  # m
+# Speed limit by clearance and the last guard of PD commands, against the latest `map` (the
+# mapped obstacles only). clearance = distance from the estimated position to the nearest
+# mapped obstacle cell's face (distance transform of the map's occupied cells).
+safety:
+  enabled: true               # false: PD commands pass unchanged (the report's controller)
+  robot_radius_m: 0.1         # m, the simulator's robot_radius_m
+  occupied_threshold: 0.5     # a known cell is an obstacle when P(occupied) > this
+  slow_clearance_m: 0.15      # m; at or below: speed limit = min_speed_mps
+  full_speed_clearance_m: 0.5 # m; at or above: pd/max_speed_mps; linear in between
+  min_speed_mps: 0.25         # m/s, speed limit at slow_clearance_m
+  guard_margin_m: 0.1         # m; the swept disc has radius robot_radius_m + this
+  guard_horizon_steps: 5      # the command is checked over this many steps of dt (0.5 s)
+  guard_halvings: 3           # tries 1/2, 1/4, 1/8 of the command, then slides, then stops
 open_loop:
   nominal_speed_mps: 1.0      # speed along the path, by timing alone
 first_step_dt_s: 0.1          # dt of the first command (the simulator's dt_s)

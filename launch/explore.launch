@@ -13,6 +13,7 @@
   <arg name="beacon_mapper" default="kalman" doc="kalman | particle | hybrid | fastslam"/>
   <arg name="goal_selector" default="entropy" doc="entropy | frontier | entropy_gain"/>
   <arg name="exploration_params" default="" doc="YAML of exploration parameters loaded over config/exploration.yaml (e.g. entropy_gain: {path_cost_per_m: 0.25}); empty = none"/>
+  <arg name="controller_params" default="" doc="YAML of controller parameters loaded over config/controller.yaml (e.g. safety: {enabled: false}); empty = none"/>
   <arg name="planner" default="astar" doc="astar | rrt"/>
   <arg name="controller" default="pd" doc="pd | open_loop | waypoints (a fixed route, no exploration)"/>
   <arg name="localization" default="pf" doc="pf | odometry | ground_truth"/>
@@ -63,6 +64,7 @@
     <include file="$(find entropy_explorer)/launch/include/controller.launch.xml">
       <arg name="manager" value="manager"/>
       <arg name="controller" value="$(arg controller)"/>
+      <arg name="controller_params" value="$(arg controller_params)"/>
     </include>
   </group>
   <node unless="$(arg explore)" pkg="nodelet" type="nodelet" name="route_follower"

@@ -2,9 +2,11 @@
 <launch>
   <arg name="manager"/>
   <arg name="controller" default="pd" doc="pd | open_loop"/>
+  <arg name="controller_params" default="" doc="YAML loaded over config/controller.yaml (same keys); empty = none"/>
   <node pkg="nodelet" type="nodelet" name="controller" args="load entropy_explorer/Controller $(arg manager) --no-bond"
         required="true" output="screen">
     <rosparam file="$(find entropy_explorer)/config/controller.yaml" command="load"/>
+    <rosparam if="$(eval arg('controller_params') != '')" file="$(arg controller_params)" command="load"/>
     <param name="controller" value="$(arg controller)"/>
   </node>
 </launch>

@@ -1,12 +1,13 @@
 // Controller nodelet: the last stage of the step ring. ExactTime-syncs `pose` + `plan` per step,
 // hands the plan to the PD or open-loop controller when its content changes
-// (control::PathFollower) and answers the simulator with `cmd_vel_stamped` (stamp t_k) +
-// `cmd_vel`; zero without a plan.
+// (control::PathFollower), guards PD commands against the latest `map` and answers the simulator
+// with `cmd_vel_stamped` (stamp t_k) + `cmd_vel` + `controller/status`; zero without a plan.
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <message_filters/subscriber.h>
 #include <message_filters/time_synchronizer.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -14,6 +15,7 @@
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "entropy_explorer/ControllerStatus.h"
 #include "entropy_explorer/core/control/path_follower.h"
 #include "entropy_explorer/ros/controller_params.h"
 #include "entropy_explorer/ros/conversions.h"
@@ -25,6 +27,19 @@ namespace entropy_explorer {
 class ControllerNodelet : public nodelet::Nodelet {
   using Pose = geometry_msgs::PoseWithCovarianceStamped;
   using Plan = nav_msgs::Path;
+
+ public:
+  ~ControllerNodelet() override {
+    if (!follower_) return;
+    const control::GuardStats& g = follower_->guard_stats();
+    NODELET_INFO("controller: guard changed %lu of %lu commands (%lu slowed, %lu slid, %lu "
+                 "stopped, %lu backed off); %lu speed-limited by clearance",
+                 static_cast<unsigned long>(g.interventions),
+                 static_cast<unsigned long>(g.commands), static_cast<unsigned long>(g.slowed),
+                 static_cast<unsigned long>(g.slid), static_cast<unsigned long>(g.stopped),
+                 static_cast<unsigned long>(g.backed_off),
+                 static_cast<unsigned long>(g.speed_limited));
+  }
 
  private:
   void onInit() override {
@@ -39,12 +54,28 @@ class ControllerNodelet : public nodelet::Nodelet {
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", ros_topics::kPerStepQueue);
     cmd_stamped_pub_ =
         nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", ros_topics::kPerStepQueue);
+    status_pub_ = nh.advertise<ControllerStatus>("controller/status", ros_topics::kPerStepQueue);
+    map_sub_ = nh.subscribe("map", 1, &ControllerNodelet::OnMap, this);
     pose_sub_.subscribe(nh, "pose", config_.sync_queue_size);
     plan_sub_.subscribe(nh, "plan", config_.sync_queue_size);
     sync_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan>>(
         pose_sub_, plan_sub_, config_.sync_queue_size);
     sync_->registerCallback(&ControllerNodelet::OnStep, this);
-    NODELET_INFO("controller: %s", config_.controller.c_str());
+    const control::SafetyConfig& s = config_.follower.safety;
+    NODELET_INFO("controller: %s, advance %s, safety %s (clearance %.2f-%.2f m, guard %d steps)",
+                 config_.controller.c_str(), control::ToString(config_.follower.pd.advance),
+                 s.enabled ? "on" : "off", s.slow_clearance_m, s.full_speed_clearance_m,
+                 s.guard_horizon_steps);
+  }
+
+  void OnMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+    const std::string problem = ros_conv::OccupancyGridProblem(*msg, config_.map_frame);
+    if (!problem.empty()) {
+      Reject("map refused: " + problem);
+      return;
+    }
+    ros_conv::FromOccupancyGridMsg(*msg, &info_, &probability_, &known_);
+    if (!follower_->SetMap(info_, probability_, known_)) Reject("map refused: sizes differ");
   }
 
   void OnStep(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan) {
@@ -75,6 +106,32 @@ class ControllerNodelet : public nodelet::Nodelet {
       last_command_ = follower_->Compute(position, dt);
     }
     Publish(stamp, last_command_);
+    PublishStatus(stamp);
+  }
+
+  void PublishStatus(const ros::Time& stamp) {
+    ControllerStatusPtr status(new ControllerStatus);
+    status->header.stamp = stamp;
+    status->header.frame_id = config_.map_frame;
+    status->has_map = follower_->has_map();
+    status->path_poses = static_cast<std::uint32_t>(follower_->path().size());
+    status->waypoint_index = static_cast<std::uint32_t>(follower_->waypoint_index());
+    const control::SafeCommand& safety = follower_->last_safety();
+    status->clearance_m = safety.clearance_m;
+    status->speed_limit_mps = safety.speed_limit_mps;
+    status->guard_action = control::ToString(safety.action);
+    status->guard_scale = safety.scale;
+    status->guard_backed_off_now = safety.backed_off;
+    const control::GuardStats& g = follower_->guard_stats();
+    status->guarded_commands = static_cast<std::uint32_t>(g.commands);
+    status->guard_interventions = static_cast<std::uint32_t>(g.interventions);
+    status->guard_slowed = static_cast<std::uint32_t>(g.slowed);
+    status->guard_slid = static_cast<std::uint32_t>(g.slid);
+    status->guard_stopped = static_cast<std::uint32_t>(g.stopped);
+    status->guard_backed_off = static_cast<std::uint32_t>(g.backed_off);
+    status->speed_limited = static_cast<std::uint32_t>(g.speed_limited);
+    status->rejected_messages = rejected_;
+    status_pub_.publish(status);
   }
 
   void Publish(const ros::Time& stamp, const Vec2& u) {
@@ -94,7 +151,11 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   ros_params::ControllerNodeConfig config_;
   std::unique_ptr<control::PathFollower> follower_;
-  ros::Publisher cmd_pub_, cmd_stamped_pub_;
+  ros::Publisher cmd_pub_, cmd_stamped_pub_, status_pub_;
+  ros::Subscriber map_sub_;
+  GridInfo info_;
+  std::vector<float> probability_;
+  std::vector<std::uint8_t> known_;
   message_filters::Subscriber<Pose> pose_sub_;
   message_filters::Subscriber<Plan> plan_sub_;
   std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan>> sync_;

@@ -17,6 +17,9 @@ ValidationErrors ControllerNodeConfig::Validate() const {
     const ValidationErrors inner = selected.Validate();
     e.insert(e.end(), inner.begin(), inner.end());
   }
+  if (!control::ParseWaypointAdvance(advance)) {
+    e.push_back("pd/advance must be one of progress, tolerance; got '" + advance + "'");
+  }
   if (!std::isfinite(first_step_dt_s) || first_step_dt_s <= 0.0) {
     e.push_back("first_step_dt_s must be finite and > 0, got " + std::to_string(first_step_dt_s));
   }
@@ -36,19 +39,33 @@ ControllerNodeConfig LoadControllerNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "pd/kp", &f.pd.kp, &e);
   Read(pnh, "pd/kd", &f.pd.kd, &e);
   Read(pnh, "pd/max_speed_mps", &f.pd.max_speed_mps, &e);
+  Read(pnh, "pd/advance", &c.advance, &e);
   Read(pnh, "pd/waypoint_tolerance_m", &f.pd.waypoint_tolerance_m, &e);
+  control::SafetyConfig& s = f.safety;
+  Read(pnh, "safety/enabled", &s.enabled, &e);
+  Read(pnh, "safety/robot_radius_m", &s.robot_radius_m, &e);
+  Read(pnh, "safety/occupied_threshold", &s.occupied_threshold, &e);
+  Read(pnh, "safety/slow_clearance_m", &s.slow_clearance_m, &e);
+  Read(pnh, "safety/full_speed_clearance_m", &s.full_speed_clearance_m, &e);
+  Read(pnh, "safety/min_speed_mps", &s.min_speed_mps, &e);
+  Read(pnh, "safety/guard_margin_m", &s.guard_margin_m, &e);
+  Read(pnh, "safety/guard_horizon_steps", &s.guard_horizon_steps, &e);
+  Read(pnh, "safety/guard_halvings", &s.guard_halvings, &e);
   Read(pnh, "open_loop/nominal_speed_mps", &f.open_loop.nominal_speed_mps, &e);
   Read(pnh, "first_step_dt_s", &c.first_step_dt_s, &e);
   Read(pnh, "map_frame", &c.map_frame, &e);
   Read(pnh, "base_frame", &c.base_frame, &e);
   Read(pnh, "sync_queue_size", &c.sync_queue_size, &e);
   for (const std::string& problem : c.Validate()) {
-    e.push_back(problem.rfind("controller must", 0) == 0
-                    ? "parameter '" + pnh.resolveName("controller") + "': " + problem
-                    : problem);
+    const bool names_choice =
+        problem.rfind("controller must", 0) == 0 || problem.rfind("pd/advance must", 0) == 0;
+    const std::string name = problem.substr(0, problem.find(' '));
+    e.push_back(names_choice ? "parameter '" + pnh.resolveName(name) + "': " + problem
+                             : problem);
   }
   ThrowIfInvalid("controller (" + pnh.getNamespace() + ")", e);
   if (const auto type = control::ParseControllerType(c.controller)) f.controller = *type;
+  if (const auto advance = control::ParseWaypointAdvance(c.advance)) f.pd.advance = *advance;
   return c;
 }
 

@@ -1,6 +1,7 @@
 #include "entropy_explorer/ros/planning_conversions.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <limits>
@@ -137,6 +138,48 @@ TEST(ControllerParamsTest, DefaultsAreValidAndUnknownControllerNamesTheAllowedVa
   errors = config.Validate();
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_EQ(errors[0].rfind("open_loop/nominal_speed_mps", 0), 0u) << errors[0];
+}
+
+TEST(ControllerParamsTest, UnknownAdvanceRuleAndBadSafetyValuesAreNamed) {
+  ros_params::ControllerNodeConfig config;
+  config.advance = "distance";
+  config.follower.safety.full_speed_clearance_m = 0.1;  // below slow_clearance_m 0.15
+  config.follower.safety.robot_radius_m = -0.1;
+  const ValidationErrors errors = config.Validate();
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_EQ(errors[0].rfind("safety/robot_radius_m = -0.1", 0), 0u) << errors[0];
+  EXPECT_EQ(errors[1].rfind("safety/full_speed_clearance_m = 0.1", 0), 0u) << errors[1];
+  EXPECT_EQ(errors[2], "pd/advance must be one of progress, tolerance; got 'distance'");
+}
+
+TEST(ControllerParamsTest, ShippedYamlStatesTheDefaults) {
+  // config/controller.yaml documents the defaults; it must not drift from the structs.
+  const YAML::Node y = YAML::LoadFile(std::string(EE_SOURCE_DIR) + "/config/controller.yaml");
+  const ros_params::ControllerNodeConfig d;
+  const control::PdControllerConfig& pd = d.follower.pd;
+  const control::SafetyConfig& s = d.follower.safety;
+  EXPECT_EQ(y["controller"].as<std::string>(), d.controller);
+  EXPECT_EQ(y["pd"]["kp"].as<double>(), pd.kp);
+  EXPECT_EQ(y["pd"]["kd"].as<double>(), pd.kd);
+  EXPECT_EQ(y["pd"]["max_speed_mps"].as<double>(), pd.max_speed_mps);
+  EXPECT_EQ(y["pd"]["advance"].as<std::string>(), d.advance);
+  EXPECT_EQ(y["pd"]["advance"].as<std::string>(), control::ToString(pd.advance));
+  EXPECT_EQ(y["pd"]["waypoint_tolerance_m"].as<double>(), pd.waypoint_tolerance_m);
+  EXPECT_EQ(y["safety"]["enabled"].as<bool>(), s.enabled);
+  EXPECT_EQ(y["safety"]["robot_radius_m"].as<double>(), s.robot_radius_m);
+  EXPECT_EQ(y["safety"]["occupied_threshold"].as<double>(), s.occupied_threshold);
+  EXPECT_EQ(y["safety"]["slow_clearance_m"].as<double>(), s.slow_clearance_m);
+  EXPECT_EQ(y["safety"]["full_speed_clearance_m"].as<double>(), s.full_speed_clearance_m);
+  EXPECT_EQ(y["safety"]["min_speed_mps"].as<double>(), s.min_speed_mps);
+  EXPECT_EQ(y["safety"]["guard_margin_m"].as<double>(), s.guard_margin_m);
+  EXPECT_EQ(y["safety"]["guard_horizon_steps"].as<int>(), s.guard_horizon_steps);
+  EXPECT_EQ(y["safety"]["guard_halvings"].as<int>(), s.guard_halvings);
+  EXPECT_EQ(y["open_loop"]["nominal_speed_mps"].as<double>(),
+            d.follower.open_loop.nominal_speed_mps);
+  EXPECT_EQ(y["first_step_dt_s"].as<double>(), d.first_step_dt_s);
+  EXPECT_EQ(y["sync_queue_size"].as<int>(), d.sync_queue_size);
+  EXPECT_EQ(y["map_frame"].as<std::string>(), d.map_frame);
+  EXPECT_EQ(y["base_frame"].as<std::string>(), d.base_frame);
 }
 
 }  // namespace

@@ -11,8 +11,10 @@ namespace entropy_explorer::ros_params {
 /// The controller nodelet's private parameters (config/controller.yaml documents the defaults).
 struct ControllerNodeConfig {
   std::string controller = "pd";         // ~controller: pd | open_loop
-  control::PathFollowerConfig follower;  // ~pd/kp, ~pd/kd, ~pd/max_speed_mps,
-                                         // ~pd/waypoint_tolerance_m, ~open_loop/nominal_speed_mps
+  control::PathFollowerConfig follower;  // ~pd/kp, ~pd/kd, ~pd/max_speed_mps, ~pd/advance,
+                                         // ~pd/waypoint_tolerance_m, ~safety/*,
+                                         // ~open_loop/nominal_speed_mps
+  std::string advance = "progress";      // ~pd/advance: progress | tolerance
   double first_step_dt_s = 0.1;          // dt of the first command (no previous stamp), s
   std::string map_frame = "map";         // frame of pose and plan
   std::string base_frame = "base_link";  // frame_id of cmd_vel_stamped
@@ -22,7 +24,8 @@ struct ControllerNodeConfig {
   ValidationErrors Validate() const;
 };
 
-/// Reads the controller's private parameters, sets follower.controller from `controller`;
+/// Reads the controller's private parameters, sets follower.controller from `controller` and
+/// follower.pd.advance from `advance`;
 /// throws ConfigError listing every problem.
 ControllerNodeConfig LoadControllerNodeConfig(const ros::NodeHandle& pnh);
 

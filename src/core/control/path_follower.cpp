@@ -34,18 +34,28 @@ std::optional<ControllerType> ParseControllerType(const std::string& name) {
 
 ValidationErrors PathFollowerConfig::Validate() const {
   ValidationErrors errors;
-  const bool is_pd = controller == ControllerType::kPd;
   // "PdControllerConfig.kp = ..." or "kp = ..." -> "pd/kp = ...": the field as a parameter path.
-  for (const std::string& e : is_pd ? pd.Validate() : open_loop.Validate()) {
-    const std::size_t dot = e.find("Config.");
-    const std::size_t space = e.find(' ');
-    const bool named = dot != std::string::npos && (space == std::string::npos || dot < space);
-    errors.push_back((is_pd ? "pd/" : "open_loop/") + (named ? e.substr(dot + 7) : e));
+  const auto add = [&errors](const ValidationErrors& inner, const std::string& prefix) {
+    for (const std::string& e : inner) {
+      const std::size_t dot = e.find("Config.");
+      const std::size_t space = e.find(' ');
+      const bool named = dot != std::string::npos && (space == std::string::npos || dot < space);
+      errors.push_back(prefix + (named ? e.substr(dot + 7) : e));
+    }
+  };
+  if (controller == ControllerType::kPd) {
+    add(pd.Validate(), "pd/");
+    add(safety.Validate(), "safety/");
+  } else {
+    add(open_loop.Validate(), "open_loop/");
   }
   return errors;
 }
 
-PathFollower::PathFollower(const PathFollowerConfig& config) : config_(CheckedConfig(config)) {
+PathFollower::PathFollower(const PathFollowerConfig& config)
+    : config_(CheckedConfig(config)),
+      guard_(config_.controller == ControllerType::kPd ? config_.safety : SafetyConfig{}) {
+  last_safety_.clearance_m = clearance_.Clearance(Vec2::Zero());
   if (config_.controller == ControllerType::kPd) {
     pd_ = std::make_unique<PdController>(config_.pd);
   } else {
@@ -67,10 +77,42 @@ bool PathFollower::UpdatePath(const std::vector<Vec2>& waypoints) {
   return true;
 }
 
+bool PathFollower::SetMap(const GridInfo& info, const std::vector<float>& probability,
+                          const std::vector<std::uint8_t>& known) {
+  return clearance_.SetProbabilities(info, probability, known, config_.safety.occupied_threshold);
+}
+
 Vec2 PathFollower::Compute(const Vec2& position, double dt_s) {
-  return pd_ ? pd_->Compute(position, dt_s) : open_loop_->Compute(position, dt_s);
+  if (!pd_) return open_loop_->Compute(position, dt_s);
+  const Vec2 u = pd_->Compute(position, dt_s);
+  last_safety_ = guard_.Apply(clearance_, position, u, dt_s, config_.pd.max_speed_mps);
+  if (!guard_.config().enabled || !clearance_.has_map() || u == Vec2::Zero()) {
+    return last_safety_.command;
+  }
+  ++stats_.commands;
+  if (u.norm() > last_safety_.speed_limit_mps) ++stats_.speed_limited;
+  if (last_safety_.backed_off) ++stats_.backed_off;
+  if (last_safety_.backed_off || last_safety_.action != GuardAction::kNone) ++stats_.interventions;
+  switch (last_safety_.action) {
+    case GuardAction::kNone:
+      break;
+    case GuardAction::kSlowed:
+      ++stats_.slowed;
+      break;
+    case GuardAction::kSlid:
+      ++stats_.slid;
+      break;
+    case GuardAction::kStopped:
+      ++stats_.stopped;
+      break;
+  }
+  return last_safety_.command;
 }
 
 bool PathFollower::Done() const { return pd_ ? pd_->Done() : open_loop_->Done(); }
+
+std::size_t PathFollower::waypoint_index() const {
+  return pd_ ? pd_->waypoint_index() : open_loop_->waypoint_index();
+}
 
 }  // namespace entropy_explorer::control

@@ -17,6 +17,22 @@ std::string Describe(const char* field, double value, const char* requirement) {
 
 }  // namespace
 
+const char* ToString(WaypointAdvance advance) {
+  switch (advance) {
+    case WaypointAdvance::kProgress:
+      return "progress";
+    case WaypointAdvance::kTolerance:
+      return "tolerance";
+  }
+  return "unknown";
+}
+
+std::optional<WaypointAdvance> ParseWaypointAdvance(const std::string& name) {
+  if (name == "progress") return WaypointAdvance::kProgress;
+  if (name == "tolerance") return WaypointAdvance::kTolerance;
+  return std::nullopt;
+}
+
 ValidationErrors PdControllerConfig::Validate() const {
   ValidationErrors errors;
   if (!std::isfinite(kp) || kp <= 0.0) errors.push_back(Describe("kp", kp, "finite and > 0"));
@@ -46,13 +62,12 @@ void PdController::SetPath(const std::vector<Vec2>& waypoints) {
 
 Vec2 PdController::Compute(const Vec2& position, double dt_s) {
   if (Done() || !position.allFinite()) return Vec2::Zero();
-  Vec2 error = waypoints_[index_] - position;
-  while (error.norm() < config_.waypoint_tolerance_m) {
+  while (Reached(position)) {
     ++index_;
     has_previous_error_ = false;
     if (Done()) return Vec2::Zero();
-    error = waypoints_[index_] - position;
   }
+  const Vec2 error = waypoints_[index_] - position;
   Vec2 u = config_.kp * error;
   if (has_previous_error_ && std::isfinite(dt_s) && dt_s > 0.0) {
     u += config_.kd * (error - previous_error_) / dt_s;
@@ -62,6 +77,14 @@ Vec2 PdController::Compute(const Vec2& position, double dt_s) {
   const double speed = u.norm();
   if (speed > config_.max_speed_mps) u *= config_.max_speed_mps / speed;
   return u;
+}
+
+bool PdController::Reached(const Vec2& position) const {
+  const Vec2& target = waypoints_[index_];
+  if ((target - position).norm() < config_.waypoint_tolerance_m) return true;
+  if (config_.advance != WaypointAdvance::kProgress || index_ == 0) return false;
+  const Vec2 segment = target - waypoints_[index_ - 1];
+  return segment.squaredNorm() > 0.0 && (position - target).dot(segment) >= 0.0;
 }
 
 }  // namespace entropy_explorer::control

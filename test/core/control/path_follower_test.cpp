@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
+
+#include "entropy_explorer/core/planning/replanner.h"
+#include "entropy_explorer/core/sim/simulator.h"
+#include "entropy_explorer/core/world/world.h"
+#include "entropy_explorer/core/world/world_raster.h"
 
 namespace entropy_explorer::control {
 namespace {
@@ -79,6 +85,133 @@ TEST(PathFollowerTest, ANonFiniteWaypointKeepsTheOldPath) {
   follower.UpdatePath(path);
   EXPECT_FALSE(follower.UpdatePath({Vec2(std::numeric_limits<double>::quiet_NaN(), 0.0)}));
   EXPECT_EQ(follower.path(), path);
+}
+
+TEST(PathFollowerTest, BadSafetyConfigIsPrefixedAndOnlyCheckedForPd) {
+  PathFollowerConfig config;
+  config.safety.guard_horizon_steps = 0;
+  config.safety.min_speed_mps = -1.0;
+  const ValidationErrors errors = config.Validate();
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0].rfind("safety/min_speed_mps = -1", 0), 0u) << errors[0];
+  EXPECT_EQ(errors[1].rfind("safety/guard_horizon_steps = 0", 0), 0u) << errors[1];
+  EXPECT_THROW(PathFollower{config}, std::invalid_argument);
+  config.controller = ControllerType::kOpenLoop;
+  EXPECT_TRUE(config.Validate().empty());
+}
+
+// An L of 1 m wide corridors: along y in [0, 1] from x = 0 to 6, then up x in [5, 6] to y = 6;
+// the block [0, 5] x [1, 6] fills the inside of the L. Inner corner at (5, 1).
+world::World LCorridor() {
+  world::World w;
+  w.name = "l_corridor";
+  w.boundary_min = Vec2(0.0, 0.0);
+  w.boundary_max = Vec2(6.0, 6.0);
+  w.start = Vec2(0.5, 0.5);
+  w.obstacles.push_back(
+      world::Polygon{{Vec2(0.0, 1.0), Vec2(5.0, 1.0), Vec2(5.0, 6.0), Vec2(0.0, 6.0)}});
+  return w;
+}
+
+// The true world as a fully known map, as the mapping stage would give it.
+struct KnownMap {
+  GridInfo info;
+  std::vector<float> probability;
+};
+
+KnownMap MapOf(const world::World& w) {
+  KnownMap m;
+  m.info = world::WorldGridInfo(w, 0.1, 1.0);
+  const std::vector<std::uint8_t> occupied = world::RasterizeOccupied(w, m.info);
+  m.probability.assign(occupied.begin(), occupied.end());
+  return m;
+}
+
+struct Drive {
+  double min_wall_distance_m = std::numeric_limits<double>::infinity();
+  int collisions = 0;
+  bool reached = false;
+  GuardStats guard;
+};
+
+// The step ring in miniature: the planner replans from the pose (here the true position: the
+// follower is tested, not localization), the follower commands, the simulator moves the robot
+// with control noise. `fixed_path` replaces the planner when not empty.
+Drive DriveL(const PathFollowerConfig& config, std::uint64_t seed,
+             const std::vector<Vec2>& fixed_path = {}) {
+  const world::World w = LCorridor();
+  const KnownMap map = MapOf(w);
+  sim::SimulatorConfig sc;
+  sc.seed = seed;  // control noise 0.1 m/s per axis
+  sim::Simulator sim(w, sc);
+  planning::Replanner planner{planning::ReplannerConfig{}};
+  planner.SetMap(map.info, map.probability, {});
+  PathFollower follower(config);
+  follower.SetMap(map.info, map.probability, {});
+  const Vec2 goal(5.5, 5.5);
+  Drive d;
+  for (int k = 0; k < 1200 && !d.reached; ++k) {
+    const Vec2 p = sim.true_position();
+    if (fixed_path.empty()) {
+      planner.Step(p, goal);
+      follower.UpdatePath(planner.path());
+    } else {
+      follower.UpdatePath(fixed_path);
+    }
+    sim.Step(follower.Compute(p, sc.dt_s));
+    d.min_wall_distance_m = std::min(d.min_wall_distance_m, w.DistanceToWalls(sim.true_position()));
+    d.reached = (sim.true_position() - goal).norm() < 0.3;
+  }
+  d.collisions = sim.collisions();
+  d.guard = follower.guard_stats();
+  return d;
+}
+
+TEST(PathFollowerTest, OnAnLCorridorWithControlNoiseTheTrueDiscNeverComesNearAWall) {
+  // The robot's true disc (radius 0.1 m) must stay at least one robot radius clear of every
+  // wall: the centre at least 0.2 m from it, for 20 noise seeds.
+  const double radius = sim::SimulatorConfig().robot_radius_m;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    const Drive d = DriveL(PathFollowerConfig{}, seed);
+    EXPECT_TRUE(d.reached) << "seed " << seed;
+    EXPECT_EQ(d.collisions, 0) << "seed " << seed;
+    EXPECT_GT(d.min_wall_distance_m, 2.0 * radius) << "seed " << seed;
+  }
+}
+
+TEST(PathFollowerTest, AStalePathThroughTheCornerIsGuardedAlongTheWall) {
+  // A straight path from the start to the goal runs through the block (as a plan made before
+  // the block was mapped would): the guard slows, slides, stops and backs out the commands so
+  // that the true disc never touches a wall, for 20 noise seeds, and still gets round the corner.
+  const double radius = sim::SimulatorConfig().robot_radius_m;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    const Drive d = DriveL(PathFollowerConfig{}, seed, {Vec2(0.5, 0.5), Vec2(5.5, 5.5)});
+    EXPECT_TRUE(d.reached) << "seed " << seed;
+    EXPECT_EQ(d.collisions, 0) << "seed " << seed;
+    EXPECT_GT(d.min_wall_distance_m, radius) << "seed " << seed;
+    EXPECT_GT(d.guard.interventions, 0u) << "seed " << seed;
+  }
+  // Without the guard the same path drives into the block.
+  PathFollowerConfig off;
+  off.safety.enabled = false;
+  EXPECT_GT(DriveL(off, 0, {Vec2(0.5, 0.5), Vec2(5.5, 5.5)}).collisions, 0);
+}
+
+TEST(PathFollowerTest, TheGuardCountsItsInterventionsAndNeedsAMap) {
+  PathFollower follower(PathFollowerConfig{});
+  follower.UpdatePath({Vec2(0.5, 0.8), Vec2(0.5, 3.0)});
+  follower.Compute(Vec2(0.5, 0.5), 0.1);
+  EXPECT_EQ(follower.guard_stats().commands, 0u) << "no map yet: nothing is guarded";
+  const KnownMap map = MapOf(LCorridor());
+  EXPECT_FALSE(follower.SetMap(map.info, std::vector<float>(3, 0.0f), {}));
+  ASSERT_TRUE(follower.SetMap(map.info, map.probability, {}));
+  // Heading up into the block's face at y = 1 from 0.2 m below it (clearance = radius + margin).
+  const Vec2 u = follower.Compute(Vec2(0.5, 0.8), 0.1);
+  EXPECT_EQ(u, Vec2::Zero());
+  EXPECT_EQ(follower.last_safety().action, GuardAction::kStopped);
+  EXPECT_EQ(follower.guard_stats().commands, 1u);
+  EXPECT_EQ(follower.guard_stats().stopped, 1u);
+  EXPECT_EQ(follower.guard_stats().interventions, 1u);
 }
 
 }  // namespace

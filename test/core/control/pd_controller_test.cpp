@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -121,10 +122,78 @@ TEST(PdControllerTest, AdvancesThroughWaypointsAndStopsAtTheEnd) {
 
 TEST(PdControllerTest, StartingOnAWaypointSkipsItInTheSameCall) {
   PdController controller(PdControllerConfig{});
-  controller.SetPath({Vec2(0.0, 0.0), Vec2(0.05, 0.0), Vec2(3.0, 0.0)});
+  controller.SetPath({Vec2(0.0, 0.0), Vec2(0.04, 0.0), Vec2(3.0, 0.0)});
   const Vec2 u = controller.Compute(Vec2::Zero(), 0.1);
   EXPECT_EQ(controller.waypoint_index(), 2u);
   EXPECT_NEAR(u.x(), 1.0, 1e-12);  // kp * 3 clamped to 1
+}
+
+TEST(PdControllerTest, AdvanceRuleNamesRoundTripAndUnknownNamesAreRefused) {
+  for (WaypointAdvance a : {WaypointAdvance::kProgress, WaypointAdvance::kTolerance}) {
+    EXPECT_EQ(ParseWaypointAdvance(ToString(a)), a);
+  }
+  EXPECT_FALSE(ParseWaypointAdvance("distance"));
+  EXPECT_FALSE(ParseWaypointAdvance(""));
+}
+
+TEST(PdControllerTest, ProgressAdvancesOnceTheProjectionPassesTheWaypoint) {
+  PdController controller(PdControllerConfig{});
+  const std::vector<Vec2> path = {Vec2(0.0, 0.0), Vec2(2.0, 0.0), Vec2(2.0, 2.0)};
+  controller.SetPath(path);
+  controller.Compute(Vec2(0.0, 0.0), 0.1);  // on the start: on to (2, 0)
+  EXPECT_EQ(controller.waypoint_index(), 1u);
+  // 0.32 m from the corner but not yet past it along the segment (0, 0) -> (2, 0): keep going.
+  controller.Compute(Vec2(1.9, 0.3), 0.1);
+  EXPECT_EQ(controller.waypoint_index(), 1u);
+  // Past the end of the segment, 0.32 m from the corner: on to (2, 2).
+  const Vec2 u = controller.Compute(Vec2(2.1, -0.3), 0.1);
+  EXPECT_EQ(controller.waypoint_index(), 2u);
+  EXPECT_NEAR(u.normalized().dot(Vec2(-0.1, 2.3).normalized()), 1.0, 1e-12);
+  // The report's rule at the same places: 0.32 m is outside its 0.2 m tolerance.
+  PdControllerConfig old;
+  old.advance = WaypointAdvance::kTolerance;
+  old.waypoint_tolerance_m = 0.2;
+  PdController report(old);
+  report.SetPath(path);
+  report.Compute(Vec2(0.0, 0.0), 0.1);
+  report.Compute(Vec2(2.1, -0.3), 0.1);
+  EXPECT_EQ(report.waypoint_index(), 1u);
+  report.Compute(Vec2(1.85, 0.1), 0.1);  // 0.18 m before the corner: it turns already
+  EXPECT_EQ(report.waypoint_index(), 2u);
+}
+
+// Max cross-track error to `path` of the noise-free plant p' = u driven by `controller`.
+double MaxCrossTrack(PdController* controller, const std::vector<Vec2>& path) {
+  controller->SetPath(path);
+  Vec2 p = path.front();
+  double worst = 0.0;
+  for (int k = 0; k < 2000 && !controller->Done(); ++k) {
+    p += controller->Compute(p, 0.1) * 0.1;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const Vec2 ab = path[i] - path[i - 1];
+      const double s = std::clamp((p - path[i - 1]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (p - (path[i - 1] + s * ab)).norm());
+    }
+    worst = std::max(worst, best);
+  }
+  EXPECT_TRUE(controller->Done());
+  return worst;
+}
+
+TEST(PdControllerTest, ProgressDoesNotCutCornersTheToleranceRuleDoes) {
+  const std::vector<Vec2> path = {Vec2(0.0, 0.0), Vec2(3.0, 0.0), Vec2(3.0, 3.0), Vec2(0.0, 3.0)};
+  PdController progress(PdControllerConfig{});
+  // It drives along each leg (no overshoot) to within 0.05 m of the corner: the chord from there
+  // to the next corner is never farther than those 0.05 m from the path.
+  EXPECT_LT(MaxCrossTrack(&progress, path), 0.05);
+  PdControllerConfig old;
+  old.advance = WaypointAdvance::kTolerance;
+  old.waypoint_tolerance_m = 0.2;
+  PdController report(old);
+  // It turns 0.2 m before each corner: the chord to the next corner (3 m on) cuts the corner
+  // by up to 0.2 * 3 / 3.2 = 0.19 m.
+  EXPECT_GT(MaxCrossTrack(&report, path), 0.1);
 }
 
 TEST(PdControllerTest, EmptyPathAndBadInputsGiveZero) {

@@ -1,13 +1,17 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "entropy_explorer/core/common/grid_info.h"
 #include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/control/clearance_map.h"
 #include "entropy_explorer/core/control/open_loop_controller.h"
 #include "entropy_explorer/core/control/pd_controller.h"
+#include "entropy_explorer/core/control/safety_guard.h"
 
 namespace entropy_explorer::control {
 
@@ -22,14 +26,32 @@ struct PathFollowerConfig {
   ControllerType controller = ControllerType::kPd;
   PdControllerConfig pd;
   OpenLoopControllerConfig open_loop;
+  /// Clearance speed limit and guard of the PD controller's commands (the open-loop controller
+  /// drives by timing alone and is not guarded).
+  SafetyConfig safety;
 
-  /// Every problem of the selected controller's config, prefixed "pd/" or "open_loop/".
+  /// Every problem of the selected controller's config, prefixed "pd/" or "open_loop/", and of
+  /// the safety config (PD only), prefixed "safety/".
   ValidationErrors Validate() const;
+};
+
+/// Counts of the guard's interventions since construction.
+struct GuardStats {
+  std::uint64_t commands = 0;  ///< guarded commands (PD, with a map)
+  std::uint64_t slowed = 0;
+  std::uint64_t slid = 0;
+  std::uint64_t stopped = 0;
+  std::uint64_t backed_off = 0;  ///< commands given an outward component (inside the margin)
+  std::uint64_t speed_limited = 0;  ///< commands shortened by the clearance speed limit
+
+  /// Commands the guard changed: slowed, slid, stopped or backed off (each counted once).
+  std::uint64_t interventions = 0;
 };
 
 /// The controller stage of the step ring: one PD or open-loop controller (SPEC section 6) that
 /// is handed a path only when the path's content changes, so a plan re-emitted every step does
-/// not restart the controller. Not thread-safe.
+/// not restart the controller. PD commands then pass the SafetyGuard against the latest map
+/// (SetMap()); without a map they pass unchanged. Not thread-safe.
 class PathFollower {
  public:
   /// Throws std::invalid_argument listing every problem when `config` is invalid.
@@ -40,19 +62,36 @@ class PathFollower {
   /// Returns false and keeps the old path when a waypoint is not finite.
   bool UpdatePath(const std::vector<Vec2>& waypoints);
 
+  /// Replaces the map the PD commands are guarded against: occupancy probabilities row-major as
+  /// `info`, `known` empty = all known (see ClearanceMap::SetProbabilities). Returns false and
+  /// keeps the previous map when the sizes do not match.
+  bool SetMap(const GridInfo& info, const std::vector<float>& probability,
+              const std::vector<std::uint8_t>& known);
+
   /// Velocity command, m/s, map frame (= base_link axes, the robot does not rotate); zero when
-  /// Done(). `dt_s` as the selected controller takes it.
+  /// Done(). `dt_s` as the selected controller takes it, and the guard's step.
   Vec2 Compute(const Vec2& position, double dt_s);
 
   bool Done() const;
   const std::vector<Vec2>& path() const { return path_; }
   const PathFollowerConfig& config() const { return config_; }
+  /// Index of the waypoint being driven to (path size when Done()).
+  std::size_t waypoint_index() const;
+  bool has_map() const { return clearance_.has_map(); }
+  const ClearanceMap& clearance_map() const { return clearance_; }
+  /// What the guard did in the last Compute() (action kNone, clearance +inf before a map).
+  const SafeCommand& last_safety() const { return last_safety_; }
+  const GuardStats& guard_stats() const { return stats_; }
 
  private:
   PathFollowerConfig config_;
   std::unique_ptr<PdController> pd_;
   std::unique_ptr<OpenLoopController> open_loop_;
   std::vector<Vec2> path_;
+  SafetyGuard guard_;
+  ClearanceMap clearance_;
+  SafeCommand last_safety_;
+  GuardStats stats_;
 };
 
 }  // namespace entropy_explorer::control

@@ -1,24 +1,48 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "entropy_explorer/core/common/types.h"
 
 namespace entropy_explorer::control {
 
+/// When the PD controller moves on to the next waypoint.
+enum class WaypointAdvance {
+  /// When the robot's projection on the segment that ends at the waypoint has reached the
+  /// waypoint, or |e| < waypoint_tolerance_m. The robot drives to every corner of the path.
+  kProgress,
+  /// Only when |e| < waypoint_tolerance_m (the report's rule with 0.2 m): the robot turns
+  /// towards the next waypoint early and cuts the corner by up to that distance.
+  kTolerance,
+};
+
+/// "progress", "tolerance".
+const char* ToString(WaypointAdvance advance);
+/// The rule named `name` ("progress", "tolerance"); nullopt for any other string.
+std::optional<WaypointAdvance> ParseWaypointAdvance(const std::string& name);
+
 struct PdControllerConfig {
-  double kp = 1.0;                   ///< proportional gain, 1/s
-  double kd = 0.1;                   ///< derivative gain, dimensionless (m/s per m/s)
-  double max_speed_mps = 1.0;        ///< |u| is clamped to this, m/s
-  double waypoint_tolerance_m = 0.2; ///< advance to the next waypoint when |e| < this, m
+  double kp = 1.0;                    ///< proportional gain, 1/s
+  double kd = 0.1;                    ///< derivative gain, dimensionless (m/s per m/s)
+  double max_speed_mps = 1.0;         ///< |u| is clamped to this, m/s
+  WaypointAdvance advance = WaypointAdvance::kProgress;
+  double waypoint_tolerance_m = 0.05; ///< also advance when |e| < this, m
 
   ValidationErrors Validate() const;
 };
 
 /// PD waypoint follower for a holonomic point robot (SPEC section 6 "PD controller"):
-/// target = current waypoint, e = target - p, advance when |e| < tolerance,
+/// target = current waypoint, e = target - p, advance by the rule of `advance`,
 /// u = kp e + kd de/dt, |u| clamped to max_speed_mps, zero once the last waypoint is reached.
+///
+/// Progress: the segment of waypoint i > 0 runs from waypoint i - 1 to i; once
+/// (p - w_i) . (w_i - w_{i-1}) >= 0 the robot has passed the end of it. The first waypoint
+/// (the path's start, normally the robot's position when the path was planned) and a waypoint
+/// equal to its predecessor have no segment and advance on |e| < tolerance only. Several
+/// waypoints may be passed in one call.
 ///
 /// de/dt is a backward difference of e over dt. It is taken as zero on the first Compute() for a
 /// target (after SetPath() or an advance): the error jumps when the target changes, and
@@ -54,6 +78,9 @@ class PdController {
   std::size_t index_ = 0;
   Vec2 previous_error_ = Vec2::Zero();
   bool has_previous_error_ = false;
+
+  /// True when the robot at `position` is done with waypoint index_ under config_.advance.
+  bool Reached(const Vec2& position) const;
 };
 
 }  // namespace entropy_explorer::control

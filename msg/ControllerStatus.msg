@@ -1,0 +1,21 @@
+# Per-step report of the controller nodelet, stamped t_k like `cmd_vel_stamped` (topic
+# controller/status).
+Header header
+bool has_map                     # a `map` has arrived: commands are guarded against it
+uint32 path_poses                # poses of the plan being followed
+uint32 waypoint_index            # the waypoint driven to (= path_poses when done)
+float64 clearance_m              # estimated position to the nearest mapped obstacle; +inf = none
+float64 speed_limit_mps          # the clearance speed limit at this step
+# What the guard did to this step's command: "none", "slowed", "slid", "stopped".
+string guard_action
+bool guard_backed_off_now        # inside the margin: the command got an outward component
+float64 guard_scale              # |command sent| / |command after the speed limit|
+uint32 guarded_commands          # non-zero PD commands checked against a map so far
+uint32 guard_interventions       # of which changed by the guard (slowed, slid, stopped or
+                                 # backed off; each command counted once)
+uint32 guard_slowed
+uint32 guard_slid
+uint32 guard_stopped
+uint32 guard_backed_off
+uint32 speed_limited             # commands shortened by the clearance speed limit
+uint32 rejected_messages         # pose / plan / map messages refused
