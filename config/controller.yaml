@@ -8,7 +8,9 @@ pd:
   max_speed_mps: 1.0          # v_max, |u| is clamped to it
   # progress: next waypoint once the robot's projection on the segment ending at the waypoint
   # has passed it, or when |e| < waypoint_tolerance_m. tolerance: only |e| < waypoint_tolerance_m
-  # (the report's rule with 0.2 m; it cuts corners towards walls).
+  # (the report's rule, 0.2 m). The chord to the next waypoint cuts a corner by at most the
+  # tolerance: 0.2 m cuts the corners of plans into the guard's margin, 0.05 m hardly at all, at
+  # the price of slowing down at every corner (the PD command falls towards kp * 0.05 m/s).
   advance: progress
   waypoint_tolerance_m: 0.05  # m
 # Speed limit by clearance and the last guard of PD commands, against the latest `map` (the
@@ -19,8 +21,8 @@ safety:
   robot_radius_m: 0.1         # m, the simulator's robot_radius_m
   occupied_threshold: 0.5     # a known cell is an obstacle when P(occupied) > this
   slow_clearance_m: 0.15      # m; at or below: speed limit = min_speed_mps
-  full_speed_clearance_m: 0.5 # m; at or above: pd/max_speed_mps; linear in between
-  min_speed_mps: 0.25         # m/s, speed limit at slow_clearance_m
+  full_speed_clearance_m: 0.35 # m; at or above: pd/max_speed_mps; linear in between
+  min_speed_mps: 0.4          # m/s, speed limit at slow_clearance_m
   guard_margin_m: 0.1         # m; the swept disc has radius robot_radius_m + this
   guard_horizon_steps: 5      # the command is checked over this many steps of dt (0.5 s)
   guard_halvings: 3           # tries 1/2, 1/4, 1/8 of the command, then slides, then stops

@@ -30,18 +30,24 @@ class ControllerNodelet : public nodelet::Nodelet {
 
  public:
   ~ControllerNodelet() override {
-    if (!follower_) return;
+    if (follower_) LogGuardStats();
+  }
+
+ private:
+  // Steps between two log lines of the guard's counts (50 s at dt = 0.1 s).
+  static constexpr std::uint64_t kGuardLogEverySteps = 500;
+
+  void LogGuardStats() {
     const control::GuardStats& g = follower_->guard_stats();
-    NODELET_INFO("controller: guard changed %lu of %lu commands (%lu slowed, %lu slid, %lu "
-                 "stopped, %lu backed off); %lu speed-limited by clearance",
-                 static_cast<unsigned long>(g.interventions),
+    NODELET_INFO("controller: t = %.1f s, guard changed %lu of %lu commands (%lu slowed, %lu "
+                 "slid, %lu stopped, %lu backed off); %lu speed-limited by clearance",
+                 last_stamp_.toSec(), static_cast<unsigned long>(g.interventions),
                  static_cast<unsigned long>(g.commands), static_cast<unsigned long>(g.slowed),
                  static_cast<unsigned long>(g.slid), static_cast<unsigned long>(g.stopped),
                  static_cast<unsigned long>(g.backed_off),
                  static_cast<unsigned long>(g.speed_limited));
   }
 
- private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     try {
@@ -107,6 +113,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     }
     Publish(stamp, last_command_);
     PublishStatus(stamp);
+    if (++steps_ % kGuardLogEverySteps == 0) LogGuardStats();
   }
 
   void PublishStatus(const ros::Time& stamp) {
@@ -163,6 +170,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   bool has_last_ = false;
   Vec2 last_command_ = Vec2::Zero();
   unsigned rejected_ = 0;
+  std::uint64_t steps_ = 0;
 };
 
 }  // namespace entropy_explorer

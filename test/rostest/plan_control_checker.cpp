@@ -30,7 +30,7 @@ namespace {
 
 // Controller defaults (config/controller.yaml) the time bound is derived from.
 constexpr double kMaxSpeed = 1.0;         // pd/max_speed_mps
-constexpr double kReachTolerance = 0.35;  // pd/waypoint_tolerance_m 0.2 + control noise slack
+constexpr double kReachTolerance = 0.35;  // pd/waypoint_tolerance_m (<= 0.2) + control noise slack
 constexpr int kBlockedGoalSteps = 30;
 
 struct Ring {
@@ -143,9 +143,10 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
       "simulator/status", 1000, [&](const SimulatorStatus::ConstPtr& m) { ring.sim_status = m; });
 
   // Phase 1: the goal in another room. The bound comes from the first plan's length L: L / v_max
-  // at full speed, times 1.5 for the slow-downs at waypoints (the PD command falls to
-  // kp * tolerance = 0.2 m/s before each advance) and the control noise, plus 5 s for the final
-  // exponential approach (e-folding 1 / kp = 1 s from ~1 m to 0.2 m) and the first steps.
+  // at full speed, times 1.5 for the slow-downs at waypoints (the PD command falls towards
+  // kp * tolerance before each advance), near walls (the clearance speed limit) and the control
+  // noise, plus 5 s for the final exponential approach (e-folding 1 / kp = 1 s from ~1 m) and
+  // the first steps.
   auto reached = [&] {
     return ring.truth && (ring.Position() - ring.goal).norm() < kReachTolerance;
   };

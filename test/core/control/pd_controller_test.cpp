@@ -137,7 +137,10 @@ TEST(PdControllerTest, AdvanceRuleNamesRoundTripAndUnknownNamesAreRefused) {
 }
 
 TEST(PdControllerTest, ProgressAdvancesOnceTheProjectionPassesTheWaypoint) {
-  PdController controller(PdControllerConfig{});
+  PdControllerConfig config;
+  config.advance = WaypointAdvance::kProgress;
+  config.waypoint_tolerance_m = 0.05;
+  PdController controller(config);
   const std::vector<Vec2> path = {Vec2(0.0, 0.0), Vec2(2.0, 0.0), Vec2(2.0, 2.0)};
   controller.SetPath(path);
   controller.Compute(Vec2(0.0, 0.0), 0.1);  // on the start: on to (2, 0)
@@ -181,9 +184,12 @@ double MaxCrossTrack(PdController* controller, const std::vector<Vec2>& path) {
   return worst;
 }
 
-TEST(PdControllerTest, ProgressDoesNotCutCornersTheToleranceRuleDoes) {
+TEST(PdControllerTest, ProgressWithATightToleranceDoesNotCutCornersTheReportsRuleDoes) {
   const std::vector<Vec2> path = {Vec2(0.0, 0.0), Vec2(3.0, 0.0), Vec2(3.0, 3.0), Vec2(0.0, 3.0)};
-  PdController progress(PdControllerConfig{});
+  PdControllerConfig tight;
+  tight.advance = WaypointAdvance::kProgress;
+  tight.waypoint_tolerance_m = 0.05;
+  PdController progress(tight);
   // It drives along each leg (no overshoot) to within 0.05 m of the corner: the chord from there
   // to the next corner is never farther than those 0.05 m from the path.
   EXPECT_LT(MaxCrossTrack(&progress, path), 0.05);

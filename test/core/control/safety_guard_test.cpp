@@ -23,10 +23,14 @@ ClearanceMap WallMap() {
   return map;
 }
 
-// The guard's numbers below are worked out for a margin of 0.05 m: r = 0.1 + 0.05 = 0.15 m.
+// The guard's numbers below are worked out for a margin of 0.05 m (r = 0.1 + 0.05 = 0.15 m)
+// and the speed limit 0.25 m/s at <= 0.15 m, full speed at >= 0.5 m.
 SafetyConfig Margin5cm() {
   SafetyConfig c;
   c.guard_margin_m = 0.05;
+  c.slow_clearance_m = 0.15;
+  c.full_speed_clearance_m = 0.5;
+  c.min_speed_mps = 0.25;
   return c;
 }
 
@@ -63,7 +67,11 @@ TEST(SafetyGuardTest, BadConfigNamesEveryField) {
 }
 
 TEST(SafetyGuardTest, SpeedLimitIsLinearInClearanceBetweenTheTwoClearances) {
-  const SafetyGuard guard{SafetyConfig{}};  // 0.25 m/s at <= 0.15 m, full speed at >= 0.5 m
+  SafetyConfig c;  // 0.25 m/s at <= 0.15 m, full speed at >= 0.5 m
+  c.slow_clearance_m = 0.15;
+  c.full_speed_clearance_m = 0.5;
+  c.min_speed_mps = 0.25;
+  const SafetyGuard guard{c};
   EXPECT_DOUBLE_EQ(guard.SpeedLimit(0.0, 1.0), 0.25);
   EXPECT_DOUBLE_EQ(guard.SpeedLimit(0.15, 1.0), 0.25);
   EXPECT_NEAR(guard.SpeedLimit(0.325, 1.0), 0.625, 1e-12);
@@ -132,7 +140,7 @@ TEST(SafetyGuardTest, ARobotInsideTheMarginMayNotGetCloserAndBacksOut) {
 
 TEST(SafetyGuardTest, AClearCommandPassesAndFarFromWallsAtFullSpeed) {
   const ClearanceMap map = WallMap();
-  const SafetyGuard guard{SafetyConfig{}};
+  const SafetyGuard guard{Margin5cm()};
   const SafeCommand s = guard.Apply(map, Vec2(0.3, 1.0), Vec2(0.0, 1.0), 0.1, 1.0);
   EXPECT_EQ(s.action, GuardAction::kNone);
   EXPECT_DOUBLE_EQ(s.speed_limit_mps, 1.0);  // clearance 0.7 >= 0.5

@@ -16,8 +16,8 @@ struct SafetyConfig {
   /// mapped obstacle): min_speed_mps at c <= slow_clearance_m, the controller's max speed at
   /// c >= full_speed_clearance_m, linear in between.
   double slow_clearance_m = 0.15;
-  double full_speed_clearance_m = 0.5;
-  double min_speed_mps = 0.25;
+  double full_speed_clearance_m = 0.35;
+  double min_speed_mps = 0.4;
   /// The guard's swept disc has radius robot_radius_m + guard_margin_m, metres.
   double guard_margin_m = 0.1;
   /// The guard checks the straight motion of the command over this many steps of dt.
