@@ -10,7 +10,8 @@ pd:
   # has passed it, or when |e| < waypoint_tolerance_m. tolerance: only |e| < waypoint_tolerance_m
   # (the report's rule, 0.2 m). The chord to the next waypoint cuts a corner by at most the
   # tolerance: 0.2 m cuts the corners of plans into the guard's margin, 0.05 m hardly at all, at
-  # the price of slowing down at every corner (the PD command falls towards kp * 0.05 m/s).
+  # the price of slowing down at every corner (the PD command falls towards kp * 0.05 m/s):
+  # on office and maze, seeds 0-5, 0.05 m took 1.2-1.4x the time to 95 % coverage of 0.2 m.
   advance: progress
   waypoint_tolerance_m: 0.05  # m
 # Speed limit by clearance and the last guard of PD commands, against the latest `map` (the
