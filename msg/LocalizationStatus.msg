@@ -24,4 +24,5 @@ uint32 old_stamps_dropped
 uint32 resamples
 uint32 degenerate_corrections
 float64 n_eff
+# Confirmed beacons in beacons/map (tentative ones are not counted).
 uint32 beacons_mapped

@@ -76,7 +76,9 @@ class ExplorationNodelet : public nodelet::Nodelet {
 
   void OnBeacons(const BeaconMap::ConstPtr& msg) {
     beacons_.clear();
-    for (const auto& b : msg->beacons) beacons_.push_back(ros_conv::ToEigen(b.position));
+    for (const auto& b : msg->beacons) {
+      if (b.confirmed) beacons_.push_back(ros_conv::ToEigen(b.position));
+    }
   }
 
   // A failed planning query that left the robot without a path means the planner cannot reach

@@ -11,6 +11,7 @@
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
 #include <boost/bind/bind.hpp>
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
@@ -196,7 +197,9 @@ class LocalizationNodelet : public nodelet::Nodelet {
     s->degenerate_corrections =
         static_cast<std::uint32_t>(localizer_->stats().degenerate_corrections);
     s->n_eff = localizer_->NEff();
-    s->beacons_mapped = static_cast<std::uint32_t>(map_msg_->beacons.size());
+    s->beacons_mapped = static_cast<std::uint32_t>(std::count_if(
+        map_msg_->beacons.begin(), map_msg_->beacons.end(),
+        [](const BeaconEstimate& b) { return b.confirmed; }));
     status_pub_.publish(s);
   }
 

@@ -108,6 +108,7 @@ BeaconMapPtr MakeBeaconMap(const ros::Time& stamp, const std::string& frame,
     out.covariance = {b.covariance(0, 0), b.covariance(0, 1), b.covariance(1, 0),
                       b.covariance(1, 1)};
     out.observation_count = static_cast<std::uint32_t>(b.observation_count);
+    out.confirmed = b.confirmed;
   }
   return msg;
 }

@@ -40,6 +40,25 @@ bool ReadStart(const ros::NodeHandle& pnh, Vec2* start, ValidationErrors* errors
   return true;
 }
 
+// Beacon association, shared by the particle filter and the mapper: ~association
+// (mahalanobis | radius), ~association_gate_chi2, and the mapper's tentative / merge settings.
+void LoadAssociation(const ros::NodeHandle& pnh, LocalizationNodeConfig* c, ValidationErrors* e) {
+  localization::SlamConfig& s = c->localizer.slam;
+  Read(pnh, "association", &c->association_name, e);
+  if (const auto a = localization::ParseAssociation(c->association_name)) {
+    s.pf.association = *a;
+    s.mapper.association = *a;
+  }
+  double gate = s.pf.association_gate_chi2;
+  Read(pnh, "association_gate_chi2", &gate, e);
+  s.pf.association_gate_chi2 = gate;
+  s.mapper.association_gate_chi2 = gate;
+  Read(pnh, "mapper/new_beacon_chi2", &s.mapper.new_beacon_chi2, e);
+  Read(pnh, "mapper/confirm_observations", &s.mapper.confirm_observations, e);
+  Read(pnh, "mapper/tentative_timeout_steps", &s.mapper.tentative_timeout_steps, e);
+  Read(pnh, "mapper/merge_chi2", &s.mapper.merge_chi2, e);
+}
+
 }  // namespace
 
 ValidationErrors LocalizationNodeConfig::Validate() const {
@@ -49,6 +68,9 @@ ValidationErrors LocalizationNodeConfig::Validate() const {
   };
   check(localization::ParseLocalizationMode(mode_name).has_value(),
         "parameter 'mode' must be one of pf, odometry, ground_truth; got '" + mode_name + "'");
+  check(localization::ParseAssociation(association_name).has_value(),
+        "parameter 'association' must be one of mahalanobis, radius; got '" + association_name +
+            "'");
   check(resample_name == "adaptive" || resample_name == "always",
         "parameter 'resample' must be one of adaptive, always; got '" + resample_name + "'");
   for (const std::string& e : localizer.Validate()) errors.push_back(e);
@@ -86,6 +108,7 @@ LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "association_radius_m", &radius, &e);
   s.pf.association_radius_m = radius;
   s.mapper.association_radius_m = radius;
+  LoadAssociation(pnh, &c, &e);
   Read(pnh, "resample", &c.resample_name, &e);
   s.pf.resample = c.resample_name == "always" ? ParticleFilterConfig::Resample::kAlways
                                               : ParticleFilterConfig::Resample::kAdaptive;

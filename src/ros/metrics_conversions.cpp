@@ -43,7 +43,9 @@ std::vector<Vec2> ToPolyline(const nav_msgs::Path& path) {
 std::vector<Vec2> ToBeaconPositions(const BeaconMap& map) {
   std::vector<Vec2> points;
   points.reserve(map.beacons.size());
-  for (const auto& b : map.beacons) points.push_back(ToEigen(b.position));
+  for (const auto& b : map.beacons) {
+    if (b.confirmed) points.push_back(ToEigen(b.position));
+  }
   return points;
 }
 

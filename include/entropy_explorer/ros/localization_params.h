@@ -15,12 +15,16 @@ struct LocalizationNodeConfig {
   /// fastslam), ~num_particles, ~init_std_m, ~process_noise_std_m, ~association_radius_m
   /// (filter and mapper), ~resample (adaptive | always), ~resample_threshold,
   /// ~mapper/{reservoir_size, vote_fraction, hybrid_switch_count, fastslam_gate_chi2,
-  /// fastslam_new_landmark_chi2}, ~ground_truth_std_m, and ~seed: the run's master seed, given
+  /// fastslam_new_landmark_chi2, new_beacon_chi2, confirm_observations, tentative_timeout_steps,
+  /// merge_chi2}, ~association (mahalanobis | radius) and ~association_gate_chi2 (filter and
+  /// mapper), ~ground_truth_std_m, and ~seed: the run's master seed, given
   /// to the filter and mapper unchanged; they draw from DeriveSeed(seed, "particle_filter") and
   /// DeriveSeed(seed, "beacon_reservoir"), independent of the simulator's streams.
   localization::LocalizerConfig localizer;
   std::string mode_name = "pf";
   std::string resample_name = "adaptive";
+  /// "mahalanobis" | "radius" (the report), for the filter and the mapper alike.
+  std::string association_name = "mahalanobis";
   /// The known start (map frame): ~start [x, y] when set, else the start of ~world_file.
   std::string world_file;
   Vec2 start = Vec2::Zero();

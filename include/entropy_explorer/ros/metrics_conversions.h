@@ -23,7 +23,7 @@ GridInfo ToGridInfo(const nav_msgs::MapMetaData& info);
 /// The (x, y) of every pose of a path, metres.
 std::vector<Vec2> ToPolyline(const nav_msgs::Path& path);
 
-/// The positions of the mapped beacons, metres.
+/// The positions of the confirmed mapped beacons, metres (tentative ones are left out).
 std::vector<Vec2> ToBeaconPositions(const BeaconMap& map);
 
 }  // namespace entropy_explorer::ros_conv

@@ -22,6 +22,19 @@ ValidationErrors BeaconMapperConfig::Validate() const {
     bad("type", "\"" + type + "\"", "must be one of kalman, particle, hybrid, fastslam");
   if (!(std::isfinite(association_radius_m) && association_radius_m > 0.0))
     bad("association_radius_m", association_radius_m, "must be finite and > 0");
+  if (association != Association::kRadius && association != Association::kMahalanobis)
+    bad("association", static_cast<int>(association), "must be radius or mahalanobis");
+  if (!(std::isfinite(association_gate_chi2) && association_gate_chi2 > 0.0))
+    bad("association_gate_chi2", association_gate_chi2, "must be finite and > 0");
+  if (!std::isfinite(new_beacon_chi2) ||
+      (std::isfinite(association_gate_chi2) && new_beacon_chi2 < association_gate_chi2))
+    bad("new_beacon_chi2", new_beacon_chi2, "must be finite and >= association_gate_chi2");
+  if (confirm_observations < 1)
+    bad("confirm_observations", confirm_observations, "must be >= 1");
+  if (tentative_timeout_steps < 0)
+    bad("tentative_timeout_steps", tentative_timeout_steps, "must be >= 0 (0 = never drop)");
+  if (!(std::isfinite(merge_chi2) && merge_chi2 >= 0.0))
+    bad("merge_chi2", merge_chi2, "must be finite and >= 0 (0 = never merge)");
   if (reservoir_size < 1) bad("reservoir_size", reservoir_size, "must be >= 1");
   if (!(vote_fraction > 0.0 && vote_fraction <= 1.0))
     bad("vote_fraction", vote_fraction, "must be in (0, 1]");

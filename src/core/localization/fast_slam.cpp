@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "entropy_explorer/core/localization/kalman_beacon_mapper.h"
+
 namespace entropy_explorer::localization {
 namespace {
 
@@ -59,22 +61,17 @@ double FastSlam::UpdateMapPruned(const Vec2& x, const std::vector<Vec2>& relativ
   const double r00 = camera_cov(0, 0);
   const double r01 = 0.5 * (camera_cov(0, 1) + camera_cov(1, 0));
   const double r11 = camera_cov(1, 1);
-  const int size_before = static_cast<int>((*map)->size());
-  // Landmarks this call changed or created: the pruned lists were made from the maps as they
-  // were, so these are always looked at again with their current values.
-  int changed[kMaxChanged];
-  int num_changed = 0;
-  bool overflow = false;
-  double log_likelihood = 0.0;
-  for (size_t o = 0; o < relative_observations.size(); ++o) {
-    const Vec2& z = relative_observations[o];
-    const double qx = x.x() + z.x();
-    const double qy = x.y() + z.y();
-    const LandmarkMap& landmarks = **map;
-    const int size = static_cast<int>(landmarks.size());
-    int best = -1;
-    double best_score = -std::numeric_limits<double>::infinity();
-    double min_d2 = std::numeric_limits<double>::infinity();
+  const int num_obs = static_cast<int>(relative_observations.size());
+  const LandmarkMap& landmarks = **map;
+  const int size = static_cast<int>(landmarks.size());
+  // Association against the map as it was before this step: the gated pairs (cost = negative
+  // log-likelihood, so the greedy assignment is maximum likelihood) and the pairs within
+  // new_gate, which make an unassigned observation ambiguous rather than a new landmark.
+  gated_.clear();
+  near_.clear();
+  for (int o = 0; o < num_obs; ++o) {
+    const double qx = x.x() + relative_observations[o].x();
+    const double qy = x.y() + relative_observations[o].y();
     auto consider = [&](int j) {
       const Landmark& l = landmarks[j];
       const double nx = qx - l.mean.x();
@@ -87,74 +84,101 @@ double FastSlam::UpdateMapPruned(const Vec2& x, const std::vector<Vec2>& relativ
       if (n2 > new_gate * (s00 + s11)) return;
       const double det = s00 * s11 - s01 * s01;
       const double d2 = (s11 * nx * nx - 2.0 * s01 * nx * ny + s00 * ny * ny) / det;
-      min_d2 = std::min(min_d2, d2);
-      if (!(d2 <= gate)) return;
-      const double score = -0.5 * d2 - 0.5 * std::log(det);
-      if (score > best_score) {
-        best_score = score;
-        best = j;
-      }
+      if (!(d2 <= new_gate)) return;
+      near_.push_back({o, j, d2});
+      if (d2 <= gate) gated_.push_back({o, j, 0.5 * d2 + 0.5 * std::log(det)});
     };
-    if (pruned == nullptr || overflow) {
-      for (int j = 0; j < size; ++j) consider(j);
-    } else {
-      // Ascending index order, as the full scan, so ties resolve the same way.
-      int list[kMaxChanged + kMaxListed];
-      int count = 0;
+    const bool use_pruned =
+        pruned != nullptr && pruned->offsets[o + 1] - pruned->offsets[o] <= kMaxListed;
+    if (use_pruned) {
       for (int k = pruned->offsets[o]; k < pruned->offsets[o + 1]; ++k) {
-        const int j = pruned->indices[k];
-        if (j >= size_before) break;
-        bool is_changed = false;
-        for (int c = 0; c < num_changed; ++c) is_changed |= changed[c] == j;
-        if (!is_changed && count < kMaxListed) list[count++] = j;
+        if (pruned->indices[k] < size) consider(pruned->indices[k]);
       }
-      if (pruned->offsets[o + 1] - pruned->offsets[o] > kMaxListed) {
-        for (int j = 0; j < size; ++j) consider(j);
-        count = -1;
-      } else {
-        for (int c = 0; c < num_changed; ++c) list[count++] = changed[c];
-        std::sort(list, list + count);
-        for (int k = 0; k < count; ++k) consider(list[k]);
-      }
+    } else {
+      for (int j = 0; j < size; ++j) consider(j);
     }
-    if (best < 0 && min_d2 <= new_gate) {
+  }
+  const std::vector<int> assigned = AssignGreedy(&gated_, num_obs);
+  owner_.assign(size, -1);
+  for (int o = 0; o < num_obs; ++o) {
+    if (assigned[o] >= 0) owner_[assigned[o]] = o;
+  }
+  ambiguous_.assign(num_obs, 0);
+  for (const AssociationCandidate& c : near_) {
+    if (assigned[c.observation] < 0 && owner_[c.beacon] < 0) ambiguous_[c.observation] = 1;
+  }
+  cost_.assign(num_obs, 0.0);
+  for (const AssociationCandidate& c : gated_) {
+    if (assigned[c.observation] == c.beacon) cost_[c.observation] = c.cost;
+  }
+
+  double log_likelihood = 0.0;
+  updated_.clear();
+  for (int o = 0; o < num_obs; ++o) {
+    const int j = assigned[o];
+    if (j < 0 && ambiguous_[o]) {
       log_likelihood += log_p0;
       continue;
     }
     MakeOwned(map);
     LandmarkMap& owned = **map;
-    if (best < 0) {
+    const Vec2 q = x + relative_observations[o];
+    if (j < 0) {
       Landmark l;
-      l.mean = Vec2(qx, qy);
+      l.mean = q;
       l.covariance = camera_cov;
       l.observation_count = 1;
       owned.push_back(l);
       log_likelihood += log_p0;
       if (created) ++*created;
-      best = static_cast<int>(owned.size()) - 1;
-    } else {
-      Landmark& l = owned[best];
-      const Mat2 s = l.covariance + camera_cov;
-      const Mat2 gain = l.covariance * s.inverse();
-      const Vec2 innovation(qx - l.mean.x(), qy - l.mean.y());
-      l.mean += gain * innovation;
-      Mat2 cov = (Mat2::Identity() - gain) * l.covariance;
-      l.covariance = 0.5 * (cov + cov.transpose());
-      ++l.observation_count;
-      log_likelihood += best_score - kLog2Pi;
-      if (associated) ++*associated;
+      updated_.push_back(static_cast<int>(owned.size()) - 1);
+      continue;
     }
-    bool known = false;
-    for (int c = 0; c < num_changed; ++c) known |= changed[c] == best;
-    if (!known) {
-      if (num_changed < kMaxChanged) {
-        changed[num_changed++] = best;
-      } else {
-        overflow = true;
-      }
-    }
+    Landmark& l = owned[j];
+    // A tentative landmark does not weight the particle: it scores like a fresh one.
+    const bool confirmed = l.observation_count >= config_.confirm_observations;
+    const Mat2 s = l.covariance + camera_cov;
+    const Mat2 gain = l.covariance * s.inverse();
+    l.mean += gain * (q - l.mean);
+    Mat2 cov = (Mat2::Identity() - gain) * l.covariance;
+    l.covariance = 0.5 * (cov + cov.transpose());
+    ++l.observation_count;
+    log_likelihood += confirmed ? -cost_[o] - kLog2Pi : log_p0;
+    if (associated) ++*associated;
+    updated_.push_back(j);
   }
+  MergeDuplicates(map);
   return log_likelihood;
+}
+
+void FastSlam::MergeDuplicates(std::shared_ptr<LandmarkMap>* map) const {
+  if (!(config_.merge_chi2 > 0.0) || updated_.empty()) return;
+  const LandmarkMap& landmarks = **map;
+  as_beacons_.resize(landmarks.size());
+  for (size_t j = 0; j < landmarks.size(); ++j) {
+    as_beacons_[j].position = landmarks[j].mean;
+    as_beacons_[j].covariance = landmarks[j].covariance;
+    as_beacons_[j].observation_count = landmarks[j].observation_count;
+    as_beacons_[j].confirmed = landmarks[j].observation_count >= config_.confirm_observations;
+  }
+  const std::vector<std::pair<int, int>> merges =
+      FindMerges(as_beacons_, updated_, config_.merge_chi2);
+  if (merges.empty()) return;
+  MakeOwned(map);
+  LandmarkMap& owned = **map;
+  std::vector<char> remove(owned.size(), 0);
+  for (const auto& [kept, absorbed] : merges) {
+    Landmark& k = owned[kept];
+    const Landmark& a = owned[absorbed];
+    FuseGaussians(k.mean, k.covariance, a.mean, a.covariance, &k.mean, &k.covariance);
+    k.observation_count += a.observation_count;
+    remove[absorbed] = 1;
+  }
+  size_t out = 0;
+  for (size_t j = 0; j < owned.size(); ++j) {
+    if (!remove[j]) owned[out++] = owned[j];
+  }
+  owned.resize(out);
 }
 
 void FastSlam::PruneCandidates(const ParticleFilter& pf,
@@ -298,6 +322,7 @@ BeaconSet FastSlam::Beacons() const {
     b.position = l.mean;
     b.covariance = l.covariance;
     b.observation_count = l.observation_count;
+    b.confirmed = l.observation_count >= config_.confirm_observations;
     out.push_back(b);
   }
   return out;

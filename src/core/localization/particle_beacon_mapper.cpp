@@ -46,83 +46,149 @@ void ParticleBeaconMapper::RefreshEstimate(Beacon* beacon) {
   beacon->estimate.covariance = cov;
 }
 
-void ParticleBeaconMapper::Update(const std::vector<Vec2>& relative_observations,
-                                  const ParticleFilter& pf, const Mat2& camera_cov) {
-  if (relative_observations.empty()) return;
+void ParticleBeaconMapper::MakeCluster(const ParticleFilter& pf, const Vec2& z) {
   const int n = pf.NumParticles();
   const std::vector<double>& px = pf.x();
   const std::vector<double>& py = pf.y();
-  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity());
-  Vec2 hi = -lo;
-  for (int i = 0; i < n; ++i) {
-    lo = lo.cwiseMin(Vec2(px[i], py[i]));
-    hi = hi.cwiseMax(Vec2(px[i], py[i]));
-  }
+  cluster_.resize(n);
+  for (int i = 0; i < n; ++i) cluster_[i] = Vec2(px[i] + z.x(), py[i] + z.y());
+}
+
+int ParticleBeaconMapper::Vote(const ParticleFilter& pf, const Vec2& lo, const Vec2& hi,
+                               const Vec2& z) {
+  const int n = pf.NumParticles();
   const double r2 = config_.association_radius_m * config_.association_radius_m;
-  bool have_estimate = false;
-  Vec2 pose = Vec2::Zero();
-  Mat2 pose_cov = Mat2::Zero();
-  BeaconSet current;
-  std::vector<int> votes;
-  for (const Vec2& z : relative_observations) {
-    current.clear();
-    for (const Beacon& b : beacons_) current.push_back(b.estimate);
-    const std::vector<int> candidates =
-        BeaconsNearBox(current, lo + z, hi + z, config_.association_radius_m);
-    const int m = static_cast<int>(candidates.size());
-    votes.assign(m, 0);
-    cluster_.resize(n);
-    for (int i = 0; i < n; ++i) {
-      const Vec2 q(px[i] + z.x(), py[i] + z.y());
-      cluster_[i] = q;
-      int best = -1;
-      double best_d2 = r2;
-      for (int c = 0; c < m; ++c) {
-        const double d2 = (current[candidates[c]].position - q).squaredNorm();
-        if (d2 <= best_d2) {
-          best_d2 = d2;
-          best = c;
-        }
-      }
-      if (best >= 0) ++votes[best];
-    }
-    int winner = -1;
+  const BeaconSet current = Estimates();
+  const std::vector<int> candidates =
+      BeaconsNearBox(current, lo + z, hi + z, config_.association_radius_m);
+  const int m = static_cast<int>(candidates.size());
+  std::vector<int> votes(m, 0);
+  for (int i = 0; i < n; ++i) {
+    const Vec2& q = cluster_[i];
+    int best = -1;
+    double best_d2 = r2;
     for (int c = 0; c < m; ++c) {
-      if (winner < 0 || votes[c] > votes[winner]) winner = c;
-    }
-    const bool take = winner >= 0 && votes[winner] >= config_.vote_fraction * n;
-    if (!take) {
-      Beacon fresh;
-      fresh.estimate.id = static_cast<int>(beacons_.size());
-      fresh.estimate.observation_count = 1;
-      for (const Vec2& q : cluster_) AddPoint(&fresh, q);
-      RefreshEstimate(&fresh);
-      beacons_.push_back(std::move(fresh));
-      continue;
-    }
-    Beacon& b = beacons_[candidates[winner]];
-    ++b.estimate.observation_count;
-    if (b.kalman) {
-      if (!have_estimate) {
-        pose = pf.Mean();
-        pose_cov = pf.Covariance();
-        have_estimate = true;
+      const double d2 = (current[candidates[c]].position - q).squaredNorm();
+      if (d2 <= best_d2) {
+        best_d2 = d2;
+        best = c;
       }
-      FuseGaussians(b.estimate.position, b.estimate.covariance, pose + z, pose_cov + camera_cov,
-                    &b.estimate.position, &b.estimate.covariance);
-      continue;
     }
-    for (const Vec2& q : cluster_) AddPoint(&b, q);
-    RefreshEstimate(&b);
-    if (kalman_after_observations_ > 0 &&
-        b.estimate.observation_count >= kalman_after_observations_) {
-      b.kalman = true;
-      // A cluster of identical points (e.g. one particle) has a singular covariance, which the
-      // information fusion cannot invert.
-      if (!IsValidCovariance(b.estimate.covariance)) b.estimate.covariance += camera_cov;
-      std::vector<Vec2>().swap(b.points);
+    if (best >= 0) ++votes[best];
+  }
+  int winner = -1;
+  for (int c = 0; c < m; ++c) {
+    if (winner < 0 || votes[c] > votes[winner]) winner = c;
+  }
+  const bool take = winner >= 0 && votes[winner] >= config_.vote_fraction * n;
+  return take ? candidates[winner] : -1;
+}
+
+int ParticleBeaconMapper::TakeCluster(int index, const Vec2& position, const Mat2& obs_cov,
+                                      const Mat2& camera_cov) {
+  if (index < 0) {
+    Beacon fresh;
+    fresh.estimate.id = next_id_++;
+    fresh.estimate.observation_count = 1;
+    fresh.estimate.confirmed = config_.confirm_observations <= 1;
+    for (const Vec2& q : cluster_) AddPoint(&fresh, q);
+    RefreshEstimate(&fresh);
+    beacons_.push_back(std::move(fresh));
+    return static_cast<int>(beacons_.size()) - 1;
+  }
+  Beacon& b = beacons_[index];
+  ++b.estimate.observation_count;
+  if (b.kalman) {
+    FuseGaussians(b.estimate.position, b.estimate.covariance, position, obs_cov,
+                  &b.estimate.position, &b.estimate.covariance);
+    return index;
+  }
+  for (const Vec2& q : cluster_) AddPoint(&b, q);
+  RefreshEstimate(&b);
+  if (kalman_after_observations_ > 0 &&
+      b.estimate.observation_count >= kalman_after_observations_) {
+    b.kalman = true;
+    // A cluster of identical points (e.g. one particle) has a singular covariance, which the
+    // information fusion cannot invert.
+    if (!IsValidCovariance(b.estimate.covariance)) b.estimate.covariance += camera_cov;
+    std::vector<Vec2>().swap(b.points);
+  }
+  return index;
+}
+
+void ParticleBeaconMapper::Update(const std::vector<Vec2>& relative_observations,
+                                  const ParticleFilter& pf, const Mat2& camera_cov) {
+  ++step_;
+  std::vector<int> updated;
+  if (relative_observations.empty()) {
+    Maintain(updated, camera_cov);
+    return;
+  }
+  const int n = pf.NumParticles();
+  const Vec2 pose = pf.Mean();
+  const Mat2 obs_cov = pf.Covariance() + camera_cov;
+  if (config_.association == Association::kRadius) {
+    Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity());
+    Vec2 hi = -lo;
+    for (int i = 0; i < n; ++i) {
+      lo = lo.cwiseMin(pf.Particle(i));
+      hi = hi.cwiseMax(pf.Particle(i));
+    }
+    for (const Vec2& z : relative_observations) {
+      MakeCluster(pf, z);
+      updated.push_back(TakeCluster(Vote(pf, lo, hi, z), pose + z, obs_cov, camera_cov));
+    }
+  } else {
+    std::vector<Vec2> positions;
+    for (const Vec2& z : relative_observations) positions.push_back(pose + z);
+    const std::vector<int> assigned =
+        AssociateGated(positions, obs_cov, Estimates(), config_.association_gate_chi2,
+                       config_.new_beacon_chi2, /*confirmed_only=*/false);
+    for (size_t o = 0; o < positions.size(); ++o) {
+      if (assigned[o] == kAmbiguous) continue;
+      MakeCluster(pf, relative_observations[o]);
+      updated.push_back(TakeCluster(assigned[o] >= 0 ? assigned[o] : -1, positions[o], obs_cov, camera_cov));
     }
   }
+  Maintain(updated, camera_cov);
+}
+
+void ParticleBeaconMapper::Maintain(const std::vector<int>& updated, const Mat2& camera_cov) {
+  for (int j : updated) {
+    beacons_[j].last_seen_step = step_;
+    if (beacons_[j].estimate.observation_count >= config_.confirm_observations)
+      beacons_[j].estimate.confirmed = true;
+  }
+  std::vector<char> remove(beacons_.size(), 0);
+  for (const auto& [kept, absorbed] : FindMerges(Estimates(), updated, config_.merge_chi2)) {
+    Beacon& k = beacons_[kept];
+    Beacon& a = beacons_[absorbed];
+    if (!k.kalman && !a.kalman) {
+      for (const Vec2& q : a.points) AddPoint(&k, q);
+      RefreshEstimate(&k);
+    } else {
+      if (!IsValidCovariance(k.estimate.covariance)) k.estimate.covariance += camera_cov;
+      if (!IsValidCovariance(a.estimate.covariance)) a.estimate.covariance += camera_cov;
+      FuseGaussians(k.estimate.position, k.estimate.covariance, a.estimate.position,
+                    a.estimate.covariance, &k.estimate.position, &k.estimate.covariance);
+      k.kalman = true;
+      std::vector<Vec2>().swap(k.points);
+    }
+    k.estimate.observation_count += a.estimate.observation_count;
+    k.last_seen_step = std::max(k.last_seen_step, a.last_seen_step);
+    remove[absorbed] = 1;
+  }
+  const int timeout = config_.tentative_timeout_steps;
+  size_t out = 0;
+  for (size_t j = 0; j < beacons_.size(); ++j) {
+    const Beacon& b = beacons_[j];
+    const bool stale =
+        timeout > 0 && !b.estimate.confirmed && step_ - b.last_seen_step >= timeout;
+    if (remove[j] || stale) continue;
+    if (out != j) beacons_[out] = std::move(beacons_[j]);
+    ++out;
+  }
+  beacons_.resize(out);
 }
 
 BeaconSet ParticleBeaconMapper::Beacons() const {

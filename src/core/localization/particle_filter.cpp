@@ -36,6 +36,10 @@ ValidationErrors ParticleFilterConfig::Validate() const {
     bad("process_noise_std_m", process_noise_std_m, "must be finite and >= 0");
   if (!(std::isfinite(association_radius_m) && association_radius_m > 0.0))
     bad("association_radius_m", association_radius_m, "must be finite and > 0");
+  if (association != Association::kRadius && association != Association::kMahalanobis)
+    bad("association", static_cast<int>(association), "must be radius or mahalanobis");
+  if (!(std::isfinite(association_gate_chi2) && association_gate_chi2 > 0.0))
+    bad("association_gate_chi2", association_gate_chi2, "must be finite and > 0");
   if (resample != Resample::kAdaptive && resample != Resample::kAlways)
     bad("resample", static_cast<int>(resample), "must be adaptive or always");
   if (!(resample_threshold > 0.0 && resample_threshold <= 1.0))
@@ -131,6 +135,18 @@ void ParticleFilter::Predict(const Vec2& displacement_m) {
   }
 }
 
+std::vector<int> ParticleFilter::AssignObservations(const std::vector<Vec2>& relative_observations,
+                                                    const BeaconSet& mapped_beacons,
+                                                    const Mat2& camera_cov) const {
+  const Vec2 mean = Mean();
+  std::vector<Vec2> positions;
+  positions.reserve(relative_observations.size());
+  for (const Vec2& z : relative_observations) positions.push_back(mean + z);
+  const double gate = config_.association_gate_chi2;
+  return AssociateGated(positions, Covariance() + camera_cov, mapped_beacons, gate, gate,
+                        /*confirmed_only=*/true);
+}
+
 CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observations,
                                         const BeaconSet& mapped_beacons, const Mat2& camera_cov) {
   CorrectionStats stats;
@@ -163,13 +179,41 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
   bool per_particle = false;
   obs_ll_.resize(n);
   weights_.resize(n);
+  // Adds beacon b's term for observation z to the quadratic form (every particle associates).
+  auto add_quadratic = [&](const Vec2& b, const Mat2& s_inv, const Vec2& z) {
+    const double a = s_inv(0, 0), off = 0.5 * (s_inv(0, 1) + s_inv(1, 0)), c = s_inv(1, 1);
+    const double ex = centre.x() - (b.x() - z.x());
+    const double ey = centre.y() - (b.y() - z.y());
+    q_a += a;
+    q_b += off;
+    q_c += c;
+    g_x += a * ex + off * ey;
+    g_y += off * ex + c * ey;
+    k += -0.5 * (a * ex * ex + 2.0 * off * ex * ey + c * ey * ey);
+    ++stats.associated_observations;
+  };
+  const bool gated = config_.association == Association::kMahalanobis;
+  const std::vector<int> assigned =
+      gated ? AssignObservations(relative_observations, mapped_beacons, camera_cov)
+            : std::vector<int>();
 
-  for (const Vec2& z : relative_observations) {
+  for (size_t o = 0; o < relative_observations.size(); ++o) {
+    const Vec2& z = relative_observations[o];
+    if (gated) {
+      if (assigned[o] < 0) {
+        ++stats.new_beacon_observations;
+      } else {
+        const BeaconEstimate& b = mapped_beacons[assigned[o]];
+        add_quadratic(b.position, (b.covariance + camera_cov).inverse(), z);
+      }
+      continue;
+    }
     // Beacons in the cloud's box (shifted by z) grown by r_b: the only ones any q_i can reach.
     const double bx0 = lo_x + z.x() - r_b, bx1 = hi_x + z.x() + r_b;
     const double by0 = lo_y + z.y() - r_b, by1 = hi_y + z.y() + r_b;
     candidates_.clear();
     for (int j = 0; j < static_cast<int>(mapped_beacons.size()); ++j) {
+      if (!mapped_beacons[j].confirmed) continue;
       const Vec2& b = mapped_beacons[j].position;
       if (b.x() >= bx0 && b.x() <= bx1 && b.y() >= by0 && b.y() <= by1) candidates_.push_back(j);
     }
@@ -216,16 +260,9 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
       const double far_x = std::max(std::abs(lo_x - cx), std::abs(hi_x - cx));
       const double far_y = std::max(std::abs(lo_y - cy), std::abs(hi_y - cy));
       if (far_x * far_x + far_y * far_y <= r2) {
-        const double a = cand_a_[0], b = cand_b_[0], c = cand_c_[0];
-        const double ex = centre.x() - cx;
-        const double ey = centre.y() - cy;
-        q_a += a;
-        q_b += b;
-        q_c += c;
-        g_x += a * ex + b * ey;
-        g_y += b * ex + c * ey;
-        k += -0.5 * (a * ex * ex + 2.0 * b * ex * ey + c * ey * ey);
-        ++stats.associated_observations;
+        Mat2 s_inv;
+        s_inv << cand_a_[0], cand_b_[0], cand_b_[0], cand_c_[0];
+        add_quadratic(Vec2(cand_x_[0], cand_y_[0]), s_inv, z);
         continue;
       }
       const double near_x = std::max({lo_x - cx, 0.0, cx - hi_x});

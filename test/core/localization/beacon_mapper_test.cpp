@@ -21,6 +21,16 @@ Mat2 Diag(double a, double b) {
   return m;
 }
 
+// The report's mapper: radius association, every beacon confirmed at once, no merging.
+BeaconMapperConfig ReportConfig() {
+  BeaconMapperConfig config;
+  config.association = Association::kRadius;
+  config.confirm_observations = 1;
+  config.tentative_timeout_steps = 0;
+  config.merge_chi2 = 0.0;
+  return config;
+}
+
 TEST(FuseGaussiansTest, DiagonalHandComputation) {
   // Information: diag(25, 100) + diag(50, 25) = diag(75, 125).
   // x = (25 * 1.0 + 50 * 1.3) / 75 = 1.2; y = (100 * 2.0 + 25 * 1.8) / 125 = 1.96.
@@ -49,7 +59,7 @@ TEST(FuseGaussiansTest, FullCovariancesMatchTheKalmanGainForm) {
 }
 
 TEST(KalmanBeaconMapperTest, NewBeaconThenFusionByHand) {
-  BeaconMapperConfig config;
+  BeaconMapperConfig config = ReportConfig();
   KalmanBeaconMapper mapper(config);
   const Mat2 r = Diag(0.01, 0.01);
   // New beacon at p̂ + z = (1, 2), P_o = C + R = diag(0.04, 0.01).
@@ -68,7 +78,7 @@ TEST(KalmanBeaconMapperTest, NewBeaconThenFusionByHand) {
 }
 
 TEST(KalmanBeaconMapperTest, FartherThanTheRadiusIsANewBeaconAndTheNearestIsFused) {
-  BeaconMapperConfig config;
+  BeaconMapperConfig config = ReportConfig();
   config.association_radius_m = 1.0;
   KalmanBeaconMapper mapper(config);
   const Mat2 r = Diag(0.01, 0.01);
@@ -98,7 +108,7 @@ ParticleFilter Cloud(int n, double std_m, std::uint64_t seed) {
 
 TEST(ParticleBeaconMapperTest, ClusterVotingPicksTheRightBeaconAndCreatesNewOnes) {
   const ParticleFilter pf = Cloud(1000, 0.05, 1);
-  ParticleBeaconMapper mapper(BeaconMapperConfig{});
+  ParticleBeaconMapper mapper(ReportConfig());
   const Mat2 r = Diag(0.01, 0.01);
   mapper.Update({Vec2(3.0, 0.0), Vec2(3.0, 1.6)}, pf, r);
   ASSERT_EQ(mapper.Beacons().size(), 2u);
@@ -128,7 +138,7 @@ TEST(ParticleBeaconMapperTest, ClusterVotingPicksTheRightBeaconAndCreatesNewOnes
 
 TEST(ParticleBeaconMapperTest, ReservoirIsBoundedAndUniform) {
   const ParticleFilter pf = Cloud(1000, 0.05, 2);
-  BeaconMapperConfig config;
+  BeaconMapperConfig config = ReportConfig();
   config.reservoir_size = 4096;
   ParticleBeaconMapper mapper(config);
   const Mat2 r = Diag(0.01, 0.01);
@@ -148,7 +158,7 @@ TEST(ParticleBeaconMapperTest, ReservoirIsBoundedAndUniform) {
 
 TEST(ParticleBeaconMapperTest, SameSeedSameMap) {
   const ParticleFilter pf = Cloud(1000, 0.05, 3);
-  BeaconMapperConfig config;
+  BeaconMapperConfig config = ReportConfig();
   config.reservoir_size = 500;
   config.seed = 4;
   ParticleBeaconMapper a(config), b(config);
@@ -162,7 +172,7 @@ TEST(ParticleBeaconMapperTest, SameSeedSameMap) {
 
 TEST(HybridBeaconMapperTest, SwitchesToKalmanFusionAfterNSwitchObservations) {
   const ParticleFilter pf = Cloud(1000, 0.05, 5);
-  BeaconMapperConfig config;
+  BeaconMapperConfig config = ReportConfig();
   config.hybrid_switch_count = 3;
   HybridBeaconMapper mapper(config);
   const Mat2 r = Diag(0.01, 0.01);

@@ -24,6 +24,8 @@ FastSlam MakeFastSlam(double gate, double new_landmark) {
   config.type = "fastslam";
   config.fastslam_gate_chi2 = gate;
   config.fastslam_new_landmark_chi2 = new_landmark;
+  config.confirm_observations = 1;
+  config.merge_chi2 = 0.0;
   ParticleFilterConfig pf;
   pf.num_particles = 10;
   return FastSlam(pf, config);
@@ -151,6 +153,7 @@ TEST(FastSlamTest, FullFilterMapsAndLocalizesAStaticScene) {
 TEST(FastSlamTest, AsAMapperItFollowsTheExternalFiltersResampling) {
   BeaconMapperConfig config;
   config.type = "fastslam";
+  config.confirm_observations = 1;  // the filter weights against the one-look landmark
   std::unique_ptr<BeaconMapper> mapper = MakeBeaconMapper(config);
   auto* fs = dynamic_cast<FastSlam*>(mapper.get());
   ASSERT_NE(fs, nullptr);
@@ -174,6 +177,89 @@ TEST(FastSlamTest, AsAMapperItFollowsTheExternalFiltersResampling) {
   mapper->Update({}, pf, r);  // no observation: only follows the resampling
   for (int i = 0; i < pf.NumParticles(); ++i)
     EXPECT_EQ(fs->MapOf(i)[0].mean, landmark_of[pf.Ancestors()[i]]);
+}
+
+TEST(FastSlamTest, TwoObservationsNearOneLandmarkTakeItOnceAndTheOtherStartsANewOne) {
+  // Landmark (5, 0), S = 0.02 I; both observations pass the gate (0.02 and 0.1 m off). The more
+  // likely (nearer) one takes the landmark; the other is a different beacon: a new landmark.
+  const FastSlam fs = MakeFastSlam(9.21, 40.0);
+  const Mat2 r = 0.01 * Mat2::Identity();
+  int associated = 0, created = 0;
+  auto map = std::make_shared<FastSlam::LandmarkMap>(OneLandmark(Vec2(5.0, 0.0), 0.01));
+  fs.UpdateMap(Vec2::Zero(), {Vec2(5.1, 0.0), Vec2(5.02, 0.0)}, r, &map, &associated, &created);
+  EXPECT_EQ(associated, 1);
+  EXPECT_EQ(created, 1);
+  ASSERT_EQ(map->size(), 2u);
+  EXPECT_NEAR((*map)[0].mean.x(), 5.01, 1e-12);  // K = 0.5 I
+  EXPECT_EQ((*map)[0].observation_count, 2);
+  EXPECT_NEAR((*map)[1].mean.x(), 5.1, 1e-12);
+}
+
+TEST(FastSlamTest, TentativeLandmarksDoNotWeightTheParticle) {
+  BeaconMapperConfig config;
+  config.type = "fastslam";
+  config.confirm_observations = 3;
+  config.merge_chi2 = 0.0;
+  ParticleFilterConfig pfc;
+  pfc.num_particles = 10;
+  const FastSlam fs(pfc, config);
+  const Mat2 r = 0.01 * Mat2::Identity();
+  const double log_p0 = -0.5 * 9.21 - 0.5 * std::log((2.0 * r).determinant()) - kLog2Pi;
+  FastSlam::LandmarkMap one = OneLandmark(Vec2(5.0, 0.0), 0.01);
+  for (int count : {1, 2, 3, 4}) {
+    one[0].observation_count = count;
+    auto map = std::make_shared<FastSlam::LandmarkMap>(one);
+    const double ll = fs.UpdateMap(Vec2::Zero(), {Vec2(5.1, 0.0)}, r, &map, nullptr, nullptr);
+    // d^2 = 0.1^2 / 0.02 = 0.5, det S = 4e-4.
+    const double expected = count >= 3 ? -0.25 - 0.5 * std::log(4e-4) - kLog2Pi : log_p0;
+    EXPECT_NEAR(ll, expected, 1e-9) << count;
+    EXPECT_EQ((*map)[0].observation_count, count + 1);
+  }
+}
+
+TEST(FastSlamTest, PublishedLandmarksAreConfirmedAfterNObservations) {
+  BeaconMapperConfig config;
+  config.type = "fastslam";
+  config.confirm_observations = 3;
+  ParticleFilterConfig pfc;
+  pfc.num_particles = 50;
+  FastSlam fs(pfc, config);
+  fs.Initialize(Vec2::Zero());
+  const Mat2 r = 0.01 * Mat2::Identity();
+  for (int k = 1; k <= 4; ++k) {
+    fs.Predict(Vec2::Zero());
+    fs.Correct({Vec2(3.0, 0.0)}, r);
+    const BeaconSet map = fs.Beacons();
+    ASSERT_EQ(map.size(), 1u);
+    EXPECT_EQ(map[0].confirmed, k >= 3) << k;
+  }
+}
+
+TEST(FastSlamTest, ConfirmedDuplicatesThatAgreeAreMerged) {
+  // Two landmarks 0.3 m apart with Sigma = 0.05 I: d^T (Sigma_a + Sigma_b)^-1 d = 0.9. A look
+  // at the first updates it; it then agrees with the second within merge_chi2 and absorbs it.
+  const Mat2 r = 0.01 * Mat2::Identity();
+  FastSlam::LandmarkMap two = OneLandmark(Vec2(5.0, 0.0), 0.05);
+  two.push_back(OneLandmark(Vec2(5.3, 0.0), 0.05)[0]);
+  for (double merge : {0.0, 9.21}) {
+    BeaconMapperConfig config;
+    config.type = "fastslam";
+    config.confirm_observations = 1;
+    config.merge_chi2 = merge;
+    ParticleFilterConfig pfc;
+    pfc.num_particles = 10;
+    const FastSlam fs(pfc, config);
+    auto map = std::make_shared<FastSlam::LandmarkMap>(two);
+    fs.UpdateMap(Vec2::Zero(), {Vec2(4.95, 0.0)}, r, &map, nullptr, nullptr);
+    if (merge == 0.0) {
+      EXPECT_EQ(map->size(), 2u);
+      continue;
+    }
+    ASSERT_EQ(map->size(), 1u);
+    EXPECT_EQ((*map)[0].observation_count, 3);
+    EXPECT_GT((*map)[0].mean.x(), 4.95);
+    EXPECT_LT((*map)[0].mean.x(), 5.3);
+  }
 }
 
 }  // namespace

@@ -180,6 +180,7 @@ ParticleFilterConfig NoResampling(int n, double init_std, std::uint64_t seed) {
 
 TEST(ParticleFilterTest, LogWeightsFollowTheMahalanobisTerm) {
   ParticleFilterConfig c = NoResampling(50, 0.2, 4);
+  c.association = Association::kRadius;
   c.association_radius_m = 5.0;
   ParticleFilter pf(c);
   pf.Initialize(Vec2::Zero());
@@ -212,6 +213,7 @@ TEST(ParticleFilterTest, WeightedMeanMatchesTheGaussianPosterior) {
   // R = 0.1^2 I: the likelihood in p is N(p; (-0.1, 0), R), so the posterior mean is
   // 0.04 * (-0.1) / 0.05 = -0.08 and its variance 0.04 * 0.01 / 0.05 = 0.008 per axis.
   ParticleFilterConfig c = NoResampling(20000, 0.2, 5);
+  c.association = Association::kRadius;
   c.association_radius_m = 10.0;  // no truncation of the likelihood
   ParticleFilter pf(c);
   pf.Initialize(Vec2::Zero());
@@ -227,6 +229,7 @@ TEST(ParticleFilterTest, WeightedMeanMatchesTheGaussianPosterior) {
 
 TEST(ParticleFilterTest, ParticleThatCannotAssociateGetsMinusInfinity) {
   ParticleFilterConfig c = NoResampling(500, 0.5, 6);
+  c.association = Association::kRadius;
   c.association_radius_m = 0.3;
   ParticleFilter pf(c);
   pf.Initialize(Vec2::Zero());
@@ -267,6 +270,7 @@ TEST(ParticleFilterTest, AllWeightsMinusInfinitySkipsTheCorrection) {
   ParticleFilterConfig c;
   c.num_particles = 400;
   c.init_std_m = 1.0;
+  c.association = Association::kRadius;
   c.association_radius_m = 0.2;
   c.resample = ParticleFilterConfig::Resample::kAlways;
   c.seed = 8;
@@ -325,6 +329,7 @@ TEST(ParticleFilterTest, AdaptiveResamplesOnlyBelowThreshold) {
 
 TEST(ParticleFilterTest, NearestOfSeveralCandidateBeaconsIsUsed) {
   ParticleFilterConfig c = NoResampling(20, 0.0, 12);  // all particles at the start
+  c.association = Association::kRadius;
   c.association_radius_m = 2.0;
   ParticleFilter pf(c);
   pf.Initialize(Vec2::Zero());
@@ -347,6 +352,7 @@ TEST(ParticleFilterTest, ManyObservationsMatchThePerParticleSum) {
   // for the others), one of a beacon nobody reaches (new). The log-weights must equal the direct
   // per-particle sum of -0.5 d^T S^-1 d over the associated observations.
   ParticleFilterConfig c = NoResampling(400, 0.3, 13);
+  c.association = Association::kRadius;
   c.association_radius_m = 1.5;
   ParticleFilter pf(c);
   pf.Initialize(Vec2(10.0, -20.0));

@@ -226,29 +226,42 @@ TEST(SlamRobustnessTest, ObservationBetweenTwoBeaconsDoesNotBreakTheFilter) {
   }
 }
 
-TEST(SlamRobustnessTest, BeaconSeenOnceStaysMappedAndHarmless) {
-  for (const std::string& type : kMapperTypes) {
-    TinyWorld world(23);
-    world.beacons = {Vec2(2.0, 2.0), Vec2(-2.0, 1.0)};
-    Slam slam(TinyConfig(type, 3), Vec2::Zero());
-    for (int k = 0; k < 100; ++k) {
-      const Vec2 u(k < 50 ? 0.02 : -0.02, 0.0);
-      world.Move(u);
-      std::vector<Vec2> obs = world.Observe();
-      if (k == 10) obs.push_back(Vec2(0.0, -4.0) - world.truth);  // seen once, never again
-      ASSERT_EQ(slam.Step(u, obs, world.CameraCov()), StepStatus::kOk);
-    }
-    const BeaconSet beacons = slam.Beacons();
-    int seen_once = 0;
-    for (const BeaconEstimate& b : beacons) {
-      if ((b.position - Vec2(0.0, -4.0)).norm() < 0.5) {
-        ++seen_once;
-        EXPECT_EQ(b.observation_count, 1) << type;
+TEST(SlamRobustnessTest, BeaconSeenOnceIsNeverConfirmedAndHarmless) {
+  // The report's mapper (radius association, confirmed at once) keeps the one-off look as a
+  // beacon; the default one keeps it tentative, and drops it unless it is FastSLAM's.
+  for (const bool report : {true, false}) {
+    for (const std::string& type : kMapperTypes) {
+      TinyWorld world(23);
+      world.beacons = {Vec2(2.0, 2.0), Vec2(-2.0, 1.0)};
+      SlamConfig config = TinyConfig(type, 3);
+      if (report) {
+        config.pf.association = config.mapper.association = Association::kRadius;
+        config.mapper.confirm_observations = 1;
+        config.mapper.merge_chi2 = 0.0;
       }
+      Slam slam(config, Vec2::Zero());
+      for (int k = 0; k < 100; ++k) {
+        const Vec2 u(k < 50 ? 0.02 : -0.02, 0.0);
+        world.Move(u);
+        std::vector<Vec2> obs = world.Observe();
+        if (k == 10) obs.push_back(Vec2(0.0, -4.0) - world.truth);  // seen once, never again
+        ASSERT_EQ(slam.Step(u, obs, world.CameraCov()), StepStatus::kOk);
+      }
+      int seen_once = 0;
+      int confirmed = 0;
+      for (const BeaconEstimate& b : slam.Beacons()) {
+        if ((b.position - Vec2(0.0, -4.0)).norm() < 0.5) {
+          ++seen_once;
+          confirmed += b.confirmed;
+          EXPECT_EQ(b.observation_count, 1) << type;
+        }
+      }
+      const int kept = report || type == "fastslam" ? 1 : 0;
+      EXPECT_EQ(seen_once, kept) << type << (report ? " report" : "");
+      EXPECT_EQ(confirmed, report ? 1 : 0) << type << (report ? " report" : "");
+      // Two beacons in view all the time: error of the order of the camera noise.
+      EXPECT_LT((slam.Mean() - world.truth).norm(), 0.3) << type;
     }
-    EXPECT_EQ(seen_once, 1) << type;
-    // Two beacons in view all the time: error of the order of the camera noise.
-    EXPECT_LT((slam.Mean() - world.truth).norm(), 0.3) << type;
   }
 }
 

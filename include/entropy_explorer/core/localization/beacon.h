@@ -7,12 +7,15 @@
 namespace entropy_explorer::localization {
 
 /// One mapped beacon: map frame position (m), its 2x2 covariance (m^2) and how many observations
-/// have been fused into it.
+/// have been fused into it. A tentative beacon (`confirmed` false) has been seen fewer than
+/// BeaconMapperConfig::confirm_observations times: the particle filter does not weight against it
+/// and the metrics and the goal selector do not count it.
 struct BeaconEstimate {
   int id = 0;
   Vec2 position = Vec2::Zero();
   Mat2 covariance = Mat2::Identity();
   int observation_count = 0;
+  bool confirmed = true;
 };
 
 /// A beacon map, as published and as weighted against by the particle filter.

@@ -7,6 +7,7 @@
 
 #include "entropy_explorer/core/common/types.h"
 #include "entropy_explorer/core/localization/beacon.h"
+#include "entropy_explorer/core/localization/beacon_association.h"
 #include "entropy_explorer/core/localization/particle_filter.h"
 
 namespace entropy_explorer::localization {
@@ -14,8 +15,30 @@ namespace entropy_explorer::localization {
 struct BeaconMapperConfig {
   /// One of "kalman", "particle", "hybrid", "fastslam" (SPEC section 6, "Beacon mappers").
   std::string type = "kalman";
-  /// r_b for kalman / particle / hybrid association, metres.
+  /// kalman / particle / hybrid: kMahalanobis (gate and one-to-one) or kRadius (the report's
+  /// nearest beacon within association_radius_m; particle / hybrid: the report's cluster vote).
+  Association association = Association::kMahalanobis;
+  /// r_b for kRadius association, metres.
   double association_radius_m = 1.0;
+  /// kMahalanobis: an observation p_o = p̂ + z, P_o = C + R_cam may take beacon b when
+  /// d^T (P_o + P_b)^-1 d <= this, d = p_o - b (squared Mahalanobis distance; chi-square with
+  /// 2 dof: 9.21 = 99 %).
+  double association_gate_chi2 = 9.21;
+  /// kMahalanobis: an observation that takes no beacon starts one only when no free beacon is
+  /// within this squared Mahalanobis distance (>= association_gate_chi2); in between it is
+  /// ambiguous and not mapped.
+  double new_beacon_chi2 = 40.0;
+  /// Every mapper: a new beacon is tentative until it has this many observations (1 = confirmed
+  /// at once, the report). Tentative beacons do not weight the particle filter, FastSLAM's
+  /// particles, the metrics or the goal selector.
+  int confirm_observations = 3;
+  /// kalman / particle / hybrid: a tentative beacon not observed for this many steps is dropped
+  /// (0 = never).
+  int tentative_timeout_steps = 20;
+  /// Every mapper: two confirmed beacons whose estimates agree within this squared Mahalanobis
+  /// distance, d^T (P_a + P_b)^-1 d, and that were not observed in the same step are merged into
+  /// the one with more observations (0 = never merge, the report).
+  double merge_chi2 = 4.0;
   /// particle / hybrid: points kept per beacon (reservoir sampling bounds the memory).
   int reservoir_size = 4096;
   /// particle / hybrid: the best beacon takes a cluster when it has at least this share of votes.

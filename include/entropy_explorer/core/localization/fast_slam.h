@@ -12,14 +12,18 @@ namespace entropy_explorer::localization {
 /// FastSLAM 1.0 (Montemerlo, Thrun, Koller, Wegbreit, AAAI 2002) for a position-only robot and
 /// point beacons observed relative to it (z = b - x + v, v ~ N(0, R_cam), so the measurement
 /// Jacobian with respect to the beacon is I). Every particle carries its own map of 2x2 EKFs.
-/// Per particle and observation: maximum-likelihood association among the landmarks whose
-/// innovation passes the chi-square gate nu^T S^-1 nu <= fastslam_gate_chi2, S = Sigma + R_cam;
+/// Per particle: the step's observations are assigned one-to-one (AssignGreedy, maximum
+/// likelihood first) to the landmarks whose innovation passes the chi-square gate
+/// nu^T S^-1 nu <= fastslam_gate_chi2, S = Sigma + R_cam, as the map was before the step;
 /// EKF update mu += K nu, Sigma = (I - K) Sigma, K = Sigma S^-1; the particle's weight is
-/// multiplied by N(nu; 0, S). When no landmark passes the gate the weight is multiplied by
+/// multiplied by N(nu; 0, S) when the landmark is confirmed (it had confirm_observations
+/// observations), else by p0. When no landmark is assigned the weight is multiplied by
 /// p0 = N at the gate boundary for S = 2 R_cam (the likelihood a fresh landmark would give the
-/// same observation again at the edge of the gate), and a new landmark starts at (x + z, R_cam)
-/// if no landmark is within fastslam_new_landmark_chi2 either (otherwise the observation is
-/// ambiguous and not mapped by this particle).
+/// same observation again at the edge of the gate), and a new, tentative landmark starts at
+/// (x + z, R_cam) if no landmark left free by the other observations is within
+/// fastslam_new_landmark_chi2 either (otherwise the observation is ambiguous and not mapped by
+/// this particle). Then confirmed duplicates in the particle's map are merged (FindMerges with
+/// merge_chi2, FuseGaussians). Tentative landmarks are not dropped.
 /// The published map is the map of the highest-weight particle.
 ///
 /// Two ways to use it:
@@ -63,7 +67,7 @@ class FastSlam : public BeaconMapper {
   const LandmarkMap& MapOf(int i) const { return *maps_[i]; }
 
   /// Updates one particle's map with all observations from pose `x`; returns the log-likelihood
-  /// added to its weight. Counts the associated and new observations when the pointers are set
+  /// added to its weight. Not reentrant (shares scratch buffers). Counts the associated and new observations when the pointers are set
   /// (ambiguous observations count as neither).
   double UpdateMap(const Vec2& x, const std::vector<Vec2>& relative_observations,
                    const Mat2& camera_cov, std::shared_ptr<LandmarkMap>* map, int* associated,
@@ -76,17 +80,20 @@ class FastSlam : public BeaconMapper {
     std::vector<int> offsets;
     std::vector<int> indices;
   };
-  static constexpr int kMaxChanged = 64;
   static constexpr int kMaxListed = 64;
 
   void FollowResampling(const ParticleFilter& pf);
   void PruneCandidates(const ParticleFilter& pf, const std::vector<Vec2>& relative_observations,
                        const Mat2& camera_cov);
-  // UpdateMap looking, per observation, only at `pruned`'s indices plus the landmarks this call
-  // changed or created (all landmarks when `pruned` is null): the same result as the full scan.
+  // UpdateMap looking, per observation, only at `pruned`'s indices (all landmarks when `pruned`
+  // is null or lists more than kMaxListed): the same result as the full scan, since every
+  // observation is associated against the map as it was before the step.
   double UpdateMapPruned(const Vec2& x, const std::vector<Vec2>& relative_observations,
                          const Mat2& camera_cov, std::shared_ptr<LandmarkMap>* map, int* associated,
                          int* created, const Candidates* pruned) const;
+
+  // Merges the duplicates FindMerges finds among the landmarks of updated_.
+  void MergeDuplicates(std::shared_ptr<LandmarkMap>* map) const;
 
   BeaconMapperConfig config_;
   ParticleFilter pf_;
@@ -98,6 +105,12 @@ class FastSlam : public BeaconMapper {
   std::vector<double> log_likelihoods_;
   std::vector<std::shared_ptr<LandmarkMap>> maps_tmp_;
   Candidates candidates_;
+  // UpdateMap's scratch.
+  mutable std::vector<AssociationCandidate> gated_, near_;
+  mutable std::vector<int> owner_, updated_;
+  mutable std::vector<char> ambiguous_;
+  mutable std::vector<double> cost_;
+  mutable BeaconSet as_beacons_;
   std::vector<double> box_lo_x_, box_lo_y_, box_hi_x_, box_hi_y_, box_trace_;
 };
 

@@ -12,7 +12,11 @@ void FuseGaussians(const Vec2& p1, const Mat2& cov1, const Vec2& p2, const Mat2&
                    Mat2* cov);
 
 /// The report's Kalman beacon mapper: each observation becomes p_o = p̂ + z, P_o = C + R_cam; it
-/// is fused into the nearest known beacon within r_b, or else starts a new beacon (p_o, P_o).
+/// is fused into its beacon, or else starts a new, tentative beacon (p_o, P_o). Its beacon is the
+/// nearest within r_b (kRadius) or the one AssociateGated assigns (kMahalanobis). After the
+/// fusion: beacons with confirm_observations observations are confirmed, tentative ones unseen
+/// for tentative_timeout_steps steps are dropped, and FindMerges' duplicates are fused
+/// (FuseGaussians, the observation counts added). Beacon ids are never reused.
 class KalmanBeaconMapper : public BeaconMapper {
  public:
   /// Throws std::invalid_argument when `config` does not validate.
@@ -26,8 +30,19 @@ class KalmanBeaconMapper : public BeaconMapper {
   BeaconSet Beacons() const override { return beacons_; }
 
  private:
+  // Per observation, the index of the beacon it is fused into, or a new beacon's index.
+  void AssociateRadius(const std::vector<Vec2>& positions, const Mat2& obs_cov,
+                       std::vector<int>* updated);
+  void AssociateMahalanobis(const std::vector<Vec2>& positions, const Mat2& obs_cov,
+                            std::vector<int>* updated);
+  void AddBeacon(const Vec2& position, const Mat2& covariance);
+  void Maintain(const std::vector<int>& updated);
+
   BeaconMapperConfig config_;
   BeaconSet beacons_;
+  std::vector<int> last_seen_step_;  // parallel to beacons_
+  int step_ = 0;
+  int next_id_ = 0;
 };
 
 }  // namespace entropy_explorer::localization

@@ -7,6 +7,7 @@
 #include "entropy_explorer/core/common/random.h"
 #include "entropy_explorer/core/common/types.h"
 #include "entropy_explorer/core/localization/beacon.h"
+#include "entropy_explorer/core/localization/beacon_association.h"
 
 namespace entropy_explorer::localization {
 
@@ -18,8 +19,16 @@ struct ParticleFilterConfig {
   double init_std_m = 0.05;
   /// Per-step process noise sigma_p, metres (SPEC: sigma_u * dt).
   double process_noise_std_m = 0.01;
-  /// r_b: an observed beacon is matched to the nearest mapped beacon within this distance.
+  /// kMahalanobis: the observations are assigned one-to-one (AssociateGated) to the confirmed
+  /// beacons from the cloud's mean and covariance C, gated by association_gate_chi2 with
+  /// S = C + P_b + R_cam; every particle is then weighted against its observation's beacon.
+  /// kRadius (the report): per particle, the nearest confirmed beacon within r_b.
+  Association association = Association::kMahalanobis;
+  /// r_b for kRadius: an observed beacon is matched to the nearest mapped beacon within this
+  /// distance, metres.
   double association_radius_m = 1.0;
+  /// kMahalanobis gate on d^T S^-1 d (chi-square, 2 dof: 9.21 = 99 %).
+  double association_gate_chi2 = 9.21;
   /// kAdaptive resamples when N_eff < resample_threshold * N; kAlways every correction (report).
   Resample resample = Resample::kAdaptive;
   double resample_threshold = 0.5;
@@ -72,12 +81,14 @@ class ParticleFilter {
   /// increment), metres.
   void Predict(const Vec2& displacement_m);
 
-  /// Weights the particles against the mapped beacons and resamples per the config.
-  /// For each observation z (beacon relative to the robot, metres): q_i = p_i + z is matched to
-  /// the nearest beacon b within r_b and log w_i += -0.5 d^T S^-1 d, d = q_i - b,
-  /// S = P_b + camera_cov. An observation no particle can associate does not weight (a new
-  /// beacon); a particle that cannot associate an observation some other particle does gets
-  /// log-weight -inf. If no weight stays finite the correction is skipped (particles and weights
+  /// Weights the particles against the confirmed mapped beacons (tentative ones are ignored) and
+  /// resamples per the config. For each observation z (beacon relative to the robot, metres) and
+  /// its beacon b, log w_i += -0.5 d^T S^-1 d, d = p_i + z - b, S = P_b + camera_cov.
+  /// kMahalanobis: b is the observation's beacon by AssociateGated (one-to-one, gated with the
+  /// cloud covariance added to S); an observation without one does not weight.
+  /// kRadius: b is, per particle, the nearest beacon to q_i = p_i + z within r_b. An observation
+  /// no particle can associate does not weight (a new beacon); a particle that cannot associate
+  /// an observation some other particle does gets log-weight -inf. If no weight stays finite the correction is skipped (particles and weights
   /// unchanged). Inputs must be finite (Slam checks them).
   /// Observations whose particles all associate one beacon (the usual case) are summed into one
   /// quadratic form in the particle position, so the cost per particle does not grow with them.
@@ -107,6 +118,9 @@ class ParticleFilter {
 
  private:
   void Resample();
+  // kMahalanobis: per observation, its beacon in `mapped_beacons` or < 0.
+  std::vector<int> AssignObservations(const std::vector<Vec2>& relative_observations,
+                                      const BeaconSet& mapped_beacons, const Mat2& camera_cov) const;
 
   ParticleFilterConfig config_;
   BlockMt19937_64 rng_;
