@@ -11,6 +11,7 @@
   <arg name="real_time_factor" default="0" doc="sim s per wall s; 0 = as fast as possible"/>
   <arg name="max_sim_time" default="900" doc="time limit of the run, sim seconds"/>
   <arg name="beacon_mapper" default="kalman" doc="kalman | particle | hybrid | fastslam"/>
+  <arg name="localization_params" default="" doc="YAML of localization parameters loaded over config/localization.yaml (e.g. config/association_report.yaml: the report's beacon association); empty = none"/>
   <arg name="goal_selector" default="entropy" doc="entropy | frontier | entropy_gain"/>
   <arg name="exploration_params" default="" doc="YAML of exploration parameters loaded over config/exploration.yaml (e.g. entropy_gain: {path_cost_per_m: 0.25}); empty = none"/>
   <arg name="planner" default="astar" doc="astar | rrt"/>
@@ -42,6 +43,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="mode" value="$(arg localization)"/>
     <arg name="beacon_mapper" value="$(arg beacon_mapper)"/>
+    <arg name="localization_params" value="$(arg localization_params)"/>
   </include>
   <include file="$(find entropy_explorer)/launch/include/mapping.launch.xml">
     <arg name="manager" value="manager"/>
