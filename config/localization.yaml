@@ -8,7 +8,8 @@ init_std_m: 0.05              # particles ~ N(start, 0.05^2 I)
 process_noise_std_m: 0.01     # sigma_p = sigma_u * dt = 0.1 m/s * 0.1 s
 # Beacon association, for the filter and the mapper alike.
 association: mahalanobis      # mahalanobis (chi-square gate, one-to-one per step) | radius (report)
-association_gate_chi2: 9.21   # mahalanobis: gate on d^T S^-1 d, chi-square 2 dof (9.21 = 99 %)
+association_gate_chi2: 9.21   # mahalanobis, mapper: gate on d^T S^-1 d, chi-square 2 dof (9.21 = 99 %)
+filter_association_gate_chi2: 9.21  # mahalanobis, particle filter: the same gate for weighting
 association_radius_m: 1.0     # radius: r_b, metres
 resample: adaptive            # adaptive (when N_eff < resample_threshold * N) | always (report)
 resample_threshold: 0.5

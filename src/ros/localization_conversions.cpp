@@ -152,10 +152,11 @@ visualization_msgs::MarkerArrayPtr MakeBeaconMarkers(const ros::Time& stamp,
     ellipse.scale.x = std::max(e.major_m, kMinMarkerDiameterM);
     ellipse.scale.y = std::max(e.minor_m, kMinMarkerDiameterM);
     ellipse.scale.z = 0.01;
-    ellipse.color.r = 0.1f;
-    ellipse.color.g = 0.4f;
-    ellipse.color.b = 1.0f;
-    ellipse.color.a = 0.5f;
+    // Tentative beacons grey: the filter does not weight against them yet.
+    ellipse.color.r = b.confirmed ? 0.1f : 0.5f;
+    ellipse.color.g = b.confirmed ? 0.4f : 0.5f;
+    ellipse.color.b = b.confirmed ? 1.0f : 0.5f;
+    ellipse.color.a = b.confirmed ? 0.5f : 0.3f;
     msg->markers.push_back(ellipse);
 
     visualization_msgs::Marker text;

@@ -40,8 +40,9 @@ bool ReadStart(const ros::NodeHandle& pnh, Vec2* start, ValidationErrors* errors
   return true;
 }
 
-// Beacon association, shared by the particle filter and the mapper: ~association
-// (mahalanobis | radius), ~association_gate_chi2, and the mapper's tentative / merge settings.
+// Beacon association: ~association (mahalanobis | radius) for the filter and the mapper, the
+// mapper's gate ~association_gate_chi2 and the filter's ~filter_association_gate_chi2, and the
+// mapper's tentative / merge settings.
 void LoadAssociation(const ros::NodeHandle& pnh, LocalizationNodeConfig* c, ValidationErrors* e) {
   localization::SlamConfig& s = c->localizer.slam;
   Read(pnh, "association", &c->association_name, e);
@@ -49,10 +50,8 @@ void LoadAssociation(const ros::NodeHandle& pnh, LocalizationNodeConfig* c, Vali
     s.pf.association = *a;
     s.mapper.association = *a;
   }
-  double gate = s.pf.association_gate_chi2;
-  Read(pnh, "association_gate_chi2", &gate, e);
-  s.pf.association_gate_chi2 = gate;
-  s.mapper.association_gate_chi2 = gate;
+  Read(pnh, "association_gate_chi2", &s.mapper.association_gate_chi2, e);
+  Read(pnh, "filter_association_gate_chi2", &s.pf.association_gate_chi2, e);
   Read(pnh, "mapper/new_beacon_chi2", &s.mapper.new_beacon_chi2, e);
   Read(pnh, "mapper/confirm_observations", &s.mapper.confirm_observations, e);
   Read(pnh, "mapper/tentative_timeout_steps", &s.mapper.tentative_timeout_steps, e);

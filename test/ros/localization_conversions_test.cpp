@@ -151,6 +151,9 @@ TEST(BeaconMapConversionTest, CopiesIdPositionCovarianceAndCount) {
   EXPECT_EQ(msg->beacons[0].covariance[2], 0.005);
   EXPECT_EQ(msg->beacons[0].covariance[3], 0.03);
   EXPECT_EQ(msg->beacons[0].observation_count, 17u);
+  EXPECT_TRUE(msg->beacons[0].confirmed);
+  b.confirmed = false;
+  EXPECT_FALSE(MakeBeaconMap(ros::Time(1.0), "map", {b})->beacons[0].confirmed);
 }
 
 TEST(CovarianceEllipseTest, AxisAlignedCovariance) {

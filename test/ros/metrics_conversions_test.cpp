@@ -56,8 +56,12 @@ TEST(MetricsConversionsTest, GridInfoPathAndBeacons) {
   EXPECT_EQ(line[1], Vec2(3.0, 4.0));
 
   BeaconMap map;
-  map.beacons.resize(1);
+  map.beacons.resize(2);
   map.beacons[0].position.x = 1.5;
+  map.beacons[0].confirmed = true;
+  map.beacons[1].position.x = 4.0;  // tentative: not a mapped beacon for the metrics
+  map.beacons[1].confirmed = false;
+  ASSERT_EQ(ToBeaconPositions(map).size(), 1u);
   EXPECT_EQ(ToBeaconPositions(map).front(), Vec2(1.5, 0.0));
 }
 

@@ -179,11 +179,15 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
   EXPECT_EQ(sim_status->collisions, 0u);
 
   ASSERT_TRUE(beacon_map);
-  EXPECT_EQ(beacon_map->beacons.size(), true_beacons.size());
+  std::vector<entropy_explorer::BeaconEstimate> confirmed;
+  for (const auto& m : beacon_map->beacons) {
+    if (m.confirmed) confirmed.push_back(m);
+  }
+  EXPECT_EQ(confirmed.size(), true_beacons.size());
   for (const Vec2& b : true_beacons) {
     int near = 0;
     double best = 1e9;
-    for (const auto& m : beacon_map->beacons) {
+    for (const auto& m : confirmed) {
       const double d = (Vec2(m.position.x, m.position.y) - b).norm();
       if (d <= kAssociationRadius) ++near;
       best = std::min(best, d);

@@ -65,7 +65,8 @@ Ellipse CovarianceEllipse(const Mat2& cov, double sigma_scale);
 /// RViz view of the beacon map: a DELETEALL marker first (the map may shrink, e.g. FastSLAM's
 /// best particle changes), then per beacon a flat CYLINDER "beacon_ellipses" (id = beacon id,
 /// x/y scale = the sigma_scale ellipse's axes, at least 0.02 m so it stays visible, yaw = its
-/// angle) and a TEXT_VIEW_FACING "beacon_ids" with the id and observation count.
+/// angle; blue when confirmed, grey while tentative) and a TEXT_VIEW_FACING "beacon_ids" with the
+/// id and observation count.
 visualization_msgs::MarkerArrayPtr MakeBeaconMarkers(const ros::Time& stamp,
                                                      const std::string& frame,
                                                      const localization::BeaconSet& beacons,

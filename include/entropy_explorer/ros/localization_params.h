@@ -16,8 +16,8 @@ struct LocalizationNodeConfig {
   /// (filter and mapper), ~resample (adaptive | always), ~resample_threshold,
   /// ~mapper/{reservoir_size, vote_fraction, hybrid_switch_count, fastslam_gate_chi2,
   /// fastslam_new_landmark_chi2, new_beacon_chi2, confirm_observations, tentative_timeout_steps,
-  /// merge_chi2}, ~association (mahalanobis | radius) and ~association_gate_chi2 (filter and
-  /// mapper), ~ground_truth_std_m, and ~seed: the run's master seed, given
+  /// merge_chi2}, ~association (mahalanobis | radius; filter and mapper),
+  /// ~association_gate_chi2 (mapper), ~filter_association_gate_chi2, ~ground_truth_std_m, and ~seed: the run's master seed, given
   /// to the filter and mapper unchanged; they draw from DeriveSeed(seed, "particle_filter") and
   /// DeriveSeed(seed, "beacon_reservoir"), independent of the simulator's streams.
   localization::LocalizerConfig localizer;

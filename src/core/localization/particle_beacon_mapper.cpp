@@ -147,7 +147,8 @@ void ParticleBeaconMapper::Update(const std::vector<Vec2>& relative_observations
     for (size_t o = 0; o < positions.size(); ++o) {
       if (assigned[o] == kAmbiguous) continue;
       MakeCluster(pf, relative_observations[o]);
-      updated.push_back(TakeCluster(assigned[o] >= 0 ? assigned[o] : -1, positions[o], obs_cov, camera_cov));
+      const int index = assigned[o] >= 0 ? assigned[o] : -1;
+      updated.push_back(TakeCluster(index, positions[o], obs_cov, camera_cov));
     }
   }
   Maintain(updated, camera_cov);

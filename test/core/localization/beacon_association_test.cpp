@@ -263,8 +263,9 @@ TEST(BeaconMapperConfigTest, EveryBadAssociationFieldIsNamed) {
   c = BeaconMapperConfig{};
   c.new_beacon_chi2 = 5.0;
   ASSERT_EQ(c.Validate().size(), 1u);
-  EXPECT_NE(c.Validate()[0].find("new_beacon_chi2 = 5: must be finite and >= association_gate_chi2"),
-            std::string::npos);
+  EXPECT_NE(
+      c.Validate()[0].find("new_beacon_chi2 = 5: must be finite and >= association_gate_chi2"),
+      std::string::npos);
   c = BeaconMapperConfig{};
   c.association_gate_chi2 = std::nan("");
   c.merge_chi2 = std::nan("");

@@ -67,8 +67,8 @@ class FastSlam : public BeaconMapper {
   const LandmarkMap& MapOf(int i) const { return *maps_[i]; }
 
   /// Updates one particle's map with all observations from pose `x`; returns the log-likelihood
-  /// added to its weight. Not reentrant (shares scratch buffers). Counts the associated and new observations when the pointers are set
-  /// (ambiguous observations count as neither).
+  /// added to its weight. Counts the associated and new observations when the pointers are set
+  /// (ambiguous observations count as neither). Not reentrant (shares scratch buffers).
   double UpdateMap(const Vec2& x, const std::vector<Vec2>& relative_observations,
                    const Mat2& camera_cov, std::shared_ptr<LandmarkMap>* map, int* associated,
                    int* created) const;

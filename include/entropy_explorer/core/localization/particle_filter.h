@@ -88,10 +88,11 @@ class ParticleFilter {
   /// cloud covariance added to S); an observation without one does not weight.
   /// kRadius: b is, per particle, the nearest beacon to q_i = p_i + z within r_b. An observation
   /// no particle can associate does not weight (a new beacon); a particle that cannot associate
-  /// an observation some other particle does gets log-weight -inf. If no weight stays finite the correction is skipped (particles and weights
-  /// unchanged). Inputs must be finite (Slam checks them).
-  /// Observations whose particles all associate one beacon (the usual case) are summed into one
-  /// quadratic form in the particle position, so the cost per particle does not grow with them.
+  /// an observation some other particle does gets log-weight -inf. If no weight stays finite the
+  /// correction is skipped (particles and weights unchanged). Inputs must be finite (Slam checks
+  /// them). Observations whose particles all associate one beacon (always with kMahalanobis) are
+  /// summed into one quadratic form in the particle position, so the cost per particle does not
+  /// grow with them.
   CorrectionStats Correct(const std::vector<Vec2>& relative_observations,
                           const BeaconSet& mapped_beacons, const Mat2& camera_cov);
 
@@ -120,7 +121,8 @@ class ParticleFilter {
   void Resample();
   // kMahalanobis: per observation, its beacon in `mapped_beacons` or < 0.
   std::vector<int> AssignObservations(const std::vector<Vec2>& relative_observations,
-                                      const BeaconSet& mapped_beacons, const Mat2& camera_cov) const;
+                                      const BeaconSet& mapped_beacons,
+                                      const Mat2& camera_cov) const;
 
   ParticleFilterConfig config_;
   BlockMt19937_64 rng_;
