@@ -6,18 +6,19 @@ beacon_mapper: kalman         # kalman | particle | hybrid | fastslam
 num_particles: 1000           # N
 init_std_m: 0.05              # particles ~ N(start, 0.05^2 I)
 process_noise_std_m: 0.01     # sigma_p = sigma_u * dt = 0.1 m/s * 0.1 s
-# Beacon association, for the filter and the mapper alike.
-association: mahalanobis      # mahalanobis (chi-square gate, one-to-one per step) | radius (report)
-association_gate_chi2: 9.21   # mahalanobis, mapper: gate on d^T S^-1 d, chi-square 2 dof (9.21 = 99 %)
-filter_association_gate_chi2: 9.21  # mahalanobis, particle filter: the same gate for weighting
+# Beacon association, for the filter and the mapper alike (config/association_report.yaml
+# restores the report's). Gates are squared Mahalanobis distances d^T S^-1 d, chi-square 2 dof.
+association: mahalanobis      # mahalanobis (gate, one-to-one per step) | radius (report)
+association_gate_chi2: 9.21   # mapper: an observation may take a beacon within this (99 %)
+filter_association_gate_chi2: 40.0  # filter: looks within this weigh (= mapper/new_beacon_chi2)
 association_radius_m: 1.0     # radius: r_b, metres
 resample: adaptive            # adaptive (when N_eff < resample_threshold * N) | always (report)
 resample_threshold: 0.5
 mapper:
-  new_beacon_chi2: 40.0       # mahalanobis: new beacon only beyond this from every free beacon
-  confirm_observations: 3     # a new beacon is tentative until this many observations (1 = report)
-  tentative_timeout_steps: 20 # kalman/particle/hybrid: drop a tentative beacon unseen this long (0 = never)
-  merge_chi2: 4.0             # merge confirmed duplicates within this Mahalanobis^2 (0 = never, report)
+  new_beacon_chi2: 40.0       # mahalanobis: a new beacon only beyond this from every free one
+  confirm_observations: 3     # a new beacon is tentative until this many looks (1 = report)
+  tentative_timeout_steps: 20 # drop a tentative beacon unseen this many steps (0 = never)
+  merge_chi2: 4.0             # merge confirmed duplicates within this (0 = never, report)
   reservoir_size: 4096        # particle / hybrid: points kept per beacon
   vote_fraction: 0.5          # particle / hybrid: share of the cluster a beacon needs to win it
   hybrid_switch_count: 20     # hybrid: observations before a beacon switches to Kalman fusion

@@ -295,11 +295,13 @@ TEST(ParticleFilterAssociationTest, GateOnTheCloudDecidesWhetherAnObservationWei
   const Mat2 r = 0.01 * Mat2::Identity();
   const BeaconSet beacons = {Beacon(Vec2(5.0, 0.0), 0.01)};
   for (const double scale : {1.0 - 1e-6, 1.0 + 1e-6}) {
-    ParticleFilter pf(Kept(0.05, 1));
+    const ParticleFilterConfig c = Kept(0.05, 1);
+    ParticleFilter pf(c);
     pf.Initialize(Vec2::Zero());
     const Mat2 s = pf.Covariance() + beacons[0].covariance + r;
     const Eigen::SelfAdjointEigenSolver<Mat2> eig(s);
-    const Vec2 d = std::sqrt(kGate * eig.eigenvalues()(0)) * scale * eig.eigenvectors().col(0);
+    const double gate = c.association_gate_chi2;
+    const Vec2 d = std::sqrt(gate * eig.eigenvalues()(0)) * scale * eig.eigenvectors().col(0);
     const std::vector<double> before = pf.log_weights();
     const CorrectionStats st = pf.Correct({beacons[0].position + d - pf.Mean()}, beacons, r);
     EXPECT_EQ(st.associated_observations, scale < 1.0 ? 1 : 0) << scale;

@@ -27,8 +27,12 @@ struct ParticleFilterConfig {
   /// r_b for kRadius: an observed beacon is matched to the nearest mapped beacon within this
   /// distance, metres.
   double association_radius_m = 1.0;
-  /// kMahalanobis gate on d^T S^-1 d (chi-square, 2 dof: 9.21 = 99 %).
-  double association_gate_chi2 = 9.21;
+  /// kMahalanobis gate on d^T S^-1 d (chi-square, 2 dof). 40 (about 6.3 sigma) is the mapper's
+  /// new_beacon_chi2: every observation the mapper would not take for a new beacon weighs, also
+  /// those beyond its 99 % gate. The filter's cloud does not know of odometry that lied (a
+  /// collision the odometry did not see), and these looks are what pull it back; at 9.21, 1 of
+  /// 15 tuning runs (office seed 2) diverged after such a glitch, at 40 none did.
+  double association_gate_chi2 = 40.0;
   /// kAdaptive resamples when N_eff < resample_threshold * N; kAlways every correction (report).
   Resample resample = Resample::kAdaptive;
   double resample_threshold = 0.5;
