@@ -117,7 +117,7 @@ Run RunOnce(const entropy_explorer::world::World& world, const std::vector<Vec2>
     const Vec2 estimate = localizer.Mean();
     run.slam_error.push_back((estimate - sim.true_position()).norm());
     run.odom_error.push_back((sim.odom_position() - sim.true_position()).norm());
-    const loc::BeaconSet beacons = localizer.Beacons();
+    const loc::BeaconSet beacons = loc::ConfirmedBeacons(localizer.Beacons());
     const double mse = BeaconMse(beacons, world.beacons);
     if (std::isfinite(mse)) run.beacon_mse.push_back(mse);
     const Vec2 u =
@@ -128,7 +128,7 @@ Run RunOnce(const entropy_explorer::world::World& world, const std::vector<Vec2>
   run.steps = static_cast<int>(run.slam_error.size());
   run.final_slam = run.slam_error.back();
   run.final_odom = run.odom_error.back();
-  const loc::BeaconSet beacons = localizer.Beacons();
+  const loc::BeaconSet beacons = loc::ConfirmedBeacons(localizer.Beacons());
   run.final_mse = BeaconMse(beacons, world.beacons);
   run.beacons = static_cast<int>(beacons.size());
   run.collisions = sim.collisions();

@@ -20,6 +20,14 @@ std::vector<int> BeaconsNearBox(const BeaconSet& beacons, const Vec2& box_min, c
   return out;
 }
 
+BeaconSet ConfirmedBeacons(const BeaconSet& beacons) {
+  BeaconSet out;
+  for (const BeaconEstimate& b : beacons) {
+    if (b.confirmed) out.push_back(b);
+  }
+  return out;
+}
+
 bool IsValidCovariance(const Mat2& m) {
   if (!m.allFinite()) return false;
   const double scale = std::max(std::abs(m(0, 1)), std::max(std::abs(m(0, 0)), std::abs(m(1, 1))));

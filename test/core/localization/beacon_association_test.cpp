@@ -88,6 +88,16 @@ TEST(AssociationTest, TentativeBeaconsAreSkippedWhenAskedTo) {
             std::vector<int>{0});
 }
 
+TEST(AssociationTest, ConfirmedBeaconsKeepsOrderAndDropsTentativeOnes) {
+  BeaconSet b = {Beacon(Vec2(0.0, 0.0), 0.01), Beacon(Vec2(1.0, 0.0), 0.01),
+                 Beacon(Vec2(2.0, 0.0), 0.01)};
+  b[1].confirmed = false;
+  const BeaconSet c = ConfirmedBeacons(b);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].position, Vec2(0.0, 0.0));
+  EXPECT_EQ(c[1].position, Vec2(2.0, 0.0));
+}
+
 TEST(AssociationTest, FindMergesPairsAgreeingConfirmedBeaconsButNotOnesSeenTogether) {
   // 0 and 1: d^2 = 0.09 / 0.04 = 2.25; 2 is far; 3 agrees with 0 but is tentative.
   BeaconSet b = {Beacon(Vec2(0.0, 0.0), 0.02, 3), Beacon(Vec2(0.3, 0.0), 0.02, 7),

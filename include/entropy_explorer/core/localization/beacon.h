@@ -27,6 +27,9 @@ using BeaconSet = std::vector<BeaconEstimate>;
 std::vector<int> BeaconsNearBox(const BeaconSet& beacons, const Vec2& box_min, const Vec2& box_max,
                                 double radius_m);
 
+/// The confirmed beacons of `beacons`, in order: the map that metrics count.
+BeaconSet ConfirmedBeacons(const BeaconSet& beacons);
+
 /// True when `m` is finite, symmetric (to 1e-9 relative) and positive definite.
 bool IsValidCovariance(const Mat2& m);
 
