@@ -71,8 +71,9 @@ void SystematicResampleInto(const double* weights, int n, double u0, int* out);
 
 /// Particle filter over the 2D robot position (SPEC section 6, "Particle filter"), particles
 /// stored as structure-of-arrays. Map frame, metres. Noise from ZigguratNormalSampler on the
-/// filter's own mt19937_64 stream (BlockMt19937_64). An update allocates nothing once the scratch
-/// buffers have grown to the particle and observation counts. Not thread-safe.
+/// filter's own mt19937_64 stream (BlockMt19937_64). Per particle an update allocates nothing once
+/// the scratch buffers have grown to the particle and observation counts (kMahalanobis
+/// association allocates a few vectors of the observation and beacon counts). Not thread-safe.
 class ParticleFilter {
  public:
   /// Throws std::invalid_argument when `config` does not validate.
