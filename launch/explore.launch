@@ -12,7 +12,7 @@
   <arg name="max_sim_time" default="900" doc="time limit of the run, sim seconds"/>
   <arg name="beacon_mapper" default="kalman" doc="kalman | particle | hybrid | fastslam"/>
   <arg name="localization_sensors" default="both" doc="beacons (the report) | lidar | both: what weighs the particles"/>
-  <arg name="localization_params" default="" doc="YAML of localization parameters loaded over config/localization.yaml (e.g. lidar: {beams: 60}); empty = none"/>
+  <arg name="localization_params" default="" doc="YAML of localization parameters loaded over config/localization.yaml (e.g. lidar: {beams: 60}, or config/association_report.yaml: the report's beacon association); empty = none"/>
   <arg name="goal_selector" default="entropy" doc="entropy | frontier | entropy_gain"/>
   <arg name="exploration_params" default="" doc="YAML of exploration parameters loaded over config/exploration.yaml (e.g. entropy_gain: {path_cost_per_m: 0.25}); empty = none"/>
   <arg name="controller_params" default="" doc="YAML of controller parameters loaded over config/controller.yaml (e.g. safety: {enabled: false}); empty = none"/>

@@ -82,8 +82,13 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
                                     const std::vector<Vec2>& relative_observations,
                                     const BeaconSet& beacons, const Mat2& camera_cov,
                                     double gate_chi2, std::mt19937_64& rng) {
-  std::vector<Vec2> positions;
+  // Only confirmed beacons: a tentative one may be the lost filter's own mistake.
+  BeaconSet confirmed;
   for (const BeaconEstimate& b : beacons) {
+    if (b.confirmed) confirmed.push_back(b);
+  }
+  std::vector<Vec2> positions;
+  for (const BeaconEstimate& b : confirmed) {
     for (const Vec2& z : relative_observations) positions.push_back(b.position - z);
   }
   if (field.Active() && config.scan_candidates > 0) {
@@ -104,15 +109,17 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
   if (field.Active() && beams.size() > 0) {
     field.LogLikelihoods(x.data(), y.data(), n, 0.0, nullptr, beams, ll.data());
   }
-  if (!beacons.empty()) {
-    std::vector<Mat2> s_inv(beacons.size());
-    for (size_t j = 0; j < beacons.size(); ++j) s_inv[j] = (beacons[j].covariance + camera_cov).inverse();
+  if (!confirmed.empty()) {
+    std::vector<Mat2> s_inv(confirmed.size());
+    for (size_t j = 0; j < confirmed.size(); ++j) {
+      s_inv[j] = (confirmed[j].covariance + camera_cov).inverse();
+    }
     for (int i = 0; i < n; ++i) {
       for (const Vec2& z : relative_observations) {
         const Vec2 q = positions[i] + z;
         double best = gate_chi2;
-        for (size_t j = 0; j < beacons.size(); ++j) {
-          const Vec2 d = q - beacons[j].position;
+        for (size_t j = 0; j < confirmed.size(); ++j) {
+          const Vec2 d = q - confirmed[j].position;
           best = std::min(best, d.dot(s_inv[j] * d));
         }
         ll[i] += -0.5 * best;

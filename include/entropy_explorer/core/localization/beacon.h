@@ -7,12 +7,15 @@
 namespace entropy_explorer::localization {
 
 /// One mapped beacon: map frame position (m), its 2x2 covariance (m^2) and how many observations
-/// have been fused into it.
+/// have been fused into it. A tentative beacon (`confirmed` false) has been seen fewer than
+/// BeaconMapperConfig::confirm_observations times: the particle filter does not weight against it
+/// and the metrics and the goal selector do not count it.
 struct BeaconEstimate {
   int id = 0;
   Vec2 position = Vec2::Zero();
   Mat2 covariance = Mat2::Identity();
   int observation_count = 0;
+  bool confirmed = true;
 };
 
 /// A beacon map, as published and as weighted against by the particle filter.
@@ -23,6 +26,9 @@ using BeaconSet = std::vector<BeaconEstimate>;
 /// `radius_m`. Used to shorten nearest-beacon searches to a few candidates.
 std::vector<int> BeaconsNearBox(const BeaconSet& beacons, const Vec2& box_min, const Vec2& box_max,
                                 double radius_m);
+
+/// The confirmed beacons of `beacons`, in order: the map that metrics count.
+BeaconSet ConfirmedBeacons(const BeaconSet& beacons);
 
 /// True when `m` is finite, symmetric (to 1e-9 relative) and positive definite.
 bool IsValidCovariance(const Mat2& m);

@@ -65,7 +65,7 @@ class AugmentedMcl {
 };
 
 /// Candidate robot positions consistent with the current observations, best first, each with
-/// its log-likelihood: positions b - z for every mapped beacon b and observation z, and random
+/// its log-likelihood: positions b - z for every confirmed beacon b and observation z, and random
 /// known-free cells of `field` (clearance from mapped obstacles >= candidate_clearance_m),
 /// scored by the LiDAR field (when active) plus the beacon observations (each matched to its
 /// nearest beacon, -0.5 d^T S^-1 d with S = P_b + camera_cov, capped at -0.5 gate_chi2).
