@@ -64,6 +64,9 @@ recovery:                     # augmented MCL (Probabilistic Robotics 8.3.5), wi
   warmup_steps: 50            # steps before the averages may raise an alarm
   scan_candidates: 2000       # random known-free cells scored per recovering step ...
   keep_candidates: 20         # ... with every (beacon - observation) pair; the best 20 seed ...
+  keep_within: 3.0            # ... (those within this log-likelihood of the best) ...
   injection_std_m: 0.1        # ... the injected particles with this spread
+  min_gain: 5.0               # inject only at poses fitting this much better than the estimate
+  cooldown_steps: 10          # steps between injections
   candidate_clearance_m: 0.1  # candidate cells at least this far from mapped obstacles
   gate_chi2: 9.21             # beacon term of a candidate capped at -0.5 * this

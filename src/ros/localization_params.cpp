@@ -151,6 +151,9 @@ LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "recovery/warmup_steps", &r.warmup_steps, &e);
   Read(pnh, "recovery/scan_candidates", &r.scan_candidates, &e);
   Read(pnh, "recovery/keep_candidates", &r.keep_candidates, &e);
+  Read(pnh, "recovery/keep_within", &r.keep_within, &e);
+  Read(pnh, "recovery/min_gain", &r.min_gain, &e);
+  Read(pnh, "recovery/cooldown_steps", &r.cooldown_steps, &e);
   Read(pnh, "recovery/injection_std_m", &r.injection_std_m, &e);
   Read(pnh, "recovery/candidate_clearance_m", &r.candidate_clearance_m, &e);
   Read(pnh, "recovery/gate_chi2", &s.recovery_gate_chi2, &e);

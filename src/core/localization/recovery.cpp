@@ -39,6 +39,10 @@ ValidationErrors RecoveryConfig::Validate() const {
   if (warmup_steps < 0) bad("warmup_steps", warmup_steps, "must be >= 0");
   if (scan_candidates < 0) bad("scan_candidates", scan_candidates, "must be >= 0");
   if (keep_candidates < 1) bad("keep_candidates", keep_candidates, "must be >= 1");
+  if (!(std::isfinite(keep_within) && keep_within >= 0.0))
+    bad("keep_within", keep_within, "must be >= 0");
+  if (!(std::isfinite(min_gain) && min_gain >= 0.0)) bad("min_gain", min_gain, "must be >= 0");
+  if (cooldown_steps < 0) bad("cooldown_steps", cooldown_steps, "must be >= 0");
   if (!(std::isfinite(injection_std_m) && injection_std_m >= 0.0))
     bad("injection_std_m", injection_std_m, "must be >= 0");
   if (!(std::isfinite(candidate_clearance_m) && candidate_clearance_m >= 0.0))
@@ -81,13 +85,14 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
                                     const BeamEndpoints& beams,
                                     const std::vector<Vec2>& relative_observations,
                                     const BeaconSet& beacons, const Mat2& camera_cov,
-                                    double gate_chi2, std::mt19937_64& rng) {
+                                    double gate_chi2, const Vec2& current,
+                                    double* current_log_likelihood, std::mt19937_64& rng) {
   // Only confirmed beacons: a tentative one may be the lost filter's own mistake.
   BeaconSet confirmed;
   for (const BeaconEstimate& b : beacons) {
     if (b.confirmed) confirmed.push_back(b);
   }
-  std::vector<Vec2> positions;
+  std::vector<Vec2> positions = {current};  // scored with the candidates, then set apart
   for (const BeaconEstimate& b : confirmed) {
     for (const Vec2& z : relative_observations) positions.push_back(b.position - z);
   }
@@ -126,8 +131,9 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
       }
     }
   }
-  std::vector<Candidate> out(n);
-  for (int i = 0; i < n; ++i) out[i] = Candidate{positions[i], ll[i]};
+  *current_log_likelihood = ll[0];
+  std::vector<Candidate> out(n - 1);
+  for (int i = 1; i < n; ++i) out[i - 1] = Candidate{positions[i], ll[i]};
   std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
     return a.log_likelihood > b.log_likelihood;
   });

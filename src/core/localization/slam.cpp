@@ -177,12 +177,21 @@ void Slam::Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative
   const double p = mcl_.InjectionProbability();
   const int k = static_cast<int>(std::lround(p * std::max(n, config_.pf.num_particles)));
   const int replace = std::min(k, static_cast<int>(std::lround(p * n)));
-  if (k <= 0) return;
-  const std::vector<Candidate> candidates =
+  if (k <= 0 || stats_.steps < next_injection_step_) return;
+  double current = 0.0;
+  std::vector<Candidate> candidates =
       ProposePoses(config_.recovery, field_, beams, relative_observations,
                    config_.sensors == Sensors::kLidar ? BeaconSet() : beacons, camera_cov,
-                   config_.recovery_gate_chi2, recovery_rng_);
-  if (candidates.empty()) return;
+                   config_.recovery_gate_chi2, pf_->Mean(), &current, recovery_rng_);
+  // Only candidates clearly better than the estimate, and near the best of them: injecting at
+  // poses that fit no better only scatters the cloud.
+  if (candidates.empty() ||
+      candidates.front().log_likelihood < current + config_.recovery.min_gain) {
+    return;
+  }
+  const double floor = candidates.front().log_likelihood - config_.recovery.keep_within;
+  while (candidates.back().log_likelihood < floor) candidates.pop_back();
+  next_injection_step_ = stats_.steps + config_.recovery.cooldown_steps;
   // The k particles of lowest weight (ties: lowest index) move to the best candidates.
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);

@@ -33,8 +33,15 @@ struct RecoveryConfig {
   /// Candidate poses scored per recovering step: every (mapped beacon - observation) pair plus
   /// this many known-free cells of the LiDAR map drawn at random.
   int scan_candidates = 2000;
-  /// Injected particles are drawn around the best `keep_candidates` candidates with this spread.
+  /// Injected particles are drawn around the best `keep_candidates` candidates (only those
+  /// within `keep_within` log-likelihood of the best) with this spread.
   int keep_candidates = 20;
+  double keep_within = 3.0;
+  /// A candidate must fit the observations better than the current estimate by this much
+  /// (log-likelihood): a fit that is poor everywhere (new ground, a worn map) injects nothing.
+  double min_gain = 5.0;
+  /// Steps after an injection before the next one: the filter gets to weigh what it was given.
+  int cooldown_steps = 10;
   double injection_std_m = 0.1;
   /// Candidate cells must be this far from mapped obstacles (the robot's radius), metres.
   double candidate_clearance_m = 0.1;
@@ -73,10 +80,12 @@ struct Candidate {
   Vec2 position;
   double log_likelihood;
 };
+/// `current` is scored the same way into `current_log_likelihood` (not a candidate).
 std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const LikelihoodField& field,
                                     const BeamEndpoints& beams,
                                     const std::vector<Vec2>& relative_observations,
                                     const BeaconSet& beacons, const Mat2& camera_cov,
-                                    double gate_chi2, std::mt19937_64& rng);
+                                    double gate_chi2, const Vec2& current,
+                                    double* current_log_likelihood, std::mt19937_64& rng);
 
 }  // namespace entropy_explorer::localization

@@ -123,6 +123,7 @@ class Slam {
   AugmentedMcl mcl_;
   std::unique_ptr<mapping::OccupancyGrid> lidar_map_;
   std::mt19937_64 recovery_rng_;
+  int next_injection_step_ = 0;
   std::vector<double> lidar_ll_;
   std::vector<int> touched_;
 };
