@@ -147,8 +147,33 @@ class OffscreenCapture(unittest.TestCase):
         # Occupied (grid cells, or the OctoMap cubes drawn on them): the walls 2.5 m and 3 m from
         # the start are in range of the first scan; 2 m of 0.1 m cells is 0.2 m^2.
         self.assertGreater(counts["occupied"] + counts["octomap"], 0.2 * m2, found)
-        # Particles: one 0.2 m flat arrow is >= 0.2 m x scale pixels long; ask for half.
-        self.assertGreater(counts["particles"], 0.1 * float(self.scale), found)
+        # Particles: one 0.2 m flat arrow is >= 0.2 m x scale pixels long; ask for half. With the
+        # LiDAR in the filter the converged cloud is a few cm wide and can lie wholly under the
+        # estimate's own arrow (drawn on top); then the bag must show exactly that: the last
+        # PoseArray has >= 100 particles, all within the arrow's 0.2 m of the published pose.
+        if counts["particles"] <= 0.1 * float(self.scale):
+            spread = self.last_cloud_spread()
+            self.assertIsNotNone(spread, "no particles in the bag; " + found)
+            self.assertGreaterEqual(spread[0], 100, found)
+            self.assertLess(spread[1], 0.2, "particles not drawn and not under the pose arrow; "
+                            "cloud %s; %s" % (spread, found))
+
+    def last_cloud_spread(self):
+        """(particles, largest distance from the pose) of the bag's last PoseArray, or None."""
+        import math
+        import rosbag
+        cloud, poses = None, {}
+        with rosbag.Bag(os.path.join(self.out, "run.bag")) as bag:
+            for topic, msg, _ in bag.read_messages(topics=["/particles", "/pose"]):
+                if topic == "/particles":
+                    cloud = msg
+                else:
+                    poses[msg.header.stamp.to_nsec()] = msg.pose.pose.position
+        pose = poses.get(cloud.header.stamp.to_nsec()) if cloud is not None else None
+        if cloud is None or pose is None or not cloud.poses:
+            return None
+        far = max(math.hypot(p.position.x - pose.x, p.position.y - pose.y) for p in cloud.poses)
+        return len(cloud.poses), far
 
     def test_frames_are_not_blank_and_the_map_grows(self):
         rows = self.captured()

@@ -214,7 +214,9 @@ TEST(LocalizationRobustness, BadObservationsAreCountedAndChangeNothing) {
   EXPECT_GT(s->lidar_steps, 0u);
   EXPECT_EQ(s->tracking_state, "tracking");
   EXPECT_EQ(s->recovering_steps, 0u);
-  EXPECT_EQ(s->particles, 1000u);
+  // KLD-sampling (on by default) shrinks the converged cloud from its 1000 at the start.
+  EXPECT_GE(s->particles, 100u);
+  EXPECT_LT(s->particles, 1000u);
 }
 
 }  // namespace
