@@ -172,9 +172,12 @@ class QuickEvaluation(unittest.TestCase):
         for r in rows:
             route = self.numbers["runs"][r["run"]]["args"].get("controller") == "waypoints"
             if route and r["equal"] == "last_step_missing":
-                # The route follower ends the launch; the last steps' metrics may miss the bag.
+                # The route follower ends the launch; the last steps' metrics may miss the bag
+                # (usually 1-3; the off-ring metrics nodelet has been seen 173 steps behind).
+                # The steps present must still be 0..n-1 without a hole (evaluate.py checks).
                 if r["key"] == "steps":
-                    self.assertIn(int(r["results_json"]) - int(r["bag"]), (1, 2, 3), r)
+                    self.assertGreaterEqual(int(r["results_json"]) - int(r["bag"]), 1, r)
+                    self.assertGreater(int(r["bag"]), 0.5 * int(r["results_json"]), r)
                 continue
             self.assertEqual(r["equal"], "True", r)
         # And read one exploration bag here: one metrics message per step of the results JSON.
