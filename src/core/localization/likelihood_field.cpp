@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::localization {
 namespace {
 
@@ -59,13 +61,8 @@ BeamEndpoints SelectBeams(const mapping::ScanView& scan, int beams) {
   return out;
 }
 
-LikelihoodField::LikelihoodField(const LikelihoodFieldConfig& config) : config_(config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string joined;
-    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
-    throw std::invalid_argument("invalid LikelihoodFieldConfig: " + joined);
-  }
+LikelihoodField::LikelihoodField(const LikelihoodFieldConfig& config)
+    : config_(Validated(config, "LikelihoodFieldConfig")) {
   occupied_threshold_ = static_cast<float>(config.occupied_log_odds);
   known_threshold_ = static_cast<float>(config.known_log_odds);
   unknown_value_ = static_cast<float>(LogLikelihoodAt(config.unknown_distance_m));
@@ -196,7 +193,10 @@ void LikelihoodField::LogLikelihoods(const double* x, const double* y, int n, do
   const float unknown = unknown_value_;
   const double weight = config_.beam_weight;
   // Endpoints relative to the pose in grid units, rotated once when the heading is shared.
-  std::vector<double> bx(m), by(m);
+  std::vector<double>& bx = beam_x_;
+  std::vector<double>& by = beam_y_;
+  bx.resize(m);
+  by.resize(m);
   auto rotate = [&](double heading) {
     const double c = std::cos(heading), s = std::sin(heading);
     for (int j = 0; j < m; ++j) {

@@ -413,14 +413,14 @@ CorrectionStats ParticleFilter::Reweight(const std::vector<double>& log_likeliho
   return stats;
 }
 
-int ParticleFilter::KldCount(double total_weight) const {
+int ParticleFilter::KldCount(double total_weight) {
   const KldConfig& kld = config_.kld;
   // The support of the resampled set: bins of the particles that a draw of max_particles would
   // give at least half a copy.
   const double keep = 0.5 * total_weight / kld.max_particles;
   const double inv_bin = 1.0 / kld.bin_size_m;
-  std::vector<std::int64_t> bins;
-  bins.reserve(x_.size());
+  std::vector<std::int64_t>& bins = kld_bins_;
+  bins.clear();
   for (size_t i = 0; i < x_.size(); ++i) {
     if (weights_[i] < keep) continue;
     const std::int64_t bx = static_cast<std::int64_t>(std::floor(x_[i] * inv_bin));

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/common/validation.h"
 
 namespace entropy_explorer::localization {
 
@@ -50,14 +51,8 @@ ValidationErrors RecoveryConfig::Validate() const {
   return e;
 }
 
-AugmentedMcl::AugmentedMcl(const RecoveryConfig& config) : config_(config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string joined;
-    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
-    throw std::invalid_argument("invalid RecoveryConfig: " + joined);
-  }
-}
+AugmentedMcl::AugmentedMcl(const RecoveryConfig& config)
+    : config_(Validated(config, "RecoveryConfig")) {}
 
 void AugmentedMcl::Update(double log_likelihood_per_term) {
   if (!std::isfinite(log_likelihood_per_term)) return;

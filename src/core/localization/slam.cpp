@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/common/validation.h"
 
 namespace entropy_explorer::localization {
 
@@ -49,20 +50,6 @@ ValidationErrors SlamConfig::Validate() const {
   return errors;
 }
 
-namespace {
-
-const SlamConfig& Validated(const SlamConfig& config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string joined;
-    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
-    throw std::invalid_argument("invalid SlamConfig: " + joined);
-  }
-  return config;
-}
-
-}  // namespace
-
 const char* ToString(StepStatus status) {
   switch (status) {
     case StepStatus::kOk:
@@ -78,7 +65,7 @@ const char* ToString(StepStatus status) {
 }
 
 Slam::Slam(const SlamConfig& config, const Vec2& start)
-    : config_(Validated(config)),
+    : config_(Validated(config, "SlamConfig")),
       field_(config.lidar),
       mcl_(config.recovery),
       recovery_rng_(DeriveSeed(config.pf.seed, "recovery")) {

@@ -1,4 +1,5 @@
 #include "entropy_explorer/core/sim/fault_loader.h"
+#include "entropy_explorer/core/common/yaml_node.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -39,21 +40,6 @@ std::string Join(const std::vector<std::string>& items) {
   return out;
 }
 
-const char* TypeName(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing (null)";
-    case YAML::NodeType::Scalar:
-      return "a scalar";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a map";
-    default:
-      return "an undefined node";
-  }
-}
-
 // Collects messages "<label>:<line>: <entry>: <reason>"; remembers the line of every entry it
 // has seen, so that the semantic checks (which know no lines) can be placed too.
 class Reporter {
@@ -86,7 +72,7 @@ class Reporter {
 std::optional<double> Number(const YAML::Node& n, const std::string& entry, Reporter* r) {
   r->See(entry, n);
   if (!n.IsScalar()) {
-    r->Error(entry, n, std::string("expected a number, got ") + TypeName(n));
+    r->Error(entry, n, std::string("expected a number, got ") + YamlTypeName(n));
     return std::nullopt;
   }
   double v = 0.0;
@@ -107,7 +93,7 @@ std::optional<Vec2> Pair(const YAML::Node& n, const std::string& entry, Reporter
   r->See(entry, n);
   if (!n.IsSequence() || n.size() != 2) {
     const std::string got =
-        n.IsSequence() ? "a list of " + std::to_string(n.size()) + " elements" : TypeName(n);
+        n.IsSequence() ? "a list of " + std::to_string(n.size()) + " elements" : YamlTypeName(n);
     r->Error(entry, n, "expected a pair [x, y], got " + got);
     return std::nullopt;
   }
@@ -127,7 +113,7 @@ const KindSpec* FindKind(const YAML::Node& entry_node, const std::string& entry,
   for (const KindSpec& k : Kinds()) names.push_back(k.name);
   if (!kind.IsScalar()) {
     r->Error(entry + ".kind", kind,
-             std::string("expected one of ") + Join(names) + ", got " + TypeName(kind));
+             std::string("expected one of ") + Join(names) + ", got " + YamlTypeName(kind));
     return nullptr;
   }
   for (const KindSpec& k : Kinds()) {
@@ -170,7 +156,7 @@ bool CheckKeys(const YAML::Node& n, const std::string& entry, const KindSpec& sp
 std::optional<Fault> ParseEntry(const YAML::Node& n, const std::string& entry, Reporter* r) {
   r->See(entry, n);
   if (!n.IsMap()) {
-    r->Error(entry, n, std::string("expected a map {kind: ..., ...}, got ") + TypeName(n));
+    r->Error(entry, n, std::string("expected a map {kind: ..., ...}, got ") + YamlTypeName(n));
     return std::nullopt;
   }
   const KindSpec* spec = FindKind(n, entry, r);
@@ -223,7 +209,7 @@ FaultLoadResult ParseFaults(const std::string& yaml_text, const std::string& fil
   }
   if (!root.IsMap()) {
     r.Error("faults", root, std::string("expected a map with a list 'faults', got ") +
-                                TypeName(root));
+                                YamlTypeName(root));
     result.errors = r.errors();
     return result;
   }
@@ -239,7 +225,7 @@ FaultLoadResult ParseFaults(const std::string& yaml_text, const std::string& fil
     parsed = false;
   } else if (!list.IsSequence()) {
     r.Error("faults", list, std::string("expected a list of {kind, ...} entries, got ") +
-                                TypeName(list));
+                                YamlTypeName(list));
     parsed = false;
   } else {
     for (std::size_t i = 0; i < list.size(); ++i) {

@@ -1,4 +1,5 @@
 #include "entropy_explorer/core/world/world_loader.h"
+#include "entropy_explorer/core/common/yaml_node.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -251,21 +252,6 @@ void ValidateInto(const World& w, const WorldLoaderConfig& config, const Context
 
 // ---- YAML parsing ---------------------------------------------------------------------------
 
-const char* TypeName(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing (null)";
-    case YAML::NodeType::Scalar:
-      return "a scalar";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a map";
-    default:
-      return "an undefined node";
-  }
-}
-
 class Parser {
  public:
   explicit Parser(Context* ctx) : ctx_(ctx) {}
@@ -281,7 +267,7 @@ class Parser {
 
   std::optional<double> Number(const YAML::Node& n, const std::string& entry) {
     if (!n.IsScalar()) {
-      Error(entry, n, std::string("expected a number, got ") + TypeName(n));
+      Error(entry, n, std::string("expected a number, got ") + YamlTypeName(n));
       return std::nullopt;
     }
     double v;
@@ -302,7 +288,7 @@ class Parser {
     Line(entry, n);
     const bool size_ok = n.IsSequence() && (n.size() == 2 || (allow_yaw && n.size() == 3));
     if (!size_ok) {
-      std::string got = TypeName(n);
+      std::string got = YamlTypeName(n);
       if (n.IsSequence()) got = "a list of " + std::to_string(n.size()) + " elements";
       Error(entry, n,
             std::string("expected a point [x, y]") + (allow_yaw ? " or [x, y, yaw]" : "") +
@@ -317,7 +303,7 @@ class Parser {
 
   std::optional<long long> Integer(const YAML::Node& n, const std::string& entry) {
     if (!n.IsScalar()) {
-      Error(entry, n, std::string("expected an integer, got ") + TypeName(n));
+      Error(entry, n, std::string("expected an integer, got ") + YamlTypeName(n));
       return std::nullopt;
     }
     try {
@@ -341,7 +327,7 @@ class Parser {
     }
     Error(entry, n,
           "expected an unsigned 64-bit integer seed, got " +
-              (n.IsScalar() ? "'" + s + "'" : std::string(TypeName(n))));
+              (n.IsScalar() ? "'" + s + "'" : std::string(YamlTypeName(n))));
     return std::nullopt;
   }
 
@@ -363,7 +349,7 @@ class Parser {
       Line(entry, n);
       return true;
     }
-    Error(entry, n, "expected a map " + expected + ", got " + TypeName(n));
+    Error(entry, n, "expected a map " + expected + ", got " + YamlTypeName(n));
     return false;
   }
 
@@ -563,7 +549,7 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
     if (!root.IsMap()) {
       result.errors.push_back(file_label +
                               ": top level must be a map with boundary, start, ... got " +
-                              TypeName(root) + (root.IsNull() ? " (empty file?)" : ""));
+                              YamlTypeName(root) + (root.IsNull() ? " (empty file?)" : ""));
       return result;
     }
     parser.UnknownKeys(
@@ -574,7 +560,7 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
       if (n.IsScalar()) {
         w.name = n.Scalar();
       } else {
-        parser.Error("name", n, std::string("expected a string, got ") + TypeName(n));
+        parser.Error("name", n, std::string("expected a string, got ") + YamlTypeName(n));
       }
     }
 
@@ -593,7 +579,7 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
           ok = false;
         } else if (!file.IsScalar() || file.Scalar().empty()) {
           parser.Error("image.file", file,
-                       std::string("expected a file name, got ") + TypeName(file));
+                       std::string("expected a file name, got ") + YamlTypeName(file));
           ok = false;
         } else {
           spec.file = file.Scalar();
@@ -665,7 +651,7 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
           } else {
             parser.Error("image.negate", neg,
                          "expected 0 or 1, got " +
-                             (neg.IsScalar() ? "'" + s + "'" : std::string(TypeName(neg))));
+                             (neg.IsScalar() ? "'" + s + "'" : std::string(YamlTypeName(neg))));
             ok = false;
           }
         }
@@ -749,7 +735,7 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
           parser.Line(entry, poly);
           if (!poly.IsSequence()) {
             parser.Error(entry, poly,
-                         std::string("expected a polygon [[x, y], ...], got ") + TypeName(poly));
+                         std::string("expected a polygon [[x, y], ...], got ") + YamlTypeName(poly));
             ok = false;
           } else {
             for (size_t j = 0; j < poly.size(); ++j) {
@@ -766,7 +752,7 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
         }
       } else if (!obs.IsNull()) {
         parser.Error("obstacles", obs,
-                     std::string("expected a list of polygons, got ") + TypeName(obs));
+                     std::string("expected a list of polygons, got ") + YamlTypeName(obs));
       }
     }
 
@@ -779,7 +765,7 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
         }
       } else if (!bs.IsNull()) {
         parser.Error("beacons", bs,
-                     std::string("expected a list of points [x, y], got ") + TypeName(bs));
+                     std::string("expected a list of points [x, y], got ") + YamlTypeName(bs));
       }
     }
 

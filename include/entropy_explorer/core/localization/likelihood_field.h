@@ -126,6 +126,9 @@ class LikelihoodField {
   std::vector<float> distance_m_;
   std::vector<float> table_;
   int obstacle_cells_ = 0;
+  /// Scratch of LogLikelihoods: the rotated endpoints in cells (no allocation per call).
+  mutable std::vector<double> beam_x_;
+  mutable std::vector<double> beam_y_;
 };
 
 }  // namespace entropy_explorer::localization

@@ -162,7 +162,7 @@ class ParticleFilter {
  private:
   void Resample();
   /// KLD-sampling's count for the current weights_ (unnormalised, of the current particles).
-  int KldCount(double total_weight) const;
+  int KldCount(double total_weight);
   CorrectionStats WithReweight(CorrectionStats stats, const std::vector<double>& log_likelihoods);
   // kMahalanobis: per observation, its beacon in `mapped_beacons` or < 0.
   std::vector<int> AssignObservations(const std::vector<Vec2>& relative_observations,
@@ -185,6 +185,7 @@ class ParticleFilter {
   std::vector<double> noise_;
   std::vector<int> resampled_;
   std::vector<int> candidates_;
+  std::vector<std::int64_t> kld_bins_;
   std::vector<double> cand_x_, cand_y_, cand_a_, cand_b_, cand_c_;
 };
 
