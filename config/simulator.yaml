@@ -17,5 +17,8 @@ watchdog_timeout_s: 0.5       # wall seconds without a command before a step is 
 watchdog_max_resends: 20      # then the step advances with a zero command (warned, counted)
 startup_timeout_s: 30.0       # wall seconds to wait for a cmd_vel publisher in lockstep
 startup_settle_s: 1.0         # then wall seconds for the other nodelets to connect before step 0
+step_listeners:               # off-ring listeners acking on simulator/step_ack (std_msgs/Header)
+  max_lag_steps: 20           # the simulator stays at most this many steps ahead of each
+  timeout_s: 5.0              # wall seconds one may hold the simulator before it is dropped
 start_time_s: 1.0             # sim time of step 0 (tf treats stamp 0 as "latest")
 command_timeout_s: 0.5        # free-running: a command older than this (sim s) decays to zero

@@ -15,3 +15,7 @@ string[] active_faults
 uint32[] active_fault_indices
 # Kidnaps applied so far.
 uint32 kidnaps
+# Step listeners acking on simulator/step_ack (the simulator stays at most
+# ~step_listeners/max_lag_steps ahead of each), and those dropped for not acking in time.
+uint32 step_listeners
+uint32 step_listeners_dropped

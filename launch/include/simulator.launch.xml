@@ -10,6 +10,7 @@
   <arg name="shutdown_at_end" default="true"/>
   <arg name="publish_map_to_odom" default="false"/>
   <arg name="min_status_subscribers" default="0" doc="listeners on simulator/status to wait for before step 0 (1 per recorder)"/>
+  <arg name="min_step_listeners" default="0" doc="listeners acking on simulator/step_ack to wait for before step 0 (off-ring checkers)"/>
   <node pkg="nodelet" type="nodelet" name="simulator" args="load entropy_explorer/Simulator $(arg manager) --no-bond"
         required="true" output="screen">
     <rosparam file="$(find entropy_explorer)/config/simulator.yaml" command="load"/>
@@ -22,5 +23,6 @@
     <param name="shutdown_at_end" value="$(arg shutdown_at_end)"/>
     <param name="publish_map_to_odom" value="$(arg publish_map_to_odom)"/>
     <param name="min_status_subscribers" value="$(arg min_status_subscribers)"/>
+    <param name="min_step_listeners" value="$(arg min_step_listeners)"/>
   </node>
 </launch>

@@ -8,6 +8,7 @@
 #include <ros/topic_manager.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
+#include <std_msgs/Header.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -25,6 +26,7 @@
 #include "entropy_explorer/SimulatorStatus.h"
 #include "entropy_explorer/core/sim/lockstep_gate.h"
 #include "entropy_explorer/core/sim/simulator.h"
+#include "entropy_explorer/core/sim/step_listeners.h"
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/simulator_params.h"
 #include "entropy_explorer/ros/simulator_messages.h"
@@ -61,6 +63,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     gate_config.watchdog_timeout_s = config_.watchdog_timeout_s;
     gate_config.watchdog_max_resends = config_.watchdog_max_resends;
     gate_ = std::make_unique<sim::LockstepGate>(gate_config);
+    listeners_ = std::make_unique<sim::StepListeners>(config_.step_listeners);
     stamps_ = ros_msgs::StepClock(config_.start_time_s, config_.sim.dt_s);
 
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", ros_topics::kPerStepQueue);
@@ -74,6 +77,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
     world_pub_.publish(ros_msgs::MakeWorldMarkers(sim_->world(), config_.map_frame));
     cmd_sub_ = nh.subscribe("cmd_vel", 10, &SimulatorNodelet::OnTwist, this);
     cmd_stamped_sub_ = nh.subscribe("cmd_vel_stamped", 10, &SimulatorNodelet::OnTwistStamped, this);
+    ack_sub_ = nh.subscribe("simulator/step_ack", ros_topics::kPerStepQueue,
+                            &SimulatorNodelet::OnStepAck, this);
     reset_srv_ = pnh.advertiseService("reset", &SimulatorNodelet::OnReset, this);
     NODELET_INFO("simulator: world '%s' (%s), seed %lu, dt %.3f s, %s, real_time_factor %.2f",
                  sim_->world().name.c_str(), config_.world_file.c_str(),
@@ -113,6 +118,22 @@ class SimulatorNodelet : public nodelet::Nodelet {
     wake_.notify_all();
   }
 
+  // A listener's ack (SPEC section 5): header.stamp = the newest step whose messages it has all
+  // taken in (0 = none yet: it is joining), header.frame_id = its name, unique per publisher.
+  void OnStepAck(const ros::MessageEvent<const std_msgs::Header>& event) {
+    const std_msgs::Header& ack = *event.getConstMessage();
+    const std::string name = event.getPublisherName() + "/" + ack.frame_id;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::int64_t step = stamps_.StepAtOrBefore(ack.stamp);
+    const std::size_t known = listeners_->size();
+    listeners_->OnAck(name, step);
+    if (listeners_->size() != known) {
+      NODELET_INFO("simulator: step listener '%s' joined (%zu listening)", name.c_str(),
+                   listeners_->size());
+    }
+    wake_.notify_all();
+  }
+
   bool OnReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     reset_requested_ = true;
@@ -144,6 +165,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
         command_ = Vec2::Zero();
         PublishStep();
         gate_->Restart(sim_->step(), ros::WallTime::now().toSec());
+        listeners_->Restart();
         continue;
       }
       double wait_s = 0.0;
@@ -157,6 +179,10 @@ class SimulatorNodelet : public nodelet::Nodelet {
         NODELET_WARN_THROTTLE(5.0, "simulator: no command for step %ld after %.2f s wall, re-sending",
                               static_cast<long>(sim_->step()), config_.watchdog_timeout_s);
         PublishStep();
+        continue;
+      }
+      if (HoldForListeners()) {
+        wake_.wait_for(lock, std::chrono::milliseconds(10));
         continue;
       }
       Vec2 u = command_;
@@ -182,10 +208,29 @@ class SimulatorNodelet : public nodelet::Nodelet {
     }
   }
 
+  // Whether the next step must wait for a step listener (simulator/step_ack) that is too far
+  // behind; one that held the loop for step_listeners/timeout_s is dropped. With mutex_ held.
+  bool HoldForListeners() {
+    std::vector<std::string> dropped;
+    const bool holds =
+        listeners_->Holds(sim_->step() + 1, ros::WallTime::now().toSec(), &dropped);
+    for (const std::string& name : dropped) {
+      NODELET_WARN("simulator: step listener '%s' acked nothing for %.1f s while %d steps behind; "
+                   "no longer waiting for it", name.c_str(), config_.step_listeners.timeout_s,
+                   config_.step_listeners.max_lag_steps);
+    }
+    return holds;
+  }
+
   // Step 0 waits for a command publisher (lockstep) and for `min_status_subscribers` listeners
-  // on simulator/status (a recorder), so the first steps reach everyone who should see them.
+  // on simulator/status (a recorder) and `min_step_listeners` on simulator/step_ack, so the first
+  // steps reach everyone who should see them.
   void WaitForPipeline() {
     auto ready = [this] {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (static_cast<int>(listeners_->size()) < config_.min_step_listeners) return false;
+      }
       const bool commands = !config_.lockstep ||
                             cmd_sub_.getNumPublishers() + cmd_stamped_sub_.getNumPublishers() > 0;
       return commands &&
@@ -209,10 +254,17 @@ class SimulatorNodelet : public nodelet::Nodelet {
                    topic.c_str());
     }
     if (!ready()) {
+      std::size_t listening = 0;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        listening = listeners_->size();
+      }
       NODELET_WARN("simulator: pipeline not ready after %.1f s (command publishers: %u, status "
-                   "subscribers: %u of %d); starting anyway", config_.startup_timeout_s,
+                   "subscribers: %u of %d, step listeners: %zu of %d); starting anyway",
+                   config_.startup_timeout_s,
                    cmd_sub_.getNumPublishers() + cmd_stamped_sub_.getNumPublishers(),
-                   status_pub_.getNumSubscribers(), config_.min_status_subscribers);
+                   status_pub_.getNumSubscribers(), config_.min_status_subscribers,
+                   listening, config_.min_step_listeners);
     }
   }
 
@@ -258,6 +310,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
     status->watchdog_advances = watchdog_advances_;
     status->path_length_m = sim_->path_length_m();
     status->kidnaps = static_cast<std::uint32_t>(sim_->kidnaps());
+    status->step_listeners = static_cast<std::uint32_t>(listeners_->size());
+    status->step_listeners_dropped = listeners_->dropped_total();
     for (const std::size_t i : sim_->active_faults()) {
       status->active_faults.push_back(sim::FaultKindName(sim_->faults().faults()[i].kind));
       status->active_fault_indices.push_back(static_cast<std::uint32_t>(i));
@@ -309,10 +363,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<StepMessages> step_msgs_;
   std::unique_ptr<sim::Simulator> sim_;
   std::unique_ptr<sim::LockstepGate> gate_;
+  std::unique_ptr<sim::StepListeners> listeners_;
   ros_msgs::StepClock stamps_;
   ros::Publisher clock_pub_, tf_pub_, odom_pub_, truth_pub_, scan_pub_, beacons_pub_, status_pub_;
   ros::Publisher world_pub_;
-  ros::Subscriber cmd_sub_, cmd_stamped_sub_;
+  ros::Subscriber cmd_sub_, cmd_stamped_sub_, ack_sub_;
   ros::ServiceServer reset_srv_;
 
   std::mutex mutex_;

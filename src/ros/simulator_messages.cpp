@@ -19,6 +19,11 @@ std::int64_t StepClock::StepOf(const ros::Time& stamp) const {
   return offset / dt_ns_;
 }
 
+std::int64_t StepClock::StepAtOrBefore(const ros::Time& stamp) const {
+  const std::int64_t offset = static_cast<std::int64_t>(stamp.toNSec()) - start_ns_;
+  return offset < 0 ? -1 : offset / dt_ns_;
+}
+
 tf2_msgs::TFMessagePtr MakeSimulatorTf(const ros::Time& stamp,
                                        const ros_params::SimulatorNodeConfig& config,
                                        const sim::Simulator& sim) {

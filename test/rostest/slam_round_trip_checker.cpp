@@ -36,6 +36,7 @@
 #include "entropy_explorer/LocalizationStatus.h"
 #include "entropy_explorer/SimulatorStatus.h"
 #include "entropy_explorer/core/world/world_loader.h"
+#include "step_ack.h"
 
 namespace {
 
@@ -70,24 +71,33 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
   entropy_explorer::SimulatorStatus::ConstPtr sim_status;
   int zero_commands = 0, commands = 0;
   std::uint64_t end_stamp = 0;  // the 11th zero command in a row (as slam_eval's end of a run)
+  // The newest stamp of each per-step topic: a step is taken in when all four have reached it.
+  ros::Time last_truth, last_odom, last_pose, last_cmd;
+  entropy_explorer::test::StepAck step_ack(nh, "slam_round_trip_checker");
+  auto ack = [&] {
+    step_ack.Ack(std::min(std::min(last_truth, last_odom), std::min(last_pose, last_cmd)));
+  };
 
   auto truth_sub = nh.subscribe<nav_msgs::Odometry>(
       "ground_truth", 2000, [&](const nav_msgs::Odometry::ConstPtr& m) {
         StepRecord& r = steps[m->header.stamp.toNSec()];
         r.has_truth = true;
         r.truth = Vec2(m->pose.pose.position.x, m->pose.pose.position.y);
+        last_truth = m->header.stamp;
       });
   auto odom_sub =
       nh.subscribe<nav_msgs::Odometry>("odom", 2000, [&](const nav_msgs::Odometry::ConstPtr& m) {
         StepRecord& r = steps[m->header.stamp.toNSec()];
         r.has_odom = true;
         r.odom = Vec2(m->pose.pose.position.x, m->pose.pose.position.y);
+        last_odom = m->header.stamp;
       });
   auto pose_sub = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
       "pose", 2000, [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
         StepRecord& r = steps[m->header.stamp.toNSec()];
         ++r.poses;
         r.pose = Vec2(m->pose.pose.position.x, m->pose.pose.position.y);
+        last_pose = m->header.stamp;
       });
   auto map_sub = nh.subscribe<entropy_explorer::BeaconMap>(
       "beacons/map", 2000, [&](const entropy_explorer::BeaconMap::ConstPtr& m) { beacon_map = m; });
@@ -97,6 +107,7 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
   auto cmd_sub = nh.subscribe<geometry_msgs::TwistStamped>(
       "cmd_vel_stamped", 2000, [&](const geometry_msgs::TwistStamped::ConstPtr& m) {
         ++commands;
+        last_cmd = m->header.stamp;
         const bool zero = m->twist.linear.x == 0.0 && m->twist.linear.y == 0.0;
         zero_commands = zero ? zero_commands + 1 : 0;
         if (zero_commands == 11 && end_stamp == 0) end_stamp = m->header.stamp.toNSec();
@@ -124,6 +135,7 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
   while (ros::ok() && ros::WallTime::now() < deadline && !(commands > 50 && end_stamp != 0) &&
          static_cast<int>(steps.size()) <= max_steps) {
     ros::spinOnce();
+    ack();
     ros::WallDuration(0.001).sleep();
   }
   ASSERT_TRUE(commands > 50 && end_stamp != 0)
@@ -132,6 +144,7 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
   const ros::WallTime settle = ros::WallTime::now() + ros::WallDuration(0.5);
   while (ros::ok() && ros::WallTime::now() < settle) {
     ros::spinOnce();
+    ack();
     ros::WallDuration(0.001).sleep();
   }
   status_sub.shutdown();

@@ -1,6 +1,7 @@
 <!-- The lockstep ring of the SLAM round-trip rostests (included by slam_round_trip*.test):
      simulator (round_trip, real_time_factor 0) -> localization (pf) -> route follower steering
-     by the SLAM estimate (pose_source: pose) -> simulator, and the checker recording it. -->
+     by the SLAM estimate (pose_source: pose) -> simulator, and the checker recording it (off
+     the ring, it acks each step on simulator/step_ack so the simulator cannot outrun it). -->
 <launch>
   <arg name="seed"/>
   <arg name="beacon_mapper" default="kalman"/>
@@ -19,6 +20,7 @@
     <arg name="max_sim_time" value="0"/>
     <arg name="shutdown_at_end" value="false"/>
     <arg name="min_status_subscribers" value="1"/>
+    <arg name="min_step_listeners" value="1"/>
   </include>
   <include file="$(find entropy_explorer)/launch/include/localization.launch.xml">
     <arg name="manager" value="manager"/>

@@ -25,6 +25,8 @@ class StepClock {
   ros::Time StampOf(std::int64_t step) const;
   /// The step whose stamp is exactly `stamp`, or -2 when none is.
   std::int64_t StepOf(const ros::Time& stamp) const;
+  /// The newest step stamped at or before `stamp`; -1 before step 0.
+  std::int64_t StepAtOrBefore(const ros::Time& stamp) const;
 
  private:
   std::int64_t start_ns_ = 1000000000;

@@ -6,6 +6,7 @@
 
 #include "entropy_explorer/core/sim/fault_schedule.h"
 #include "entropy_explorer/core/sim/simulator.h"
+#include "entropy_explorer/core/sim/step_listeners.h"
 #include "entropy_explorer/core/world/world.h"
 
 namespace entropy_explorer::ros_params {
@@ -20,8 +21,10 @@ struct SimulatorNodeConfig {
   double watchdog_timeout_s = 0.5;      // wall seconds without a command before the watchdog acts
   int watchdog_max_resends = 20;        // re-sends of one step before it advances without a command
   double startup_timeout_s = 30.0;      // wall seconds to wait for a command publisher (lockstep)
-  int min_status_subscribers = 0;
-  double startup_settle_s = 1.0;        // wall seconds between "pipeline ready" and step 0       // wait for this many simulator/status subscribers (recorders)
+  int min_status_subscribers = 0;       // wait for this many simulator/status subscribers (recorders)
+  int min_step_listeners = 0;           // and for this many listeners acking on simulator/step_ack
+  sim::StepListenerConfig step_listeners;  // ~step_listeners/max_lag_steps, ~step_listeners/timeout_s
+  double startup_settle_s = 1.0;        // wall seconds between "pipeline ready" and step 0
   double max_sim_time_s = 0.0;          // stop stepping after this much sim time; 0 = no limit
   bool shutdown_at_end = false;         // shut the manager down at max_sim_time_s (ends the launch)
   double start_time_s = 1.0;            // sim time of step 0 (tf reads stamp 0 as "latest")
