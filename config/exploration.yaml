@@ -46,8 +46,9 @@ min_reachable_frontier_cells: 1
 # a goal the map puts in the inflation band moves to the nearest reachable free cell within this
 # radius, m (0 = off: it fails and is blacklisted)
 goal_move_radius_m: 1.0
-inflation:                    # the planner's inflation (config/planner.yaml) should match
-  robot_radius_m: 0.1
-  margin_m: 0.2
-  occupied_threshold: 0.5
-  unknown_penalty: 0.0
+# with inflation/narrow_margin_m (config/inflation.yaml): when no frontier is reachable with the
+# usual inflation, the nearest frontier cluster of at least this many cells reachable through a
+# passage only the narrow grid opens (a door, not a pocket by a wall)
+narrow_fallback:
+  min_cluster_size: 10        # cells
+  min_distance_m: 0.5

@@ -16,6 +16,7 @@
   <arg name="goal_selector" default="entropy" doc="entropy | frontier | entropy_gain"/>
   <arg name="exploration_params" default="" doc="YAML of exploration parameters loaded over config/exploration.yaml (e.g. entropy_gain: {path_cost_per_m: 0.25}); empty = none"/>
   <arg name="controller_params" default="" doc="YAML of controller parameters loaded over config/controller.yaml (e.g. safety: {enabled: false}); empty = none"/>
+  <arg name="inflation_params" default="" doc="YAML of inflation parameters loaded over config/inflation.yaml for both the planner and the exploration (e.g. inflation: {soft_margin_m: 0.0}); empty = none"/>
   <arg name="planner" default="astar" doc="astar | rrt"/>
   <arg name="controller" default="pd" doc="pd | open_loop | waypoints (a fixed route, no exploration)"/>
   <arg name="localization" default="pf" doc="pf | odometry | ground_truth"/>
@@ -62,11 +63,13 @@
       <arg name="manager" value="manager"/>
       <arg name="goal_selector" value="$(arg goal_selector)"/>
       <arg name="exploration_params" value="$(arg exploration_params)"/>
+      <arg name="inflation_params" value="$(arg inflation_params)"/>
     </include>
     <include file="$(find entropy_explorer)/launch/include/planner.launch.xml">
       <arg name="manager" value="manager"/>
       <arg name="planner" value="$(arg planner)"/>
       <arg name="seed" value="$(arg seed)"/>
+      <arg name="inflation_params" value="$(arg inflation_params)"/>
     </include>
     <include file="$(find entropy_explorer)/launch/include/controller.launch.xml">
       <arg name="manager" value="manager"/>

@@ -18,10 +18,14 @@ uint32 goals_selected
 uint32 goals_blacklisted
 # Where the current goal came from: "selector" (the selector's own window), "wider_window" (its
 # wider distance window, when the own one was empty), "nearest_frontier" (the nearest reachable
-# frontier cluster, when the selector found nothing while reachable frontier was left).
+# frontier cluster, when the selector found nothing while reachable frontier was left),
+# "narrow_passage" (the nearest frontier reachable only through a passage the usual inflation
+# closes, on the narrow-passage grid of ~inflation/narrow_margin_m).
 string selection_source
 uint32 wider_window_selections
 uint32 nearest_frontier_selections
+# goals through a passage only the narrow-passage grid opens (selection_source "narrow_passage")
+uint32 narrow_passage_selections
 # Goals moved out of the inflation band to the nearest reachable free cell.
 uint32 goals_moved
 # Frontier cells reachable from the robot (whole map) at the last selection cycle or at the stop;

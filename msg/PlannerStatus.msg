@@ -15,3 +15,8 @@ uint32 path_poses              # poses in the current plan; 0 = the robot is tol
 float64 path_length_m
 float64 last_planning_time_ms  # wall clock of the last query: reporting only, never decisions
 uint32 rejected_messages       # map / pose / goal messages refused (NaN, wrong frame, bad grid)
+# The current plan squeezes through a narrow passage: it was planned on the narrow-passage grid
+# (~inflation/narrow_margin_m) because the usual inflation left no path; narrow_plans counts such
+# plans.
+bool path_narrow
+uint32 narrow_plans

@@ -112,11 +112,12 @@ class ExplorationNodelet : public nodelet::Nodelet {
     if (last_.phase == exploration::ExplorationPhase::kStopped && !stop_logged_) {
       stop_logged_ = true;
       NODELET_INFO("exploration: stopped at t = %.1f s: %s (%d goals, %d blacklisted, %d moved, "
-                   "%d wider window, %d nearest frontier; %d reachable frontier cells%s)",
+                   "%d wider window, %d nearest frontier, %d narrow passage; %d reachable "
+                   "frontier cells%s)",
                    stamp.toSec(), exploration::ToString(last_.stop_reason),
                    state_->goals_selected(), state_->goals_blacklisted(), state_->goals_moved(),
                    state_->wider_window_selections(), state_->nearest_frontier_selections(),
-                   last_.reachable_frontier_cells,
+                   state_->narrow_passage_selections(), last_.reachable_frontier_cells,
                    last_.robot_in_inflation ? ", the robot in the inflation band" : "");
     }
     Publish(stamp);
@@ -152,6 +153,7 @@ class ExplorationNodelet : public nodelet::Nodelet {
     status->selection_source = exploration::ToString(last_.source);
     status->wider_window_selections = state_->wider_window_selections();
     status->nearest_frontier_selections = state_->nearest_frontier_selections();
+    status->narrow_passage_selections = state_->narrow_passage_selections();
     status->goals_moved = state_->goals_moved();
     status->reachable_frontier_cells = last_.reachable_frontier_cells;
     status->robot_in_inflation = last_.robot_in_inflation;

@@ -45,9 +45,16 @@ class PlannerNodelet : public nodelet::Nodelet {
     sync_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Goal>>(
         pose_sub_, goal_sub_, config_.sync_queue_size);
     sync_->registerCallback(&PlannerNodelet::OnStep, this);
-    NODELET_INFO("planner: %s, replan every %d steps, inflation %.2f + %.2f m",
-                 config_.planner.c_str(), config_.replanner.replan_every_n_steps,
-                 config_.replanner.inflation.robot_radius_m, config_.replanner.inflation.margin_m);
+    const planning::InflationConfig& inflation = config_.replanner.inflation;
+    const std::string narrow = inflation.HasNarrow() ? "down to a margin of " +
+                                                           std::to_string(inflation.narrow_margin_m) +
+                                                           " m"
+                                                     : "off";
+    NODELET_INFO("planner: %s, replan every %d steps, inflation %.2f + %.2f m, soft band %.2f m "
+                 "at %.2f m per cell, narrow passages %s", config_.planner.c_str(),
+                 config_.replanner.replan_every_n_steps, inflation.robot_radius_m,
+                 inflation.margin_m, inflation.soft_margin_m, inflation.soft_cost_m,
+                 narrow.c_str());
   }
 
   void OnMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
@@ -121,6 +128,8 @@ class PlannerNodelet : public nodelet::Nodelet {
     status->path_length_m = planning::PolylineLength(replanner_->path());
     status->last_planning_time_ms = planning_time_ms_;
     status->rejected_messages = rejected_;
+    status->path_narrow = replanner_->path_narrow();
+    status->narrow_plans = static_cast<std::uint32_t>(replanner_->narrow_plans());
     // Status before plan: exploration learns of a failed query from it on the next step, and the
     // plan is what lets the ring reach that step (published first, the next step could reach
     // exploration before this status did, and same-seed runs chose different goals).

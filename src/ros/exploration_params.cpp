@@ -69,6 +69,10 @@ ExplorationNodeConfig LoadExplorationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "fallback/min_cluster_size", &fb.min_cluster_size, &e);
   Read(pnh, "fallback/min_distance_m", &fb.min_distance_m, &e);
   fb.search = search;
+  auto& nf = c.exploration.narrow_fallback;
+  Read(pnh, "narrow_fallback/min_cluster_size", &nf.min_cluster_size, &e);
+  Read(pnh, "narrow_fallback/min_distance_m", &nf.min_distance_m, &e);
+  nf.search = search;
   auto& ex = c.exploration;
   Read(pnh, "reached_tolerance_m", &ex.reached_tolerance_m, &e);
   Read(pnh, "goal_timeout_s", &ex.goal_timeout_s, &e);
@@ -82,6 +86,10 @@ ExplorationNodeConfig LoadExplorationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "inflation/margin_m", &ex.inflation.margin_m, &e);
   Read(pnh, "inflation/occupied_threshold", &ex.inflation.occupied_threshold, &e);
   Read(pnh, "inflation/unknown_penalty", &ex.inflation.unknown_penalty, &e);
+  Read(pnh, "inflation/soft_margin_m", &ex.inflation.soft_margin_m, &e);
+  Read(pnh, "inflation/soft_cost_m", &ex.inflation.soft_cost_m, &e);
+  Read(pnh, "inflation/narrow_margin_m", &ex.inflation.narrow_margin_m, &e);
+  Read(pnh, "inflation/narrow_soft_cost_m", &ex.inflation.narrow_soft_cost_m, &e);
   const ValidationErrors v = c.Validate();
   e.insert(e.end(), v.begin(), v.end());
   ThrowIfInvalid("exploration (" + pnh.getNamespace() + ")", e);

@@ -30,6 +30,10 @@ PlannerNodeConfig LoadPlannerNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "inflation/margin_m", &r.inflation.margin_m, &e);
   Read(pnh, "inflation/occupied_threshold", &r.inflation.occupied_threshold, &e);
   Read(pnh, "inflation/unknown_penalty", &r.inflation.unknown_penalty, &e);
+  Read(pnh, "inflation/soft_margin_m", &r.inflation.soft_margin_m, &e);
+  Read(pnh, "inflation/soft_cost_m", &r.inflation.soft_cost_m, &e);
+  Read(pnh, "inflation/narrow_margin_m", &r.inflation.narrow_margin_m, &e);
+  Read(pnh, "inflation/narrow_soft_cost_m", &r.inflation.narrow_soft_cost_m, &e);
   int max_expansions = static_cast<int>(r.astar.max_expansions);
   Read(pnh, "astar/max_expansions", &max_expansions, &e);
   r.astar.max_expansions = max_expansions;

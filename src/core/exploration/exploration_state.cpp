@@ -40,6 +40,9 @@ ValidationErrors ExplorationConfig::Validate() const {
     errors.push_back(Describe("goal_move_radius_m", goal_move_radius_m, "finite and >= 0"));
   }
   for (const std::string& e : fallback.Validate()) errors.push_back("fallback." + e);
+  for (const std::string& e : narrow_fallback.Validate()) {
+    errors.push_back("narrow_fallback." + e);
+  }
   for (const std::string& e : inflation.Validate()) errors.push_back("inflation: " + e);
   return errors;
 }
@@ -81,6 +84,7 @@ ExplorationState::ExplorationState(std::unique_ptr<GoalSelector> selector,
   if (!selector_) errors.push_back("selector must not be null");
   ThrowIfErrors(errors, "ExplorationState: invalid arguments:");
   fallback_ = std::make_unique<FrontierSelector>(config_.fallback);
+  narrow_fallback_ = std::make_unique<FrontierSelector>(config_.narrow_fallback);
 }
 
 void ExplorationState::ReportUnreachable() {
@@ -149,9 +153,14 @@ int ExplorationState::ReachableFrontierCells(const mapping::OccupancyGrid& map,
                                      &reachable_);
 }
 
-bool ExplorationState::GoalNearObstacle(const mapping::OccupancyGrid& map) const {
+planning::InflationConfig ExplorationState::GoalInflation() const {
+  return source_ == SelectionSource::kNarrowPassage ? config_.inflation.Narrow()
+                                                    : config_.inflation;
+}
+
+bool ExplorationState::GoalNearObstacle(const mapping::OccupancyGrid& map,
+                                        const planning::InflationConfig& inflation) const {
   const GridInfo& info = map.info();
-  const planning::InflationConfig& inflation = config_.inflation;
   // The planning grid's rule (planning::BuildPlanningGrid): blocked when an obstacle centre
   // lies within the inflation disc, P > occupied_threshold compared as L > the largest float
   // <= logit(threshold).
@@ -175,8 +184,13 @@ bool ExplorationState::GoalNearObstacle(const mapping::OccupancyGrid& map) const
 
 ExplorationState::GoalCheck ExplorationState::MoveGoalOutOfObstacles(
     const mapping::OccupancyGrid& map, const Vec2& robot) {
-  if (config_.goal_move_radius_m <= 0.0 || !GoalNearObstacle(map)) return GoalCheck::kUnchanged;
-  const planning::PlanningGrid& grid = planning_grid_.Update(map, config_.inflation);
+  const planning::InflationConfig inflation = GoalInflation();
+  if (config_.goal_move_radius_m <= 0.0 || !GoalNearObstacle(map, inflation)) {
+    return GoalCheck::kUnchanged;
+  }
+  const planning::PlanningGrid& grid = source_ == SelectionSource::kNarrowPassage
+                                           ? narrow_grid_.Update(map, inflation)
+                                           : planning_grid_.Update(map, inflation);
   const GridInfo& info = grid.info;
   const Cell goal_cell = info.WorldToCell(goal_);
   if (info.Contains(goal_cell) && !grid.IsBlocked(goal_cell)) return GoalCheck::kUnchanged;
@@ -204,6 +218,29 @@ SelectionResult ExplorationState::SelectWithFallback(const mapping::OccupancyGri
   }
   reachable_frontier_cells_ = ReachableFrontierCells(map, planning_grid, robot);
   if (reachable_frontier_cells_ < config_.min_reachable_frontier_cells) {
+    if (config_.inflation.HasNarrow()) {
+      // A door the usual margin closes: is frontier reachable through it on the narrow grid?
+      const bool in_inflation = robot_in_inflation_;
+      const planning::PlanningGrid& narrow = narrow_grid_.Update(map, config_.inflation.Narrow());
+      const int through_narrow = ReachableFrontierCells(map, narrow, robot);
+      robot_in_inflation_ = in_inflation;
+      if (through_narrow >= config_.min_reachable_frontier_cells) {
+        SelectionResult squeeze = narrow_fallback_->Select(map, narrow, robot, beacons);
+        if (squeeze.ok()) {
+          reachable_frontier_cells_ = through_narrow;
+          squeeze.source = SelectionSource::kNarrowPassage;
+          return squeeze;
+        }
+        if (squeeze.status != SelectionStatus::kNoCandidates) {
+          // Large clusters there, but every one blacklisted for now: retried when they expire.
+          reachable_frontier_cells_ = through_narrow;
+          squeeze.status = SelectionStatus::kNoReachableCandidate;
+          squeeze.stop_reason = StopReason::kNone;
+          return squeeze;
+        }
+        // Only small pockets behind the narrow margin: nothing worth squeezing for.
+      }
+    }
     selection.status = SelectionStatus::kNoCandidates;
     selection.stop_reason = StopReason::kNoCandidates;
     return selection;
@@ -274,6 +311,7 @@ ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGr
   if (reason == ReselectReason::kUnreachable || reason == ReselectReason::kTimeout) {
     selector_->Blacklist(goal_);
     if (source_ == SelectionSource::kNearestFrontier) fallback_->Blacklist(goal_);
+    if (source_ == SelectionSource::kNarrowPassage) narrow_fallback_->Blacklist(goal_);
     ++goals_blacklisted_;
   }
   const planning::PlanningGrid& planning_grid = planning_grid_.Update(map, config_.inflation);
@@ -291,6 +329,7 @@ ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGr
     ++goals_selected_;
     if (source_ == SelectionSource::kWiderWindow) ++wider_window_selections_;
     if (source_ == SelectionSource::kNearestFrontier) ++nearest_frontier_selections_;
+    if (source_ == SelectionSource::kNarrowPassage) ++narrow_passage_selections_;
   } else {
     has_goal_ = false;
     terms_ = GoalScore();

@@ -52,6 +52,8 @@ const char* ToString(SelectionSource source) {
       return "wider_window";
     case SelectionSource::kNearestFrontier:
       return "nearest_frontier";
+    case SelectionSource::kNarrowPassage:
+      return "narrow_passage";
   }
   return "";
 }
@@ -241,7 +243,8 @@ void MasksOfCells(const std::vector<float>& log_odds, const planning::InflationC
 
 bool SameInflation(const planning::InflationConfig& a, const planning::InflationConfig& b) {
   return a.robot_radius_m == b.robot_radius_m && a.margin_m == b.margin_m &&
-         a.occupied_threshold == b.occupied_threshold && a.unknown_penalty == b.unknown_penalty;
+         a.occupied_threshold == b.occupied_threshold && a.unknown_penalty == b.unknown_penalty &&
+         a.soft_margin_m == b.soft_margin_m && a.soft_cost_m == b.soft_cost_m;
 }
 
 }  // namespace
@@ -288,8 +291,7 @@ const planning::PlanningGrid& PlanningGridCache::Update(
   }
   last_rebuilt_rows_ = 0;
   if (last < 0) return grid_;
-  const int reach = static_cast<int>(
-      std::ceil((inflation.robot_radius_m + inflation.margin_m) / info.resolution_m));
+  const int reach = static_cast<int>(std::ceil(inflation.OuterRadiusM() / info.resolution_m));
   const int y0 = std::max(0, first - reach);
   const int y1 = std::min(info.height - 1, last + reach);
   planning::RebuildPlanningGridRows(obstacle_, unknown_, inflation, y0, y1, &grid_);

@@ -32,10 +32,15 @@ std::vector<int> GreedyShortcut(int n, const Clear& clear) {
 
 }  // namespace
 
-bool LineOfSight(const PlanningGrid& grid, const Cell& a, const Cell& b) {
+namespace {
+
+// The supercover walk of LineOfSight: -1 when the segment touches a blocked cell, otherwise the
+// number of soft-band cells it touches (its end cells included).
+int SoftCellsOnLine(const PlanningGrid& grid, const Cell& a, const Cell& b) {
   int x = a.x();
   int y = a.y();
-  if (grid.IsBlocked(a) || grid.IsBlocked(b)) return false;
+  if (grid.IsBlocked(a) || grid.IsBlocked(b)) return -1;
+  int soft = grid.IsSoft(a) ? 1 : 0;
   const int nx = std::abs(b.x() - a.x());
   const int ny = std::abs(b.y() - a.y());
   const int sx = b.x() > a.x() ? 1 : -1;
@@ -50,7 +55,9 @@ bool LineOfSight(const PlanningGrid& grid, const Cell& a, const Cell& b) {
     const long cross_y = static_cast<long>(1 + 2 * iy) * nx;
     if (cross_x == cross_y) {
       // Through a corner: the segment touches both side cells.
-      if (grid.IsBlocked(Cell(x + sx, y)) || grid.IsBlocked(Cell(x, y + sy))) return false;
+      const Cell side_x(x + sx, y), side_y(x, y + sy);
+      if (grid.IsBlocked(side_x) || grid.IsBlocked(side_y)) return -1;
+      soft += (grid.IsSoft(side_x) ? 1 : 0) + (grid.IsSoft(side_y) ? 1 : 0);
       x += sx;
       y += sy;
       ++ix;
@@ -62,14 +69,34 @@ bool LineOfSight(const PlanningGrid& grid, const Cell& a, const Cell& b) {
       y += sy;
       ++iy;
     }
-    if (grid.IsBlocked(Cell(x, y))) return false;
+    const Cell c(x, y);
+    if (grid.IsBlocked(c)) return -1;
+    if (grid.IsSoft(c)) ++soft;
   }
-  return true;
+  return soft;
+}
+
+}  // namespace
+
+bool LineOfSight(const PlanningGrid& grid, const Cell& a, const Cell& b) {
+  return SoftCellsOnLine(grid, a, b) >= 0;
 }
 
 std::vector<int> ShortcutIndices(const PlanningGrid& grid, const std::vector<Cell>& cells) {
+  if (grid.soft.empty()) {
+    return GreedyShortcut(static_cast<int>(cells.size()), [&](int i, int j) {
+      return LineOfSight(grid, cells[i], cells[j]);
+    });
+  }
+  // With a soft band a shortcut may touch no more soft cells than the path it replaces: it
+  // still goes straight through a door, but does not cut a corner the path went round.
+  std::vector<int> soft_before(cells.size() + 1, 0);
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    soft_before[k + 1] = soft_before[k] + (grid.IsSoft(cells[k]) ? 1 : 0);
+  }
   return GreedyShortcut(static_cast<int>(cells.size()), [&](int i, int j) {
-    return LineOfSight(grid, cells[i], cells[j]);
+    const int on_line = SoftCellsOnLine(grid, cells[i], cells[j]);
+    return on_line >= 0 && on_line <= soft_before[j + 1] - soft_before[i];
   });
 }
 

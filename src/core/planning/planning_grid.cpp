@@ -41,6 +41,10 @@ ValidationErrors PlanningGrid::Validate() const {
       }
     }
   }
+  if (!soft.empty() && soft.size() != cells) {
+    errors.push_back("PlanningGrid.soft has " + std::to_string(soft.size()) +
+                     " entries, expected 0 or width * height = " + std::to_string(cells));
+  }
   return errors;
 }
 
@@ -61,7 +65,30 @@ ValidationErrors InflationConfig::Validate() const {
     errors.push_back(
         Describe("InflationConfig.unknown_penalty", unknown_penalty, "finite and >= 0"));
   }
+  if (!std::isfinite(soft_margin_m) || soft_margin_m < 0.0) {
+    errors.push_back(Describe("InflationConfig.soft_margin_m", soft_margin_m, "finite and >= 0"));
+  }
+  if (!std::isfinite(soft_cost_m) || soft_cost_m < 0.0) {
+    errors.push_back(Describe("InflationConfig.soft_cost_m", soft_cost_m, "finite and >= 0"));
+  }
+  if (!(narrow_margin_m == -1.0 || (narrow_margin_m >= 0.0 && narrow_margin_m < margin_m))) {
+    errors.push_back(Describe("InflationConfig.narrow_margin_m", narrow_margin_m,
+                              "-1 (off) or in [0, margin_m)"));
+  }
+  if (!std::isfinite(narrow_soft_cost_m) || narrow_soft_cost_m < 0.0) {
+    errors.push_back(
+        Describe("InflationConfig.narrow_soft_cost_m", narrow_soft_cost_m, "finite and >= 0"));
+  }
   return errors;
+}
+
+InflationConfig InflationConfig::Narrow() const {
+  InflationConfig n = *this;
+  n.margin_m = narrow_margin_m;
+  n.soft_margin_m = OuterRadiusM() - robot_radius_m - narrow_margin_m;
+  n.soft_cost_m = std::max(soft_cost_m, narrow_soft_cost_m);
+  n.narrow_margin_m = -1.0;
+  return n;
 }
 
 namespace {
@@ -148,19 +175,27 @@ void Inflate(const GridInfo& info, const std::vector<std::uint8_t>& obstacle,
   }
 }
 
-// Rows y0..y1 (clipped) of grid->blocked and grid->extra_cost from the masks; the vectors
-// have their sizes already.
+// Rows y0..y1 (clipped) of grid->blocked, grid->soft and grid->extra_cost from the masks; the
+// vectors have their sizes already.
 void FillRows(const std::vector<std::uint8_t>& obstacle, const std::vector<std::uint8_t>& unknown,
               const InflationConfig& config, int y0, int y1, PlanningGrid* grid) {
   const GridInfo& info = grid->info;
   Inflate(info, obstacle, (config.robot_radius_m + config.margin_m) / info.resolution_m, y0, y1,
           &grid->blocked);
-  if (grid->extra_cost.empty()) return;
   const std::size_t begin = static_cast<std::size_t>(std::max(0, y0)) * info.width;
   const std::size_t end = static_cast<std::size_t>(std::min(info.height - 1, y1) + 1) * info.width;
+  if (!grid->soft.empty()) {
+    // The outer disc, then the band is what it covers beyond the blocked disc.
+    Inflate(info, obstacle, config.OuterRadiusM() / info.resolution_m, y0, y1, &grid->soft);
+    for (std::size_t i = begin; i < end; ++i) grid->soft[i] &= grid->blocked[i] ^ 1;
+  }
+  if (grid->extra_cost.empty()) return;
   const float penalty = static_cast<float>(config.unknown_penalty);
+  const float soft_cost = static_cast<float>(config.soft_cost_m);
   for (std::size_t i = begin; i < end; ++i) {
-    grid->extra_cost[i] = !unknown.empty() && unknown[i] != 0 ? penalty : 0.0f;
+    float cost = !unknown.empty() && unknown[i] != 0 ? penalty : 0.0f;
+    if (!grid->soft.empty() && grid->soft[i] != 0) cost += soft_cost;
+    grid->extra_cost[i] = cost;
   }
 }
 
@@ -194,7 +229,8 @@ PlanningGrid BuildPlanningGridFromMasks(const GridInfo& info,
   PlanningGrid grid;
   grid.info = info;
   grid.blocked.assign(cells, 0);
-  if (config.unknown_penalty > 0.0) grid.extra_cost.assign(cells, 0.0f);
+  if (config.HasSoftBand()) grid.soft.assign(cells, 0);
+  if (config.HasExtraCost()) grid.extra_cost.assign(cells, 0.0f);
   FillRows(obstacle, unknown, config, 0, info.height - 1, &grid);
   return grid;
 }
@@ -204,10 +240,12 @@ void RebuildPlanningGridRows(const std::vector<std::uint8_t>& obstacle,
                              const InflationConfig& config, int y0, int y1, PlanningGrid* grid) {
   CheckInputs("RebuildPlanningGridRows", grid->info, "obstacle", obstacle.size(), unknown, config);
   const std::size_t cells = static_cast<std::size_t>(grid->info.NumCells());
-  const std::size_t extra_cells = config.unknown_penalty > 0.0 ? cells : 0;
-  if (grid->blocked.size() != cells || grid->extra_cost.size() != extra_cells) {
+  const std::size_t extra_cells = config.HasExtraCost() ? cells : 0;
+  const std::size_t soft_cells = config.HasSoftBand() ? cells : 0;
+  if (grid->blocked.size() != cells || grid->extra_cost.size() != extra_cells ||
+      grid->soft.size() != soft_cells) {
     throw std::invalid_argument(
-        "RebuildPlanningGridRows: the grid's blocked / extra_cost vectors do not match its "
+        "RebuildPlanningGridRows: the grid's blocked / soft / extra_cost vectors do not match its "
         "GridInfo and config (build it with BuildPlanningGridFromMasks first)");
   }
   FillRows(obstacle, unknown, config, y0, y1, grid);

@@ -99,6 +99,9 @@ Replanner::Replanner(const ReplannerConfig& config)
 void Replanner::SetMap(const GridInfo& info, const std::vector<float>& probability,
                        const std::vector<std::uint8_t>& known) {
   grid_ = BuildPlanningGrid(info, probability, known, config_.inflation);
+  if (config_.inflation.HasNarrow()) {
+    narrow_grid_ = BuildPlanningGrid(info, probability, known, config_.inflation.Narrow());
+  }
   has_map_ = true;
   map_changed_ = true;
 }
@@ -137,6 +140,8 @@ ReplanOutcome Replanner::Step(const Vec2& position, const std::optional<Vec2>& g
   last_status_ = outcome.result.status;
   if (outcome.result.ok()) {
     SetPath(outcome.result.path_m);
+    path_narrow_ = last_plan_narrow_;
+    if (path_narrow_) ++narrow_plans_;
   } else {
     ++failures_;
     ++failures_by_status_[outcome.result.status];
@@ -146,17 +151,31 @@ ReplanOutcome Replanner::Step(const Vec2& position, const std::optional<Vec2>& g
 }
 
 PlanResult Replanner::Plan(const Vec2& position, const Vec2& goal) {
+  last_plan_narrow_ = false;
+  PlanResult result = PlanOn(grid_, position, goal);
+  const bool retry = result.status == PlanStatus::kNoPath ||
+                     result.status == PlanStatus::kGoalBlocked ||
+                     result.status == PlanStatus::kStartBlocked;
+  if (result.ok() || !retry || !config_.inflation.HasNarrow()) return result;
+  // A door the usual margin closes: the narrow grid keeps the usual clearance as a soft band.
+  PlanResult narrow = PlanOn(narrow_grid_, position, goal);
+  if (!narrow.ok()) return result;  // the usual grid's failure is the one reported
+  last_plan_narrow_ = true;
+  return narrow;
+}
+
+PlanResult Replanner::PlanOn(const PlanningGrid& grid, const Vec2& position, const Vec2& goal) {
   Vec2 from = position;
   bool escaped = false;
-  const Cell start_cell = grid_.info.WorldToCell(position);
-  if (grid_.info.Contains(start_cell) && grid_.IsBlocked(start_cell)) {
-    if (const std::optional<Vec2> escape = EscapePoint(position)) {
+  const Cell start_cell = grid.info.WorldToCell(position);
+  if (grid.info.Contains(start_cell) && grid.IsBlocked(start_cell)) {
+    if (const std::optional<Vec2> escape = EscapePoint(grid, position)) {
       from = *escape;
       escaped = true;
     }
   }
-  PlanResult result = config_.planner == PlannerType::kAStar ? astar_.PlanWorld(grid_, from, goal)
-                                                             : rrt_.PlanWorld(grid_, from, goal);
+  PlanResult result = config_.planner == PlannerType::kAStar ? astar_.PlanWorld(grid, from, goal)
+                                                             : rrt_.PlanWorld(grid, from, goal);
   if (!result.ok()) return result;
 
   // Join the exact endpoints: replace the planner's first / last point where the shortcut is
@@ -164,15 +183,15 @@ PlanResult Replanner::Plan(const Vec2& position, const Vec2& goal) {
   std::vector<Vec2>& path = result.path_m;
   if (escaped) {
     path.insert(path.begin(), position);
-  } else if (path.size() >= 2 && SegmentClear(grid_, position, path[1])) {
+  } else if (path.size() >= 2 && SegmentClear(grid, position, path[1])) {
     path.front() = position;
-  } else if (path.front() != position && SegmentClear(grid_, position, path.front())) {
+  } else if (path.front() != position && SegmentClear(grid, position, path.front())) {
     path.insert(path.begin(), position);
   }
   if (path.back() != goal) {
-    if (path.size() >= 2 && SegmentClear(grid_, path[path.size() - 2], goal)) {
+    if (path.size() >= 2 && SegmentClear(grid, path[path.size() - 2], goal)) {
       path.back() = goal;
-    } else if (SegmentClear(grid_, path.back(), goal)) {
+    } else if (SegmentClear(grid, path.back(), goal)) {
       path.push_back(goal);
     }
   }
@@ -181,7 +200,9 @@ PlanResult Replanner::Plan(const Vec2& position, const Vec2& goal) {
 }
 
 bool Replanner::RemainingPathBlocked(const Vec2& position) const {
-  if (path_.size() == 1) return grid_.IsBlocked(grid_.info.WorldToCell(path_.front()));
+  // A narrow-passage path is checked on the grid it was planned on.
+  const PlanningGrid& grid = path_narrow_ ? narrow_grid_ : grid_;
+  if (path_.size() == 1) return grid.IsBlocked(grid.info.WorldToCell(path_.front()));
   std::size_t nearest = 0;
   Vec2 projection = path_.front();
   double best = std::numeric_limits<double>::infinity();
@@ -196,20 +217,20 @@ bool Replanner::RemainingPathBlocked(const Vec2& position) const {
   }
   // The part between the robot and its projection is not checked: a robot that drifted into the
   // inflation margin would otherwise trigger a replan on every new map.
-  if (!grid_.IsBlocked(grid_.info.WorldToCell(projection)) &&
-      !SegmentClear(grid_, projection, path_[nearest + 1])) {
+  if (!grid.IsBlocked(grid.info.WorldToCell(projection)) &&
+      !SegmentClear(grid, projection, path_[nearest + 1])) {
     return true;
   }
   for (std::size_t j = nearest + 1; j + 1 < path_.size(); ++j) {
-    if (!SegmentClear(grid_, path_[j], path_[j + 1])) return true;
+    if (!SegmentClear(grid, path_[j], path_[j + 1])) return true;
   }
   return false;
 }
 
-std::optional<Vec2> Replanner::EscapePoint(const Vec2& position) const {
+std::optional<Vec2> Replanner::EscapePoint(const PlanningGrid& grid, const Vec2& position) const {
   const double radius = config_.start_escape_radius_m;
   if (radius <= 0.0) return std::nullopt;
-  const GridInfo& info = grid_.info;
+  const GridInfo& info = grid.info;
   const Cell centre = info.WorldToCell(position);
   const int reach = static_cast<int>(std::ceil(radius / info.resolution_m));
   std::optional<Vec2> best;
@@ -217,7 +238,7 @@ std::optional<Vec2> Replanner::EscapePoint(const Vec2& position) const {
   for (int y = centre.y() - reach; y <= centre.y() + reach; ++y) {
     for (int x = centre.x() - reach; x <= centre.x() + reach; ++x) {
       const Cell c(x, y);
-      if (grid_.IsBlocked(c)) continue;
+      if (grid.IsBlocked(c)) continue;
       const Vec2 p = info.CellCenter(c);
       const double d2 = (p - position).squaredNorm();
       if (d2 <= best_d2 && (!best || d2 < (*best - position).squaredNorm())) {
@@ -230,6 +251,7 @@ std::optional<Vec2> Replanner::EscapePoint(const Vec2& position) const {
 }
 
 void Replanner::SetPath(std::vector<Vec2> path) {
+  if (path.empty()) path_narrow_ = false;
   path_ = std::move(path);
   ++path_version_;
 }

@@ -106,11 +106,12 @@ TEST(ReachableCellsTest, AgreesWithAStarOnRandomGrids) {
 // The cache equals a fresh PlanningGridFromMap after every change: interior and edge boxes,
 // a wall appearing and disappearing, no change (nothing rebuilt), an unknown penalty, a new
 // config and a new GridInfo (full builds).
-TEST(PlanningGridCacheTest, EqualsAFreshBuildAfterEveryChange) {
+// Run with the hard inflation alone and with a soft band beyond it.
+void CheckCacheEqualsAFreshBuild(const planning::InflationConfig& base) {
   mapping::OccupancyGrid map = testing::UnknownMap(53, 41);
   testing::FillBox(&map, 3, 3, 45, 35, testing::kFree);
   std::mt19937_64 rng(DeriveSeed(2, "planning_grid_cache_test"));
-  planning::InflationConfig inflation;  // 0.3 m = 3 cells at 0.1 m
+  planning::InflationConfig inflation = base;
   PlanningGridCache cache;
   auto check = [&](const std::string& what) {
     const planning::PlanningGrid& cached = cache.Update(map, inflation);
@@ -118,6 +119,8 @@ TEST(PlanningGridCacheTest, EqualsAFreshBuildAfterEveryChange) {
     EXPECT_TRUE(cached.info == fresh.info) << what;
     EXPECT_EQ(cached.blocked, fresh.blocked) << what;
     EXPECT_EQ(cached.extra_cost, fresh.extra_cost) << what;
+    EXPECT_EQ(cached.soft, fresh.soft) << what;
+    EXPECT_EQ(cached.soft.empty(), !inflation.HasSoftBand()) << what;
   };
   check("first");
   EXPECT_EQ(cache.last_rebuilt_rows(), 41);
@@ -133,10 +136,10 @@ TEST(PlanningGridCacheTest, EqualsAFreshBuildAfterEveryChange) {
         }
       }
       check("box " + std::to_string(b[0]) + "," + std::to_string(b[1]));
-      // The changed rows grown by the inflation radius in cells, rounded up (0.3 m / 0.1 m
+      // The changed rows grown by the outer radius in cells, rounded up (0.3 m / 0.1 m
       // computes to just above 3 in doubles: 4 rows).
-      const int reach = static_cast<int>(
-          std::ceil((inflation.robot_radius_m + inflation.margin_m) / map.info().resolution_m));
+      const int reach =
+          static_cast<int>(std::ceil(inflation.OuterRadiusM() / map.info().resolution_m));
       EXPECT_EQ(cache.last_rebuilt_rows(),
                 std::min(40, b[3] + reach) - std::max(0, b[1] - reach) + 1);
     }
@@ -150,8 +153,8 @@ TEST(PlanningGridCacheTest, EqualsAFreshBuildAfterEveryChange) {
   }
   // Two copies that diverge, in turns: the row stamps tell the shared rows from the changed
   // ones in both directions.
-  inflation = planning::InflationConfig();
-  check("default inflation");
+  inflation = base;
+  check("base inflation");
   const mapping::OccupancyGrid original = map;
   testing::FillBox(&map, 5, 30, 9, 31, testing::kOccupied);
   mapping::OccupancyGrid changed = map;
@@ -166,6 +169,18 @@ TEST(PlanningGridCacheTest, EqualsAFreshBuildAfterEveryChange) {
   map = testing::UnknownMap(20, 30);
   check("new grid");
   EXPECT_EQ(cache.last_rebuilt_rows(), 30);
+}
+
+TEST(PlanningGridCacheTest, EqualsAFreshBuildAfterEveryChange) {
+  CheckCacheEqualsAFreshBuild(planning::InflationConfig());  // 0.3 m = 3 cells at 0.1 m
+}
+
+TEST(PlanningGridCacheTest, EqualsAFreshBuildWithASoftBand) {
+  planning::InflationConfig soft;  // blocked within 0.2 m, soft band to 0.4 m
+  soft.margin_m = 0.1;
+  soft.soft_margin_m = 0.2;
+  soft.soft_cost_m = 0.5;
+  CheckCacheEqualsAFreshBuild(soft);
 }
 
 TEST(PlanningGridCacheTest, BadInputsThrowAndTheNextCallRebuilds) {

@@ -142,6 +142,45 @@ TEST(TruthfulStop, FrontierOnlyBehindWallsIsNoCandidates) {
   }
 }
 
+// The same two rooms joined by a 0.6 m door (rows 12..17) that the usual 0.3 m inflation
+// closes: without the narrow-passage grid that is no_candidates; with narrow_margin_m 0.1 the
+// nearest frontier through the door is the goal ("narrow_passage"), and it stays the goal on the
+// next cycles (it is checked on the narrow grid, not moved or blacklisted by the usual one).
+TEST(TruthfulStop, FrontierThroughADoorOnlyTheNarrowGridOpensIsAGoal) {
+  mapping::OccupancyGrid map = TwoRooms(false);
+  FillBox(&map, 29, 12, 30, 17, kFree);
+  for (GoalSelectorType type :
+       {GoalSelectorType::kEntropy, GoalSelectorType::kFrontier, GoalSelectorType::kEntropyGain}) {
+    ExplorationState usual(MakeGoalSelector(type), ExplorationConfig());
+    const ExplorationStep u = RunUntilGoalOrStop(&usual, map, Vec2(1.5, 1.5));
+    EXPECT_EQ(u.stop_reason, StopReason::kNoCandidates) << ToString(type);
+
+    ExplorationConfig config;
+    config.inflation.narrow_margin_m = 0.1;
+    ExplorationState state(MakeGoalSelector(type), config);
+    const ExplorationStep s = RunUntilGoalOrStop(&state, map, Vec2(1.5, 1.5));
+    ASSERT_TRUE(s.has_goal) << ToString(type) << ": " << ToString(s.stop_reason);
+    EXPECT_EQ(s.source, SelectionSource::kNarrowPassage) << ToString(type);
+    EXPECT_STREQ(ToString(s.source), "narrow_passage");
+    EXPECT_GT(s.goal.x(), 3.0) << ToString(type) << ": the goal is in the second room";
+    EXPECT_GT(s.reachable_frontier_cells, 0) << ToString(type);
+    EXPECT_EQ(state.narrow_passage_selections(), 1) << ToString(type);
+    const Vec2 goal = s.goal;
+    for (int k = 0; k < 5; ++k) {
+      const ExplorationStep next = state.Step(20.0 + 0.5 * k, map, Vec2(1.5, 1.5), {});
+      EXPECT_TRUE(next.has_goal) << ToString(type);
+      EXPECT_EQ(next.goal, goal) << ToString(type) << " cycle " << k;
+    }
+    EXPECT_EQ(state.goals_blacklisted(), 0) << ToString(type);
+
+    // A wall without a door stays no_candidates with the narrow grid too.
+    ExplorationState walled(MakeGoalSelector(type), config);
+    EXPECT_EQ(RunUntilGoalOrStop(&walled, TwoRooms(false), Vec2(1.5, 1.5)).stop_reason,
+              StopReason::kNoCandidates)
+        << ToString(type);
+  }
+}
+
 // The robot in a 0.5 m passage that the 0.3 m inflation closes (its cell and every cell
 // around it blocked), unknown space at the passage's end: no reachable frontier, and the state
 // says why.

@@ -135,6 +135,81 @@ TEST(AStarPlannerTest, KnownLengthAndResolutionScaling) {
   EXPECT_NEAR(smooth.raw_length_m, r.raw_length_m, 1e-12);
 }
 
+// An occupancy map (P = 0.9 obstacles, 0.1 free) at 0.1 m with obstacle cells where `wall`
+// says so, planned on with `config`.
+PlanningGrid MappedGrid(int w, int h, bool (*wall)(int x, int y), const InflationConfig& config) {
+  GridInfo info;
+  info.width = w;
+  info.height = h;
+  info.resolution_m = 0.1;
+  std::vector<float> p(static_cast<std::size_t>(w) * h, 0.1f);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (wall(x, y)) p[info.Index(Cell(x, y))] = 0.9f;
+    }
+  }
+  return BuildPlanningGrid(info, p, {}, config);
+}
+
+InflationConfig SoftBand() {  // blocked within 0.2 m, soft (0.5 m per cell) to 0.4 m
+  InflationConfig c;
+  c.margin_m = 0.1;
+  c.soft_margin_m = 0.2;
+  c.soft_cost_m = 0.5;
+  return c;
+}
+
+// A 0.6 m door: closed by the 0.3 m hard inflation, passable with 0.2 m blocked and the rest a
+// soft band, the path through its middle cells.
+TEST(AStarPlannerTest, SoftBandOpensADoorTheHardMarginCloses) {
+  auto wall = [](int x, int y) { return x == 20 && (y < 7 || y > 12); };  // door y = 7..12
+  const PlanResult hard = AStarPlanner().Plan(MappedGrid(40, 20, wall, InflationConfig()),
+                                              Cell(5, 10), Cell(35, 10));
+  EXPECT_EQ(hard.status, PlanStatus::kNoPath);
+  const PlanningGrid grid = MappedGrid(40, 20, wall, SoftBand());
+  const PlanResult soft = AStarPlanner().Plan(grid, Cell(5, 10), Cell(35, 10));
+  ASSERT_TRUE(soft.ok()) << ToString(soft.status);
+  EXPECT_TRUE(DenselyFree(grid, soft.path_m, 0.01));
+  for (const Cell& c : soft.cells) {
+    if (c.x() == 20) {
+      EXPECT_TRUE(c.y() == 9 || c.y() == 10) << "through the door at y " << c.y();
+    }
+  }
+}
+
+// Round a block: the raw path keeps out of the soft band where it can, and smoothing does not
+// cut the corner through it (a plain line-of-sight shortcut would).
+TEST(AStarPlannerTest, SmoothingDoesNotCutTheSoftBand) {
+  auto block = [](int x, int y) { return x >= 15 && x <= 25 && y <= 25; };
+  const PlanningGrid grid = MappedGrid(40, 40, block, SoftBand());
+  const PlanResult r = AStarPlanner().Plan(grid, Cell(5, 5), Cell(35, 5));
+  ASSERT_TRUE(r.ok()) << ToString(r.status);
+  for (const Cell& c : r.cells) EXPECT_FALSE(grid.IsSoft(c)) << c.x() << "," << c.y();
+  ASSERT_GE(r.path_m.size(), 3u);
+  // Samples off the cell corners: a diagonal grid move passes exactly through one, touching the
+  // two side cells, which the raw path may do.
+  for (std::size_t i = 0; i + 1 < r.path_m.size(); ++i) {
+    const Vec2 d = r.path_m[i + 1] - r.path_m[i];
+    for (int k = 0; k < 200; ++k) {
+      const Cell c = grid.info.WorldToCell(r.path_m[i] + d * ((k + 0.37) / 200.0));
+      EXPECT_FALSE(grid.IsSoft(c)) << "segment " << i << " enters the band at " << c.x() << ","
+                                   << c.y();
+    }
+  }
+  PlanningGrid plain = grid;
+  plain.soft.clear();
+  bool cuts = false;
+  const std::vector<int> kept = ShortcutIndices(plain, r.cells);
+  for (std::size_t i = 0; i + 1 < kept.size(); ++i) {
+    const Cell a = r.cells[kept[i]], b = r.cells[kept[i + 1]];
+    for (int k = 0; k < 200 && !cuts; ++k) {
+      const Vec2 pa = grid.info.CellCenter(a), pb = grid.info.CellCenter(b);
+      cuts = grid.IsSoft(grid.info.WorldToCell(pa + (pb - pa) * ((k + 0.37) / 200.0)));
+    }
+  }
+  EXPECT_TRUE(cuts) << "the plain shortcut should have cut the band (else this test shows nothing)";
+}
+
 TEST(AStarPlannerTest, StartEqualsGoal) {
   const PlanningGrid grid = GridFromRows({"...", "..."});
   const PlanResult r = AStarPlanner().Plan(grid, Cell(1, 1), Cell(1, 1));

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -54,6 +55,55 @@ TEST(PlanningGridTest, InflationIsTheExactDiscAroundEveryObstacle) {
   EXPECT_TRUE(grid.extra_cost.empty());
 }
 
+// The soft band is exactly the ring between the blocked disc and the outer disc, charged
+// soft_cost_m on top of the unknown penalty; without a band nothing changes.
+TEST(PlanningGridTest, SoftBandIsTheRingBeyondTheBlockedDisc) {
+  const GridInfo info = Info(40, 30, 0.1);
+  std::mt19937_64 rng(DeriveSeed(4, "grid"));
+  std::vector<float> p(info.NumCells(), 0.5f);
+  std::vector<std::uint8_t> known(info.NumCells(), 1);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double u = NormalSampler::Uniform(rng);
+    p[i] = u < 0.01 ? 0.9f : 0.1f;
+    known[i] = NormalSampler::Uniform(rng) < 0.2 ? 0 : 1;
+  }
+  InflationConfig config;
+  config.margin_m = 0.1;       // blocked within 0.2 m = 2 cells
+  config.soft_margin_m = 0.2;  // soft to 0.4 m = 4 cells
+  config.soft_cost_m = 0.5;
+  config.unknown_penalty = 0.25;
+  const PlanningGrid grid = BuildPlanningGrid(info, p, known, config);
+  ASSERT_TRUE(grid.Validate().empty());
+  ASSERT_EQ(grid.soft.size(), p.size());
+  int soft = 0;
+  for (int y = 0; y < info.height; ++y) {
+    for (int x = 0; x < info.width; ++x) {
+      int nearest2 = 1 << 30;
+      for (int oy = 0; oy < info.height; ++oy) {
+        for (int ox = 0; ox < info.width; ++ox) {
+          if (p[info.Index(Cell(ox, oy))] > 0.5f) {
+            nearest2 = std::min(nearest2, (ox - x) * (ox - x) + (oy - y) * (oy - y));
+          }
+        }
+      }
+      const std::size_t i = info.Index(Cell(x, y));
+      const bool in_band = nearest2 > 4 && nearest2 <= 16;
+      EXPECT_EQ(grid.blocked[i] != 0, nearest2 <= 4) << x << "," << y;
+      EXPECT_EQ(grid.soft[i] != 0, in_band) << x << "," << y;
+      const float expected = (known[i] == 0 ? 0.25f : 0.0f) + (in_band ? 0.5f : 0.0f);
+      EXPECT_EQ(grid.extra_cost[i], expected) << x << "," << y;
+      soft += in_band ? 1 : 0;
+    }
+  }
+  EXPECT_GT(soft, 50);
+  config.soft_margin_m = 0.0;
+  config.unknown_penalty = 0.0;
+  const PlanningGrid hard = BuildPlanningGrid(info, p, known, config);
+  EXPECT_TRUE(hard.soft.empty());
+  EXPECT_TRUE(hard.extra_cost.empty());
+  EXPECT_EQ(hard.blocked, grid.blocked);
+}
+
 TEST(PlanningGridTest, UnknownCellsAreFreeWithOptionalPenalty) {
   const GridInfo info = Info(5, 1, 1.0);
   const std::vector<float> p = {0.5f, 0.2f, 0.5f, std::numeric_limits<float>::quiet_NaN(), 0.5f};
@@ -93,12 +143,16 @@ TEST(PlanningGridTest, BadConfigListsEveryField) {
   config.margin_m = std::numeric_limits<double>::infinity();
   config.occupied_threshold = 1.0;
   config.unknown_penalty = -1.0;
+  config.soft_margin_m = -0.2;
+  config.soft_cost_m = std::numeric_limits<double>::quiet_NaN();
   const ValidationErrors errors = config.Validate();
-  ASSERT_EQ(errors.size(), 4u);
+  ASSERT_EQ(errors.size(), 6u);
   EXPECT_NE(errors[0].find("robot_radius_m = -0.1"), std::string::npos);
   EXPECT_NE(errors[1].find("margin_m"), std::string::npos);
   EXPECT_NE(errors[2].find("occupied_threshold = 1"), std::string::npos);
   EXPECT_NE(errors[3].find("unknown_penalty = -1"), std::string::npos);
+  EXPECT_NE(errors[4].find("soft_margin_m = -0.2"), std::string::npos) << errors[4];
+  EXPECT_NE(errors[5].find("soft_cost_m"), std::string::npos) << errors[5];
   EXPECT_TRUE(InflationConfig().Validate().empty());
   const GridInfo info = Info(2, 2, 0.1);
   EXPECT_THROW(BuildPlanningGrid(info, std::vector<float>(4, 0.1f), {}, config),
@@ -125,6 +179,11 @@ TEST(PlanningGridTest, SizeMismatchesAreClearErrors) {
   const ValidationErrors errors = grid.Validate();
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(errors[0].find("extra_cost has 2 entries"), std::string::npos);
+  grid.extra_cost.clear();
+  grid.soft.assign(3, 0);
+  const ValidationErrors soft_errors = grid.Validate();
+  ASSERT_EQ(soft_errors.size(), 1u);
+  EXPECT_NE(soft_errors[0].find("soft has 3 entries"), std::string::npos);
 }
 
 }  // namespace

@@ -269,5 +269,62 @@ TEST(ReplannerTest, RrtPlansAFreePathAndIsReproducible) {
   EXPECT_GT(MaxY(a.path()), 1.45);
 }
 
+// A 0.6 m door (y in [0.7, 1.3)): the usual 0.3 m inflation closes it; with narrow_margin_m the
+// planner squeezes through on the narrow grid, says so, and keeps the narrow path when a new
+// map arrives (it is checked on its own grid), and goes back to the usual grid once it suffices.
+TEST(ReplannerTest, NarrowPassageFallbackOpensADoorTheUsualMarginCloses) {
+  const std::vector<float> door =
+      Probability([](int x, int y) { return (x == 19 || x == 20) && (y < 7 || y >= 13); });
+  ReplannerConfig config = TestConfig();
+  config.inflation.margin_m = 0.2;
+  config.replan_every_n_steps = 0;
+  Replanner usual(config);
+  usual.SetMap(RoomInfo(), door, {});
+  EXPECT_EQ(usual.Step(kStart, kGoal).result.status, PlanStatus::kNoPath);
+  EXPECT_FALSE(usual.path_narrow());
+  EXPECT_TRUE(usual.narrow_grid().blocked.empty());
+
+  config.inflation.narrow_margin_m = 0.1;
+  Replanner replanner(config);
+  replanner.SetMap(RoomInfo(), door, {});
+  const ReplanOutcome outcome = replanner.Step(kStart, kGoal);
+  ASSERT_TRUE(outcome.result.ok()) << ToString(outcome.result.status);
+  EXPECT_TRUE(replanner.path_narrow());
+  EXPECT_EQ(replanner.narrow_plans(), 1);
+  EXPECT_EQ(replanner.path().front(), kStart);
+  EXPECT_EQ(replanner.path().back(), kGoal);
+  EXPECT_TRUE(DenselyFree(replanner.narrow_grid(), replanner.path(), 0.01));
+  EXPECT_FALSE(DenselyFree(replanner.grid(), replanner.path(), 0.01))
+      << "the path must use the door the usual grid closes";
+  replanner.SetMap(RoomInfo(), door, {});
+  EXPECT_EQ(replanner.Step(kStart, kGoal).reason, ReplanReason::kNone)
+      << "a narrow path is not 'blocked' by the usual grid";
+  // The door widens to 1 m: the periodic replan takes the usual grid again.
+  const std::vector<float> wide =
+      Probability([](int x, int y) { return (x == 19 || x == 20) && (y < 5 || y >= 15); });
+  ReplannerConfig periodic = config;
+  periodic.replan_every_n_steps = 1;
+  Replanner again(periodic);
+  again.SetMap(RoomInfo(), door, {});
+  ASSERT_TRUE(again.Step(kStart, kGoal).result.ok());
+  EXPECT_TRUE(again.path_narrow());
+  again.SetMap(RoomInfo(), wide, {});
+  ASSERT_TRUE(again.Step(kStart, kGoal).result.ok());
+  EXPECT_FALSE(again.path_narrow());
+  EXPECT_EQ(again.narrow_plans(), 1);
+}
+
+TEST(ReplannerTest, NarrowMarginMustBeBelowTheUsualOne) {
+  ReplannerConfig config = TestConfig();  // margin 0.1
+  config.inflation.narrow_margin_m = 0.1;
+  const ValidationErrors errors = config.Validate();
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("inflation/narrow_margin_m = 0.1"), std::string::npos) << errors[0];
+  config.inflation.narrow_margin_m = -0.5;
+  EXPECT_EQ(config.Validate().size(), 1u);
+  config.inflation.narrow_margin_m = 0.0;
+  EXPECT_TRUE(config.Validate().empty());
+}
+
 }  // namespace
 }  // namespace entropy_explorer::planning

@@ -21,6 +21,13 @@ inline FrontierSelectorConfig DefaultFallbackConfig() {
   return config;
 }
 
+/// The narrow-passage fallback's defaults: min_cluster_size 10.
+inline FrontierSelectorConfig DefaultNarrowFallbackConfig() {
+  FrontierSelectorConfig config;
+  config.min_cluster_size = 10;
+  return config;
+}
+
 /// When to choose a new goal and when to stop (SPEC section 6, step 7). Times are the ring's
 /// step stamps, seconds.
 struct ExplorationConfig {
@@ -51,6 +58,12 @@ struct ExplorationConfig {
   /// every reachable frontier cell counts, as the stop rule does), with its own blacklist
   /// (goals it chose that failed), not the main selector's.
   FrontierSelectorConfig fallback = DefaultFallbackConfig();
+  /// The narrow-passage fallback (inflation.narrow_margin_m >= 0): when no frontier is reachable
+  /// with the usual inflation, the nearest cluster of at least narrow_fallback.min_cluster_size
+  /// cells reachable on the narrow grid. Its clusters must be large (default 10 cells, 1 m of
+  /// frontier at 0.1 m): a door to unexplored rooms, not the pockets by the walls that the usual
+  /// margin leaves unobserved. Smaller ones do not keep the run going (no_candidates).
+  FrontierSelectorConfig narrow_fallback = DefaultNarrowFallbackConfig();
   /// A goal whose cell the map now puts in the planning grid's inflation band (or on an
   /// obstacle) moves to the nearest reachable free cell within this radius (checked every
   /// step, also when the planner reports the goal unreachable) instead of being blacklisted,
@@ -134,6 +147,7 @@ class ExplorationState {
   /// Goals chosen by the selector's wider window / by the nearest-frontier fallback.
   int wider_window_selections() const { return wider_window_selections_; }
   int nearest_frontier_selections() const { return nearest_frontier_selections_; }
+  int narrow_passage_selections() const { return narrow_passage_selections_; }
   /// Goals moved out of the inflation band.
   int goals_moved() const { return goals_moved_; }
   /// As ExplorationStep::reachable_frontier_cells.
@@ -152,7 +166,10 @@ class ExplorationState {
   /// True when an obstacle cell of `map` lies within the inflation radius of the goal's cell
   /// (the planning grid's rule, on a few cells): the test before the planning grid is brought
   /// up to date.
-  bool GoalNearObstacle(const mapping::OccupancyGrid& map) const;
+  bool GoalNearObstacle(const mapping::OccupancyGrid& map,
+                        const planning::InflationConfig& inflation) const;
+  /// The inflation the current goal was selected with (the narrow one for kNarrowPassage).
+  planning::InflationConfig GoalInflation() const;
   /// When the goal's cell is blocked in the planning grid of `map`: moves the goal to the
   /// nearest cell reachable from `robot` within goal_move_radius_m and returns kMoved, or
   /// kUnreachable when there is none. kUnchanged when the goal's cell is free.
@@ -165,12 +182,14 @@ class ExplorationState {
   static constexpr double kFrontierStartSearchRadiusM = 0.5;
   std::vector<std::uint8_t> reachable_;
   PlanningGridCache planning_grid_;  ///< rebuilt where the map changed, once per cycle
+  PlanningGridCache narrow_grid_;    ///< the narrow-passage grid, only when it is needed
   ExplorationStep Snapshot() const;
   void StopWith(StopReason reason);
 
   std::unique_ptr<GoalSelector> selector_;
   ExplorationConfig config_;
   std::unique_ptr<FrontierSelector> fallback_;
+  std::unique_ptr<FrontierSelector> narrow_fallback_;
   ExplorationPhase phase_ = ExplorationPhase::kExploring;
   StopReason stop_reason_ = StopReason::kNone;
   bool started_ = false;
@@ -188,6 +207,7 @@ class ExplorationState {
   SelectionSource source_ = SelectionSource::kSelector;
   int wider_window_selections_ = 0;
   int nearest_frontier_selections_ = 0;
+  int narrow_passage_selections_ = 0;
   int goals_moved_ = 0;
   int reachable_frontier_cells_ = -1;
   bool robot_in_inflation_ = false;

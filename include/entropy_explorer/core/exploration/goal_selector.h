@@ -41,9 +41,12 @@ enum class SelectionSource {
   kWiderWindow,      ///< the selector's window was empty; its wider window had a candidate
   kNearestFrontier,  ///< the selector found nothing while reachable frontier was left: the
                      ///< nearest reachable frontier cluster (ExplorationState's fallback)
+  kNarrowPassage,    ///< no frontier reachable with the usual inflation, but on the narrow-
+                     ///< passage grid (InflationConfig::Narrow()): its nearest cluster
 };
 
-/// "selector", "wider_window", "nearest_frontier" (ExplorationStatus.selection_source).
+/// "selector", "wider_window", "nearest_frontier", "narrow_passage"
+/// (ExplorationStatus.selection_source).
 const char* ToString(SelectionSource source);
 
 /// The terms a goal was scored with (entropy selector: SPEC section 6 step 6; frontier

@@ -19,8 +19,9 @@ bool LineOfSight(const PlanningGrid& grid, const Cell& a, const Cell& b);
 bool SegmentClear(const PlanningGrid& grid, const Vec2& a, const Vec2& b);
 
 /// Greedy line-of-sight shortcutting (SPEC section 6): from each kept point jump to the farthest
-/// later point with LineOfSight(); consecutive points are always kept. Returns the indices of the
-/// kept points of `cells` (first and last included; empty for an empty input).
+/// later point with LineOfSight(); consecutive points are always kept. On a grid with a soft
+/// band a shortcut must also touch no more soft cells than the cells it replaces. Returns the
+/// indices of the kept points of `cells` (first and last included; empty for an empty input).
 std::vector<int> ShortcutIndices(const PlanningGrid& grid, const std::vector<Cell>& cells);
 
 /// The same greedy shortcutting for arbitrary points, with SegmentClear().

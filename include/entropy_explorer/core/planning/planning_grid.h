@@ -17,8 +17,15 @@ struct PlanningGrid {
   /// Optional additive cost, metres, charged when a path enters the cell (e.g. an unknown-cell
   /// penalty); >= 0. Empty = none.
   std::vector<float> extra_cost;
+  /// Optional soft band: 1 = free, but within the soft margin of an obstacle (charged
+  /// InflationConfig::soft_cost_m in extra_cost). Path smoothing does not cut through it.
+  /// Empty = none.
+  std::vector<std::uint8_t> soft;
 
   bool IsBlocked(const Cell& c) const { return !info.Contains(c) || blocked[info.Index(c)] != 0; }
+  bool IsSoft(const Cell& c) const {
+    return !soft.empty() && info.Contains(c) && soft[info.Index(c)] != 0;
+  }
   /// Empty when the vectors match info (blocked has NumCells() entries, extra_cost none or
   /// NumCells() finite values >= 0, resolution > 0); otherwise every problem found.
   ValidationErrors Validate() const;
@@ -29,7 +36,29 @@ struct InflationConfig {
   double margin_m = 0.2;           ///< clearance kept beyond the robot radius
   double occupied_threshold = 0.5; ///< a cell is an obstacle when P(occupied) > this
   double unknown_penalty = 0.0;    ///< extra cost, metres, per unknown cell entered; 0 = none
+  /// A soft band beyond the blocked disc: free cells within robot_radius_m + margin_m +
+  /// soft_margin_m of an obstacle cost soft_cost_m (metres) more to enter, so paths keep to the
+  /// middle of a corridor but still pass a door the hard margin alone would leave open by one
+  /// cell. 0 = no band.
+  double soft_margin_m = 0.0;
+  double soft_cost_m = 0.0;
+  /// Narrow passages: when nothing can be planned (or no frontier is reachable) on this grid, the
+  /// planner and the exploration try again on the grid of Narrow(): blocked only within
+  /// robot_radius_m + narrow_margin_m, and the rest of the usual disc a soft band costing
+  /// narrow_soft_cost_m per cell, so such a path keeps the usual clearance wherever it can and
+  /// squeezes only through the door the usual margin closed. -1 = off; else in [0, margin_m).
+  double narrow_margin_m = -1.0;
+  double narrow_soft_cost_m = 0.5;
 
+  /// The radius, metres, up to which an obstacle changes the grid (blocked or soft).
+  double OuterRadiusM() const { return robot_radius_m + margin_m + soft_margin_m; }
+  bool HasSoftBand() const { return soft_margin_m > 0.0; }
+  bool HasExtraCost() const { return unknown_penalty > 0.0 || (HasSoftBand() && soft_cost_m > 0.0); }
+  bool HasNarrow() const { return narrow_margin_m >= 0.0; }
+  /// The narrow-passage grid's config (requires HasNarrow()): margin narrow_margin_m, a soft band
+  /// out to this config's outer radius at max(soft_cost_m, narrow_soft_cost_m), no narrow of its
+  /// own.
+  InflationConfig Narrow() const;
   ValidationErrors Validate() const;
 };
 
@@ -57,7 +86,7 @@ PlanningGrid BuildPlanningGridFromMasks(const GridInfo& info,
 /// Recomputes rows y0..y1 (inclusive, clipped to the grid) of `grid` from the masks, exactly as
 /// BuildPlanningGridFromMasks computes them, for a grid built by it with the same config: after
 /// the masks changed only in rows r0..r1, rebuilding rows r0 - reach .. r1 + reach (reach =
-/// the inflation radius (robot_radius_m + margin_m) / resolution_m, rounded up) gives the full
+/// config.OuterRadiusM() / resolution_m, rounded up) gives the full
 /// build's grid. Throws
 /// std::invalid_argument as BuildPlanningGridFromMasks does, or when the grid's vectors do not
 /// match its GridInfo and the config.

@@ -92,6 +92,12 @@ class Replanner {
   bool has_map() const { return has_map_; }
   const std::optional<Vec2>& goal() const { return goal_; }
   const PlanningGrid& grid() const { return grid_; }
+  /// The narrow-passage grid (InflationConfig::Narrow()); empty without narrow_margin_m.
+  const PlanningGrid& narrow_grid() const { return narrow_grid_; }
+  /// Whether the current path was planned on the narrow-passage grid (the usual one had none).
+  bool path_narrow() const { return path_narrow_; }
+  /// Successful plans that needed the narrow-passage grid.
+  long narrow_plans() const { return narrow_plans_; }
   /// Status of the last planning query (kNoPath before any).
   PlanStatus last_status() const { return last_status_; }
   long plans() const { return plans_; }
@@ -101,17 +107,25 @@ class Replanner {
   const ReplannerConfig& config() const { return config_; }
 
  private:
+  /// On the usual grid, then (narrow_margin_m set, no path, start or goal blocked) on the narrow
+  /// one; the usual grid's failure is reported when both fail.
   PlanResult Plan(const Vec2& position, const Vec2& goal);
-  /// True when the path from the point nearest `position` onwards crosses a blocked cell.
+  PlanResult PlanOn(const PlanningGrid& grid, const Vec2& position, const Vec2& goal);
+  /// True when the path from the point nearest `position` onwards crosses a blocked cell (of the
+  /// grid the path was planned on).
   bool RemainingPathBlocked(const Vec2& position) const;
-  /// The nearest free cell centre within start_escape_radius_m of `position`.
-  std::optional<Vec2> EscapePoint(const Vec2& position) const;
+  /// The nearest free cell centre of `grid` within start_escape_radius_m of `position`.
+  std::optional<Vec2> EscapePoint(const PlanningGrid& grid, const Vec2& position) const;
   void SetPath(std::vector<Vec2> path);
 
   ReplannerConfig config_;
   AStarPlanner astar_;
   RrtPlanner rrt_;
   PlanningGrid grid_;
+  PlanningGrid narrow_grid_;
+  bool last_plan_narrow_ = false;
+  bool path_narrow_ = false;
+  long narrow_plans_ = 0;
   bool has_map_ = false;
   bool map_changed_ = false;
   std::optional<Vec2> goal_;
