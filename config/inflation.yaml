@@ -8,5 +8,5 @@ inflation:
   unknown_penalty: 0.0        # extra cost (m) per unknown cell entered; 0 = unknown is free (report)
   soft_margin_m: 0.0          # soft band beyond the blocked disc, m; 0 = none
   soft_cost_m: 0.0            # extra cost (m) per soft-band cell entered
-  narrow_margin_m: -1.0       # narrow passages: margin of the fallback grid, m (< margin_m); -1 = off
+  narrow_margin_m: 0.15       # narrow passages: margin of the fallback grid, m (< margin_m); -1 = off
   narrow_soft_cost_m: 0.5     # its soft band (out to the usual disc) costs this per cell entered
