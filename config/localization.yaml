@@ -69,4 +69,7 @@ recovery:                     # augmented MCL (Probabilistic Robotics 8.3.5), wi
   min_gain: 5.0               # inject only at poses fitting this much better than the estimate
   cooldown_steps: 10          # steps between injections
   candidate_clearance_m: 0.1  # candidate cells at least this far from mapped obstacles
+  near_radius_m: 2.0          # near before far: this many more candidates within this radius of
+  near_candidates: 200        # the estimate; a farther one must fit better than the estimate and
+  far_gain: 5.0               # every near one by this (log-likelihood) to be kept
   gate_chi2: 9.21             # beacon term of a candidate capped at -0.5 * this

@@ -48,6 +48,10 @@ ValidationErrors RecoveryConfig::Validate() const {
     bad("injection_std_m", injection_std_m, "must be >= 0");
   if (!(std::isfinite(candidate_clearance_m) && candidate_clearance_m >= 0.0))
     bad("candidate_clearance_m", candidate_clearance_m, "must be >= 0");
+  if (!(std::isfinite(near_radius_m) && near_radius_m >= 0.0))
+    bad("near_radius_m", near_radius_m, "must be >= 0");
+  if (near_candidates < 0) bad("near_candidates", near_candidates, "must be >= 0");
+  if (!(std::isfinite(far_gain) && far_gain >= 0.0)) bad("far_gain", far_gain, "must be >= 0");
   return e;
 }
 
@@ -91,13 +95,26 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
   for (const BeaconEstimate& b : confirmed) {
     for (const Vec2& z : relative_observations) positions.push_back(b.position - z);
   }
-  if (field.Active() && config.scan_candidates > 0) {
+  if (field.Active() && (config.scan_candidates > 0 || config.near_candidates > 0)) {
     const std::vector<int> free = field.KnownFreeCells(config.candidate_clearance_m);
     const GridInfo& info = field.info();
     for (int k = 0; k < config.scan_candidates && !free.empty(); ++k) {
       const int index = free[rng() % free.size()];
       const Vec2 jitter(NormalSampler::Uniform(rng) - 0.5, NormalSampler::Uniform(rng) - 0.5);
       positions.push_back(info.CellCenter(info.CellOfIndex(index)) + info.resolution_m * jitter);
+    }
+    if (config.near_candidates > 0 && !free.empty()) {
+      // Uniform in the disc (r = R sqrt(u)), on known free cells only: a draw inside a wall or
+      // in unknown space is skipped, so a disc mostly in a wall yields fewer candidates.
+      std::vector<char> is_free(info.NumCells(), 0);
+      for (int index : free) is_free[index] = 1;
+      for (int k = 0; k < config.near_candidates; ++k) {
+        const double r = config.near_radius_m * std::sqrt(NormalSampler::Uniform(rng));
+        const double a = 2.0 * M_PI * NormalSampler::Uniform(rng);
+        const Vec2 p = current + Vec2(r * std::cos(a), r * std::sin(a));
+        const Cell c = info.WorldToCell(p);
+        if (info.Contains(c) && is_free[info.Index(c)]) positions.push_back(p);
+      }
     }
   }
   const int n = static_cast<int>(positions.size());
@@ -127,8 +144,17 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
     }
   }
   *current_log_likelihood = ll[0];
-  std::vector<Candidate> out(n - 1);
-  for (int i = 1; i < n; ++i) out[i - 1] = Candidate{positions[i], ll[i]};
+  double best_near = ll[0];
+  const double near2 = config.near_radius_m * config.near_radius_m;
+  for (int i = 1; i < n; ++i) {
+    if ((positions[i] - current).squaredNorm() <= near2) best_near = std::max(best_near, ll[i]);
+  }
+  std::vector<Candidate> out;
+  out.reserve(n - 1);
+  for (int i = 1; i < n; ++i) {
+    const bool near = (positions[i] - current).squaredNorm() <= near2;
+    if (near || ll[i] >= best_near + config.far_gain) out.push_back(Candidate{positions[i], ll[i]});
+  }
   std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
     return a.log_likelihood > b.log_likelihood;
   });

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "entropy_explorer/core/localization/slam.h"
@@ -22,12 +23,18 @@ TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
   c.alpha_fast = 2.0;
   c.recover_p = 0.1;  // below uncertain_p
   c.keep_candidates = 0;
+  c.near_radius_m = -1.0;
+  c.near_candidates = -1;
+  c.far_gain = std::nan("");
   const ValidationErrors e = c.Validate();
-  ASSERT_EQ(e.size(), 4u);
+  ASSERT_EQ(e.size(), 7u);
   EXPECT_NE(e[0].find("alpha_slow"), std::string::npos);
   EXPECT_NE(e[1].find("alpha_fast"), std::string::npos);
   EXPECT_NE(e[2].find("recover_p"), std::string::npos);
   EXPECT_NE(e[3].find("keep_candidates"), std::string::npos);
+  EXPECT_NE(e[4].find("near_radius_m"), std::string::npos);
+  EXPECT_NE(e[5].find("near_candidates"), std::string::npos);
+  EXPECT_NE(e[6].find("far_gain"), std::string::npos);
   EXPECT_THROW(AugmentedMcl{c}, std::invalid_argument);
 }
 
@@ -48,6 +55,96 @@ TEST(AugmentedMclTest, AlarmOnlyWhenTheShortAverageFallsWellBelowTheLongOne) {
   EXPECT_EQ(mcl.state(), TrackingState::kRecovering);
   EXPECT_LE(steps, 15);  // alpha_fast = 0.1: w_fast halves in about 7 steps
   EXPECT_GT(mcl.InjectionProbability(), config.recover_p);
+}
+
+// Two identical 4 x 4 m rooms 10 m apart (walls, a cabinet in the same corner of each), mapped:
+// a scan taken in one fits the other exactly as well.
+struct TwinRooms {
+  mapping::OccupancyGrid grid;
+  LikelihoodField field{LikelihoodFieldConfig{}};
+  TwinRooms() : grid(Info()) {
+    const GridInfo& info = grid.info();
+    for (int i = 0; i < info.NumCells(); ++i) {
+      const Vec2 p = info.CellCenter(info.CellOfIndex(i));
+      for (double x0 : {0.0, 10.0}) {
+        const double x = p.x() - x0, y = p.y();
+        if (x < -0.1 || x > 4.1 || y < -0.1 || y > 4.1) continue;
+        const bool wall = x < 0.1 || x > 3.9 || y < 0.1 || y > 3.9;
+        const bool cabinet = x > 0.5 && x < 1.0 && y > 2.5 && y < 3.5;
+        grid.SetLogOdds(info.CellOfIndex(i), wall || cabinet ? 3.0f : -2.0f);
+      }
+    }
+    field.Update(grid, nullptr);
+  }
+  static GridInfo Info() {
+    GridInfo info;
+    info.width = 160;
+    info.height = 60;
+    info.resolution_m = 0.1;
+    info.origin = Vec2(-1.0, -1.0);
+    return info;
+  }
+  // Endpoints (relative to `from`) of 60 rays marched to the first obstacle cell.
+  BeamEndpoints Scan(const Vec2& from) const {
+    BeamEndpoints beams;
+    for (int k = 0; k < 60; ++k) {
+      const double a = 2.0 * M_PI * k / 60.0;
+      const Vec2 dir(std::cos(a), std::sin(a));
+      for (double r = 0.0; r < 5.0; r += 0.01) {
+        const Cell c = grid.info().WorldToCell(from + r * dir);
+        if (grid.info().Contains(c) && grid.log_odds()[grid.info().Index(c)] >= 2.0f) {
+          beams.x.push_back(r * dir.x());
+          beams.y.push_back(r * dir.y());
+          break;
+        }
+      }
+    }
+    return beams;
+  }
+};
+
+Candidate Best(const RecoveryConfig& config, const TwinRooms& rooms, const Vec2& truth,
+               const Vec2& current, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  double current_ll = 0.0;
+  const std::vector<Candidate> c =
+      ProposePoses(config, rooms.field, rooms.Scan(truth), {}, BeaconSet{}, Mat2::Identity(),
+                   9.21, current, &current_ll, rng);
+  EXPECT_FALSE(c.empty());
+  EXPECT_GT(c.front().log_likelihood, current_ll);  // the drifted estimate fits worse
+  return c.empty() ? Candidate{current, current_ll} : c.front();
+}
+
+TEST(ProposePosesTest, ADriftedEstimateIsPulledBackNearbyNotIntoTheTwinRoom) {
+  TwinRooms rooms;
+  ASSERT_TRUE(rooms.field.Active());
+  const Vec2 truth(2.6, 1.9), current(2.0, 2.3);  // 0.7 m of drift
+  RecoveryConfig prefer_near;
+  RecoveryConfig no_preference;
+  no_preference.near_candidates = 0;
+  no_preference.far_gain = 0.0;
+  int twin_without = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Candidate near = Best(prefer_near, rooms, truth, current, seed);
+    EXPECT_LT((near.position - truth).norm(), 0.3) << "seed " << seed;
+    const Candidate any = Best(no_preference, rooms, truth, current, seed);
+    if ((any.position - (truth + Vec2(10.0, 0.0))).norm() < 0.5) ++twin_without;
+  }
+  // Without the preference the twin room wins about as often as the right one.
+  EXPECT_GE(twin_without, 3);
+}
+
+TEST(ProposePosesTest, AFarCandidateIsKeptWhenNothingNearbyFits) {
+  TwinRooms rooms;
+  const Vec2 truth(2.6, 1.9), current(12.2, 2.4);  // lost into the twin room, 1 m off there
+  RecoveryConfig config;
+  config.near_radius_m = 0.5;  // the twin room's match (12.6, 1.9) is outside the near disc
+  int far = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const Candidate best = Best(config, rooms, truth, current, seed);
+    if ((best.position - current).norm() > 0.5) ++far;
+  }
+  EXPECT_EQ(far, 10);
 }
 
 // A 20 x 14 m room with furniture and four beacons.

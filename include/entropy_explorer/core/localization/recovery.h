@@ -45,6 +45,15 @@ struct RecoveryConfig {
   double injection_std_m = 0.1;
   /// Candidate cells must be this far from mapped obstacles (the robot's radius), metres.
   double candidate_clearance_m = 0.1;
+  /// Near before far: near_candidates more positions are drawn uniformly within near_radius_m of
+  /// the estimate, and a candidate farther than near_radius_m is kept only when it fits better
+  /// than the estimate and every near candidate by far_gain (log-likelihood). A filter that drifted
+  /// is pulled back nearby instead of jumping to an equally good fit in a room that looks the
+  /// same (a building of identical rooms); a kidnapped one, whose near candidates all fit badly,
+  /// still jumps. 0 candidates and far_gain 0 = no preference.
+  double near_radius_m = 2.0;
+  int near_candidates = 200;
+  double far_gain = 5.0;
   ValidationErrors Validate() const;
 };
 
@@ -80,7 +89,9 @@ struct Candidate {
   Vec2 position;
   double log_likelihood;
 };
-/// `current` is scored the same way into `current_log_likelihood` (not a candidate).
+/// `current` is scored the same way into `current_log_likelihood` (not a candidate). Candidates
+/// farther than near_radius_m from `current` that do not beat it and the best near one by
+/// far_gain are dropped.
 std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const LikelihoodField& field,
                                     const BeamEndpoints& beams,
                                     const std::vector<Vec2>& relative_observations,
