@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -26,6 +27,7 @@
 #include "entropy_explorer/core/exploration/frontier_selector.h"
 #include "entropy_explorer/core/exploration/goal_selector.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
+#include "entropy_explorer/core/planning/replanner.h"
 #include "entropy_explorer/core/sim/segment_index.h"
 #include "entropy_explorer/core/world/world.h"
 
@@ -521,6 +523,80 @@ void BM_TruthfulStop_NearestFrontierFallback_1000x1000(benchmark::State& state) 
   state.counters["path_m"] = r.terms.distance_m;
 }
 BENCHMARK(BM_TruthfulStop_NearestFrontierFallback_1000x1000)->Unit(benchmark::kMillisecond);
+
+// The exploration nodelet's whole selection cycle (ExplorationState::Step, default config: the
+// planning grid, the reachable-frontier count, the entropy selector) on the 1000 x 1000 floor,
+// alternating with a copy in which 2.5 m more of it (x in [62.5, 65) m) has been observed, as
+// successive cycles see the map grow.
+void BM_ExplorationState_SelectionCycle_1000x1000(benchmark::State& state) {
+  const BuildingFixture& f = GetBuilding();
+  static const mapping::OccupancyGrid next = [&f] {
+    mapping::OccupancyGrid m = f.map;
+    for (int y = 1; y < 999; ++y) {
+      for (int x = 625; x < 650; ++x) {
+        if (m.LogOdds(Cell(x, y)) == 0.0f) m.SetLogOdds(Cell(x, y), -3.0f);
+      }
+    }
+    return m;
+  }();
+  exploration::ExplorationState explorer(std::make_unique<exploration::EntropyGoalSelector>(),
+                                         exploration::ExplorationConfig());
+  double t = 0.0;
+  int cycles = 0;
+  int i = 0;
+  for (auto _ : state) {
+    explorer.ReportUnreachable();
+    t += 10.0;
+    const exploration::ExplorationStep step =
+        explorer.Step(t, i % 2 == 0 ? f.map : next, f.robot, {});
+    ++i;
+    cycles += step.selection_ran ? 1 : 0;
+    benchmark::DoNotOptimize(step.goal);
+  }
+  if (cycles != state.iterations()) state.SkipWithError("a step ran no selection cycle");
+}
+BENCHMARK(BM_ExplorationState_SelectionCycle_1000x1000)->Unit(benchmark::kMillisecond);
+
+// The planner's work per map message on the 1000 x 1000 floor (Replanner::SetMap): without the
+// narrow-passage fallback (0) and with it (1, narrow_margin_m 0.15 as config/inflation.yaml):
+// the narrow grid, whose soft band is a second stamping, is built only when a plan needs it, so
+// (1) pays only for keeping a copy of the map.
+void BM_Replanner_SetMap_1000x1000(benchmark::State& state) {
+  const BuildingFixture& f = GetBuilding();
+  const std::vector<float>& log_odds = f.map.log_odds();
+  std::vector<float> probability(log_odds.size());
+  std::vector<std::uint8_t> known(log_odds.size());
+  for (size_t i = 0; i < log_odds.size(); ++i) {
+    probability[i] = 1.0f / (1.0f + std::exp(-log_odds[i]));
+    known[i] = log_odds[i] != 0.0f ? 1 : 0;
+  }
+  planning::ReplannerConfig config;
+  config.inflation.narrow_margin_m = state.range(0) == 1 ? 0.15 : -1.0;
+  planning::Replanner replanner(config);
+  for (auto _ : state) {
+    replanner.SetMap(f.map.info(), probability, known);
+    benchmark::DoNotOptimize(replanner.grid().blocked.data());
+  }
+}
+BENCHMARK(BM_Replanner_SetMap_1000x1000)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The two grids themselves on the same floor: the usual one alone (0) and with the narrow grid
+// (1), what the planner paid per map message before the narrow grid was built lazily.
+void BM_PlannerGrids_1000x1000(benchmark::State& state) {
+  const BuildingFixture& f = GetBuilding();
+  const planning::InflationConfig usual;
+  planning::InflationConfig narrow = usual;
+  narrow.narrow_margin_m = 0.15;
+  for (auto _ : state) {
+    const planning::PlanningGrid g = exploration::PlanningGridFromMap(f.map, usual);
+    benchmark::DoNotOptimize(g.blocked.data());
+    if (state.range(0) == 1) {
+      const planning::PlanningGrid n = exploration::PlanningGridFromMap(f.map, narrow.Narrow());
+      benchmark::DoNotOptimize(n.soft.data());
+    }
+  }
+}
+BENCHMARK(BM_PlannerGrids_1000x1000)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

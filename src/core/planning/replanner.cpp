@@ -100,7 +100,12 @@ void Replanner::SetMap(const GridInfo& info, const std::vector<float>& probabili
                        const std::vector<std::uint8_t>& known) {
   grid_ = BuildPlanningGrid(info, probability, known, config_.inflation);
   if (config_.inflation.HasNarrow()) {
-    narrow_grid_ = BuildPlanningGrid(info, probability, known, config_.inflation.Narrow());
+    // The narrow grid (its soft band is a second stamping, ~5x the usual grid's cost) is built
+    // from a copy only when a plan first needs it: most map messages never do.
+    map_info_ = info;
+    map_probability_.assign(probability.begin(), probability.end());
+    map_known_.assign(known.begin(), known.end());
+    narrow_stale_ = true;
   }
   has_map_ = true;
   map_changed_ = true;
@@ -158,7 +163,7 @@ PlanResult Replanner::Plan(const Vec2& position, const Vec2& goal) {
                      result.status == PlanStatus::kStartBlocked;
   if (result.ok() || !retry || !config_.inflation.HasNarrow()) return result;
   // A door the usual margin closes: the narrow grid keeps the usual clearance as a soft band.
-  PlanResult narrow = PlanOn(narrow_grid_, position, goal);
+  PlanResult narrow = PlanOn(NarrowGrid(), position, goal);
   if (!narrow.ok()) return result;  // the usual grid's failure is the one reported
   last_plan_narrow_ = true;
   return narrow;
@@ -199,9 +204,18 @@ PlanResult Replanner::PlanOn(const PlanningGrid& grid, const Vec2& position, con
   return result;
 }
 
-bool Replanner::RemainingPathBlocked(const Vec2& position) const {
+const PlanningGrid& Replanner::NarrowGrid() {
+  if (narrow_stale_) {
+    narrow_grid_ =
+        BuildPlanningGrid(map_info_, map_probability_, map_known_, config_.inflation.Narrow());
+    narrow_stale_ = false;
+  }
+  return narrow_grid_;
+}
+
+bool Replanner::RemainingPathBlocked(const Vec2& position) {
   // A narrow-passage path is checked on the grid it was planned on.
-  const PlanningGrid& grid = path_narrow_ ? narrow_grid_ : grid_;
+  const PlanningGrid& grid = path_narrow_ ? NarrowGrid() : grid_;
   if (path_.size() == 1) return grid.IsBlocked(grid.info.WorldToCell(path_.front()));
   std::size_t nearest = 0;
   Vec2 projection = path_.front();

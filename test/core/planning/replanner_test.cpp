@@ -314,6 +314,31 @@ TEST(ReplannerTest, NarrowPassageFallbackOpensADoorTheUsualMarginCloses) {
   EXPECT_EQ(again.narrow_plans(), 1);
 }
 
+// The narrow grid is built lazily, when a plan or a narrow path's check first needs it: after a
+// new map it must be that map's, not the one the narrow path was planned on.
+TEST(ReplannerTest, TheLazyNarrowGridIsTheLatestMaps) {
+  const std::vector<float> door =
+      Probability([](int x, int y) { return (x == 19 || x == 20) && (y < 7 || y >= 13); });
+  const std::vector<float> closed = Probability([](int x, int) { return x == 19 || x == 20; });
+  ReplannerConfig config = TestConfig();
+  config.inflation.margin_m = 0.2;
+  config.inflation.narrow_margin_m = 0.1;
+  config.replan_every_n_steps = 0;
+  Replanner replanner(config);
+  replanner.SetMap(RoomInfo(), door, {});
+  ASSERT_TRUE(replanner.Step(kStart, kGoal).result.ok());
+  ASSERT_TRUE(replanner.path_narrow());
+  const PlanningGrid expected_door = BuildPlanningGrid(RoomInfo(), door, {}, config.inflation.Narrow());
+  EXPECT_EQ(replanner.narrow_grid().blocked, expected_door.blocked);
+  replanner.SetMap(RoomInfo(), closed, {});
+  EXPECT_EQ(replanner.Step(kStart, kGoal).reason, ReplanReason::kPathBlocked)
+      << "the narrow path must be checked on the new map's narrow grid";
+  const PlanningGrid expected_closed =
+      BuildPlanningGrid(RoomInfo(), closed, {}, config.inflation.Narrow());
+  EXPECT_EQ(replanner.narrow_grid().blocked, expected_closed.blocked);
+  EXPECT_NE(expected_closed.blocked, expected_door.blocked);
+}
+
 TEST(ReplannerTest, NarrowMarginMustBeBelowTheUsualOne) {
   ReplannerConfig config = TestConfig();  // margin 0.1
   config.inflation.narrow_margin_m = 0.1;

@@ -92,7 +92,9 @@ class Replanner {
   bool has_map() const { return has_map_; }
   const std::optional<Vec2>& goal() const { return goal_; }
   const PlanningGrid& grid() const { return grid_; }
-  /// The narrow-passage grid (InflationConfig::Narrow()); empty without narrow_margin_m.
+  /// The narrow-passage grid (InflationConfig::Narrow()) as the last plan that needed it built
+  /// it (it is built lazily, from the latest map, when a plan or a narrow path's check first
+  /// needs it); empty without narrow_margin_m or before such a plan.
   const PlanningGrid& narrow_grid() const { return narrow_grid_; }
   /// Whether the current path was planned on the narrow-passage grid (the usual one had none).
   bool path_narrow() const { return path_narrow_; }
@@ -113,7 +115,9 @@ class Replanner {
   PlanResult PlanOn(const PlanningGrid& grid, const Vec2& position, const Vec2& goal);
   /// True when the path from the point nearest `position` onwards crosses a blocked cell (of the
   /// grid the path was planned on).
-  bool RemainingPathBlocked(const Vec2& position) const;
+  bool RemainingPathBlocked(const Vec2& position);
+  /// The narrow-passage grid of the latest map, built now if that map has not needed it yet.
+  const PlanningGrid& NarrowGrid();
   /// The nearest free cell centre of `grid` within start_escape_radius_m of `position`.
   std::optional<Vec2> EscapePoint(const PlanningGrid& grid, const Vec2& position) const;
   void SetPath(std::vector<Vec2> path);
@@ -123,6 +127,11 @@ class Replanner {
   RrtPlanner rrt_;
   PlanningGrid grid_;
   PlanningGrid narrow_grid_;
+  /// The latest map, kept for building narrow_grid_ lazily (only with narrow_margin_m).
+  GridInfo map_info_;
+  std::vector<float> map_probability_;
+  std::vector<std::uint8_t> map_known_;
+  bool narrow_stale_ = false;
   bool last_plan_narrow_ = false;
   bool path_narrow_ = false;
   long narrow_plans_ = 0;
