@@ -67,11 +67,13 @@ evaluate: build
 	@source $(WS)/devel/setup.bash && /usr/bin/python3 $(ROOT)/scripts/evaluate.py \
 	  $(if $(QUICK),--quick) $(if $(TELEOP_BAG),--teleop-bag $(TELEOP_BAG)) $(ARGS)
 
+# The Google Benchmark programs are bench/*_bench.cpp (movingai_bench, a tool with its own
+# usage, is not one of them).
 bench: deps workspace
 	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=ON -j$(JOBS)
 	@mkdir -p $(ROOT)/bench-results; status=0; \
-	for b in $(WS)/devel/lib/entropy_explorer/*_bench; do \
-	  name=$$(basename $$b); echo "== $$name"; \
+	for src in $(ROOT)/bench/*_bench.cpp; do \
+	  name=$$(basename $$src .cpp); b=$(WS)/devel/lib/entropy_explorer/$$name; echo "== $$name"; \
 	  $$b --benchmark_out=$(ROOT)/bench-results/$$name.json --benchmark_out_format=json || status=1; \
 	done; \
 	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=OFF > /dev/null; exit $$status
