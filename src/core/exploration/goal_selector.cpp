@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -297,120 +295,6 @@ const planning::PlanningGrid& PlanningGridCache::Update(
   planning::RebuildPlanningGridRows(obstacle_, unknown_, inflation, y0, y1, &grid_);
   last_rebuilt_rows_ = y1 - y0 + 1;
   return grid_;
-}
-
-namespace {
-
-constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
-constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
-
-std::uint64_t Load8(const std::uint8_t* p) {
-  std::uint64_t v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
-}
-
-static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
-              "FirstZero/FirstNonZero read the byte at the lowest address as the lowest");
-
-// The first column in [x, w) of `row` whose byte is zero (FirstZero) or not zero
-// (FirstNonZero); w when none is. Eight bytes at a time: the lowest set bit of
-// (v - kOnes) & ~v & kHighs marks v's first zero byte (a borrow only spreads upward from a
-// zero byte, so bits above it may be false, that one is not).
-int FirstZero(const std::uint8_t* row, int x, int w) {
-  for (; x + 8 <= w; x += 8) {
-    const std::uint64_t v = Load8(row + x);
-    const std::uint64_t zeros = (v - kOnes) & ~v & kHighs;
-    if (zeros != 0) return x + (__builtin_ctzll(zeros) >> 3);
-  }
-  while (x < w && row[x] != 0) ++x;
-  return x;
-}
-
-int FirstNonZero(const std::uint8_t* row, int x, int w) {
-  for (; x + 8 <= w; x += 8) {
-    const std::uint64_t v = Load8(row + x);
-    if (v != 0) return x + (__builtin_ctzll(v) >> 3);
-  }
-  while (x < w && row[x] == 0) ++x;
-  return x;
-}
-
-}  // namespace
-
-void FloodReachable(const planning::PlanningGrid& grid, const Cell& start,
-                    std::vector<std::uint8_t>* reachable,
-                    const std::function<bool(int y, int x0, int x1)>& on_run) {
-  const GridInfo& info = grid.info;
-  reachable->assign(static_cast<size_t>(info.NumCells()), 0);
-  if (grid.IsBlocked(start)) return;
-  // A diagonal move that needs both orthogonal neighbours free can always be replaced by those
-  // two orthogonal moves, so A*'s reachable set is exactly the 4-connected component. It is
-  // found over runs (maximal horizontal stretches of free cells): two runs in adjacent rows
-  // are connected when their columns overlap. A row is cut into runs when the search first
-  // needs it (FirstZero, FirstNonZero), so a search that stops early reads little of the grid.
-  const int w = info.width;
-  const int h = info.height;
-  const std::uint8_t* blocked = grid.blocked.data();
-  std::uint8_t* out = reachable->data();
-  struct Run {
-    int x0;
-    int x1;
-  };
-  std::vector<Run> runs;
-  std::vector<std::uint8_t> seen;                    // per run
-  std::vector<int> first_run(static_cast<size_t>(h), -1);  // per row; -1 = not cut yet
-  std::vector<int> end_run(static_cast<size_t>(h), -1);
-  auto cut = [&](int y) {
-    if (first_run[static_cast<size_t>(y)] >= 0) return;
-    first_run[static_cast<size_t>(y)] = static_cast<int>(runs.size());
-    const std::uint8_t* b = blocked + static_cast<size_t>(y) * w;
-    int x = FirstZero(b, 0, w);
-    while (x < w) {
-      const int x1 = FirstNonZero(b, x, w);
-      runs.push_back({x, x1 - 1});
-      x = FirstZero(b, x1, w);
-    }
-    end_run[static_cast<size_t>(y)] = static_cast<int>(runs.size());
-    seen.resize(runs.size(), 0);
-  };
-  std::vector<std::pair<int, int>> queue;  // (run, row), breadth first
-  cut(start.y());
-  for (int r = first_run[static_cast<size_t>(start.y())]; r < end_run[static_cast<size_t>(start.y())];
-       ++r) {
-    if (runs[static_cast<size_t>(r)].x0 <= start.x() && start.x() <= runs[static_cast<size_t>(r)].x1) {
-      seen[static_cast<size_t>(r)] = 1;
-      queue.emplace_back(r, start.y());
-      break;
-    }
-  }
-  for (size_t next = 0; next < queue.size(); ++next) {
-    const auto [r, y] = queue[next];
-    const Run run = runs[static_cast<size_t>(r)];
-    std::memset(out + static_cast<size_t>(y) * w + run.x0, 1,
-                static_cast<size_t>(run.x1 - run.x0 + 1));
-    if (on_run && !on_run(y, run.x0, run.x1)) return;
-    for (const int ny : {y - 1, y + 1}) {
-      if (ny < 0 || ny >= h) continue;
-      cut(ny);
-      // The first run of row ny that ends at or after run.x0 (runs are sorted by column).
-      auto begin = runs.begin() + first_run[static_cast<size_t>(ny)];
-      auto end = runs.begin() + end_run[static_cast<size_t>(ny)];
-      auto it = std::lower_bound(begin, end, run.x0,
-                                 [](const Run& a, int x) { return a.x1 < x; });
-      for (; it != end && it->x0 <= run.x1; ++it) {
-        const size_t id = static_cast<size_t>(it - runs.begin());
-        if (seen[id]) continue;
-        seen[id] = 1;
-        queue.emplace_back(static_cast<int>(id), ny);
-      }
-    }
-  }
-}
-
-void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
-                    std::vector<std::uint8_t>* reachable) {
-  FloodReachable(grid, start, reachable, nullptr);
 }
 
 std::optional<Cell> NearestReachableCell(const GridInfo& info,

@@ -21,37 +21,6 @@ ValidationErrors QuerySamplerConfig::Validate() const {
   return e;
 }
 
-std::vector<int> LabelFreeComponents(const PlanningGrid& grid) {
-  const GridInfo& info = grid.info;
-  std::vector<int> label(static_cast<size_t>(info.NumCells()), -1);
-  const int dx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
-  const int dy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
-  std::vector<int> stack;
-  int next_label = 0;
-  for (int seed_index = 0; seed_index < info.NumCells(); ++seed_index) {
-    if (label[seed_index] >= 0 || grid.blocked[seed_index] != 0) continue;
-    label[seed_index] = next_label;
-    stack.assign(1, seed_index);
-    while (!stack.empty()) {
-      const Cell c = info.CellOfIndex(stack.back());
-      stack.pop_back();
-      for (int k = 0; k < 8; ++k) {
-        const Cell n(c.x() + dx[k], c.y() + dy[k]);
-        if (grid.IsBlocked(n)) continue;
-        if (k >= 4 && (grid.IsBlocked(Cell(n.x(), c.y())) || grid.IsBlocked(Cell(c.x(), n.y())))) {
-          continue;
-        }
-        const int ni = info.Index(n);
-        if (label[ni] >= 0) continue;
-        label[ni] = next_label;
-        stack.push_back(ni);
-      }
-    }
-    ++next_label;
-  }
-  return label;
-}
-
 std::vector<PlanningQuery> SampleReachableQueries(const PlanningGrid& grid,
                                                   const std::vector<std::uint8_t>& candidates,
                                                   const QuerySamplerConfig& config,

@@ -10,7 +10,6 @@
 #include "entropy_explorer/core/common/random.h"
 #include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/planning/astar_planner.h"
-#include "entropy_explorer/core/planning/grid_moves.h"
 #include "entropy_explorer/core/planning/path_smoothing.h"
 
 namespace entropy_explorer::planning {
@@ -40,26 +39,6 @@ RrtPlanner::RrtPlanner(const RrtConfig& config)
     : config_(config), rng_(DeriveSeed(config.seed, "rrt")) {
   const ValidationErrors errors = config_.Validate();
   ThrowIfErrors(errors, "invalid RrtConfig:");
-}
-
-bool Reachable(const PlanningGrid& grid, const Cell& start, const Cell& goal) {
-  if (grid.IsBlocked(start) || grid.IsBlocked(goal)) return false;
-  const GridInfo& info = grid.info;
-  std::vector<std::uint8_t> seen(grid.blocked.size(), 0);
-  std::vector<int> stack = {info.Index(start)};
-  seen[stack.back()] = 1;
-  const int goal_index = info.Index(goal);
-  while (!stack.empty()) {
-    const int index = stack.back();
-    stack.pop_back();
-    if (index == goal_index) return true;
-    ForEachMove(grid, info.CellOfIndex(index), [&](int, const Cell&, int next_index) {
-      if (seen[next_index]) return;
-      seen[next_index] = 1;
-      stack.push_back(next_index);
-    });
-  }
-  return false;
 }
 
 bool RrtPlanner::EdgeFree(const PlanningGrid& grid, const Vec2& a, const Vec2& b) const {

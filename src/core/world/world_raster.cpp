@@ -5,6 +5,8 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#include "entropy_explorer/core/planning/reachability.h"
+
 namespace entropy_explorer::world {
 namespace {
 
@@ -138,24 +140,11 @@ std::vector<std::uint8_t> ReachableFreeCells(const World& world, const GridInfo&
   auto clear = [&](int idx) {
     return clearance[idx] > 0.0f && static_cast<double>(clearance[idx]) >= robot_radius_m - tol;
   };
-  if (!clear(g.Index(start))) return reach;
-  std::vector<int> stack{g.Index(start)};
-  reach[g.Index(start)] = 1;
-  while (!stack.empty()) {
-    const int idx = stack.back();
-    stack.pop_back();
-    const Cell c = g.CellOfIndex(idx);
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const Cell nb(c.x() + dx, c.y() + dy);
-        if ((dx == 0 && dy == 0) || !g.Contains(nb)) continue;
-        const int ni = g.Index(nb);
-        if (reach[ni] || !clear(ni)) continue;
-        reach[ni] = 1;
-        stack.push_back(ni);
-      }
-    }
-  }
+  std::vector<std::uint8_t> blocked(reach.size());
+  for (size_t i = 0; i < blocked.size(); ++i) blocked[i] = clear(static_cast<int>(i)) ? 0 : 1;
+  // 8-connected, corners included: the coverage metric's denominator has always counted so.
+  planning::FloodRuns({blocked.data(), g.width, g.height}, start, planning::Connectivity::kEight,
+                      &reach, nullptr);
   return reach;
 }
 

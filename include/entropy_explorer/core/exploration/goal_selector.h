@@ -1,7 +1,6 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +11,7 @@
 #include "entropy_explorer/core/planning/astar_planner.h"
 #include "entropy_explorer/core/planning/plan_result.h"
 #include "entropy_explorer/core/planning/planning_grid.h"
+#include "entropy_explorer/core/planning/reachability.h"
 
 namespace entropy_explorer::exploration {
 
@@ -235,19 +235,9 @@ class PlanningGridCache {
   int last_rebuilt_rows_ = 0;
 };
 
-/// Cells connected to `start` by A*'s moves (8-connected, a diagonal needs both orthogonal
-/// neighbours free): `reachable` gets info.NumCells() entries, 1 = reachable (start included).
-/// All zero when start is blocked or outside.
-void ReachableCells(const planning::PlanningGrid& grid, const Cell& start,
-                    std::vector<std::uint8_t>* reachable);
-
-/// ReachableCells as a breadth-first search over runs (maximal horizontal stretches of free
-/// cells) that reports each run it marks, in row `y` from `x0` to `x1` (inclusive), as soon as
-/// it is marked; it stops early when `on_run` returns false (then `reachable` holds the cells
-/// found so far). `on_run` may be empty.
-void FloodReachable(const planning::PlanningGrid& grid, const Cell& start,
-                    std::vector<std::uint8_t>* reachable,
-                    const std::function<bool(int y, int x0, int x1)>& on_run);
+// The reachability fills live in planning/reachability.h; the exploration keeps their names.
+using planning::FloodReachable;
+using planning::ReachableCells;
 
 /// The free cell nearest to `cell` (Euclidean between centres, ties by lower index) within
 /// `radius_cells`; `cell` itself when free; nullopt when none.

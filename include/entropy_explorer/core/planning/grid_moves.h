@@ -18,8 +18,8 @@ constexpr bool IsDiagonalMove(int k) { return k >= 4; }
 /// not blocked) and, for a diagonal, whose two orthogonal neighbours are both free (no corner
 /// cutting). `next_index` is grid.info.Index(next). `c` itself is not checked. AStarPlanner's
 /// inner loop applies the same rule on its padded copy of the grid without bounds checks
-/// (astar_planner.cpp); the reference A*, RRT's reachability check and the exploration's
-/// ReachableCells test share this definition.
+/// (astar_planner.cpp); the reference A* and the reachability tests (planning/reachability.h
+/// searches the same component over runs) share this definition.
 template <typename Visit>
 inline void ForEachMove(const PlanningGrid& grid, const Cell& c, Visit&& visit) {
   for (int k = 0; k < 8; ++k) {

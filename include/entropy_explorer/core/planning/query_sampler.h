@@ -5,6 +5,7 @@
 
 #include "entropy_explorer/core/common/types.h"
 #include "entropy_explorer/core/planning/planning_grid.h"
+#include "entropy_explorer/core/planning/reachability.h"
 
 namespace entropy_explorer::planning {
 
@@ -26,7 +27,7 @@ struct PlanningQuery {
 /// RRT). Both cells are drawn uniformly from `candidates` (cells with candidates[i] != 0, e.g.
 /// the observed free cells) that are not blocked in `grid`; a pair is kept when the goal is
 /// reachable from the start on the 8-connected grid without corner cutting (the reachability
-/// of rrt_planner.h's Reachable(), by one component labelling instead of a fill per pair) and
+/// of Reachable(), by one LabelFreeComponents instead of a fill per pair) and
 /// the two are at least min_distance_m apart. Reproducible: the stream is
 /// DeriveSeed(seed, "planning_queries"). Returns fewer than `count` pairs (possibly none) when
 /// max_attempts draws do not find them. Throws std::invalid_argument when the config is invalid,
@@ -35,9 +36,5 @@ std::vector<PlanningQuery> SampleReachableQueries(const PlanningGrid& grid,
                                                   const std::vector<std::uint8_t>& candidates,
                                                   const QuerySamplerConfig& config,
                                                   std::uint64_t seed);
-
-/// Labels of the 8-connected (no corner cutting) components of the free cells: -1 for blocked
-/// cells, 0, 1, ... in the order of the first cell (row-major) of each component.
-std::vector<int> LabelFreeComponents(const PlanningGrid& grid);
 
 }  // namespace entropy_explorer::planning

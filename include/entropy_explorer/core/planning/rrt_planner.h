@@ -7,6 +7,7 @@
 #include "entropy_explorer/core/common/types.h"
 #include "entropy_explorer/core/planning/plan_result.h"
 #include "entropy_explorer/core/planning/planning_grid.h"
+#include "entropy_explorer/core/planning/reachability.h"
 
 namespace entropy_explorer::planning {
 
@@ -52,9 +53,5 @@ class RrtPlanner {
   RrtConfig config_;
   std::mt19937_64 rng_;
 };
-
-/// True when `goal` is reachable from `start` on the 8-connected grid without corner cutting
-/// (both cells must be free and inside).
-bool Reachable(const PlanningGrid& grid, const Cell& start, const Cell& goal);
 
 }  // namespace entropy_explorer::planning
