@@ -98,6 +98,18 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_ros PRIVATE EE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endif()
 
+  # Python unit tests of scripts/: test/scripts/<name>_test.py, no ROS master; rosunit writes the
+  # xunit file that catkin_test_results reads. The command is one string, as catkin_add_gtest
+  # passes it: run_tests.py runs each of its arguments as a separate shell command.
+  file(GLOB SCRIPT_TESTS CONFIGURE_DEPENDS test/scripts/*_test.py)
+  foreach(script_test ${SCRIPT_TESTS})
+    get_filename_component(script_test_name ${script_test} NAME_WE)
+    set(script_test_xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-${script_test_name}.xml)
+    catkin_run_tests_target("pyunit" ${script_test_name} "pyunit-${script_test_name}.xml"
+      COMMAND "${PYTHON_EXECUTABLE} ${script_test} --gtest_output=xml:${script_test_xml}"
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  endforeach()
+
   find_package(rostest REQUIRED)
   # C++ checker nodes for rostests: test/rostest/<name>_checker.cpp -> <name>_checker.
   file(GLOB CHECKER_SOURCES CONFIGURE_DEPENDS test/rostest/*_checker.cpp)

@@ -42,6 +42,7 @@
   <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
 
