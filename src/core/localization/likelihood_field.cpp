@@ -162,14 +162,28 @@ double LikelihoodField::Distance(const Cell& c) const {
   return distance_m_[info_.Index(c)];
 }
 
+float LikelihoodField::ClampedClearance(double clearance_m) const {
+  return static_cast<float>(std::min(clearance_m, config_.max_distance_m));
+}
+
+bool LikelihoodField::KnownFreeIndex(int i, float clearance) const {
+  return known_[i] && free_mask_[i] != 0 && distance_m_[i] >= clearance;
+}
+
 std::vector<int> LikelihoodField::KnownFreeCells(double clearance_m) const {
   std::vector<int> out;
   if (!initialised_) return out;
-  const float c = static_cast<float>(std::min(clearance_m, config_.max_distance_m));
+  const float c = ClampedClearance(clearance_m);
   for (int i = 0; i < info_.NumCells(); ++i) {
-    if (known_[i] && free_mask_[i] != 0 && distance_m_[i] >= c) out.push_back(i);
+    if (KnownFreeIndex(i, c)) out.push_back(i);
   }
   return out;
+}
+
+bool LikelihoodField::KnownFreeAt(const Vec2& p, double clearance_m) const {
+  if (!initialised_) return false;
+  const Cell cell = info_.WorldToCell(p);
+  return info_.Contains(cell) && KnownFreeIndex(info_.Index(cell), ClampedClearance(clearance_m));
 }
 
 double LikelihoodField::LogLikelihoodAtPoint(const Vec2& p) const {

@@ -106,14 +106,11 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
     if (config.near_candidates > 0 && !free.empty()) {
       // Uniform in the disc (r = R sqrt(u)), on known free cells only: a draw inside a wall or
       // in unknown space is skipped, so a disc mostly in a wall yields fewer candidates.
-      std::vector<char> is_free(info.NumCells(), 0);
-      for (int index : free) is_free[index] = 1;
       for (int k = 0; k < config.near_candidates; ++k) {
         const double r = config.near_radius_m * std::sqrt(NormalSampler::Uniform(rng));
         const double a = 2.0 * M_PI * NormalSampler::Uniform(rng);
         const Vec2 p = current + Vec2(r * std::cos(a), r * std::sin(a));
-        const Cell c = info.WorldToCell(p);
-        if (info.Contains(c) && is_free[info.Index(c)]) positions.push_back(p);
+        if (field.KnownFreeAt(p, config.candidate_clearance_m)) positions.push_back(p);
       }
     }
   }
@@ -144,16 +141,17 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
     }
   }
   *current_log_likelihood = ll[0];
-  double best_near = ll[0];
   const double near2 = config.near_radius_m * config.near_radius_m;
+  std::vector<char> near(n);
+  double best_near = ll[0];
   for (int i = 1; i < n; ++i) {
-    if ((positions[i] - current).squaredNorm() <= near2) best_near = std::max(best_near, ll[i]);
+    near[i] = (positions[i] - current).squaredNorm() <= near2;
+    if (near[i]) best_near = std::max(best_near, ll[i]);
   }
   std::vector<Candidate> out;
   out.reserve(n - 1);
   for (int i = 1; i < n; ++i) {
-    const bool near = (positions[i] - current).squaredNorm() <= near2;
-    if (near || ll[i] >= best_near + config.far_gain) out.push_back(Candidate{positions[i], ll[i]});
+    if (near[i] || ll[i] >= best_near + config.far_gain) out.push_back(Candidate{positions[i], ll[i]});
   }
   std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
     return a.log_likelihood > b.log_likelihood;

@@ -189,6 +189,33 @@ TEST(LikelihoodFieldTest, ActiveOnlyOnceTheMapHasEnoughObstacleCells) {
   EXPECT_TRUE(field.Active());
 }
 
+// KnownFreeAt (the recovery's near candidates) and KnownFreeCells (its map-wide ones) must be
+// the same predicate: every cell centre agrees, at clearances below and beyond max_distance_m.
+TEST(LikelihoodFieldTest, KnownFreeAtAgreesWithKnownFreeCells) {
+  mapping::OccupancyGrid grid = MakeGrid(40, 30);
+  std::mt19937_64 rng(5);
+  std::vector<int> touched;
+  for (int k = 0; k < 600; ++k) Set(&grid, Cell(rng() % 40, rng() % 30), -2.0f, &touched);
+  for (int k = 0; k < 40; ++k) Set(&grid, Cell(rng() % 40, rng() % 30), 5.0f, &touched);
+  LikelihoodField field{LikelihoodFieldConfig()};
+  EXPECT_FALSE(field.KnownFreeAt(Vec2(0.0, 0.0), 0.0)) << "before any update";
+  field.Update(grid, nullptr);
+  const GridInfo& info = grid.info();
+  for (const double clearance : {0.0, 0.1, 0.3, 100.0}) {
+    std::vector<char> listed(info.NumCells(), 0);
+    const std::vector<int> cells = field.KnownFreeCells(clearance);
+    for (int i : cells) listed[i] = 1;
+    int agree = 0;
+    for (int i = 0; i < info.NumCells(); ++i) {
+      const Vec2 centre = info.CellCenter(info.CellOfIndex(i));
+      agree += field.KnownFreeAt(centre, clearance) == (listed[i] != 0) ? 1 : 0;
+    }
+    EXPECT_EQ(agree, info.NumCells()) << "clearance " << clearance;
+    if (clearance == 0.1) EXPECT_GT(cells.size(), 100u);
+  }
+  EXPECT_FALSE(field.KnownFreeAt(info.origin - Vec2(1.0, 1.0), 0.0)) << "outside the grid";
+}
+
 TEST(SelectBeamsTest, EvenlySpacedAndSkipsBeamsWithoutAReturn) {
   std::vector<float> ranges(120, 2.0f);
   ranges[0] = std::numeric_limits<float>::infinity();

@@ -104,11 +104,17 @@ class LikelihoodField {
   /// Indices of the known cells that are no obstacle and at least `clearance_m` from every
   /// obstacle (clearances beyond max_distance_m count as max_distance_m).
   std::vector<int> KnownFreeCells(double clearance_m) const;
+  /// True when the point lies on a cell KnownFreeCells(clearance_m) would list.
+  bool KnownFreeAt(const Vec2& p, double clearance_m) const;
 
   const GridInfo& info() const { return info_; }
   const LikelihoodFieldConfig& config() const { return config_; }
 
  private:
+  /// min(clearance_m, max_distance_m), the clearance KnownFreeCells and KnownFreeAt compare with.
+  float ClampedClearance(double clearance_m) const;
+  /// Cell index i is known, no obstacle and at least `clearance` from every obstacle.
+  bool KnownFreeIndex(int i, float clearance) const;
   void Rebuild(const mapping::OccupancyGrid& grid);
   /// Recomputes distances and table in cells [x0, x1) x [y0, y1) from the obstacle mask.
   void RecomputeWindow(int x0, int y0, int x1, int y1);
