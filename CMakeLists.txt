@@ -17,6 +17,7 @@ find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(octomap REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Ceres REQUIRED)
 if(NOT YAML_CPP_LIBRARIES)
   set(YAML_CPP_LIBRARIES yaml-cpp)
 endif()
@@ -32,13 +33,14 @@ catkin_package(
   LIBRARIES entropy_explorer_core entropy_explorer_ros entropy_explorer_nodelets
   CATKIN_DEPENDS ${ROS_DEPS} message_runtime)
 
-# ---- ROS-free core: STL, Eigen, OpenCV, OctoMap, yaml-cpp only --------------------------------
+# ---- ROS-free core: STL, Eigen, OpenCV, OctoMap, yaml-cpp, Ceres only --------------------------------
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
 add_library(entropy_explorer_core ${CORE_SOURCES})
 target_include_directories(entropy_explorer_core PUBLIC include)
 target_include_directories(entropy_explorer_core SYSTEM PUBLIC
   ${EIGEN3_INCLUDE_DIR} ${OpenCV_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(entropy_explorer_core PUBLIC ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_link_libraries(entropy_explorer_core PUBLIC ${OpenCV_LIBS} ${OCTOMAP_LIBRARIES} ${YAML_CPP_LIBRARIES}
+  Ceres::ceres)
 set_target_properties(entropy_explorer_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- ROS conversions and parameter loading --------------------------------------------------------

@@ -26,7 +26,7 @@ DEBS := build-essential cmake ros-core-dev catkin libnodeletlib-dev libnodeletli
   liboctomap-dev libopencv-dev libeigen3-dev libyaml-cpp-dev libbenchmark-dev libgtest-dev \
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-msgs python3-std-msgs \
   python3-visualization-msgs python3-numpy python3-matplotlib python3-pil python3-yaml imagemagick ffmpeg \
-  x11-utils ccache
+  x11-utils ccache libceres-dev
 
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DCATKIN_ENABLE_TESTING=ON -DCMAKE_CXX_COMPILER_LAUNCHER=ccache

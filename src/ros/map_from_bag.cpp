@@ -3,26 +3,20 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/LaserScan.h>
-#include <sys/stat.h>
 #include <tf2/buffer_core.h>
-#include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <set>
 #include <sstream>
 
+#include "entropy_explorer/ros/bag_input.h"
 #include "entropy_explorer/ros/map_builder.h"
 #include "entropy_explorer/ros/mapping_conversions.h"
 
 namespace entropy_explorer::ros_mapping {
 namespace {
-
-std::string StripSlash(const std::string& s) {
-  return !s.empty() && s.front() == '/' ? s.substr(1) : s;
-}
 
 MapFromBagReport Fail(MapFromBagReport report, MapFromBagStatus status, const std::string& error) {
   report.status = status;
@@ -67,58 +61,19 @@ MapFromBagReport MapFromBag(const MapFromBagOptions& options,
     for (const std::string& e : errors) message += (message.empty() ? "" : "; ") + e;
     return Fail(report, MapFromBagStatus::kBadOptions, message);
   }
-  struct stat st {};
-  if (stat(options.bag_path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
-    return Fail(report, MapFromBagStatus::kBagUnreadable, options.bag_path + ": no such bag file");
-  }
   rosbag::Bag bag;
-  try {
-    bag.open(options.bag_path, rosbag::bagmode::Read);
-  } catch (const rosbag::BagException& e) {
-    return Fail(report, MapFromBagStatus::kBagUnreadable,
-                options.bag_path + ": cannot read the bag: " + e.what());
+  if (const std::string problem = OpenBag(options.bag_path, &bag); !problem.empty()) {
+    return Fail(report, MapFromBagStatus::kBagUnreadable, problem);
   }
 
   try {
-    // Find the scan topic among the bag's connections, with or without a leading slash.
-    const std::string wanted = StripSlash(options.scan_topic);
-    std::set<std::string> scan_topics;
-    std::string wrong_type;
-    rosbag::View everything(bag);
-    for (const rosbag::ConnectionInfo* c : everything.getConnections()) {
-      const bool is_scan = c->datatype == "sensor_msgs/LaserScan";
-      if (is_scan) scan_topics.insert(c->topic);
-      if (StripSlash(c->topic) == wanted) {
-        if (is_scan) {
-          report.scan_topic = c->topic;
-        } else {
-          wrong_type = c->datatype;
-        }
-      }
-    }
-    if (report.scan_topic.empty()) {
-      std::string listed;
-      for (const std::string& t : scan_topics) listed += (listed.empty() ? "" : ", ") + t;
-      std::string message = "no sensor_msgs/LaserScan messages on topic '" + options.scan_topic +
-                            "' in " + options.bag_path;
-      if (!wrong_type.empty()) message += " (the topic has type " + wrong_type + ")";
-      message += "; LaserScan topics in the bag: " + (listed.empty() ? "none" : listed);
-      return Fail(report, MapFromBagStatus::kNoScans, message);
-    }
+    std::string topic_error;
+    report.scan_topic = FindScanTopic(bag, options.bag_path, options.scan_topic, &topic_error);
+    if (report.scan_topic.empty()) return Fail(report, MapFromBagStatus::kNoScans, topic_error);
 
     // All of the bag's tf first, so that every scan's pose can be interpolated.
-    const double duration_s =
-        std::max(0.0, (everything.getEndTime() - everything.getBeginTime()).toSec());
-    tf2::BufferCore tf(ros::Duration(std::max(10.0, duration_s + 10.0)));
-    rosbag::View tf_view(bag, rosbag::TopicQuery({"/tf", "/tf_static", "tf", "tf_static"}));
-    for (const rosbag::MessageInstance& m : tf_view) {
-      const tf2_msgs::TFMessage::ConstPtr msg = m.instantiate<tf2_msgs::TFMessage>();
-      if (!msg) continue;
-      const bool is_static = StripSlash(m.getTopic()) == "tf_static";
-      for (const geometry_msgs::TransformStamped& t : msg->transforms) {
-        if (tf.setTransform(t, "bag", is_static)) ++report.tf_transforms;
-      }
-    }
+    const std::unique_ptr<tf2::BufferCore> tf_buffer = LoadBagTf(bag, &report.tf_transforms);
+    const tf2::BufferCore& tf = *tf_buffer;
 
     // Pass 1: every scan's pose, and the box of all ray endpoints, so that the grid is made
     // once with the data's exact extent (no growth, no slack).

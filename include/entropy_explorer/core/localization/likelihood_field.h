@@ -109,6 +109,9 @@ class LikelihoodField {
 
   const GridInfo& info() const { return info_; }
   const LikelihoodFieldConfig& config() const { return config_; }
+  /// The per-cell log-likelihood table, row-major on info() (empty before the first Update);
+  /// the scan matcher of slam2d reads it directly.
+  const std::vector<float>& table() const { return table_; }
 
  private:
   /// min(clearance_m, max_distance_m), the clearance KnownFreeCells and KnownFreeAt compare with.

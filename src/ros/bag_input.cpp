@@ -1,0 +1,79 @@
+#include "entropy_explorer/ros/bag_input.h"
+
+#include <rosbag/view.h>
+#include <sys/stat.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <algorithm>
+#include <set>
+
+namespace entropy_explorer::ros_mapping {
+
+std::string StripSlash(const std::string& s) {
+  return !s.empty() && s.front() == '/' ? s.substr(1) : s;
+}
+
+std::string OpenBag(const std::string& path, rosbag::Bag* bag) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return path + ": no such bag file";
+  try {
+    bag->open(path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagException& e) {
+    return path + ": cannot read the bag: " + e.what();
+  }
+  return "";
+}
+
+std::string FindScanTopic(const rosbag::Bag& bag, const std::string& bag_path,
+                          const std::string& wanted_topic, std::string* error) {
+  const std::string wanted = StripSlash(wanted_topic);
+  std::set<std::string> scan_topics;
+  std::string found, wrong_type;
+  rosbag::View everything(bag);
+  for (const rosbag::ConnectionInfo* c : everything.getConnections()) {
+    const bool is_scan = c->datatype == "sensor_msgs/LaserScan";
+    if (is_scan) scan_topics.insert(c->topic);
+    if (StripSlash(c->topic) == wanted) {
+      if (is_scan) {
+        found = c->topic;
+      } else {
+        wrong_type = c->datatype;
+      }
+    }
+  }
+  if (found.empty()) {
+    std::string listed;
+    for (const std::string& t : scan_topics) listed += (listed.empty() ? "" : ", ") + t;
+    std::string message = "no sensor_msgs/LaserScan messages on topic '" + wanted_topic +
+                          "' in " + bag_path;
+    if (!wrong_type.empty()) message += " (the topic has type " + wrong_type + ")";
+    message += "; LaserScan topics in the bag: " + (listed.empty() ? "none" : listed);
+    if (error) *error = message;
+  }
+  return found;
+}
+
+double BagDuration(const rosbag::Bag& bag) {
+  rosbag::View everything(bag);
+  if (everything.size() == 0) return 0.0;
+  return std::max(0.0, (everything.getEndTime() - everything.getBeginTime()).toSec());
+}
+
+std::unique_ptr<tf2::BufferCore> LoadBagTf(const rosbag::Bag& bag, std::size_t* loaded) {
+  auto tf = std::make_unique<tf2::BufferCore>(
+      ros::Duration(std::max(10.0, BagDuration(bag) + 10.0)));
+  std::size_t n = 0;
+  rosbag::View tf_view(bag, rosbag::TopicQuery({"/tf", "/tf_static", "tf", "tf_static"}));
+  for (const rosbag::MessageInstance& m : tf_view) {
+    const tf2_msgs::TFMessage::ConstPtr msg = m.instantiate<tf2_msgs::TFMessage>();
+    if (!msg) continue;
+    const bool is_static = StripSlash(m.getTopic()) == "tf_static";
+    for (const geometry_msgs::TransformStamped& t : msg->transforms) {
+      if (tf->setTransform(t, "bag", is_static)) ++n;
+    }
+  }
+  if (loaded) *loaded = n;
+  return tf;
+}
+
+}  // namespace entropy_explorer::ros_mapping

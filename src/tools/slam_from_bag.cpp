@@ -1,0 +1,111 @@
+// slam_from_bag: graph SLAM of a laser log (LaserScan + odometry tf): writes the trajectory
+// (TUM) and the map (PGM + YAML + OctoMap .bt) of a bag, offline.
+#include "entropy_explorer/ros/slam_from_bag.h"
+
+#include <ros/time.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: rosrun entropy_explorer slam_from_bag BAG --out PREFIX [options]\n"
+    "  Estimates the robot's trajectory from the sensor_msgs/LaserScan messages and the odometry\n"
+    "  tf of BAG (scan matching against submaps, loop closures, a pose graph) and writes\n"
+    "  PREFIX.tum (base frame in the map frame, one line per scan: stamp x y z qx qy qz qw),\n"
+    "  PREFIX.pgm + PREFIX.yaml (map_server) and PREFIX.bt (OctoMap).\n"
+    "options:\n"
+    "  --out PREFIX            output path without extension (required)\n"
+    "  --scan-topic T          LaserScan topic (default scan; with or without leading '/')\n"
+    "  --odom-frame F          odometry frame of the bag's tf (default odom)\n"
+    "  --base-frame B          robot frame (default base_link)\n"
+    "  --resolution R          submap and map cell size in m (default 0.05)\n"
+    "  --max-range R           use returns up to R m (default 20, never beyond range_max)\n"
+    "  -h, --help              this text\n"
+    "exit status: 0 ok, 2 bad arguments, 3 bag unreadable, 4 no scans on the topic,\n"
+    "  5 no scan usable, 6 output not writable, 7 the map would have too many cells,\n"
+    "  8 no odometry (no odom -> base transform in the bag's tf)\n";
+
+bool ParseNumber(const std::string& text, double* out) {
+  char* end = nullptr;
+  *out = std::strtod(text.c_str(), &end);
+  return !text.empty() && end != nullptr && *end == '\0';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  entropy_explorer::ros_mapping::SlamFromBagOptions options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (arg.rfind("--", 0) == 0) {
+      if (i + 1 >= argc) {
+        std::cerr << "slam_from_bag: " << arg << " needs a value\n" << kUsage;
+        return 2;
+      }
+      const std::string value = argv[++i];
+      double number = 0.0;
+      const bool numeric = ParseNumber(value, &number);
+      if (arg == "--out") {
+        options.out_prefix = value;
+      } else if (arg == "--scan-topic") {
+        options.scan_topic = value;
+      } else if (arg == "--odom-frame") {
+        options.odom_frame = value;
+      } else if (arg == "--base-frame") {
+        options.base_frame = value;
+      } else if ((arg == "--resolution" || arg == "--max-range") && !numeric) {
+        std::cerr << "slam_from_bag: " << arg << " needs a number, got '" << value << "'\n";
+        return 2;
+      } else if (arg == "--resolution") {
+        options.resolution_m = number;
+      } else if (arg == "--max-range") {
+        options.max_range_m = number;
+      } else {
+        std::cerr << "slam_from_bag: unknown option " << arg << "\n" << kUsage;
+        return 2;
+      }
+    } else if (options.bag_path.empty()) {
+      options.bag_path = arg;
+    } else {
+      std::cerr << "slam_from_bag: more than one bag given ('" << options.bag_path << "', '"
+                << arg << "')\n";
+      return 2;
+    }
+  }
+  if (options.bag_path.empty() || options.out_prefix.empty()) {
+    std::cerr << "slam_from_bag: "
+              << (options.bag_path.empty() ? "no bag given" : "--out is required") << "\n"
+              << kUsage;
+    return 2;
+  }
+
+  ros::Time::init();
+  const bool tty = isatty(fileno(stderr)) != 0;
+  int last_decile = -1;
+  const auto report = entropy_explorer::ros_mapping::SlamFromBag(
+      options, [&](std::size_t done, std::size_t total) {
+        const double percent = total ? 100.0 * done / total : 100.0;
+        if (tty) {
+          const int bar = static_cast<int>(percent / 5);
+          std::fprintf(stderr, "\rslam_from_bag: [%-20.*s] %zu / %zu scans (%3.0f %%)", bar,
+                       "####################", done, total, percent);
+          if (done == total) std::fputc('\n', stderr);
+        } else if (static_cast<int>(percent / 10) != last_decile) {
+          last_decile = static_cast<int>(percent / 10);
+          std::fprintf(stderr, "slam_from_bag: %zu / %zu scans (%3.0f %%)\n", done, total,
+                       percent);
+        }
+      });
+  const std::string summary = entropy_explorer::ros_mapping::FormatReport(report);
+  (report.ExitCode() == 0 ? std::cout : std::cerr) << summary;
+  return report.ExitCode();
+}
