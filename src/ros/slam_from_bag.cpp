@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -92,34 +91,6 @@ SlamFromBagReport SlamFromBag(const SlamFromBagOptions& options,
   slam2d::Slam2dConfig config = options.slam;
   config.resolution_m = options.resolution_m;
   if (options.max_range_m > 0.0) config.max_range_m = options.max_range_m;
-  // TEMP tuning overrides
-  auto envd = [](const char* n, double* v) { if (const char* e = std::getenv(n)) *v = std::atof(e); };
-  auto envi = [](const char* n, int* v) { if (const char* e = std::getenv(n)) *v = std::atoi(e); };
-  envi("EE_LOOP", &config.loop_every_nodes);
-  envd("EE_SIGMA", &config.field.sigma_hit_m);
-  envd("EE_MAXD", &config.field.max_distance_m);
-  envd("EE_OCC", &config.field.occupied_log_odds);
-  envd("EE_KNOWN", &config.field.known_log_odds);
-  envd("EE_UNK", &config.field.unknown_distance_m);
-  envd("EE_LMIN", &config.local_min_score);
-  envd("EE_LOOPMIN", &config.loop_min_score);
-  envd("EE_LW", &config.local_window.linear_m);
-  envd("EE_AW", &config.local_window.angular_rad);
-  envd("EE_TW", &config.refine.translation_weight);
-  envd("EE_RW", &config.refine.rotation_weight);
-  envi("EE_SKIP", &config.loop_skip_nodes);
-  envi("EE_EVERY", &config.loop_every_nodes);
-  envd("EE_LD", &config.loop_search_distance_m);
-  envd("EE_LAW", &config.loop_window.angular_rad);
-  envd("EE_LLW", &config.loop_window.linear_m);
-  envi("EE_NPS", &config.nodes_per_submap);
-  envd("EE_ND", &config.node_distance_m);
-  envd("EE_NA", &config.node_angle_rad);
-  envd("EE_OS", &config.odometry_sigma_m);
-  envd("EE_TP", &config.local_window.translation_penalty);
-  envd("EE_RP", &config.local_window.rotation_penalty);
-  envd("EE_OR", &config.odometry_sigma_rad);
-  if (std::getenv("EE_NORET")) config.no_return_clears = true;
 
   rosbag::Bag bag;
   if (const std::string problem = OpenBag(options.bag_path, &bag); !problem.empty()) {

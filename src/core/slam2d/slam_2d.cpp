@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -233,6 +231,23 @@ void Slam2d::SearchLoopClosures(int node) {
   }
 }
 
+Pose2 Slam2d::LocalMatch(const PointCloud2& points, const Pose2& predicted) {
+  Submap* target = submaps_[active_.front()].get();
+  const Pose2& origin = graph_.submap(target->graph_index);
+  const Pose2 guess = Between(origin, predicted);
+  if (!target->field->Active() || points.empty()) return predicted;
+  UpdateScoreGrid(*target->field, &target->last_table, &target->score);
+  const MatchResult coarse = CorrelativeMatch(target->score, points, guess, config_.local_window);
+  // Pulled towards the prediction's position and the search's heading (as Cartographer).
+  const MatchResult fine = RefineMatch(target->score, points, coarse.pose,
+                                       Pose2{guess.x, guess.y, coarse.pose.yaw}, config_.refine);
+  if (fine.score < config_.local_min_score) {
+    ++stats_.local_matches_rejected;
+    return predicted;
+  }
+  return Compose(origin, fine.pose);
+}
+
 bool Slam2d::AddScan(const BaseScan& scan) {
   const std::size_t scan_index = scans_.size();
   ++stats_.scans;
@@ -254,40 +269,22 @@ bool Slam2d::AddScan(const BaseScan& scan) {
   const int last = static_cast<int>(nodes_.size()) - 1;
   const Pose2 from_last = Between(nodes_[last].odom, scan.odom);
   const double since_s = scan.stamp_s - scans_[nodes_[last].scan_index].stamp_s;
-  if (from_last.position().norm() < config_.node_distance_m &&
-      std::abs(from_last.yaw) < config_.node_angle_rad && since_s < config_.node_interval_s) {
-    scans_.push_back(ScanRef{scan.stamp_s, last, from_last});
+  const bool moved = !(from_last.position().norm() < config_.node_distance_m &&
+                       std::abs(from_last.yaw) < config_.node_angle_rad &&
+                       since_s < config_.node_interval_s);
+  const Pose2 predicted = Compose(graph_.node(last), from_last);
+  PointCloud2 points = ScanPoints(scan, config_.max_range_m);
+  const auto t0 = Clock::now();
+  const Pose2 global =
+      (moved || config_.match_every_scan) ? LocalMatch(points, predicted) : predicted;
+  stats_.local_matching_s += Seconds(t0);
+  if (!moved) {
+    // Not a node: the scan's pose is its match (or odometry), kept relative to the last node.
+    scans_.push_back(ScanRef{scan.stamp_s, last, Between(graph_.node(last), global)});
     return false;
   }
 
-  // A new node: match against the older active submap.
-  const Pose2 predicted = Compose(graph_.node(last), from_last);
-  PointCloud2 points = ScanPoints(scan, config_.max_range_m);
-  Submap* target = submaps_[active_.front()].get();
-  const Pose2& target_origin = graph_.submap(target->graph_index);
-  const Pose2 guess = Between(target_origin, predicted);
-  Pose2 local = guess;
-  const auto t0 = Clock::now();
-  if (target->field->Active() && !points.empty()) {
-    UpdateScoreGrid(*target->field, &target->last_table, &target->score);
-    const MatchResult coarse = CorrelativeMatch(target->score, points, guess, config_.local_window);
-    // Pulled towards the odometry's position and the search's heading (as Cartographer).
-    const MatchResult fine = RefineMatch(target->score, points, coarse.pose,
-                                         Pose2{guess.x, guess.y, coarse.pose.yaw}, config_.refine);
-    if (std::getenv("EE_DEBUG")) {
-      std::fprintf(stderr, "node %zu guess %.3f %.3f %.3f coarse %+.3f %+.3f %+.4f s=%.3f fine %+.3f %+.3f %+.4f s=%.3f pts %zu obst %d\n",
-                   nodes_.size(), guess.x, guess.y, guess.yaw, coarse.pose.x - guess.x, coarse.pose.y - guess.y, coarse.pose.yaw - guess.yaw, coarse.score,
-                   fine.pose.x - guess.x, fine.pose.y - guess.y, fine.pose.yaw - guess.yaw, fine.score, points.size(), target->field->obstacle_cells());
-    }
-    if (fine.score >= config_.local_min_score) {
-      local = fine.pose;
-    } else {
-      ++stats_.local_matches_rejected;
-    }
-  }
-  const Pose2 global = Compose(target_origin, local);
   const int node = graph_.AddNode(global);
-  stats_.local_matching_s += Seconds(t0);
   nodes_.push_back(Node{scan_index, scan.odom, std::move(points)});
   ++stats_.nodes;
   scans_.push_back(ScanRef{scan.stamp_s, node, Pose2{}});

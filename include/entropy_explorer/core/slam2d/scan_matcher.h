@@ -68,12 +68,14 @@ double AngularStep(const GridInfo& info, const PointCloud2& points, const Search
 MatchResult CorrelativeMatch(const ScoreGrid& grid, const PointCloud2& points, const Pose2& guess,
                              const SearchWindow& window);
 
-/// Weights of RefineMatch's cost, as Cartographer's Ceres scan matcher (Hess et al. 2016):
-/// sum over points of (1 - s(T p))^2 / n (s bicubic-interpolated), plus translation_weight^2
-/// |t - t_prior|^2 and rotation_weight^2 (yaw - yaw_prior)^2.
+/// Weights of RefineMatch's cost, of the form of Cartographer's Ceres scan matcher (Hess et al.
+/// 2016): sum over points of (1 - s(T p))^2 / n (s bicubic-interpolated), plus
+/// translation_weight^2 |t - t_prior|^2 and rotation_weight^2 (yaw - yaw_prior)^2. The defaults
+/// were chosen on the Intel log (README): a weaker pull to the odometry's position than
+/// Cartographer's 10 / 40 lets the scan correct odometry that jumps.
 struct RefineConfig {
-  double translation_weight = 10.0;
-  double rotation_weight = 40.0;
+  double translation_weight = 1.0;
+  double rotation_weight = 8.0;
   int max_iterations = 20;
   ValidationErrors Validate() const;
 };

@@ -48,6 +48,9 @@ struct Slam2dConfig {
   /// search around the odometry's prediction, then refinement.
   SearchWindow local_window{0.15, 0.1745, 0.0087, 5.0, 2.0};
   RefineConfig refine;
+  /// Match every scan, not only the nodes' (a scan between nodes then follows its match rather
+  /// than the odometry from its node; logs whose odometry stamps jitter need it).
+  bool match_every_scan = true;
   /// A local match scoring below this keeps the odometry's prediction.
   double local_min_score = 0.3;
   /// Loop closure: every `loop_every_nodes`-th node is matched (branch and bound) against each
@@ -61,11 +64,12 @@ struct Slam2dConfig {
   /// graph is tied there already).
   int loop_skip_nodes = 10;
   int branch_and_bound_depth = 6;
-  /// Constraint sigmas: a node in its own submaps, loop closures, odometry between nodes.
+  /// Constraint sigmas: a node in its own submaps, loop closures (both scan-to-submap matches,
+  /// so equally sure), odometry between nodes.
   double local_sigma_m = 0.02;
   double local_sigma_rad = 0.005;
-  double loop_sigma_m = 0.05;
-  double loop_sigma_rad = 0.01;
+  double loop_sigma_m = 0.02;
+  double loop_sigma_rad = 0.005;
   double odometry_sigma_m = 0.1;
   double odometry_sigma_rad = 0.05;
   double huber_scale = 2.0;  ///< of the loop closures' loss, in sigma units
@@ -94,7 +98,7 @@ struct Slam2dStats {
   std::size_t scans = 0;
   std::size_t nodes = 0;
   std::size_t submaps = 0;
-  std::size_t local_matches_rejected = 0;  ///< below local_min_score: odometry kept
+  std::size_t local_matches_rejected = 0;  ///< scans matched below local_min_score: odometry kept
   std::size_t loop_searches = 0;           ///< branch-and-bound searches run
   std::size_t loop_candidates = 0;         ///< searches that found a pose above the threshold
   std::size_t loop_closures = 0;           ///< accepted after refinement
@@ -148,6 +152,9 @@ class Slam2d {
     Pose2 from_node;  ///< odometry from the node to this scan
   };
 
+  /// The scan's map-frame pose matched against the older active submap around `predicted`
+  /// (`predicted` itself when the submap has too little yet or the match scores too low).
+  Pose2 LocalMatch(const PointCloud2& points, const Pose2& predicted);
   void StartSubmap(const Pose2& origin);
   void Insert(Submap* submap, const BaseScan& scan, const Pose2& global);
   void FinishSubmap(Submap* submap);
