@@ -92,6 +92,18 @@ ValidationErrors Slam2dConfig::Validate() const {
   ValidationErrors e;
   CheckPositive(&e, "resolution_m", resolution_m);
   CheckPositive(&e, "max_range_m", max_range_m);
+  if (std::isfinite(resolution_m) && resolution_m > 0.0 && std::isfinite(max_range_m) &&
+      max_range_m > 0.0) {
+    // The grid StartSubmap allocates; OccupancyGrid's constructor throws when it is too large.
+    const double r = max_range_m + resolution_m;
+    if (mapping::OccupancyGrid::GridForBounds(Vec2(-r, -r), Vec2(r, r), 0.0, resolution_m)
+            .width == 0) {
+      e.push_back("resolution_m and max_range_m: a submap of 2 x " + std::to_string(r) +
+                  " m square at " + std::to_string(resolution_m) + " m has more than " +
+                  std::to_string(mapping::OccupancyGrid::kMaxCells) +
+                  " cells (use a coarser resolution_m or a smaller max_range_m)");
+    }
+  }
   CheckNonNegative(&e, "node_distance_m", node_distance_m);
   CheckNonNegative(&e, "node_angle_rad", node_angle_rad);
   CheckPositive(&e, "node_interval_s", node_interval_s);

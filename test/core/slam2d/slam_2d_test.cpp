@@ -64,6 +64,21 @@ TEST(Slam2dConfigValidate, DefaultsAreValidAndEachBadFieldIsNamed) {
   }
 }
 
+TEST(Slam2dConfigValidate, SubmapsTooLargeToAllocate) {
+  // A submap spans 2 (max_range_m + resolution_m) square; beyond OccupancyGrid::kMaxCells cells
+  // the first scan's grid could not be made.
+  Slam2dConfig c;
+  c.resolution_m = 0.004;  // about 10002^2 cells at 20 m
+  ValidationErrors e = c.Validate();
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_TRUE(Names(e, "resolution_m and max_range_m")) << e.front();
+  EXPECT_THROW(Slam2d{c}, std::invalid_argument);
+  c.resolution_m = 0.01;  // 4002^2 cells: fits
+  EXPECT_TRUE(c.Validate().empty());
+  c.max_range_m = 40.0;  // 8002^2: does not
+  EXPECT_EQ(c.Validate().size(), 1u);
+}
+
 TEST(Slam2dScanPoints, DropsInvalidAndOutOfRangeReturns) {
   BaseScan scan;
   scan.laser_origin = Vec2(0.1, 0.2);
