@@ -220,11 +220,17 @@ TEST_F(SlamFromBagTest, IntelSliceBeatsTheOdometryOnTheReferenceRelations) {
   const slam2d::RelationsErrorReport raw = slam2d::EvaluateRelations(odometry, inside);
   EXPECT_EQ(ours.matched, inside.size());
   EXPECT_EQ(raw.matched, inside.size());
-  // Measured (4 relations, 300 of 300 scans used, 58 nodes, no loop closure yet): SLAM
-  // 0.038 m, 1.63 deg; odometry 0.074 m, 1.39 deg. The heading is not compared: the local
-  // match's rotation prior (weight 40 at the correlative search's 0.5 deg heading) holds the
-  // heading on that grid; without it (rotation_weight 0) the slice gives 1.04 deg.
-  EXPECT_LT(ours.trans_mean_m, raw.trans_mean_m);
+  // Measured (4 relations, 300 of 300 scans used, 58 nodes, no local match rejected, no loop
+  // closure yet): SLAM 0.038 m, 1.63 deg; odometry 0.074 m, 1.39 deg. A mirrored scan (beam
+  // angles negated) gives 0.080 m, 13 deg with 46 matches rejected; a sweep turning the other
+  // way (increment negated) 0.072 m, 4.3 deg, 50 rejected (SLAM is then nearly the odometry):
+  // hence the margin, the rejections and a bound on the heading. The heading is not compared
+  // with the odometry's: the local match's rotation prior (weight 40 at the correlative
+  // search's 0.5 deg heading) holds the heading on that grid; without it (rotation_weight 0)
+  // the slice gives 1.04 deg.
+  EXPECT_LE(report.slam.local_matches_rejected, report.slam.nodes / 10);
+  EXPECT_LT(ours.trans_mean_m, 0.75 * raw.trans_mean_m);
+  EXPECT_LT(ours.rot_mean_deg, 3.0);
 
   const std::string summary = ros_mapping::FormatReport(report);
   EXPECT_NE(summary.find("loop closures: "), std::string::npos) << summary;
