@@ -130,8 +130,8 @@ void CopySlice(const std::string& source, const std::string& path, int scans) {
     out.write(m.getTopic(), m.getTime(), m, m.getConnectionHeader());
   }
   int written = 0;
-  rosbag::View view(in, rosbag::TopicQuery(std::vector<std::string>{"/scan", "/tf"}),
-                    ros::TIME_MIN, end);
+  rosbag::View view(in, rosbag::TopicQuery(std::vector<std::string>{"/scan", "/tf"}), ros::TIME_MIN,
+                    end);
   for (const rosbag::MessageInstance& m : view) {
     if (m.getTopic() == "/scan") {
       if (written++ >= scans) continue;
@@ -393,8 +393,7 @@ TEST(SlamFromBagReportFormat, MentionsLoopClosuresAndRealTimeFactor) {
   EXPECT_NE(s.find("loop closures: 5 searched, 4 found, 3 accepted; 2 optimisations"),
             std::string::npos)
       << s;
-  EXPECT_NE(s.find("log 100.0 s processed in 4.0 s wall: 25.0x real time"), std::string::npos)
-      << s;
+  EXPECT_NE(s.find("log 100.0 s processed in 4.0 s wall: 25.0x real time"), std::string::npos) << s;
   EXPECT_NE(s.find("wrote /tmp/x.tum"), std::string::npos) << s;
   EXPECT_EQ(s.find("error:"), std::string::npos) << s;
   EXPECT_DOUBLE_EQ(r.RealTimeFactor(), 25.0);

@@ -96,8 +96,9 @@ ValidationErrors Slam2dConfig::Validate() const {
       max_range_m > 0.0) {
     // The grid StartSubmap allocates; OccupancyGrid's constructor throws when it is too large.
     const double r = max_range_m + resolution_m;
-    if (mapping::OccupancyGrid::GridForBounds(Vec2(-r, -r), Vec2(r, r), 0.0, resolution_m)
-            .width == 0) {
+    const GridInfo submap =
+        mapping::OccupancyGrid::GridForBounds(Vec2(-r, -r), Vec2(r, r), 0.0, resolution_m);
+    if (submap.width == 0) {
       e.push_back("resolution_m and max_range_m: a submap of 2 x " + std::to_string(r) +
                   " m square at " + std::to_string(resolution_m) + " m has more than " +
                   std::to_string(mapping::OccupancyGrid::kMaxCells) +

@@ -48,8 +48,8 @@ struct SquareLoop {
     for (int n = 0; n <= kSteps; ++n) {
       for (int j = n / kPerSubmap - 1; j <= n / kPerSubmap; ++j) {
         if (j < 0) continue;
-        Add(Kind::kSubmapToNode, j, n, Between(graph.submap(j), odometry[n]),
-            sigmas.local_sigma_m, sigmas.local_sigma_rad);
+        Add(Kind::kSubmapToNode, j, n, Between(graph.submap(j), odometry[n]), sigmas.local_sigma_m,
+            sigmas.local_sigma_rad);
       }
       if (n > 0) {
         Add(Kind::kOdometry, n - 1, n, Between(odometry[n - 1], odometry[n]),
@@ -75,7 +75,8 @@ struct SquareLoop {
   void AddTrueLoopClosures() {
     for (int n = 64; n <= kSteps; ++n) {
       for (int j = 0; j <= 1; ++j) {
-        if (n - 64 >= j * kPerSubmap) AddLoopClosure(j, n, Between(truth[j * kPerSubmap], truth[n]));
+        if (n - 64 >= j * kPerSubmap)
+          AddLoopClosure(j, n, Between(truth[j * kPerSubmap], truth[n]));
       }
     }
   }

@@ -75,11 +75,12 @@ TEST_F(RoomMatch, CorrelativeThenRefineRecoversTheTruePose) {
   std::mt19937_64 rng(7);
   for (const Pose2& truth : {Pose2{0.7, 0.4, 0.3}, Pose2{-2.2, -1.9, 3.12}, Pose2{3.1, 1.2, 1.4}}) {
     // 1 cm range noise, as a good laser.
-    const PointCloud2 points = testing::CastPoints(*walls_, truth, testing::ScanGeometry{}, 0.01, &rng);
+    const PointCloud2 points =
+        testing::CastPoints(*walls_, truth, testing::ScanGeometry{}, 0.01, &rng);
     // 3 deg is about six heading steps of the window; 3.25 deg falls between two.
     for (const double yaw_offset : {3.0 * kDeg, -3.25 * kDeg}) {
-      SCOPED_TRACE(::testing::Message() << "truth " << truth.x << " " << truth.y << " "
-                                        << truth.yaw << ", yaw offset " << yaw_offset);
+      SCOPED_TRACE(::testing::Message() << "truth " << truth.x << " " << truth.y << " " << truth.yaw
+                                        << ", yaw offset " << yaw_offset);
       const Pose2 guess{truth.x + 0.12, truth.y - 0.08, NormalizeAngle(truth.yaw + yaw_offset)};
       const MatchResult coarse = CorrelativeMatch(*score_, points, guess, defaults.local_window);
       // Cell-aligned (offsets from the guess are whole cells): the noise and the window's
@@ -108,7 +109,8 @@ TEST_F(RoomMatch, DISABLED_SlamLocalMatchRecoversTheTruePose) {
   const Slam2dConfig defaults;
   std::mt19937_64 rng(7);
   for (const Pose2& truth : {Pose2{0.7, 0.4, 0.3}, Pose2{-2.2, -1.9, 3.12}, Pose2{3.1, 1.2, 1.4}}) {
-    const PointCloud2 points = testing::CastPoints(*walls_, truth, testing::ScanGeometry{}, 0.01, &rng);
+    const PointCloud2 points =
+        testing::CastPoints(*walls_, truth, testing::ScanGeometry{}, 0.01, &rng);
     const Pose2 guess{truth.x + 0.12, truth.y - 0.08, NormalizeAngle(truth.yaw + 3 * kDeg)};
     const MatchResult coarse = CorrelativeMatch(*score_, points, guess, defaults.local_window);
     const MatchResult fine = RefineMatch(*score_, points, coarse.pose,
@@ -173,8 +175,9 @@ Exhaustive ExhaustiveSearch(const ScoreGrid& grid, const PointCloud2& points, co
     for (const Vec2& p : points) {
       // The cell of the rotated point as the matcher computes it (multiplying by 1 / res).
       const double px = guess.x + c * p.x() - s * p.y(), py = guess.y + s * p.x() + c * p.y();
-      cells.emplace_back(static_cast<int>(std::floor((px - info.origin.x()) * (1.0 / info.resolution_m))),
-                         static_cast<int>(std::floor((py - info.origin.y()) * (1.0 / info.resolution_m))));
+      cells.emplace_back(
+          static_cast<int>(std::floor((px - info.origin.x()) * (1.0 / info.resolution_m))),
+          static_cast<int>(std::floor((py - info.origin.y()) * (1.0 / info.resolution_m))));
     }
     for (int dy = -l_max; dy <= l_max; ++dy) {
       for (int dx = -l_max; dx <= l_max; ++dx) {
@@ -279,8 +282,8 @@ TEST(CorridorMatch, WindowPenaltyPrefersTheGuessAlongTheCorridor) {
   for (int x = 0; x < info.width; ++x) {
     for (int y = 0; y < info.height; ++y) {
       const double cy = info.CellCenter(Cell(x, y)).y();
-      const bool wall = std::abs(cy - testing::OnCentre(-1)) < 1e-6 ||
-                        std::abs(cy - testing::OnCentre(1)) < 1e-6;
+      const bool wall =
+          std::abs(cy - testing::OnCentre(-1)) < 1e-6 || std::abs(cy - testing::OnCentre(1)) < 1e-6;
       const bool inside = cy > testing::OnCentre(-1) && cy < testing::OnCentre(1);
       if (wall || inside) grid.SetLogOdds(Cell(x, y), wall ? 5.0f : -5.0f);
     }
@@ -393,9 +396,9 @@ TEST(RefineConfigValidate, NamesEachBadField) {
   const ValidationErrors e = c.Validate();
   ASSERT_EQ(e.size(), 3u);
   for (const char* field : {"translation_weight", "rotation_weight", "max_iterations"}) {
-    EXPECT_TRUE(std::any_of(e.begin(), e.end(),
-                            [&](const std::string& m) { return m.find(field) != std::string::npos; }))
-        << field;
+    EXPECT_TRUE(std::any_of(e.begin(), e.end(), [&](const std::string& m) {
+      return m.find(field) != std::string::npos;
+    })) << field;
   }
   c = RefineConfig();
   c.translation_weight = 0.0;  // no prior is allowed

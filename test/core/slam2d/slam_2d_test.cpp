@@ -44,12 +44,19 @@ TEST(Slam2dConfigValidate, DefaultsAreValidAndEachBadFieldIsNamed) {
   c.huber_scale = -2.0;
   c.final_iterations = 0;
   const ValidationErrors e = c.Validate();
-  const std::vector<std::string> fields = {
-      "resolution_m",       "max_range_m",          "node_interval_s",
-      "nodes_per_submap",   "sigma_hit_m",          "local_window.linear_m",
-      "loop_window.angular_rad", "refine: max_iterations", "loop_min_score",
-      "branch_and_bound_depth",  "odometry_sigma_rad",     "huber_scale",
-      "final_iterations"};
+  const std::vector<std::string> fields = {"resolution_m",
+                                           "max_range_m",
+                                           "node_interval_s",
+                                           "nodes_per_submap",
+                                           "sigma_hit_m",
+                                           "local_window.linear_m",
+                                           "loop_window.angular_rad",
+                                           "refine: max_iterations",
+                                           "loop_min_score",
+                                           "branch_and_bound_depth",
+                                           "odometry_sigma_rad",
+                                           "huber_scale",
+                                           "final_iterations"};
   EXPECT_EQ(e.size(), fields.size());
   for (const std::string& f : fields) EXPECT_TRUE(Names(e, f)) << f;
   // The likelihood field's own messages, marked as the field's.
@@ -87,8 +94,15 @@ TEST(Slam2dScanPoints, DropsInvalidAndOutOfRangeReturns) {
   scan.range_min_m = 0.05;
   scan.range_max_m = 10.0;
   // Beam i points at i * 90 deg.
-  scan.ranges = {1.0f,  kNaN, kInf,  -kInf, 0.01f /* < range_min */, 10.0f /* = range_max */,
-                 7.0f /* >= max_range_m */, 2.0f, 0.05f /* = range_min: kept */};
+  scan.ranges = {1.0f,
+                 kNaN,
+                 kInf,
+                 -kInf,
+                 0.01f /* < range_min */,
+                 10.0f /* = range_max */,
+                 7.0f /* >= max_range_m */,
+                 2.0f,
+                 0.05f /* = range_min: kept */};
   const PointCloud2 points = Slam2d::ScanPoints(scan, 6.0);
   ASSERT_EQ(points.size(), 3u);
   EXPECT_NEAR((points[0] - Vec2(1.1, 0.2)).norm(), 0.0, 1e-9);   // beam 0 at 0 deg
@@ -105,15 +119,16 @@ TEST(Slam2dScanPoints, DropsInvalidAndOutOfRangeReturns) {
 /// the spot at 0.15 rad per scan, scans 0.1 s apart, once around (18 m) plus one more leg:
 /// 270 scans.
 std::vector<Pose2> RoomLoop() {
-  const std::vector<Vec2> corners = {{-1.0, -2.5}, {3.5, -2.5}, {3.5, 2.0}, {-1.0, 2.0},
-                                     {-1.0, -2.5}, {3.5, -2.5}};
+  const std::vector<Vec2> corners = {{-1.0, -2.5}, {3.5, -2.5},  {3.5, 2.0},
+                                     {-1.0, 2.0},  {-1.0, -2.5}, {3.5, -2.5}};
   std::vector<Pose2> poses = {Pose2{corners[0].x(), corners[0].y(), 0.0}};
   for (std::size_t k = 1; k < corners.size(); ++k) {
     const Vec2 d = corners[k] - corners[k - 1];
     const double heading = std::atan2(d.y(), d.x());
     while (std::abs(NormalizeAngle(heading - poses.back().yaw)) > 1e-9) {
       const double turn = std::clamp(NormalizeAngle(heading - poses.back().yaw), -0.15, 0.15);
-      poses.push_back(Pose2{poses.back().x, poses.back().y, NormalizeAngle(poses.back().yaw + turn)});
+      poses.push_back(
+          Pose2{poses.back().x, poses.back().y, NormalizeAngle(poses.back().yaw + turn)});
     }
     const int steps = static_cast<int>(std::round(d.norm() / 0.1));
     for (int i = 1; i <= steps; ++i) {

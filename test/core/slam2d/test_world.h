@@ -106,8 +106,8 @@ inline void IntegrateAt(const sim::SegmentIndex& walls, const Pose2& pose, const
 
 /// Poses spread over the room from which its map is built.
 inline std::vector<Pose2> RoomMappingPoses() {
-  return {{0.0, 0.0, 0.0},   {-3.5, -2.5, 0.5}, {3.5, -2.8, 2.0}, {3.8, 1.5, -2.5},
-          {-1.0, 2.8, 1.0},  {-4.0, 3.0, -1.0}, {0.5, -3.0, 3.0}, {-2.0, -0.5, -0.3}};
+  return {{0.0, 0.0, 0.0},  {-3.5, -2.5, 0.5}, {3.5, -2.8, 2.0}, {3.8, 1.5, -2.5},
+          {-1.0, 2.8, 1.0}, {-4.0, 3.0, -1.0}, {0.5, -3.0, 3.0}, {-2.0, -0.5, -0.3}};
 }
 
 /// The occupancy grid of `walls` seen from `poses` (noise-free scans), on a 0.05 m grid
