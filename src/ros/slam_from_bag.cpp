@@ -157,6 +157,7 @@ SlamFromBagReport SlamFromBag(const SlamFromBagOptions& options,
           scan.range_min_m = msg->range_min;
           scan.range_max_m = msg->range_max;
           scan.ranges = msg->ranges;
+          if (!config.no_return_clears) slam2d::Slam2d::SkipNoReturns(msg->range_max, &scan.ranges);
           slam->AddScan(scan);
           scans.push_back(std::move(scan));
           if (std::isnan(first_stamp)) first_stamp = scans.back().stamp_s;
@@ -237,8 +238,12 @@ std::string FormatReport(const SlamFromBagReport& report) {
   if (report.slam.nodes > 0) {
     const slam2d::Slam2dStats& st = report.slam;
     s << "nodes " << st.nodes << ", submaps " << st.submaps << ", local matches rejected "
-      << st.local_matches_rejected << "\n"
-      << "loop closures: " << st.loop_searches << " searched, " << st.loop_candidates
+      << st.local_matches_rejected << "\n";
+    if (st.insertions_refused > 0) {
+      s << "scans not wholly inserted (a submap would exceed the grid size limit): "
+        << st.insertions_refused << "\n";
+    }
+    s << "loop closures: " << st.loop_searches << " searched, " << st.loop_candidates
       << " found, " << st.loop_closures << " accepted; " << st.optimizations
       << " optimisations\n";
     char line[160];

@@ -138,6 +138,12 @@ Slam2d::Slam2d(const Slam2dConfig& config) : config_(config) {
 
 Slam2d::~Slam2d() = default;
 
+void Slam2d::SkipNoReturns(double range_max_m, std::vector<float>* ranges) {
+  for (float& r : *ranges) {
+    if (!(r < range_max_m) && !std::isnan(r)) r = std::numeric_limits<float>::quiet_NaN();
+  }
+}
+
 PointCloud2 Slam2d::ScanPoints(const BaseScan& scan, double max_range_m) {
   PointCloud2 points;
   points.reserve(scan.ranges.size());
@@ -173,16 +179,16 @@ void Slam2d::Insert(Submap* submap, const BaseScan& scan, const Pose2& global) {
   std::vector<float> returns;
   if (!config_.no_return_clears) {
     returns = scan.ranges;
-    for (float& r : returns) {
-      if (!(r < scan.range_max_m)) r = std::numeric_limits<float>::quiet_NaN();  // skipped
-    }
+    SkipNoReturns(scan.range_max_m, &returns);
   }
   view.ranges = config_.no_return_clears ? scan.ranges.data() : returns.data();
   view.count = static_cast<int>(scan.ranges.size());
   view.range_min_m = scan.range_min_m;
   view.range_max_m = std::min(scan.range_max_m, config_.max_range_m);
   const Vec2 reach = Vec2::Constant(view.range_max_m + config_.resolution_m);
-  submap->grid->GrowToContain(view.origin - reach, view.origin + reach, 2.0);
+  if (!submap->grid->GrowToContain(view.origin - reach, view.origin + reach, 2.0)) {
+    ++stats_.insertions_refused;  // the parts inside the grid are still integrated
+  }
   submap->grid->IntegrateScan(view, &submap->touched);
   submap->field->Update(*submap->grid, &submap->touched);
   ++submap->insertions;

@@ -101,11 +101,11 @@ TEST_F(RoomMatch, CorrelativeThenRefineRecoversTheTruePose) {
 
 // The same requirement through Slam2d's local matching as configured: refinement from the
 // correlative pose, pulled towards the odometry's position and the correlative heading with
-// Slam2dConfig::refine's weights. Disabled: it fails today (0.11-0.13 m left of the 0.144 m
-// guess error, 0.4 deg): near its optimum the scan's cost mean (1 - s)^2 is quartic in the
-// offset (s = exp(-d^2 / 2 sigma^2), sigma 0.05 m), so the prior's translation_weight^2 = 100
-// per m^2 dominates within centimetres. Enable when the weights or the prior change.
-TEST_F(RoomMatch, DISABLED_SlamLocalMatchRecoversTheTruePose) {
+// Slam2dConfig::refine's weights. Near its optimum the scan's cost mean (1 - s)^2 is quartic in
+// the offset (s = exp(-d^2 / 2 sigma^2), sigma 0.05 m), so a strong prior dominates within
+// centimetres: with Cartographer's weights 10 / 40 this failed (0.11-0.13 m left of a 0.144 m
+// guess error, 0.4 deg); the defaults 1 / 8 pass.
+TEST_F(RoomMatch, SlamLocalMatchRecoversTheTruePose) {
   const Slam2dConfig defaults;
   std::mt19937_64 rng(7);
   for (const Pose2& truth : {Pose2{0.7, 0.4, 0.3}, Pose2{-2.2, -1.9, 3.12}, Pose2{3.1, 1.2, 1.4}}) {

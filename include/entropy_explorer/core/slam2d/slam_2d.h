@@ -98,6 +98,7 @@ struct Slam2dStats {
   std::size_t scans = 0;
   std::size_t nodes = 0;
   std::size_t submaps = 0;
+  std::size_t insertions_refused = 0;  ///< a submap could not grow to hold a scan (too many cells)
   std::size_t local_matches_rejected = 0;  ///< scans matched below local_min_score: odometry kept
   std::size_t loop_searches = 0;           ///< branch-and-bound searches run
   std::size_t loop_candidates = 0;         ///< searches that found a pose above the threshold
@@ -136,6 +137,10 @@ class Slam2d {
   int num_nodes() const;
   const Slam2dStats& stats() const { return stats_; }
   const PoseGraph& graph() const { return graph_; }
+  /// Marks the rays without a return (+Inf, NaN-free values >= range_max_m) as skipped (NaN):
+  /// what Slam2dConfig::no_return_clears = false does to a scan before it is inserted (the saved
+  /// map applies the same, so that it shows what the submaps held).
+  static void SkipNoReturns(double range_max_m, std::vector<float>* ranges);
   /// Returns of a scan as points in base_link (within [range_min, min(range_max, max_range))).
   static PointCloud2 ScanPoints(const BaseScan& scan, double max_range_m);
 
