@@ -4,6 +4,7 @@
 #   make bench  build and run the Google Benchmark programs (JSON in bench-results/)
 #   make compare  goal selectors: time and path to 95 % coverage over worlds x seeds
 #   make evaluate [QUICK=1]  rerun the report's experiments into runs/eval-*/report.md
+#   make slam   graph SLAM of the real Intel log (slam_from_bag), scored with its relations
 SHELL := /bin/bash
 ROOT := $(CURDIR)
 # A dot-directory: roslaunch/rosrun search the package folder following links, and would
@@ -94,6 +95,23 @@ compare: build
 	  --seeds $(SEEDS) --worlds $(WORLDS) --selectors $(SELECTORS) --jobs $(COMPARE_JOBS) \
 	  --max-sim-time $(MAX_SIM_TIME) $(if $(OUT),--out $(OUT)) $(if $(REUSE),--reuse) \
 	  $(if $(EXTRA),--extra '$(EXTRA)')
+
+# Graph SLAM of a real laser log (default: the Intel Research Lab log in ../shared), scored
+# with the SLAM benchmark's relations next to the raw odometry; maps side by side in SLAM_OUT.
+SLAM_DATA ?= $(ROOT)/../shared/data/slam2d
+SLAM_BAG ?= $(SLAM_DATA)/intel.bag
+SLAM_RELATIONS ?= $(SLAM_DATA)/intel.relations
+SLAM_OUT ?= $(ROOT)/runs/slam
+.PHONY: slam
+slam: build
+	@mkdir -p $(SLAM_OUT) && source $(WS)/devel/setup.bash && bin=$(WS)/devel/lib/entropy_explorer && \
+	  $$bin/slam_from_bag $(SLAM_BAG) --out $(SLAM_OUT)/slam $(SLAM_ARGS) && \
+	  $$bin/map_from_bag $(SLAM_BAG) --out $(SLAM_OUT)/odometry --fixed-frame odom --resolution 0.05 > /dev/null && \
+	  convert $(SLAM_OUT)/odometry.pgm $(SLAM_OUT)/slam.pgm -gravity center -background gray +append $(SLAM_OUT)/odometry_vs_slam.png && \
+	  if [ -f $(SLAM_RELATIONS) ]; then \
+	    echo "== relations error, odometry"; $$bin/relations_error $(SLAM_OUT)/slam.odom.tum $(SLAM_RELATIONS); \
+	    echo "== relations error, slam_from_bag"; $$bin/relations_error $(SLAM_OUT)/slam.tum $(SLAM_RELATIONS); \
+	  fi && echo "maps: $(SLAM_OUT)/odometry_vs_slam.png (odometry left, SLAM right)"
 
 clean:
 	rm -rf build bench-results

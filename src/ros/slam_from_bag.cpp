@@ -191,6 +191,14 @@ SlamFromBagReport SlamFromBag(const SlamFromBagOptions& options,
   if (!slam2d::WriteTum(tum_path, slam->Trajectory(), &error)) {
     return Fail(report, SlamFromBagStatus::kWriteFailed, error);
   }
+  // The raw odometry at the same scans, for comparison (relations_error reads both).
+  std::vector<slam2d::StampedPose2> odometry;
+  odometry.reserve(scans.size());
+  for (const slam2d::BaseScan& scan : scans) odometry.push_back({scan.stamp_s, scan.odom});
+  const std::string odom_path = options.out_prefix + ".odom.tum";
+  if (!slam2d::WriteTum(odom_path, odometry, &error)) {
+    return Fail(report, SlamFromBagStatus::kWriteFailed, error);
+  }
 
   // The map: every node's scan at its optimised pose, on a grid sized to fit them.
   Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
@@ -219,7 +227,7 @@ SlamFromBagReport SlamFromBag(const SlamFromBagOptions& options,
   if (!builder.Save(options.out_prefix, &report.files, &error)) {
     return Fail(report, SlamFromBagStatus::kWriteFailed, error);
   }
-  report.files.insert(report.files.begin(), tum_path);
+  report.files.insert(report.files.begin(), {tum_path, odom_path});
   report.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

@@ -188,10 +188,12 @@ TEST_F(SlamFromBagTest, IntelSliceBeatsTheOdometryOnTheReferenceRelations) {
   EXPECT_EQ(report.scans_used + report.scans_skipped(), report.scans_total);
   EXPECT_GE(report.scans_used, kScans - 5u);  // measured: all 300
   EXPECT_GT(report.slam.nodes, 10u);
-  ASSERT_EQ(report.files.size(), 4u);
+  ASSERT_EQ(report.files.size(), 5u);
   const std::string prefix = dir_ + "/slam";
   EXPECT_EQ(report.files[0], prefix + ".tum");
-  for (const std::string ext : {".tum", ".pgm", ".yaml", ".bt"}) {
+  EXPECT_EQ(report.files[1], prefix + ".odom.tum");
+  EXPECT_EQ(CountLines(prefix + ".odom.tum"), report.scans_used);
+  for (const std::string ext : {".tum", ".odom.tum", ".pgm", ".yaml", ".bt"}) {
     EXPECT_TRUE(fs::exists(prefix + ext)) << ext;
     EXPECT_GT(fs::file_size(prefix + ext), 0u) << ext;
   }

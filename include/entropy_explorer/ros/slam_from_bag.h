@@ -14,7 +14,7 @@ namespace entropy_explorer::ros_mapping {
 /// Options of slam_from_bag (graph SLAM of a laser log with odometry tf).
 struct SlamFromBagOptions {
   std::string bag_path;
-  std::string out_prefix;  ///< writes <prefix>.tum, .pgm, .yaml, .bt
+  std::string out_prefix;  ///< writes <prefix>.tum, .odom.tum, .pgm, .yaml, .bt
   std::string scan_topic = "scan";
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
@@ -61,7 +61,8 @@ struct SlamFromBagReport {
 /// Reads the bag's tf (as map_from_bag) and its LaserScan messages in order; for each scan the
 /// odometry pose of base_frame in odom_frame and the laser's mounting in base_frame, both
 /// interpolated at the scan's stamp, feed slam2d::Slam2d. Writes the trajectory of base_frame
-/// in the map frame (one TUM line per scan used), and the map of the nodes' scans at their
+/// in the map frame (one TUM line per scan used; <prefix>.odom.tum holds the raw odometry of the
+/// same scans, for comparison), and the map of the nodes' scans at their
 /// optimised poses (map_server PGM + YAML, OctoMap .bt, through MapBuilder as map_from_bag).
 /// Scans without odometry at their stamp, or with bad fields, are skipped and counted.
 SlamFromBagReport SlamFromBag(const SlamFromBagOptions& options,

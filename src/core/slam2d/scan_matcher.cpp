@@ -138,16 +138,37 @@ MatchResult CorrelativeMatch(const ScoreGrid& grid, const PointCloud2& points, c
   std::vector<Cell> cells;
   const double inv_n = 1.0 / static_cast<double>(points.size());
   const double res = grid.info.resolution_m;
+  const int side = 2 * l_max + 1;
+  // Per heading, the summed score of every offset: each point adds the side x side block of
+  // cells around it (rows are contiguous), points in their order, so each sum adds the same
+  // terms in the same order as a loop over offsets would.
+  std::vector<double> sums(static_cast<std::size_t>(side) * side);
+  const int width = grid.info.width;
   double best_value = -1.0;
   for (int k = -k_max; k <= k_max; ++k) {
     const double yaw = guess.yaw + k * step;
     PointCells(grid.info, points, guess.x, guess.y, yaw, &cells);
+    std::fill(sums.begin(), sums.end(), 0.0);
+    for (const Cell& c : cells) {
+      const bool inside = c.x() - l_max >= 0 && c.y() - l_max >= 0 &&
+                          c.x() + l_max < width && c.y() + l_max < grid.info.height;
+      for (int dy = -l_max; dy <= l_max; ++dy) {
+        double* row_sums = sums.data() + static_cast<std::size_t>(dy + l_max) * side;
+        if (inside) {
+          const float* row = grid.score.data() +
+                             static_cast<std::size_t>(c.y() + dy) * width + (c.x() - l_max);
+          for (int i = 0; i < side; ++i) row_sums[i] += row[i];
+        } else {
+          for (int dx = -l_max; dx <= l_max; ++dx) {
+            row_sums[dx + l_max] += grid.At(c.x() + dx, c.y() + dy);
+          }
+        }
+      }
+    }
     const double angular = window.rotation_penalty * (k * step) * (k * step);
     for (int dy = -l_max; dy <= l_max; ++dy) {
       for (int dx = -l_max; dx <= l_max; ++dx) {
-        double sum = 0.0;
-        for (const Cell& c : cells) sum += grid.At(c.x() + dx, c.y() + dy);
-        const double mean = sum * inv_n;
+        const double mean = sums[static_cast<std::size_t>(dy + l_max) * side + dx + l_max] * inv_n;
         const double value =
             mean * std::exp(-(window.translation_penalty * res * res * (dx * dx + dy * dy) +
                               angular));

@@ -22,6 +22,7 @@ struct Slam2d::Submap {
   std::vector<int> touched;
   ScoreGrid score;
   std::vector<float> last_table;
+  bool score_stale = true;  ///< scans were inserted since `score` was brought up to date
   std::unique_ptr<BranchAndBoundMatcher> matcher;
   int insertions = 0;
   int first_node = std::numeric_limits<int>::max();
@@ -191,6 +192,7 @@ void Slam2d::Insert(Submap* submap, const BaseScan& scan, const Pose2& global) {
   }
   submap->grid->IntegrateScan(view, &submap->touched);
   submap->field->Update(*submap->grid, &submap->touched);
+  submap->score_stale = true;
   ++submap->insertions;
   submap->position_sum += local.position();
   const int node = static_cast<int>(nodes_.size()) - 1;
@@ -255,7 +257,10 @@ Pose2 Slam2d::LocalMatch(const PointCloud2& points, const Pose2& predicted) {
   const Pose2& origin = graph_.submap(target->graph_index);
   const Pose2 guess = Between(origin, predicted);
   if (!target->field->Active() || points.empty()) return predicted;
-  UpdateScoreGrid(*target->field, &target->last_table, &target->score);
+  if (target->score_stale) {
+    UpdateScoreGrid(*target->field, &target->last_table, &target->score);
+    target->score_stale = false;
+  }
   const MatchResult coarse = CorrelativeMatch(target->score, points, guess, config_.local_window);
   // Pulled towards the prediction's position and the search's heading (as Cartographer).
   const MatchResult fine = RefineMatch(target->score, points, coarse.pose,
