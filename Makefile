@@ -106,8 +106,9 @@ SLAM_OUT ?= $(ROOT)/runs/slam
 slam: build
 	@mkdir -p $(SLAM_OUT) && source $(WS)/devel/setup.bash && bin=$(WS)/devel/lib/entropy_explorer && \
 	  $$bin/slam_from_bag $(SLAM_BAG) --out $(SLAM_OUT)/slam $(SLAM_ARGS) && \
-	  $$bin/map_from_bag $(SLAM_BAG) --out $(SLAM_OUT)/odometry --fixed-frame odom --resolution 0.05 > /dev/null && \
-	  convert $(SLAM_OUT)/odometry.pgm $(SLAM_OUT)/slam.pgm -gravity center -background gray +append $(SLAM_OUT)/odometry_vs_slam.png && \
+	  $$bin/map_from_bag $(SLAM_BAG) --out $(SLAM_OUT)/odometry --fixed-frame odom --resolution 0.05 --max-range 20 > /dev/null && \
+	  convert \( $(SLAM_OUT)/odometry.pgm -resize 1000x1000 \) \( $(SLAM_OUT)/slam.pgm -resize 1000x1000 \) \
+	    -gravity center -background gray +append $(SLAM_OUT)/odometry_vs_slam.png && \
 	  if [ -f $(SLAM_RELATIONS) ]; then \
 	    echo "== relations error, odometry"; $$bin/relations_error $(SLAM_OUT)/slam.odom.tum $(SLAM_RELATIONS); \
 	    echo "== relations error, slam_from_bag"; $$bin/relations_error $(SLAM_OUT)/slam.tum $(SLAM_RELATIONS); \

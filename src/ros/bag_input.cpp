@@ -4,7 +4,12 @@
 #include <sys/stat.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <sstream>
 #include <set>
 
 namespace entropy_explorer::ros_mapping {
@@ -74,6 +79,36 @@ std::unique_ptr<tf2::BufferCore> LoadBagTf(const rosbag::Bag& bag, std::size_t* 
   }
   if (loaded) *loaded = n;
   return tf;
+}
+
+std::string FormatScanCounts(const std::string& topic, std::size_t total, std::size_t used,
+                             const std::map<std::string, std::size_t>& skipped,
+                             std::size_t tf_transforms) {
+  if (total == 0) return "";
+  std::size_t n = 0;
+  for (const auto& [why, count] : skipped) n += count;
+  std::ostringstream s;
+  s << "scans on " << topic << ": " << total << ", used " << used << ", skipped " << n << "\n";
+  for (const auto& [why, count] : skipped) s << "  skipped " << count << ": " << why << "\n";
+  s << "tf transforms loaded: " << tf_transforms << "\n";
+  return s.str();
+}
+
+std::function<void(std::size_t, std::size_t)> StderrProgress(const std::string& tool) {
+  const bool tty = isatty(fileno(stderr)) != 0;
+  auto last_decile = std::make_shared<int>(-1);
+  return [tool, tty, last_decile](std::size_t done, std::size_t total) {
+    const double percent = total ? 100.0 * done / total : 100.0;
+    if (tty) {
+      const int bar = static_cast<int>(percent / 5);
+      std::fprintf(stderr, "\r%s: [%-20.*s] %zu / %zu scans (%3.0f %%)", tool.c_str(), bar,
+                   "####################", done, total, percent);
+      if (done == total) std::fputc('\n', stderr);
+    } else if (static_cast<int>(percent / 10) != *last_decile) {
+      *last_decile = static_cast<int>(percent / 10);
+      std::fprintf(stderr, "%s: %zu / %zu scans (%3.0f %%)\n", tool.c_str(), done, total, percent);
+    }
+  };
 }
 
 }  // namespace entropy_explorer::ros_mapping

@@ -172,14 +172,8 @@ MapFromBagReport MapFromBag(const MapFromBagOptions& options,
 
 std::string FormatReport(const MapFromBagReport& report) {
   std::ostringstream s;
-  if (report.scans_total > 0) {
-    s << "scans on " << report.scan_topic << ": " << report.scans_total << ", used "
-      << report.scans_used << ", skipped " << report.scans_skipped() << "\n";
-    for (const auto& [why, count] : report.skipped) {
-      s << "  skipped " << count << ": " << why << "\n";
-    }
-    s << "tf transforms loaded: " << report.tf_transforms << "\n";
-  }
+  s << FormatScanCounts(report.scan_topic, report.scans_total, report.scans_used, report.skipped,
+                        report.tf_transforms);
   if (report.grid.width > 0) {
     s << "map: " << report.grid.width << " x " << report.grid.height << " cells of "
       << report.grid.resolution_m << " m, origin [" << report.grid.origin.x() << ", "

@@ -235,14 +235,8 @@ SlamFromBagReport SlamFromBag(const SlamFromBagOptions& options,
 
 std::string FormatReport(const SlamFromBagReport& report) {
   std::ostringstream s;
-  if (report.scans_total > 0) {
-    s << "scans on " << report.scan_topic << ": " << report.scans_total << ", used "
-      << report.scans_used << ", skipped " << report.scans_skipped() << "\n";
-    for (const auto& [why, count] : report.skipped) {
-      s << "  skipped " << count << ": " << why << "\n";
-    }
-    s << "tf transforms loaded: " << report.tf_transforms << "\n";
-  }
+  s << FormatScanCounts(report.scan_topic, report.scans_total, report.scans_used, report.skipped,
+                        report.tf_transforms);
   if (report.slam.nodes > 0) {
     const slam2d::Slam2dStats& st = report.slam;
     s << "nodes " << st.nodes << ", submaps " << st.submaps << ", local matches rejected "

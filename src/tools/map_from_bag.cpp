@@ -1,11 +1,10 @@
 // map_from_bag: builds the occupancy grid (PGM + YAML + OctoMap .bt) from the LaserScan and tf
 // messages of a bag, offline, with the same mapping as the mapping nodelet.
 #include "entropy_explorer/ros/map_from_bag.h"
+#include "entropy_explorer/ros/bag_input.h"
 
 #include <ros/time.h>
-#include <unistd.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -94,20 +93,8 @@ int main(int argc, char** argv) {
   }
 
   ros::Time::init();
-  // A terminal gets one updating line; a log file gets a line per 10 %.
-  const bool tty = isatty(fileno(stderr)) != 0;
-  int last_decile = -1;
-  const auto report =
-      entropy_explorer::ros_mapping::MapFromBag(options, [&](std::size_t done, std::size_t total) {
-        const double percent = total ? 100.0 * done / total : 100.0;
-        if (tty) {
-          std::fprintf(stderr, "\rmap_from_bag: %zu / %zu scans (%3.0f %%)", done, total, percent);
-          if (done == total) std::fputc('\n', stderr);
-        } else if (static_cast<int>(percent / 10) != last_decile) {
-          last_decile = static_cast<int>(percent / 10);
-          std::fprintf(stderr, "map_from_bag: %zu / %zu scans (%3.0f %%)\n", done, total, percent);
-        }
-      });
+  const auto report = entropy_explorer::ros_mapping::MapFromBag(
+      options, entropy_explorer::ros_mapping::StderrProgress("map_from_bag"));
   const std::string summary = entropy_explorer::ros_mapping::FormatReport(report);
   (report.ExitCode() == 0 ? std::cout : std::cerr) << summary;
   return report.ExitCode();

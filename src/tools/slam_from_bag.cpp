@@ -1,11 +1,10 @@
 // slam_from_bag: graph SLAM of a laser log (LaserScan + odometry tf): writes the trajectory
 // (TUM) and the map (PGM + YAML + OctoMap .bt) of a bag, offline.
 #include "entropy_explorer/ros/slam_from_bag.h"
+#include "entropy_explorer/ros/bag_input.h"
 
 #include <ros/time.h>
-#include <unistd.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -90,22 +89,8 @@ int main(int argc, char** argv) {
   }
 
   ros::Time::init();
-  const bool tty = isatty(fileno(stderr)) != 0;
-  int last_decile = -1;
   const auto report = entropy_explorer::ros_mapping::SlamFromBag(
-      options, [&](std::size_t done, std::size_t total) {
-        const double percent = total ? 100.0 * done / total : 100.0;
-        if (tty) {
-          const int bar = static_cast<int>(percent / 5);
-          std::fprintf(stderr, "\rslam_from_bag: [%-20.*s] %zu / %zu scans (%3.0f %%)", bar,
-                       "####################", done, total, percent);
-          if (done == total) std::fputc('\n', stderr);
-        } else if (static_cast<int>(percent / 10) != last_decile) {
-          last_decile = static_cast<int>(percent / 10);
-          std::fprintf(stderr, "slam_from_bag: %zu / %zu scans (%3.0f %%)\n", done, total,
-                       percent);
-        }
-      });
+      options, entropy_explorer::ros_mapping::StderrProgress("slam_from_bag"));
   const std::string summary = entropy_explorer::ros_mapping::FormatReport(report);
   (report.ExitCode() == 0 ? std::cout : std::cerr) << summary;
   return report.ExitCode();

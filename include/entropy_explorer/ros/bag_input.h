@@ -4,6 +4,8 @@
 #include <tf2/buffer_core.h>
 
 #include <cstddef>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -28,5 +30,15 @@ std::unique_ptr<tf2::BufferCore> LoadBagTf(const rosbag::Bag& bag, std::size_t* 
 
 /// Seconds from the bag's first to its last message (0 for an empty bag).
 double BagDuration(const rosbag::Bag& bag);
+
+/// The offline tools' report lines on a bag's scans: "scans on T: N, used U, skipped S", one
+/// line per skip reason, and the tf transforms loaded ("" when no scan was seen).
+std::string FormatScanCounts(const std::string& topic, std::size_t total, std::size_t used,
+                             const std::map<std::string, std::size_t>& skipped,
+                             std::size_t tf_transforms);
+
+/// A progress callback for the offline tools: on a terminal one updating line with a bar, else a
+/// line per 10 %, on stderr, prefixed with `tool`.
+std::function<void(std::size_t, std::size_t)> StderrProgress(const std::string& tool);
 
 }  // namespace entropy_explorer::ros_mapping
