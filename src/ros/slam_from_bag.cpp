@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "entropy_explorer/core/slam2d/se2.h"
+#include "entropy_explorer/core/slam2d/slam_params.h"
 #include "entropy_explorer/core/slam2d/trajectory.h"
 #include "entropy_explorer/ros/bag_input.h"
 #include "entropy_explorer/ros/map_builder.h"
@@ -58,8 +59,9 @@ ValidationErrors SlamFromBagOptions::Validate() const {
   if (StripSlash(scan_topic).empty()) e.push_back("the scan topic must not be empty");
   if (odom_frame.empty()) e.push_back("the odometry frame must not be empty");
   if (base_frame.empty()) e.push_back("the base frame must not be empty");
-  if (!(std::isfinite(resolution_m) && resolution_m > 0.0)) {
-    e.push_back("resolution must be > 0 m, got " + std::to_string(resolution_m));
+  if (!(std::isfinite(resolution_m) && resolution_m >= 0.0)) {
+    e.push_back("resolution must be > 0 m (0 = the parameters', default " +
+                std::to_string(slam.resolution_m) + " m), got " + std::to_string(resolution_m));
   }
   if (!(std::isfinite(max_range_m) && max_range_m >= 0.0)) {
     e.push_back("max range must be >= 0 m (0 = the default " + std::to_string(slam.max_range_m) +
@@ -89,8 +91,21 @@ SlamFromBagReport SlamFromBag(const SlamFromBagOptions& options,
     return Fail(report, SlamFromBagStatus::kBadOptions, message);
   }
   slam2d::Slam2dConfig config = options.slam;
-  config.resolution_m = options.resolution_m;
+  if (!options.params_path.empty()) {
+    const ValidationErrors problems = slam2d::LoadSlam2dParams(options.params_path, &config);
+    if (!problems.empty()) {
+      std::string message;
+      for (const std::string& e : problems) message += (message.empty() ? "" : "; ") + e;
+      return Fail(report, SlamFromBagStatus::kBadOptions, message);
+    }
+  }
+  if (options.resolution_m > 0.0) config.resolution_m = options.resolution_m;
   if (options.max_range_m > 0.0) config.max_range_m = options.max_range_m;
+  if (const ValidationErrors problems = config.Validate(); !problems.empty()) {
+    std::string message;
+    for (const std::string& e : problems) message += (message.empty() ? "" : "; ") + ("slam: " + e);
+    return Fail(report, SlamFromBagStatus::kBadOptions, message);
+  }
 
   rosbag::Bag bag;
   if (const std::string problem = OpenBag(options.bag_path, &bag); !problem.empty()) {
@@ -210,11 +225,11 @@ SlamFromBagReport SlamFromBag(const SlamFromBagOptions& options,
     hi = hi.cwiseMax(b);
   }
   MapBuilderConfig builder_config;
-  builder_config.bounds = mapping::OccupancyGrid::GridForBounds(lo, hi, 1.0, options.resolution_m);
+  builder_config.bounds = mapping::OccupancyGrid::GridForBounds(lo, hi, 1.0, config.resolution_m);
   if (builder_config.bounds.width == 0) {
     std::ostringstream m;
     m << "the scans span " << (hi - lo).x() << " x " << (hi - lo).y() << " m: more than "
-      << mapping::OccupancyGrid::kMaxCells << " cells at " << options.resolution_m
+      << mapping::OccupancyGrid::kMaxCells << " cells at " << config.resolution_m
       << " m (use a coarser --resolution or a smaller --max-range)";
     return Fail(report, SlamFromBagStatus::kGridTooLarge, m.str());
   }

@@ -23,7 +23,9 @@ constexpr const char* kUsage =
     "  --scan-topic T          LaserScan topic (default scan; with or without leading '/')\n"
     "  --odom-frame F          odometry frame of the bag's tf (default odom)\n"
     "  --base-frame B          robot frame (default base_link)\n"
-    "  --resolution R          submap and map cell size in m (default 0.05)\n"
+    "  --params FILE           SLAM parameters (YAML; config/slam_from_bag.yaml lists every key\n"
+    "                          with its unit and default); keys left out keep the default\n"
+    "  --resolution R          submap and map cell size in m (default 0.05; wins over --params)\n"
     "  --max-range R           use returns up to R m (default 20, never beyond range_max)\n"
     "  -h, --help              this text\n"
     "exit status: 0 ok, 2 bad arguments, 3 bag unreadable, 4 no scans on the topic,\n"
@@ -62,6 +64,8 @@ int main(int argc, char** argv) {
         options.odom_frame = value;
       } else if (arg == "--base-frame") {
         options.base_frame = value;
+      } else if (arg == "--params") {
+        options.params_path = value;
       } else if ((arg == "--resolution" || arg == "--max-range") && !numeric) {
         std::cerr << "slam_from_bag: " << arg << " needs a number, got '" << value << "'\n";
         return 2;

@@ -326,7 +326,7 @@ TEST_F(SlamFromBagTest, UnwritableOutput) {
 
 TEST_F(SlamFromBagTest, BadOptionsNameEachProblem) {
   ros_mapping::SlamFromBagOptions options;
-  options.resolution_m = 0.0;
+  options.resolution_m = -1.0;
   options.max_range_m = -1.0;
   options.scan_topic = "/";
   options.slam.nodes_per_submap = 0;
@@ -337,14 +337,38 @@ TEST_F(SlamFromBagTest, BadOptionsNameEachProblem) {
                            "max range must be >= 0", "slam: nodes_per_submap"}) {
     EXPECT_NE(report.error.find(part), std::string::npos) << part << " in: " << report.error;
   }
-  // resolution 0 alone, with a bag that would otherwise work.
+  // A negative resolution alone, with a bag that would otherwise work.
   auto one = Options(WriteSmallBag(dir_ + "/small.bag", true, true));
-  one.resolution_m = 0.0;
+  one.resolution_m = -0.05;
   const auto single = ros_mapping::SlamFromBag(one);
   EXPECT_EQ(single.ExitCode(), 2);
-  EXPECT_EQ(single.error, "resolution must be > 0 m, got 0.000000");
+  EXPECT_EQ(single.error,
+            "resolution must be > 0 m (0 = the parameters', default 0.050000 m), got -0.050000");
   EXPECT_TRUE(ros_mapping::SlamFromBagOptions{}.Validate().size() == 2u)
       << "defaults lack only the bag and the output";
+}
+
+TEST_F(SlamFromBagTest, BadParamsFileIsBadOptionsNamingTheKey) {
+  auto options = Options(WriteSmallBag(dir_ + "/small.bag", true, true));
+  options.params_path = dir_ + "/params.yaml";
+  std::ofstream(options.params_path) << "slam2d:\n  loop_every_nodes: often\n";
+  const auto report = ros_mapping::SlamFromBag(options);
+  EXPECT_EQ(report.ExitCode(), 2);
+  EXPECT_EQ(report.error, options.params_path +
+                              ": slam2d.loop_every_nodes: expected an integer, got 'often'");
+  options.params_path = dir_ + "/missing.yaml";
+  EXPECT_EQ(ros_mapping::SlamFromBag(options).error, options.params_path + ": cannot be read");
+  // The shipped file is the defaults: the run is the same as without it.
+  options.params_path = std::string(EE_SOURCE_DIR) + "/config/slam_from_bag.yaml";
+  options.out_prefix = dir_ + "/with_params";
+  const auto with = ros_mapping::SlamFromBag(options);
+  options.params_path.clear();
+  options.out_prefix = dir_ + "/without";
+  const auto without = ros_mapping::SlamFromBag(options);
+  ASSERT_EQ(with.ExitCode(), 0) << with.error;
+  ASSERT_EQ(without.ExitCode(), 0) << without.error;
+  EXPECT_EQ(with.slam.nodes, without.slam.nodes);
+  EXPECT_EQ(with.grid, without.grid);
 }
 
 TEST_F(SlamFromBagTest, SubmapsTooLargeForTheResolutionAreBadOptions) {

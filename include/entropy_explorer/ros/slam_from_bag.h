@@ -18,9 +18,14 @@ struct SlamFromBagOptions {
   std::string scan_topic = "scan";
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
-  double resolution_m = 0.05;  ///< of the submaps and of the saved map
-  double max_range_m = 0.0;    ///< 0 = slam.max_range_m (and never beyond a scan's range_max)
-  slam2d::Slam2dConfig slam;   ///< resolution_m and max_range_m are set from the two above
+  /// Both 0 = slam's (after params_path); > 0 overrides it. The resolution is the submaps' and
+  /// the saved map's; no return is used beyond a scan's range_max either way.
+  double resolution_m = 0.0;
+  double max_range_m = 0.0;
+  /// A YAML file of Slam2dConfig fields (config/slam_from_bag.yaml lists them), loaded over
+  /// `slam`; "" = none.
+  std::string params_path;
+  slam2d::Slam2dConfig slam;
 
   ValidationErrors Validate() const;
 };
