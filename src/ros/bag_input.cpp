@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <iostream>
 #include <memory>
 #include <sstream>
 #include <set>
@@ -92,6 +94,55 @@ std::string FormatScanCounts(const std::string& topic, std::size_t total, std::s
   for (const auto& [why, count] : skipped) s << "  skipped " << count << ": " << why << "\n";
   s << "tf transforms loaded: " << tf_transforms << "\n";
   return s.str();
+}
+
+int ParseBagToolArgs(int argc, char** argv, const std::string& tool, const std::string& usage,
+                     const BagToolArgs& spec, std::string* bag_path) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      std::cout << usage;
+      return 0;
+    }
+    if (arg.rfind("--", 0) != 0) {
+      if (!bag_path->empty()) {
+        std::cerr << tool << ": more than one bag given ('" << *bag_path << "', '" << arg
+                  << "')\n";
+        return 2;
+      }
+      *bag_path = arg;
+      continue;
+    }
+    const auto text = spec.text.find(arg);
+    const auto number = spec.numbers.find(arg);
+    if (text == spec.text.end() && number == spec.numbers.end()) {
+      std::cerr << tool << ": unknown option " << arg << "\n" << usage;
+      return 2;
+    }
+    if (i + 1 >= argc) {
+      std::cerr << tool << ": " << arg << " needs a value\n" << usage;
+      return 2;
+    }
+    const std::string value = argv[++i];
+    if (text != spec.text.end()) {
+      *text->second = value;
+      continue;
+    }
+    char* end = nullptr;
+    const double parsed = std::strtod(value.c_str(), &end);
+    if (value.empty() || end == nullptr || *end != '\0') {
+      std::cerr << tool << ": " << arg << " needs a number, got '" << value << "'\n";
+      return 2;
+    }
+    *number->second = parsed;
+  }
+  const auto out = spec.text.find("--out");
+  if (bag_path->empty() || out == spec.text.end() || out->second->empty()) {
+    std::cerr << tool << ": " << (bag_path->empty() ? "no bag given" : "--out is required")
+              << "\n" << usage;
+    return 2;
+  }
+  return -1;
 }
 
 std::function<void(std::size_t, std::size_t)> StderrProgress(const std::string& tool) {

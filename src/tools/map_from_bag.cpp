@@ -5,7 +5,6 @@
 
 #include <ros/time.h>
 
-#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -30,67 +29,22 @@ constexpr const char* kUsage =
     "  5 no scan usable (no pose at their stamps / bad scans), 6 output not writable,\n"
     "  7 the data span more cells than a grid may have at this resolution\n";
 
-bool ParseNumber(const std::string& text, double* out) {
-  char* end = nullptr;
-  *out = std::strtod(text.c_str(), &end);
-  return !text.empty() && end != nullptr && *end == '\0';
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   entropy_explorer::ros_mapping::MapFromBagOptions options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (arg.rfind("--", 0) == 0) {
-      if (i + 1 >= argc) {
-        std::cerr << "map_from_bag: " << arg << " needs a value\n" << kUsage;
-        return 2;
-      }
-      const std::string value = argv[++i];
-      double number = 0.0;
-      const bool numeric = ParseNumber(value, &number);
-      if (arg == "--out") {
-        options.out_prefix = value;
-      } else if (arg == "--scan-topic") {
-        options.scan_topic = value;
-      } else if (arg == "--fixed-frame") {
-        options.fixed_frame = value;
-      } else if (arg == "--base-frame") {
-        options.base_frame = value;
-      } else if (arg == "--laser-mount-frame") {
-        options.laser_mount_frame = value;
-      } else if ((arg == "--resolution" || arg == "--margin" || arg == "--max-range") && !numeric) {
-        std::cerr << "map_from_bag: " << arg << " needs a number, got '" << value << "'\n";
-        return 2;
-      } else if (arg == "--resolution") {
-        options.resolution_m = number;
-      } else if (arg == "--margin") {
-        options.margin_m = number;
-      } else if (arg == "--max-range") {
-        options.max_range_m = number;
-      } else {
-        std::cerr << "map_from_bag: unknown option " << arg << "\n" << kUsage;
-        return 2;
-      }
-    } else if (options.bag_path.empty()) {
-      options.bag_path = arg;
-    } else {
-      std::cerr << "map_from_bag: more than one bag given ('" << options.bag_path << "', '" << arg
-                << "')\n";
-      return 2;
-    }
-  }
-  if (options.bag_path.empty() || options.out_prefix.empty()) {
-    std::cerr << "map_from_bag: "
-              << (options.bag_path.empty() ? "no bag given" : "--out is required") << "\n"
-              << kUsage;
-    return 2;
-  }
+  const int status = entropy_explorer::ros_mapping::ParseBagToolArgs(
+      argc, argv, "map_from_bag", kUsage,
+      {{{"--out", &options.out_prefix},
+       {"--scan-topic", &options.scan_topic},
+       {"--fixed-frame", &options.fixed_frame},
+       {"--base-frame", &options.base_frame},
+       {"--laser-mount-frame", &options.laser_mount_frame}},
+       {{"--resolution", &options.resolution_m},
+       {"--margin", &options.margin_m},
+       {"--max-range", &options.max_range_m}}},
+      &options.bag_path);
+  if (status >= 0) return status;
 
   ros::Time::init();
   const auto report = entropy_explorer::ros_mapping::MapFromBag(

@@ -5,7 +5,6 @@
 
 #include <ros/time.h>
 
-#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -32,65 +31,21 @@ constexpr const char* kUsage =
     "  5 no scan usable, 6 output not writable, 7 the map would have too many cells,\n"
     "  8 no odometry (no odom -> base transform in the bag's tf)\n";
 
-bool ParseNumber(const std::string& text, double* out) {
-  char* end = nullptr;
-  *out = std::strtod(text.c_str(), &end);
-  return !text.empty() && end != nullptr && *end == '\0';
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   entropy_explorer::ros_mapping::SlamFromBagOptions options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (arg.rfind("--", 0) == 0) {
-      if (i + 1 >= argc) {
-        std::cerr << "slam_from_bag: " << arg << " needs a value\n" << kUsage;
-        return 2;
-      }
-      const std::string value = argv[++i];
-      double number = 0.0;
-      const bool numeric = ParseNumber(value, &number);
-      if (arg == "--out") {
-        options.out_prefix = value;
-      } else if (arg == "--scan-topic") {
-        options.scan_topic = value;
-      } else if (arg == "--odom-frame") {
-        options.odom_frame = value;
-      } else if (arg == "--base-frame") {
-        options.base_frame = value;
-      } else if (arg == "--params") {
-        options.params_path = value;
-      } else if ((arg == "--resolution" || arg == "--max-range") && !numeric) {
-        std::cerr << "slam_from_bag: " << arg << " needs a number, got '" << value << "'\n";
-        return 2;
-      } else if (arg == "--resolution") {
-        options.resolution_m = number;
-      } else if (arg == "--max-range") {
-        options.max_range_m = number;
-      } else {
-        std::cerr << "slam_from_bag: unknown option " << arg << "\n" << kUsage;
-        return 2;
-      }
-    } else if (options.bag_path.empty()) {
-      options.bag_path = arg;
-    } else {
-      std::cerr << "slam_from_bag: more than one bag given ('" << options.bag_path << "', '"
-                << arg << "')\n";
-      return 2;
-    }
-  }
-  if (options.bag_path.empty() || options.out_prefix.empty()) {
-    std::cerr << "slam_from_bag: "
-              << (options.bag_path.empty() ? "no bag given" : "--out is required") << "\n"
-              << kUsage;
-    return 2;
-  }
+  const int status = entropy_explorer::ros_mapping::ParseBagToolArgs(
+      argc, argv, "slam_from_bag", kUsage,
+      {{{"--out", &options.out_prefix},
+       {"--scan-topic", &options.scan_topic},
+       {"--odom-frame", &options.odom_frame},
+       {"--base-frame", &options.base_frame},
+       {"--params", &options.params_path}},
+       {{"--resolution", &options.resolution_m},
+       {"--max-range", &options.max_range_m}}},
+      &options.bag_path);
+  if (status >= 0) return status;
 
   ros::Time::init();
   const auto report = entropy_explorer::ros_mapping::SlamFromBag(

@@ -37,6 +37,20 @@ std::string FormatScanCounts(const std::string& topic, std::size_t total, std::s
                              const std::map<std::string, std::size_t>& skipped,
                              std::size_t tf_transforms);
 
+/// The command line of the offline bag tools: one positional BAG, `--name VALUE` options whose
+/// values go to strings or (checked) numbers, `-h` / `--help`, and `--out` required.
+struct BagToolArgs {
+  std::map<std::string, std::string*> text;
+  std::map<std::string, double*> numbers;
+};
+
+/// Parses argv into `spec`'s targets and `bag_path`. Returns -1 when the tool should go on,
+/// else its exit status: 0 after printing `usage` for --help, 2 (with the reason and the usage on
+/// stderr) for an unknown option, a missing or non-numeric value, a second bag, no bag, or no
+/// value for `--out` (which `spec.text` must hold).
+int ParseBagToolArgs(int argc, char** argv, const std::string& tool, const std::string& usage,
+                     const BagToolArgs& spec, std::string* bag_path);
+
 /// A progress callback for the offline tools: on a terminal one updating line with a bar, else a
 /// line per 10 %, on stderr, prefixed with `tool`.
 std::function<void(std::size_t, std::size_t)> StderrProgress(const std::string& tool);
