@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "entropy_explorer/core/slam2d/se2.h"
@@ -42,6 +43,111 @@ mapping::ScanView MapView(const slam2d::BaseScan& scan, const Pose2& pose, doubl
   view.range_min_m = scan.range_min_m;
   view.range_max_m = std::min(scan.range_max_m, max_range_m);
   return view;
+}
+
+std::string Join(const ValidationErrors& errors, const std::string& prefix = "") {
+  std::string message;
+  for (const std::string& e : errors) message += (message.empty() ? "" : "; ") + prefix + e;
+  return message;
+}
+
+/// The SLAM's configuration: `options.slam`, the params file over it, the command line's
+/// resolution and range over that. "" or the problems.
+std::string ResolveConfig(const SlamFromBagOptions& options, slam2d::Slam2dConfig* config) {
+  if (const ValidationErrors errors = options.Validate(); !errors.empty()) return Join(errors);
+  *config = options.slam;
+  if (!options.params_path.empty()) {
+    const ValidationErrors problems = slam2d::LoadSlam2dParams(options.params_path, config);
+    if (!problems.empty()) return Join(problems);
+  }
+  if (options.resolution_m > 0.0) config->resolution_m = options.resolution_m;
+  if (options.max_range_m > 0.0) config->max_range_m = options.max_range_m;
+  return Join(config->Validate(), "slam: ");
+}
+
+/// The scan in base_link with its odometry pose, or nullopt with the reason it is skipped.
+std::optional<slam2d::BaseScan> ToBaseScan(const sensor_msgs::LaserScan& msg,
+                                           const tf2::BufferCore& tf,
+                                           const SlamFromBagOptions& options,
+                                           bool no_return_clears, std::string* reason) {
+  if (const std::string problem = ros_conv::LaserScanProblem(msg); !problem.empty()) {
+    *reason = "invalid scan: " + problem;
+    return std::nullopt;
+  }
+  const ros_conv::LaserPoseLookup odom = ros_conv::LookupLaserPose(
+      tf, options.odom_frame, options.base_frame, options.base_frame, options.base_frame,
+      msg.header.stamp);
+  if (!odom.pose) {
+    *reason = "no odometry at the scan's stamp: " + odom.reason;
+    return std::nullopt;
+  }
+  const ros_conv::LaserPoseLookup mount =
+      ros_conv::LookupLaserPose(tf, options.base_frame, options.base_frame, options.base_frame,
+                                msg.header.frame_id, msg.header.stamp);
+  if (!mount.pose) {
+    *reason = "no laser mounting at the scan's stamp: " + mount.reason;
+    return std::nullopt;
+  }
+  slam2d::BaseScan scan;
+  scan.stamp_s = msg.header.stamp.toSec();
+  scan.odom = Pose2{odom.pose->origin.x(), odom.pose->origin.y(), odom.pose->yaw_rad};
+  scan.laser_origin = mount.pose->origin;
+  scan.angle_min_rad = mount.pose->yaw_rad + mount.pose->handedness * msg.angle_min;
+  scan.angle_increment_rad = mount.pose->handedness * msg.angle_increment;
+  scan.range_min_m = msg.range_min;
+  scan.range_max_m = msg.range_max;
+  scan.ranges = msg.ranges;
+  if (!no_return_clears) slam2d::Slam2d::SkipNoReturns(msg.range_max, &scan.ranges);
+  return scan;
+}
+
+/// Writes the two trajectories and the map of the nodes' scans at their optimised poses (grid
+/// sized to fit them); the written files go to report->files.
+SlamFromBagReport SaveOutputs(const SlamFromBagOptions& options,
+                              const slam2d::Slam2dConfig& config, const slam2d::Slam2d& slam,
+                              const std::vector<slam2d::BaseScan>& scans,
+                              SlamFromBagReport report) {
+  const std::string tum_path = options.out_prefix + ".tum";
+  std::string error;
+  if (!slam2d::WriteTum(tum_path, slam.Trajectory(), &error)) {
+    return Fail(report, SlamFromBagStatus::kWriteFailed, error);
+  }
+  // The raw odometry at the same scans, for comparison (relations_error reads both).
+  std::vector<slam2d::StampedPose2> odometry;
+  odometry.reserve(scans.size());
+  for (const slam2d::BaseScan& scan : scans) odometry.push_back({scan.stamp_s, scan.odom});
+  const std::string odom_path = options.out_prefix + ".odom.tum";
+  if (!slam2d::WriteTum(odom_path, odometry, &error)) {
+    return Fail(report, SlamFromBagStatus::kWriteFailed, error);
+  }
+  const auto node_view = [&](int i) {
+    return MapView(scans[slam.NodeScanIndex(i)], slam.NodePose(i), config.max_range_m);
+  };
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (int i = 0; i < slam.num_nodes(); ++i) {
+    Vec2 a, b;
+    ScanBounds(node_view(i), &a, &b);
+    lo = lo.cwiseMin(a);
+    hi = hi.cwiseMax(b);
+  }
+  MapBuilderConfig builder_config;
+  builder_config.bounds = mapping::OccupancyGrid::GridForBounds(lo, hi, 1.0, config.resolution_m);
+  if (builder_config.bounds.width == 0) {
+    std::ostringstream m;
+    m << "the scans span " << (hi - lo).x() << " x " << (hi - lo).y() << " m: more than "
+      << mapping::OccupancyGrid::kMaxCells << " cells at " << config.resolution_m
+      << " m (use a coarser --resolution or a smaller --max-range)";
+    return Fail(report, SlamFromBagStatus::kGridTooLarge, m.str());
+  }
+  builder_config.mirror_every_scan = false;
+  MapBuilder builder(builder_config);
+  for (int i = 0; i < slam.num_nodes(); ++i) builder.Integrate(node_view(i));
+  report.grid = builder.grid()->info();
+  if (!builder.Save(options.out_prefix, &report.files, &error)) {
+    return Fail(report, SlamFromBagStatus::kWriteFailed, error);
+  }
+  report.files.insert(report.files.begin(), {tum_path, odom_path});
+  return report;
 }
 
 /// True when `path` can be created or overwritten (the file is left empty).
@@ -84,36 +190,17 @@ SlamFromBagReport SlamFromBag(const SlamFromBagOptions& options,
                               const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   SlamFromBagReport report;
-  const ValidationErrors errors = options.Validate();
-  if (!errors.empty()) {
-    std::string message;
-    for (const std::string& e : errors) message += (message.empty() ? "" : "; ") + e;
-    return Fail(report, SlamFromBagStatus::kBadOptions, message);
+  slam2d::Slam2dConfig config;
+  if (const std::string problem = ResolveConfig(options, &config); !problem.empty()) {
+    return Fail(report, SlamFromBagStatus::kBadOptions, problem);
   }
-  slam2d::Slam2dConfig config = options.slam;
-  if (!options.params_path.empty()) {
-    const ValidationErrors problems = slam2d::LoadSlam2dParams(options.params_path, &config);
-    if (!problems.empty()) {
-      std::string message;
-      for (const std::string& e : problems) message += (message.empty() ? "" : "; ") + e;
-      return Fail(report, SlamFromBagStatus::kBadOptions, message);
-    }
-  }
-  if (options.resolution_m > 0.0) config.resolution_m = options.resolution_m;
-  if (options.max_range_m > 0.0) config.max_range_m = options.max_range_m;
-  if (const ValidationErrors problems = config.Validate(); !problems.empty()) {
-    std::string message;
-    for (const std::string& e : problems) message += (message.empty() ? "" : "; ") + ("slam: " + e);
-    return Fail(report, SlamFromBagStatus::kBadOptions, message);
-  }
-
   rosbag::Bag bag;
   if (const std::string problem = OpenBag(options.bag_path, &bag); !problem.empty()) {
     return Fail(report, SlamFromBagStatus::kBagUnreadable, problem);
   }
   const std::string tum_path = options.out_prefix + ".tum";
   std::vector<slam2d::BaseScan> scans;
-  std::unique_ptr<slam2d::Slam2d> slam;
+  slam2d::Slam2d slam(config);
   try {
     std::string topic_error;
     report.scan_topic = FindScanTopic(bag, options.bag_path, options.scan_topic, &topic_error);
@@ -131,118 +218,50 @@ SlamFromBagReport SlamFromBag(const SlamFromBagOptions& options,
     if (!Writable(tum_path)) {
       return Fail(report, SlamFromBagStatus::kWriteFailed, tum_path + ": cannot be written");
     }
-
-    slam = std::make_unique<slam2d::Slam2d>(config);
     rosbag::View view(bag, rosbag::TopicQuery(report.scan_topic));
     const std::size_t total = view.size();
     const std::size_t every = std::max<std::size_t>(1, total / 100);
-    double first_stamp = std::numeric_limits<double>::quiet_NaN(), last_stamp = first_stamp;
-    std::size_t index = 0;
     for (const rosbag::MessageInstance& m : view) {
-      ++index;
       ++report.scans_total;
       const sensor_msgs::LaserScan::ConstPtr msg = m.instantiate<sensor_msgs::LaserScan>();
       std::string reason;
+      std::optional<slam2d::BaseScan> scan;
       if (!msg) {
         reason = "not a sensor_msgs/LaserScan";
-      } else if (const std::string problem = ros_conv::LaserScanProblem(*msg); !problem.empty()) {
-        reason = "invalid scan: " + problem;
       } else if (!scans.empty() && msg->header.stamp.toSec() < scans.back().stamp_s) {
         reason = "stamp before the previous scan's";
       } else {
-        const ros_conv::LaserPoseLookup odom =
-            ros_conv::LookupLaserPose(*tf, options.odom_frame, options.base_frame,
-                                      options.base_frame, options.base_frame, msg->header.stamp);
-        const ros_conv::LaserPoseLookup mount =
-            odom.pose ? ros_conv::LookupLaserPose(*tf, options.base_frame, options.base_frame,
-                                                  options.base_frame, msg->header.frame_id,
-                                                  msg->header.stamp)
-                      : odom;
-        if (!odom.pose) {
-          reason = "no odometry at the scan's stamp: " + odom.reason;
-        } else if (!mount.pose) {
-          reason = "no laser mounting at the scan's stamp: " + mount.reason;
-        } else {
-          slam2d::BaseScan scan;
-          scan.stamp_s = msg->header.stamp.toSec();
-          scan.odom = Pose2{odom.pose->origin.x(), odom.pose->origin.y(), odom.pose->yaw_rad};
-          scan.laser_origin = mount.pose->origin;
-          scan.angle_min_rad = mount.pose->yaw_rad + mount.pose->handedness * msg->angle_min;
-          scan.angle_increment_rad = mount.pose->handedness * msg->angle_increment;
-          scan.range_min_m = msg->range_min;
-          scan.range_max_m = msg->range_max;
-          scan.ranges = msg->ranges;
-          if (!config.no_return_clears) slam2d::Slam2d::SkipNoReturns(msg->range_max, &scan.ranges);
-          slam->AddScan(scan);
-          scans.push_back(std::move(scan));
-          if (std::isnan(first_stamp)) first_stamp = scans.back().stamp_s;
-          last_stamp = scans.back().stamp_s;
-          ++report.scans_used;
-        }
+        scan = ToBaseScan(*msg, *tf, options, config.no_return_clears, &reason);
       }
-      if (!reason.empty()) ++report.skipped[reason];
+      if (scan) {
+        slam.AddScan(*scan);
+        scans.push_back(std::move(*scan));
+        ++report.scans_used;
+      } else {
+        ++report.skipped[reason];
+      }
+      const std::size_t index = report.scans_total;
       if (progress && (index % every == 0 || index == total)) progress(index, total);
     }
     bag.close();
-    if (report.scans_used == 0) {
-      std::string message = "none of the " + std::to_string(report.scans_total) + " scans on " +
-                            report.scan_topic + " could be used";
-      for (const auto& [why, count] : report.skipped) {
-        message += "; " + std::to_string(count) + " x " + why;
-      }
-      std::remove(tum_path.c_str());
-      return Fail(report, SlamFromBagStatus::kNoScanUsed, message);
-    }
-    report.log_duration_s = last_stamp - first_stamp;
   } catch (const rosbag::BagException& e) {
     std::remove(tum_path.c_str());
     return Fail(report, SlamFromBagStatus::kBagUnreadable,
                 options.bag_path + ": error while reading the bag: " + e.what());
   }
-  slam->Finish();
-  report.slam = slam->stats();
-
-  std::string error;
-  if (!slam2d::WriteTum(tum_path, slam->Trajectory(), &error)) {
-    return Fail(report, SlamFromBagStatus::kWriteFailed, error);
+  if (scans.empty()) {
+    std::string message = "none of the " + std::to_string(report.scans_total) + " scans on " +
+                          report.scan_topic + " could be used";
+    for (const auto& [why, count] : report.skipped) {
+      message += "; " + std::to_string(count) + " x " + why;
+    }
+    std::remove(tum_path.c_str());
+    return Fail(report, SlamFromBagStatus::kNoScanUsed, message);
   }
-  // The raw odometry at the same scans, for comparison (relations_error reads both).
-  std::vector<slam2d::StampedPose2> odometry;
-  odometry.reserve(scans.size());
-  for (const slam2d::BaseScan& scan : scans) odometry.push_back({scan.stamp_s, scan.odom});
-  const std::string odom_path = options.out_prefix + ".odom.tum";
-  if (!slam2d::WriteTum(odom_path, odometry, &error)) {
-    return Fail(report, SlamFromBagStatus::kWriteFailed, error);
-  }
-
-  // The map: every node's scan at its optimised pose, on a grid sized to fit them.
-  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (int i = 0; i < slam->num_nodes(); ++i) {
-    Vec2 a, b;
-    ScanBounds(MapView(scans[slam->NodeScanIndex(i)], slam->NodePose(i), config.max_range_m), &a,
-               &b);
-    lo = lo.cwiseMin(a);
-    hi = hi.cwiseMax(b);
-  }
-  MapBuilderConfig builder_config;
-  builder_config.bounds = mapping::OccupancyGrid::GridForBounds(lo, hi, 1.0, config.resolution_m);
-  if (builder_config.bounds.width == 0) {
-    std::ostringstream m;
-    m << "the scans span " << (hi - lo).x() << " x " << (hi - lo).y() << " m: more than "
-      << mapping::OccupancyGrid::kMaxCells << " cells at " << config.resolution_m
-      << " m (use a coarser --resolution or a smaller --max-range)";
-    return Fail(report, SlamFromBagStatus::kGridTooLarge, m.str());
-  }
-  builder_config.mirror_every_scan = false;
-  MapBuilder builder(builder_config);
-  for (int i = 0; i < slam->num_nodes(); ++i) {
-    builder.Integrate(MapView(scans[slam->NodeScanIndex(i)], slam->NodePose(i), config.max_range_m));
-  }
-  report.grid = builder.grid()->info();
-  if (!builder.Save(options.out_prefix, &report.files, &error)) {
-    return Fail(report, SlamFromBagStatus::kWriteFailed, error);
-  }
-  report.files.insert(report.files.begin(), {tum_path, odom_path});
+  report.log_duration_s = scans.back().stamp_s - scans.front().stamp_s;
+  slam.Finish();
+  report.slam = slam.stats();
+  report = SaveOutputs(options, config, slam, scans, std::move(report));
   report.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
