@@ -82,7 +82,7 @@ bench: deps workspace
 	done; \
 	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=OFF > /dev/null; exit $$status
 
-# Exploration quality of the goal selectors (issue 5): every WORLDS x SEEDS x SELECTORS run of
+# Exploration quality of the goal selectors: every WORLDS x SEEDS x SELECTORS run of
 # explore.launch (COMPARE_JOBS at a time), runs.csv + table.md in OUT (default runs/<stamp>-compare).
 SEEDS ?= 1-10
 WORLDS ?= default,maze,generated:1,generated:2,generated:3

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Exploration quality of the goal selectors (issue 5): time and path length to 95 % coverage,
+"""Exploration quality of the goal selectors: time and path length to 95 % coverage,
 every world x seed x selector one headless lockstep `explore.launch` run.
 
 usage: compare_selectors.py [--worlds default,maze,generated:1,generated:2,generated:3]

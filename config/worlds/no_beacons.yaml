@@ -1,6 +1,6 @@
 # No beacons: a 30 x 20 m warehouse with shelf rows, a cross aisle, pallets and a walled office.
 # Nothing for the camera to see; the LiDAR against the robot's own map is all the filter has
-# beyond odometry (issue 12). Aisles are at least 2.4 m wide; the start has >= 1.5 m clearance.
+# beyond odometry. Aisles are at least 2.4 m wide; the start has >= 1.5 m clearance.
 name: no_beacons
 boundary: {min: [0.0, 0.0], max: [30.0, 20.0]}
 start: [2.5, 10.0]
