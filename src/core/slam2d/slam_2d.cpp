@@ -25,7 +25,6 @@ struct Slam2d::Submap {
   bool score_stale = true;  ///< scans were inserted since `score` was brought up to date
   std::unique_ptr<BranchAndBoundMatcher> matcher;
   int insertions = 0;
-  int first_node = std::numeric_limits<int>::max();
   int last_node = -1;
   int last_closure_node = std::numeric_limits<int>::min() / 2;
   Vec2 position_sum = Vec2::Zero();  ///< of its nodes, submap frame
@@ -168,22 +167,37 @@ void Slam2d::StartSubmap(const Pose2& origin) {
   submap->field = std::make_unique<localization::LikelihoodField>(config_.field);
   active_.push_back(static_cast<int>(submaps_.size()));
   submaps_.push_back(std::move(submap));
-  ++stats_.submaps;
 }
 
-void Slam2d::Insert(Submap* submap, const BaseScan& scan, const Pose2& global) {
+void Slam2d::Constrain(PoseGraph::Kind kind, int from, int to, const Pose2& measurement,
+                       double sigma_m, double sigma_rad) {
+  PoseGraph::Constraint c;
+  c.kind = kind;
+  c.from = from;
+  c.to = to;
+  c.measurement = measurement;
+  c.sigma_translation_m = sigma_m;
+  c.sigma_rotation_rad = sigma_rad;
+  graph_.AddConstraint(c);
+}
+
+Slam2dStats Slam2d::stats() const {
+  Slam2dStats out = stats_;
+  out.scans = scans_.size();
+  out.nodes = nodes_.size();
+  out.submaps = submaps_.size();
+  return out;
+}
+
+void Slam2d::Insert(Submap* submap, const BaseScan& scan, const std::vector<float>& ranges,
+                    const Pose2& global) {
   const Pose2 local = Between(graph_.submap(submap->graph_index), global);
   mapping::ScanView view;
   view.origin = Transform(local, scan.laser_origin);
   view.angle_min_rad = local.yaw + scan.angle_min_rad;
   view.angle_increment_rad = scan.angle_increment_rad;
-  std::vector<float> returns;
-  if (!config_.no_return_clears) {
-    returns = scan.ranges;
-    SkipNoReturns(scan.range_max_m, &returns);
-  }
-  view.ranges = config_.no_return_clears ? scan.ranges.data() : returns.data();
-  view.count = static_cast<int>(scan.ranges.size());
+  view.ranges = ranges.data();
+  view.count = static_cast<int>(ranges.size());
   view.range_min_m = scan.range_min_m;
   view.range_max_m = std::min(scan.range_max_m, config_.max_range_m);
   const Vec2 reach = Vec2::Constant(view.range_max_m + config_.resolution_m);
@@ -196,7 +210,6 @@ void Slam2d::Insert(Submap* submap, const BaseScan& scan, const Pose2& global) {
   ++submap->insertions;
   submap->position_sum += local.position();
   const int node = static_cast<int>(nodes_.size()) - 1;
-  submap->first_node = std::min(submap->first_node, node);
   submap->last_node = std::max(submap->last_node, node);
 }
 
@@ -239,14 +252,8 @@ void Slam2d::SearchLoopClosures(int node) {
     const MatchResult refined =
         RefineMatch(submap->score, n.points, found->pose, found->pose, config_.refine);
     if (refined.score < config_.loop_min_score) continue;
-    PoseGraph::Constraint c;
-    c.kind = PoseGraph::Kind::kLoopClosure;
-    c.from = submap->graph_index;
-    c.to = node;
-    c.measurement = refined.pose;
-    c.sigma_translation_m = config_.loop_sigma_m;
-    c.sigma_rotation_rad = config_.loop_sigma_rad;
-    graph_.AddConstraint(c);
+    Constrain(PoseGraph::Kind::kLoopClosure, submap->graph_index, node, refined.pose,
+              config_.loop_sigma_m, config_.loop_sigma_rad);
     ++stats_.loop_closures;
     submap->last_closure_node = node;
   }
@@ -272,22 +279,27 @@ Pose2 Slam2d::LocalMatch(const PointCloud2& points, const Pose2& predicted) {
   return Compose(origin, fine.pose);
 }
 
+void Slam2d::InsertNode(const BaseScan& scan, const Pose2& global) {
+  const int node = static_cast<int>(nodes_.size()) - 1;
+  std::vector<float> ranges = scan.ranges;
+  if (!config_.no_return_clears) SkipNoReturns(scan.range_max_m, &ranges);
+  for (int index : active_) {
+    Submap* s = submaps_[index].get();
+    Insert(s, scan, ranges, global);
+    Constrain(PoseGraph::Kind::kSubmapToNode, s->graph_index, node,
+              Between(graph_.submap(s->graph_index), global), config_.local_sigma_m,
+              config_.local_sigma_rad);
+  }
+}
+
 bool Slam2d::AddScan(const BaseScan& scan) {
   const std::size_t scan_index = scans_.size();
-  ++stats_.scans;
   if (nodes_.empty()) {
     scans_.push_back(ScanRef{scan.stamp_s, 0, Pose2{}});
     StartSubmap(scan.odom);
     graph_.AddNode(scan.odom);
     nodes_.push_back(Node{scan_index, scan.odom, ScanPoints(scan, config_.max_range_m)});
-    ++stats_.nodes;
-    Insert(submaps_[active_.front()].get(), scan, scan.odom);
-    PoseGraph::Constraint c;
-    c.from = submaps_[active_.front()]->graph_index;
-    c.to = 0;
-    c.sigma_translation_m = config_.local_sigma_m;
-    c.sigma_rotation_rad = config_.local_sigma_rad;
-    graph_.AddConstraint(c);
+    InsertNode(scan, scan.odom);
     return true;
   }
   const int last = static_cast<int>(nodes_.size()) - 1;
@@ -310,28 +322,10 @@ bool Slam2d::AddScan(const BaseScan& scan) {
 
   const int node = graph_.AddNode(global);
   nodes_.push_back(Node{scan_index, scan.odom, std::move(points)});
-  ++stats_.nodes;
   scans_.push_back(ScanRef{scan.stamp_s, node, Pose2{}});
-
-  for (int index : active_) {
-    Submap* s = submaps_[index].get();
-    Insert(s, scan, global);
-    PoseGraph::Constraint c;
-    c.from = s->graph_index;
-    c.to = node;
-    c.measurement = Between(graph_.submap(s->graph_index), global);
-    c.sigma_translation_m = config_.local_sigma_m;
-    c.sigma_rotation_rad = config_.local_sigma_rad;
-    graph_.AddConstraint(c);
-  }
-  PoseGraph::Constraint odometry;
-  odometry.kind = PoseGraph::Kind::kOdometry;
-  odometry.from = last;
-  odometry.to = node;
-  odometry.measurement = from_last;
-  odometry.sigma_translation_m = config_.odometry_sigma_m;
-  odometry.sigma_rotation_rad = config_.odometry_sigma_rad;
-  graph_.AddConstraint(odometry);
+  InsertNode(scan, global);
+  Constrain(PoseGraph::Kind::kOdometry, last, node, from_last, config_.odometry_sigma_m,
+            config_.odometry_sigma_rad);
 
   // Submap rotation: the newest has nodes_per_submap insertions -> the oldest (2x) finishes.
   Submap* newest = submaps_[active_.back()].get();

@@ -135,7 +135,8 @@ class Slam2d {
   Pose2 NodePose(int i) const;
   std::size_t NodeScanIndex(int i) const;
   int num_nodes() const;
-  const Slam2dStats& stats() const { return stats_; }
+  /// The counters so far (scans, nodes and submaps counted from what is held).
+  Slam2dStats stats() const;
   const PoseGraph& graph() const { return graph_; }
   /// Marks the rays without a return (+Inf, NaN-free values >= range_max_m) as skipped (NaN):
   /// what Slam2dConfig::no_return_clears = false does to a scan before it is inserted (the saved
@@ -161,7 +162,13 @@ class Slam2d {
   /// (`predicted` itself when the submap has too little yet or the match scores too low).
   Pose2 LocalMatch(const PointCloud2& points, const Pose2& predicted);
   void StartSubmap(const Pose2& origin);
-  void Insert(Submap* submap, const BaseScan& scan, const Pose2& global);
+  /// Integrates `ranges` (the scan's, no-returns already handled) into `submap`.
+  void Insert(Submap* submap, const BaseScan& scan, const std::vector<float>& ranges,
+              const Pose2& global);
+  /// Inserts the newest node's scan into every active submap, each with its constraint.
+  void InsertNode(const BaseScan& scan, const Pose2& global);
+  void Constrain(PoseGraph::Kind kind, int from, int to, const Pose2& measurement,
+                 double sigma_m, double sigma_rad);
   void FinishSubmap(Submap* submap);
   void SearchLoopClosures(int node);
 
