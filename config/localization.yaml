@@ -72,4 +72,6 @@ recovery:                     # augmented MCL (Probabilistic Robotics 8.3.5), wi
   near_radius_m: 2.0          # near before far: this many more candidates within this radius of
   near_candidates: 200        # the estimate; a farther one must fit better than the estimate and
   far_gain: 5.0               # every near one by this (log-likelihood) to be kept
+  far_confirm_steps: 20       # ... and keep doing so for this many steps before particles go
+                              # there (near ones only meanwhile; 0 = at once)
   gate_chi2: 9.21             # beacon term of a candidate capped at -0.5 * this

@@ -52,6 +52,7 @@ ValidationErrors RecoveryConfig::Validate() const {
     bad("near_radius_m", near_radius_m, "must be >= 0");
   if (near_candidates < 0) bad("near_candidates", near_candidates, "must be >= 0");
   if (!(std::isfinite(far_gain) && far_gain >= 0.0)) bad("far_gain", far_gain, "must be >= 0");
+  if (far_confirm_steps < 0) bad("far_confirm_steps", far_confirm_steps, "must be >= 0");
   return e;
 }
 
@@ -85,13 +86,15 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
                                     const std::vector<Vec2>& relative_observations,
                                     const BeaconSet& beacons, const Mat2& camera_cov,
                                     double gate_chi2, const Vec2& current,
-                                    double* current_log_likelihood, std::mt19937_64& rng) {
+                                    double* current_log_likelihood, std::mt19937_64& rng,
+                                    const std::vector<Vec2>& also_score) {
   // Only confirmed beacons: a tentative one may be the lost filter's own mistake.
   BeaconSet confirmed;
   for (const BeaconEstimate& b : beacons) {
     if (b.confirmed) confirmed.push_back(b);
   }
   std::vector<Vec2> positions = {current};  // scored with the candidates, then set apart
+  positions.insert(positions.end(), also_score.begin(), also_score.end());
   for (const BeaconEstimate& b : confirmed) {
     for (const Vec2& z : relative_observations) positions.push_back(b.position - z);
   }
@@ -116,6 +119,7 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
   }
   const int n = static_cast<int>(positions.size());
   std::vector<double> x(n), y(n), ll(n, 0.0);
+  std::vector<int> explained(n, 0);  // observations within the gate of a confirmed beacon
   for (int i = 0; i < n; ++i) {
     x[i] = positions[i].x();
     y[i] = positions[i].y();
@@ -136,6 +140,7 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
           const Vec2 d = q - confirmed[j].position;
           best = std::min(best, d.dot(s_inv[j] * d));
         }
+        explained[i] += best < gate_chi2;
         ll[i] += -0.5 * best;
       }
     }
@@ -150,8 +155,12 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
   }
   std::vector<Candidate> out;
   out.reserve(n - 1);
+  // A far candidate must also explain every beacon observation the estimate explains: beacons
+  // are what tells look-alike rooms apart, and the LiDAR gain can outweigh a capped miss.
   for (int i = 1; i < n; ++i) {
-    if (near[i] || ll[i] >= best_near + config.far_gain) out.push_back(Candidate{positions[i], ll[i]});
+    if (near[i] || (ll[i] >= best_near + config.far_gain && explained[i] >= explained[0])) {
+      out.push_back(Candidate{positions[i], ll[i]});
+    }
   }
   std::stable_sort(out.begin(), out.end(), [](const Candidate& a, const Candidate& b) {
     return a.log_likelihood > b.log_likelihood;

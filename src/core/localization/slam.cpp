@@ -130,6 +130,8 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
       }
       if (mcl_.state() == TrackingState::kRecovering) {
         Recover(beams, relative_observations, beacons, camera_cov);
+      } else {
+        far_hypothesis_.reset();
       }
       stats_.uncertain_steps += mcl_.state() == TrackingState::kUncertain;
       stats_.recovering_steps += mcl_.state() == TrackingState::kRecovering;
@@ -166,10 +168,14 @@ void Slam::Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative
   const int replace = std::min(k, static_cast<int>(std::lround(p * n)));
   if (k <= 0 || stats_.steps < next_injection_step_) return;
   double current = 0.0;
+  const Vec2 mean = pf_->Mean();
+  std::vector<Vec2> hypothesis;
+  if (far_hypothesis_) hypothesis.push_back(mean + far_hypothesis_->offset);
   std::vector<Candidate> candidates =
       ProposePoses(config_.recovery, field_, beams, relative_observations,
                    config_.sensors == Sensors::kLidar ? BeaconSet() : beacons, camera_cov,
-                   config_.recovery_gate_chi2, pf_->Mean(), &current, recovery_rng_);
+                   config_.recovery_gate_chi2, mean, &current, recovery_rng_, hypothesis);
+  ConfirmFar(mean, &candidates);
   // Only candidates clearly better than the estimate, and near the best of them: injecting at
   // poses that fit no better only scatters the cloud.
   if (candidates.empty() ||
@@ -198,6 +204,37 @@ void Slam::Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative
   pf_->ReplaceParticles(order, std::vector<Vec2>(positions.begin(), positions.begin() + replace));
   pf_->AppendParticles(std::vector<Vec2>(positions.begin() + replace, positions.end()));
   stats_.injected_particles += k;
+}
+
+void Slam::ConfirmFar(const Vec2& mean, std::vector<Candidate>* candidates) {
+  const double r = config_.recovery.near_radius_m;
+  auto far = [&mean, r](const Candidate& c) { return (c.position - mean).norm() > r; };
+  const auto best_far = std::find_if(candidates->begin(), candidates->end(), far);
+  if (best_far == candidates->end()) {
+    far_hypothesis_.reset();  // nothing far beats the near poses now
+    return;
+  }
+  // The same place as before (within near_radius_m of where it moved with the estimate), or
+  // else a new hypothesis at the best far candidate.
+  const Candidate* same = nullptr;
+  if (far_hypothesis_) {
+    const Vec2 place = mean + far_hypothesis_->offset;
+    for (const Candidate& c : *candidates) {
+      const double d = (c.position - place).norm();
+      if (far(c) && d <= r && (!same || d < (same->position - place).norm())) same = &c;
+    }
+  }
+  if (same) {
+    far_hypothesis_->offset = same->position - mean;
+  } else {
+    far_hypothesis_ = FarHypothesis{best_far->position - mean, stats_.steps};
+  }
+  if (stats_.steps - far_hypothesis_->since_step >= config_.recovery.far_confirm_steps) {
+    far_hypothesis_.reset();  // confirmed: the far candidates stay
+    return;
+  }
+  candidates->erase(std::remove_if(candidates->begin(), candidates->end(), far),
+                    candidates->end());
 }
 
 void Slam::IntegrateScan(const mapping::ScanView& scan) {

@@ -26,8 +26,9 @@ TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
   c.near_radius_m = -1.0;
   c.near_candidates = -1;
   c.far_gain = std::nan("");
+  c.far_confirm_steps = -1;
   const ValidationErrors e = c.Validate();
-  ASSERT_EQ(e.size(), 7u);
+  ASSERT_EQ(e.size(), 8u);
   EXPECT_NE(e[0].find("alpha_slow"), std::string::npos);
   EXPECT_NE(e[1].find("alpha_fast"), std::string::npos);
   EXPECT_NE(e[2].find("recover_p"), std::string::npos);
@@ -35,6 +36,7 @@ TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
   EXPECT_NE(e[4].find("near_radius_m"), std::string::npos);
   EXPECT_NE(e[5].find("near_candidates"), std::string::npos);
   EXPECT_NE(e[6].find("far_gain"), std::string::npos);
+  EXPECT_NE(e[7].find("far_confirm_steps"), std::string::npos);
   EXPECT_THROW(AugmentedMcl{c}, std::invalid_argument);
 }
 
@@ -62,7 +64,8 @@ TEST(AugmentedMclTest, AlarmOnlyWhenTheShortAverageFallsWellBelowTheLongOne) {
 struct TwinRooms {
   mapping::OccupancyGrid grid;
   LikelihoodField field{LikelihoodFieldConfig{}};
-  TwinRooms() : grid(Info()) {
+  /// first_cabinet = false: the first room's map lacks its cabinet (a worn patch of the map).
+  explicit TwinRooms(bool first_cabinet = true) : grid(Info()) {
     const GridInfo& info = grid.info();
     for (int i = 0; i < info.NumCells(); ++i) {
       const Vec2 p = info.CellCenter(info.CellOfIndex(i));
@@ -70,7 +73,8 @@ struct TwinRooms {
         const double x = p.x() - x0, y = p.y();
         if (x < -0.1 || x > 4.1 || y < -0.1 || y > 4.1) continue;
         const bool wall = x < 0.1 || x > 3.9 || y < 0.1 || y > 3.9;
-        const bool cabinet = x > 0.5 && x < 1.0 && y > 2.5 && y < 3.5;
+        const bool cabinet =
+            (x0 > 0.0 || first_cabinet) && x > 0.5 && x < 1.0 && y > 2.5 && y < 3.5;
         grid.SetLogOdds(info.CellOfIndex(i), wall || cabinet ? 3.0f : -2.0f);
       }
     }
@@ -147,6 +151,40 @@ TEST(ProposePosesTest, AFarCandidateIsKeptWhenNothingNearbyFits) {
   EXPECT_EQ(far, 10);
 }
 
+TEST(ProposePosesTest, ABeaconTheEstimateExplainsKeepsTheFilterOutOfTheTwinRoom) {
+  // The first room's map lacks the cabinet the scan sees: the beams on it fit badly there and
+  // well in the twin room, which then beats every near pose by more than far_gain. A beacon in
+  // the first room, seen and explained at the estimate, rules the twin room out.
+  const TwinRooms worn(false), truth_map;
+  const Vec2 truth(2.6, 1.9), current(2.7, 1.9);
+  const BeamEndpoints scan = truth_map.Scan(truth);
+  BeaconEstimate beacon;
+  // Mapped 0.3 m off (as a drifting filter maps), so the pose it proposes fits the scan badly.
+  beacon.position = Vec2(3.5, 3.5);
+  beacon.covariance = 0.1 * Mat2::Identity();
+  const std::vector<Vec2> sees = {beacon.position - Vec2(0.3, 0.0) - truth};
+  const Mat2 camera = 0.01 * Mat2::Identity();
+  // A miss costs at most 0.5 * kGate = 0.5, less than the twin room's LiDAR gain over far_gain.
+  const double kGate = 1.0;
+  int twin_unanchored = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    for (bool anchored : {true, false}) {
+      std::mt19937_64 rng(seed);
+      double current_ll = 0.0;
+      const std::vector<Candidate> out =
+          ProposePoses(RecoveryConfig(), worn.field, scan, anchored ? sees : std::vector<Vec2>{},
+                       BeaconSet{beacon}, camera, kGate, current, &current_ll, rng);
+      ASSERT_FALSE(out.empty());
+      if (anchored) {
+        EXPECT_LT((out.front().position - truth).norm(), 0.5) << "seed " << seed;
+      } else if ((out.front().position - (truth + Vec2(10.0, 0.0))).norm() < 0.5) {
+        ++twin_unanchored;
+      }
+    }
+  }
+  EXPECT_GE(twin_unanchored, 5);  // without the observation the twin room wins
+}
+
 // A 20 x 14 m room with furniture and four beacons.
 world::World Room() {
   world::World w = BoxWorld(20.0, 14.0);
@@ -167,11 +205,13 @@ struct RunLog {
   SlamStats stats;
 };
 
-RunLog Drive(Sensors sensors, int steps, int kidnap_step, const Vec2& jump, std::uint64_t seed) {
+RunLog Drive(Sensors sensors, int steps, int kidnap_step, const Vec2& jump, std::uint64_t seed,
+             const RecoveryConfig& recovery = RecoveryConfig()) {
   sim::SimulatorConfig sc;
   sc.seed = seed;
   sim::Simulator simulator(Room(), sc);
   SlamConfig config;
+  config.recovery = recovery;
   config.sensors = sensors;
   config.pf.seed = seed;
   config.mapper.seed = seed;
@@ -241,6 +281,33 @@ TEST(SlamRecoveryTest, AKidnapIsDetectedAndRecoveredFrom) {
       after = std::max(after, log.error[k]);
     }
     EXPECT_LT(after, 0.3) << "seed " << seed;
+  }
+}
+
+// Steps from the first recovering step after `from` until the error is under 1 m (-1: never).
+int StepsToRecover(const RunLog& log, int from) {
+  int alarm = -1;
+  for (int k = from; k < static_cast<int>(log.error.size()); ++k) {
+    if (alarm < 0 && log.state[k] == TrackingState::kRecovering) alarm = k;
+    if (alarm >= 0 && log.error[k] < 1.0) return k - alarm;
+  }
+  return -1;
+}
+
+TEST(SlamRecoveryTest, AFarJumpWaitsUntilTheFarPlaceHasKeptWinning) {
+  // The kidnap moves the robot 5 m, beyond near_radius_m: particles go there only once the far
+  // place has beaten every near one for far_confirm_steps; at once without the rule.
+  for (std::uint64_t seed : {1u, 2u}) {
+    const int kidnap = 700;
+    RecoveryConfig at_once;
+    at_once.far_confirm_steps = 0;
+    const int confirmed = StepsToRecover(Drive(Sensors::kBoth, 900, kidnap, Vec2(3.0, -4.0), seed), kidnap);
+    const int immediate =
+        StepsToRecover(Drive(Sensors::kBoth, 900, kidnap, Vec2(3.0, -4.0), seed, at_once), kidnap);
+    ASSERT_GE(immediate, 0) << "seed " << seed;
+    ASSERT_GE(confirmed, 0) << "seed " << seed;
+    EXPECT_GE(confirmed, RecoveryConfig().far_confirm_steps) << "seed " << seed;
+    EXPECT_LT(immediate, confirmed) << "seed " << seed;
   }
 }
 

@@ -54,6 +54,13 @@ struct RecoveryConfig {
   double near_radius_m = 2.0;
   int near_candidates = 200;
   double far_gain = 5.0;
+  /// A far candidate must keep beating every near one by far_gain over this many steps (the
+  /// place it proposes re-scored at every attempt, moved with the estimate) before particles go
+  /// there; until then only near candidates are injected. A look-alike room can fit one scan
+  /// better than a worn patch of the filter's own map (a building run jumped 22 m from an
+  /// estimate 0.3 m off, and mapped there for 700 s); a kidnap's far fit keeps winning.
+  /// 0 = at once.
+  int far_confirm_steps = 20;
   ValidationErrors Validate() const;
 };
 
@@ -91,12 +98,15 @@ struct Candidate {
 };
 /// `current` is scored the same way into `current_log_likelihood` (not a candidate). Candidates
 /// farther than near_radius_m from `current` that do not beat it and the best near one by
-/// far_gain are dropped.
+/// far_gain, or that explain fewer beacon observations (within gate_chi2 of a confirmed
+/// beacon) than `current` does, are dropped. `also_score` are positions scored as candidates too (a hypothesis
+/// being confirmed).
 std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const LikelihoodField& field,
                                     const BeamEndpoints& beams,
                                     const std::vector<Vec2>& relative_observations,
                                     const BeaconSet& beacons, const Mat2& camera_cov,
                                     double gate_chi2, const Vec2& current,
-                                    double* current_log_likelihood, std::mt19937_64& rng);
+                                    double* current_log_likelihood, std::mt19937_64& rng,
+                                    const std::vector<Vec2>& also_score = {});
 
 }  // namespace entropy_explorer::localization

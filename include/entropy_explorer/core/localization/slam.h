@@ -112,6 +112,9 @@ class Slam {
   void LidarWeights(const BeamEndpoints& beams);
   void Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative_observations,
                const BeaconSet& beacons, const Mat2& camera_cov);
+  /// Drops the far candidates (farther than near_radius_m from `mean`) until a far place has
+  /// kept beating the near ones for far_confirm_steps.
+  void ConfirmFar(const Vec2& mean, std::vector<Candidate>* candidates);
   void IntegrateScan(const mapping::ScanView& scan);
 
   SlamConfig config_;
@@ -124,6 +127,13 @@ class Slam {
   std::unique_ptr<mapping::OccupancyGrid> lidar_map_;
   std::mt19937_64 recovery_rng_;
   int next_injection_step_ = 0;
+  /// A far place recovery proposed and is confirming (RecoveryConfig::far_confirm_steps): its
+  /// offset from the estimate and the step it was first proposed.
+  struct FarHypothesis {
+    Vec2 offset;
+    int since_step;
+  };
+  std::optional<FarHypothesis> far_hypothesis_;
   std::vector<double> lidar_ll_;
   std::vector<int> touched_;
 };
