@@ -1,6 +1,13 @@
 cmake_minimum_required(VERSION 3.10)
 project(entropy_explorer)
 
+# The checkout itself. The Makefile's workspace links the package in item by item (a link to the
+# whole checkout would contain the workspace, and rosrun's `find -L` would report a file system
+# loop), so ${CMAKE_CURRENT_SOURCE_DIR}/.. is the workspace's src/, not the checkout's parent
+# where ../shared lives; tests and benchmarks read files through this path.
+get_filename_component(EE_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/package.xml" REALPATH)
+get_filename_component(EE_SOURCE_DIR "${EE_SOURCE_DIR}" DIRECTORY)
+
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -88,7 +95,7 @@ if(CATKIN_ENABLE_TESTING)
           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
         target_link_libraries(test_core_${area} entropy_explorer_core gtest_main)
         target_compile_definitions(test_core_${area} PRIVATE
-          EE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+          EE_SOURCE_DIR="${EE_SOURCE_DIR}")
       endif()
     endif()
   endforeach()
@@ -97,7 +104,7 @@ if(CATKIN_ENABLE_TESTING)
   if(ROS_TESTS)
     catkin_add_gtest(test_ros ${ROS_TESTS} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_ros entropy_explorer_ros gtest_main)
-    target_compile_definitions(test_ros PRIVATE EE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_compile_definitions(test_ros PRIVATE EE_SOURCE_DIR="${EE_SOURCE_DIR}")
   endif()
 
   # Python unit tests of scripts/: test/scripts/<name>_test.py, no ROS master; rosunit writes the
@@ -135,6 +142,6 @@ if(BUILD_BENCHMARKS)
     get_filename_component(bench ${bench_source} NAME_WE)
     add_executable(${bench} ${bench_source})
     target_link_libraries(${bench} entropy_explorer_core benchmark::benchmark)
-    target_compile_definitions(${bench} PRIVATE EE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_compile_definitions(${bench} PRIVATE EE_SOURCE_DIR="${EE_SOURCE_DIR}")
   endforeach()
 endif()

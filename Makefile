@@ -47,8 +47,22 @@ deps:
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends $$missing; \
 	fi
 
+# The package goes into the workspace as a directory of links to the checkout's top-level
+# entries, without build/ (the workspace itself), runs/ and bench-results/: one link to the
+# whole checkout would contain the workspace, and rosrun's `find -L` would print "File system
+# loop detected" on every call. Links to entries that are gone are removed.
+PKG_LINK_SKIP := build runs bench-results
 workspace:
-	@mkdir -p $(WS)/src && ln -sfn $(ROOT) $(WS)/src/entropy_explorer
+	@pkg=$(WS)/src/entropy_explorer; mkdir -p $(WS)/src; \
+	  if [ -L $$pkg ]; then rm $$pkg; fi; mkdir -p $$pkg; \
+	  for f in $$pkg/* $$pkg/.[!.]*; do \
+	    if [ -L "$$f" ] && [ ! -e "$$f" ]; then rm "$$f"; fi; \
+	  done; \
+	  for f in $(ROOT)/*; do \
+	    n=$$(basename "$$f"); \
+	    case " $(PKG_LINK_SKIP) " in *" $$n "*) continue;; esac; \
+	    ln -sfn "$$f" "$$pkg/$$n"; \
+	  done
 
 build: deps workspace
 	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=OFF -j$(JOBS)
