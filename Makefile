@@ -27,7 +27,7 @@ DEBS := build-essential cmake ros-core-dev catkin libnodeletlib-dev libnodeletli
   liboctomap-dev libopencv-dev libeigen3-dev libyaml-cpp-dev libbenchmark-dev libgtest-dev \
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-msgs python3-std-msgs \
   python3-visualization-msgs python3-numpy python3-matplotlib python3-pil python3-yaml imagemagick ffmpeg \
-  x11-utils ccache libceres-dev
+  x11-utils ccache libceres-dev iproute2 util-linux
 
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DCATKIN_ENABLE_TESTING=ON -DCMAKE_CXX_COMPILER_LAUNCHER=ccache
@@ -71,7 +71,7 @@ test: build
 	@rm -rf $(WS)/build/test_results
 	@cd $(WS) && source devel/setup.bash && \
 	  catkin_make $(CATKIN_ARGS) -j$(JOBS) tests > $(WS)/build_tests.log 2>&1 || { tail -n 60 $(WS)/build_tests.log; echo "0 passed, 1 failed"; exit 1; }
-	@cd $(WS) && source devel/setup.bash && catkin_make $(CATKIN_ARGS) -j1 run_tests; \
+	@cd $(WS) && source devel/setup.bash && $(ROOT)/scripts/sealed.sh catkin_make $(CATKIN_ARGS) -j1 run_tests; \
 	  catkin_test_results build/test_results; \
 	  /usr/bin/python3 $(ROOT)/scripts/test_summary.py build/test_results
 

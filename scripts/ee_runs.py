@@ -84,11 +84,44 @@ def ros_env(port):
     return env
 
 
+SEALED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "sealed.sh")
+# roslaunch's words when another process took the master's port between free_port() and the
+# bind (possible only when runs are not sealed in namespaces of their own).
+PORT_CLASH = "is already in use"
+PORT_CLASH_RETRIES = 3
+
+
+def sealing():
+    """What a run started here gets: "sealed-root", "sealed-user" (its own network namespace with
+    only loopback, scripts/sealed.sh) or "unsealed" (EE_SEALED=0, or namespaces not allowed)."""
+    return subprocess.run([SEALED, "--mode"], stdout=subprocess.PIPE, env=ros_env(0),
+                          check=True).stdout.decode().strip()
+
+
 def roslaunch(cmd, port, timeout_s, log_path=None):
-    """Runs the command `cmd` (a roslaunch with `-p port`) with ros_env(port) until it ends or
-    `timeout_s` wall seconds pass. With `log_path` its output goes to that file (after the
+    """Runs the command `cmd` (a roslaunch with `-p port`) with ros_env(port), in a network
+    namespace of its own (scripts/sealed.sh), until it ends or `timeout_s` wall seconds pass.
+    A run that lost its port to another process (unsealed only) is started again on a new
+    port, up to PORT_CLASH_RETRIES times. With `log_path` its output goes to that file (after the
     command line) and (returncode, None) is returned, else (returncode, output text).
     returncode -1 = timed out."""
+    for _ in range(PORT_CLASH_RETRIES):
+        returncode, text = _roslaunch_once(cmd, port, timeout_s, log_path)
+        if log_path is not None:
+            with open(log_path, errors="replace") as f:
+                text_seen = f.read()
+        else:
+            text_seen = text
+        if returncode == 0 or PORT_CLASH not in (text_seen or ""):
+            break
+        new_port = free_port()
+        cmd = [str(new_port) if c == str(port) else c for c in cmd]
+        port = new_port
+    return returncode, text
+
+
+def _roslaunch_once(cmd, port, timeout_s, log_path):
+    cmd = [SEALED] + list(cmd)
     note = "\n[timed out after %g s wall]\n" % timeout_s
     if log_path is None:
         try:

@@ -6,6 +6,9 @@
 # XVFB_DISPLAY (a fixed display such as :77; default: the first free one), RVIZ_TIMEOUT_S, EXTRA_ARGS.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
+# The whole session (master, launch, RViz, capture) in a network namespace with only loopback
+# (scripts/sealed.sh; EE_SEALED=0 opts out, e.g. for an X display reached over TCP).
+if [ "${EE_SEALED_NS:-0}" != 1 ]; then exec "$here/scripts/sealed.sh" "$0" "$@"; fi
 launch_file="${LAUNCH:-explore.launch}"
 world="${WORLD:-default}"
 seed="${SEED:-0}"
