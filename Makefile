@@ -27,7 +27,7 @@ DEBS := build-essential cmake ros-core-dev catkin libnodeletlib-dev libnodeletli
   liboctomap-dev libopencv-dev libeigen3-dev libyaml-cpp-dev libbenchmark-dev libgtest-dev \
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-msgs python3-std-msgs \
   python3-visualization-msgs python3-numpy python3-matplotlib python3-pil python3-yaml imagemagick ffmpeg \
-  x11-utils ccache libceres-dev iproute2 util-linux
+  x11-utils ccache libceres-dev iproute2 util-linux parallel
 
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DCATKIN_ENABLE_TESTING=ON -DCMAKE_CXX_COMPILER_LAUNCHER=ccache
@@ -104,6 +104,8 @@ SELECTORS ?= entropy,frontier,entropy_gain
 COMPARE_JOBS ?= 2
 MAX_SIM_TIME ?= 600
 .PHONY: compare
+# Extra GNU parallel options for every sweep (compare, evaluate): --resume, --sshloginfile FILE.
+export PARALLEL_ARGS
 compare: build
 	@source $(WS)/devel/setup.bash && /usr/bin/python3 $(ROOT)/scripts/compare_selectors.py \
 	  --seeds $(SEEDS) --worlds $(WORLDS) --selectors $(SELECTORS) --jobs $(COMPARE_JOBS) \

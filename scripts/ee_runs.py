@@ -22,11 +22,12 @@ results.json already exists (and is usable) is not run again when `reuse=True` (
 interrupted batch). Subclasses may override `launch_args`, `launch_target` and `usable`
 (scripts/eval/runner.py).
 """
-import concurrent.futures
 import json
 import os
+import shlex
 import socket
 import subprocess
+import sys
 import time
 
 
@@ -158,48 +159,127 @@ def load_json(path):
         return None
 
 
-def run_one(run, reuse=False):
-    """Runs `run` (blocking) and fills returncode, wall_s, results. Returns `run`."""
+def _reuse(run):
+    """Loads `run`'s results when its folder already holds usable ones; True then."""
+    results = load_json(run.results_path)
+    if not run.usable(results):
+        return False
+    run.results = results
+    run.reused = True
+    run.returncode = 0
+    run.wall_s = results.get("wall_time_s")
+    return True
+
+
+def _job_path(run):
+    return os.path.join(run.out_dir, "job.json")
+
+
+def _status_path(run):
+    return os.path.join(run.out_dir, "job_status.json")
+
+
+def _write_job(run):
+    """Writes what the job process needs to start the run (out_dir/job.json). The command is
+    roslaunch's with the master port left as {port}. Earlier outcomes stay until the job runs
+    (parallel --resume may skip it)."""
     os.makedirs(run.out_dir, exist_ok=True)
-    if reuse:
-        run.results = load_json(run.results_path)
-        if not run.usable(run.results):
-            run.results = None
-        if run.results is not None:
-            run.reused = True
-            run.returncode = 0
-            run.wall_s = run.results.get("wall_time_s")
-            return run
-    if os.path.exists(run.results_path):
-        os.remove(run.results_path)
+    cmd = run.command(0)
+    port_index = cmd.index("-p") + 1 if "-p" in cmd else None
+    if port_index is not None:
+        cmd[port_index] = "{port}"
+    job = {"name": run.name, "cmd": cmd, "timeout_s": run.timeout_s,
+           "log_path": os.path.abspath(run.log_path),
+           "results_path": os.path.abspath(run.results_path),
+           "status_path": os.path.abspath(_status_path(run))}
+    with open(_job_path(run), "w") as f:
+        json.dump(job, f, indent=1)
+    return _job_path(run)
+
+
+def run_job(job_path):
+    """The job process of one run (a line of the jobs file): starts it on a free port, waits,
+    writes {"returncode", "wall_s"} next to the job and prints one line for the sweep's log.
+    Returns the run's returncode (-1: timed out)."""
+    with open(job_path) as f:
+        job = json.load(f)
+    for path in (job["results_path"], job["status_path"]):
+        if os.path.exists(path):
+            os.remove(path)
     port = free_port()
+    cmd = [str(port) if c == "{port}" else c for c in job["cmd"]]
     start = time.monotonic()
-    run.returncode, _ = roslaunch(run.command(port), port, run.timeout_s, run.log_path)
-    run.wall_s = time.monotonic() - start
+    returncode, _ = roslaunch(cmd, port, job["timeout_s"], job["log_path"])
+    wall_s = time.monotonic() - start
+    with open(job["status_path"], "w") as f:
+        json.dump({"returncode": returncode, "wall_s": wall_s}, f)
+    d = load_json(job["results_path"])
+    if d is None:
+        state = "NO RESULTS (exit %s, see %s)" % (returncode, job["log_path"])
+    else:
+        state = "%s at %.1f s sim, coverage %.3f" % (
+            d.get("stop_reason"), d.get("sim_time_s") or 0.0, d.get("coverage") or 0.0)
+    print("%-32s %6.1f s wall  %s" % (job["name"], wall_s, state), flush=True)
+    return returncode
+
+
+def _collect(run):
+    status = load_json(_status_path(run)) or {}
+    run.returncode = status.get("returncode")
+    run.wall_s = status.get("wall_s")
     results = load_json(run.results_path)
     run.results = results if run.usable(results) else None
+
+
+def run_one(run, reuse=False):
+    """Runs `run` (blocking) in this process and fills returncode, wall_s, results. Returns
+    `run`."""
+    if reuse and _reuse(run):
+        return run
+    run_job(_write_job(run))
+    _collect(run)
     return run
 
 
-def run_all(runs, jobs=2, reuse=False, log=print):
-    """Runs every Run, at most `jobs` at once, logging one line per finished run; returns them
-    in the given order."""
+def run_all(runs, jobs=2, reuse=False, log=print, batch_dir=None):
+    """Runs every Run through GNU parallel, at most `jobs` at once, and returns them in the given
+    order. The jobs file batch_dir/jobs.txt has one command per run (`python3 ee_runs.py job
+    OUT/job.json`); parallel keeps batch_dir/joblog. batch_dir defaults to the runs' common
+    parent folder. PARALLEL_ARGS (environment) is added to parallel's command line, e.g.
+    '--resume' (with the same jobs file: only the runs the joblog does not list) or
+    '--sshloginfile hosts.txt' (other machines with the same checkout at the same path, built,
+    and this folder shared). With `reuse`, a run whose folder already holds usable results is
+    loaded instead and left out of the jobs file. One line per finished run goes to `log`."""
+    todo = [r for r in runs if not (reuse and _reuse(r))]
+    if log:
+        for r in runs:
+            if r.reused:
+                log("[reused] %-32s %s at %.1f s sim, coverage %.3f" % (
+                    r.name, r.results.get("stop_reason"), r.results.get("sim_time_s") or 0.0,
+                    r.results.get("coverage") or 0.0))
+    if not todo:
+        return runs
+    if batch_dir is None:
+        batch_dir = os.path.commonpath([os.path.dirname(os.path.abspath(r.out_dir)) for r in todo])
+    os.makedirs(batch_dir, exist_ok=True)
+    jobs_path = os.path.join(batch_dir, "jobs.txt")
+    me = os.path.abspath(__file__)
+    with open(jobs_path, "w") as f:
+        for r in todo:
+            f.write(" ".join(shlex.quote(a) for a in ["/usr/bin/python3", me, "job",
+                                                       os.path.abspath(_write_job(r))]) + "\n")
+    cmd = (["parallel", "--joblog", os.path.join(batch_dir, "joblog"), "-j", str(max(1, jobs)),
+            "--line-buffer"] + shlex.split(os.environ.get("PARALLEL_ARGS", "")))
     done = 0
-    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        futures = [pool.submit(run_one, r, reuse) for r in runs]
-        for future in concurrent.futures.as_completed(futures):
-            r = future.result()
+    with open(jobs_path) as jobs_file:
+        p = subprocess.Popen(cmd, stdin=jobs_file, stdout=subprocess.PIPE, text=True)
+        for line in p.stdout:
             done += 1
-            if r.results is None:
-                state = "NO RESULTS (exit %s, see %s)" % (r.returncode, r.log_path)
-            else:
-                d = r.results
-                state = "%s at %.1f s sim, coverage %.3f%s" % (
-                    d.get("stop_reason"), d.get("sim_time_s") or 0.0, d.get("coverage") or 0.0,
-                    " (reused)" if r.reused else "")
             if log:
-                log("[%d/%d] %-32s %6.1f s wall  %s" % (done, len(runs), r.name, r.wall_s or 0.0,
-                                                      state))
+                log("[%d/%d] %s" % (done, len(todo), line.rstrip("\n")))
+        p.wait()
+    for r in todo:
+        _collect(r)
     return runs
 
 
@@ -230,3 +310,10 @@ def flatten(results, prefix=""):
         else:
             row[name] = value
     return row
+
+
+if __name__ == "__main__":
+    if len(sys.argv) == 3 and sys.argv[1] == "job":
+        sys.exit(0 if run_job(sys.argv[2]) == 0 else 1)
+    sys.stderr.write("usage: ee_runs.py job OUT/job.json (a line of a sweep's jobs file)\n")
+    sys.exit(2)
