@@ -2,8 +2,9 @@
 
 Every run gets its own ROS master on a free loopback port (`roslaunch -p PORT` with a matching
 ROS_MASTER_URI, ROS_HOSTNAME=localhost), as scripts/run.sh does, inside a network namespace of
-its own with only loopback (scripts/sealed.sh; EE_SEALED=0 opts out), so runs can go in parallel,
-never meet another ROS system and cannot be reached from another machine. The environment must already have the workspace sourced
+its own with only loopback (scripts/sealed.sh; EE_SEALED=0 opts out), so runs can go in
+parallel, never meet another ROS system and cannot be reached from another machine. Sweeps
+(run_all) go through GNU parallel. The environment must already have the workspace sourced
 (`source <ws>/devel/setup.bash`), so that roslaunch and rosrun find the package.
 
     import ee_runs
