@@ -2,7 +2,8 @@
 """Runs sealed to this machine (scripts/sealed.sh, scripts/ee_runs.py):
 - a run of explore.launch, checked while it runs from inside its namespace: the namespace's
   only interface is loopback, the run's master, XML-RPC and TCPROS servers listen there, and the
-  namespace is not the test's own;
+  namespace is not the test's own (or, under make test, which seals the whole suite, is the
+  suite's);
 - EE_SEALED=0 runs unsealed, in the test's own namespace;
 - unsealed, a run whose master port another process holds is started again on a new port.
 Needs the workspace's setup.bash sourced (make test does); starts its own masters."""
@@ -63,7 +64,12 @@ class SealedRun(unittest.TestCase):
         self.assertEqual(report["interfaces"], ["lo"])
         # master, rosout, the manager's XML-RPC and TCPROS servers, the launch's own: several
         self.assertGreaterEqual(len(report["listening"]), 5, report)
-        self.assertNotEqual(report["netns"], os.readlink("/proc/self/ns/net"))
+        if os.environ.get("EE_SEALED_NS") == "1":
+            # make test runs the tests sealed already: the run shares the suite's namespace,
+            # which must be as sealed as the run's
+            self.assertEqual(report["netns"], os.readlink("/proc/self/ns/net"))
+        else:
+            self.assertNotEqual(report["netns"], os.readlink("/proc/self/ns/net"))
 
     def test_opt_out_runs_in_this_namespace(self):
         env = dict(ee_runs.ros_env(0), EE_SEALED="0")
