@@ -104,6 +104,15 @@ SELECTORS ?= entropy,frontier,entropy_gain
 COMPARE_JOBS ?= 2
 MAX_SIM_TIME ?= 600
 .PHONY: compare
+# N runs drawn from a seeded generator (worlds small to building scale, variants, faults);
+# exits 1 when any run crashed, hung, collided while localized, diverged or stopped early.
+N ?= 200
+SOAK_JOBS ?= 2
+.PHONY: soak
+soak: build
+	@source $(WS)/devel/setup.bash && /usr/bin/python3 $(ROOT)/scripts/soak.py --n $(N) \
+	  --seed $(or $(SEED),1) --jobs $(SOAK_JOBS) $(if $(OUT),--out $(OUT))
+
 # Extra GNU parallel options for every sweep (compare, evaluate): --resume, --sshloginfile FILE.
 export PARALLEL_ARGS
 compare: build
