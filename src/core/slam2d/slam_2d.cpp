@@ -169,18 +169,6 @@ void Slam2d::StartSubmap(const Pose2& origin) {
   submaps_.push_back(std::move(submap));
 }
 
-void Slam2d::Constrain(PoseGraph::Kind kind, int from, int to, const Pose2& measurement,
-                       double sigma_m, double sigma_rad) {
-  PoseGraph::Constraint c;
-  c.kind = kind;
-  c.from = from;
-  c.to = to;
-  c.measurement = measurement;
-  c.sigma_translation_m = sigma_m;
-  c.sigma_rotation_rad = sigma_rad;
-  graph_.AddConstraint(c);
-}
-
 Slam2dStats Slam2d::stats() const {
   Slam2dStats out = stats_;
   out.scans = scans_.size();
@@ -252,8 +240,8 @@ void Slam2d::SearchLoopClosures(int node) {
     const MatchResult refined =
         RefineMatch(submap->score, n.points, found->pose, found->pose, config_.refine);
     if (refined.score < config_.loop_min_score) continue;
-    Constrain(PoseGraph::Kind::kLoopClosure, submap->graph_index, node, refined.pose,
-              config_.loop_sigma_m, config_.loop_sigma_rad);
+    graph_.AddConstraint({PoseGraph::Kind::kLoopClosure, submap->graph_index, node, refined.pose,
+                          config_.loop_sigma_m, config_.loop_sigma_rad});
     ++stats_.loop_closures;
     submap->last_closure_node = node;
   }
@@ -286,9 +274,9 @@ void Slam2d::InsertNode(const BaseScan& scan, const Pose2& global) {
   for (int index : active_) {
     Submap* s = submaps_[index].get();
     Insert(s, scan, ranges, global);
-    Constrain(PoseGraph::Kind::kSubmapToNode, s->graph_index, node,
-              Between(graph_.submap(s->graph_index), global), config_.local_sigma_m,
-              config_.local_sigma_rad);
+    graph_.AddConstraint({PoseGraph::Kind::kSubmapToNode, s->graph_index, node,
+                          Between(graph_.submap(s->graph_index), global), config_.local_sigma_m,
+                          config_.local_sigma_rad});
   }
 }
 
@@ -324,8 +312,8 @@ bool Slam2d::AddScan(const BaseScan& scan) {
   nodes_.push_back(Node{scan_index, scan.odom, std::move(points)});
   scans_.push_back(ScanRef{scan.stamp_s, node, Pose2{}});
   InsertNode(scan, global);
-  Constrain(PoseGraph::Kind::kOdometry, last, node, from_last, config_.odometry_sigma_m,
-            config_.odometry_sigma_rad);
+  graph_.AddConstraint({PoseGraph::Kind::kOdometry, last, node, from_last,
+                        config_.odometry_sigma_m, config_.odometry_sigma_rad});
 
   // Submap rotation: the newest has nodes_per_submap insertions -> the oldest (2x) finishes.
   Submap* newest = submaps_[active_.back()].get();

@@ -60,14 +60,7 @@ struct SquareLoop {
 
   void Add(Kind kind, int from, int to, const Pose2& measurement, double sigma_m,
            double sigma_rad) {
-    PoseGraph::Constraint c;
-    c.kind = kind;
-    c.from = from;
-    c.to = to;
-    c.measurement = measurement;
-    c.sigma_translation_m = sigma_m;
-    c.sigma_rotation_rad = sigma_rad;
-    graph.AddConstraint(c);
+    graph.AddConstraint({kind, from, to, measurement, sigma_m, sigma_rad});
   }
 
   /// The loop closures a scan matcher would find: nodes 64..72 against submaps 0 and 1 (their

@@ -23,6 +23,7 @@ struct OptimizeSummary {
 class PoseGraph {
  public:
   enum class Kind { kSubmapToNode, kLoopClosure, kOdometry };
+  /// An aggregate: {kind, from, to, measurement, sigma_translation_m, sigma_rotation_rad}.
   struct Constraint {
     Kind kind = Kind::kSubmapToNode;
     int from = 0;  ///< submap index (kSubmapToNode, kLoopClosure) or node index (kOdometry)

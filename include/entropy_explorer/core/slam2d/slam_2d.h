@@ -167,8 +167,6 @@ class Slam2d {
               const Pose2& global);
   /// Inserts the newest node's scan into every active submap, each with its constraint.
   void InsertNode(const BaseScan& scan, const Pose2& global);
-  void Constrain(PoseGraph::Kind kind, int from, int to, const Pose2& measurement,
-                 double sigma_m, double sigma_rad);
   void FinishSubmap(Submap* submap);
   void SearchLoopClosures(int node);
 
