@@ -99,8 +99,8 @@ struct Candidate {
 /// `current` is scored the same way into `current_log_likelihood` (not a candidate). Candidates
 /// farther than near_radius_m from `current` that do not beat it and the best near one by
 /// far_gain, or that explain fewer beacon observations (within gate_chi2 of a confirmed
-/// beacon) than `current` does, are dropped. `also_score` are positions scored as candidates too (a hypothesis
-/// being confirmed).
+/// beacon) than `current` does, are dropped. `also_score` are positions scored as candidates
+/// too (a far hypothesis being confirmed).
 std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const LikelihoodField& field,
                                     const BeamEndpoints& beams,
                                     const std::vector<Vec2>& relative_observations,
