@@ -74,4 +74,7 @@ recovery:                     # augmented MCL (Probabilistic Robotics 8.3.5), wi
   far_gain: 5.0               # every near one by this (log-likelihood) to be kept
   far_confirm_steps: 20       # ... and keep doing so for this many steps before particles go
                               # there (near ones only meanwhile; 0 = at once)
+  max_unjudged_steps: 10      # back to tracking after this many steps in a row with too few
+                              # beams on known cells to judge the fit (new ground, where the
+                              # maps would otherwise stay frozen; 0 = wait for a judged step)
   gate_chi2: 9.21             # beacon term of a candidate capped at -0.5 * this

@@ -160,6 +160,7 @@ LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "recovery/near_candidates", &r.near_candidates, &e);
   Read(pnh, "recovery/far_gain", &r.far_gain, &e);
   Read(pnh, "recovery/far_confirm_steps", &r.far_confirm_steps, &e);
+  Read(pnh, "recovery/max_unjudged_steps", &r.max_unjudged_steps, &e);
   Read(pnh, "recovery/gate_chi2", &s.recovery_gate_chi2, &e);
   Read(pnh, "world_file", &c.world_file, &e);
   c.has_start = ReadStart(pnh, &c.start, &e);

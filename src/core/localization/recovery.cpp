@@ -53,6 +53,7 @@ ValidationErrors RecoveryConfig::Validate() const {
   if (near_candidates < 0) bad("near_candidates", near_candidates, "must be >= 0");
   if (!(std::isfinite(far_gain) && far_gain >= 0.0)) bad("far_gain", far_gain, "must be >= 0");
   if (far_confirm_steps < 0) bad("far_confirm_steps", far_confirm_steps, "must be >= 0");
+  if (max_unjudged_steps < 0) bad("max_unjudged_steps", max_unjudged_steps, "must be >= 0");
   return e;
 }
 
@@ -61,6 +62,7 @@ AugmentedMcl::AugmentedMcl(const RecoveryConfig& config)
 
 void AugmentedMcl::Update(double log_likelihood_per_term) {
   if (!std::isfinite(log_likelihood_per_term)) return;
+  unjudged_in_a_row_ = 0;
   const double w_avg = std::exp(log_likelihood_per_term);
   if (steps_ == 0) {
     w_slow_ = w_avg;
@@ -74,6 +76,13 @@ void AugmentedMcl::Update(double log_likelihood_per_term) {
   state_ = !config_.enabled || p <= config_.uncertain_p ? TrackingState::kTracking
            : p <= config_.recover_p                     ? TrackingState::kUncertain
                                                         : TrackingState::kRecovering;
+}
+
+void AugmentedMcl::Unjudged() {
+  ++unjudged_in_a_row_;
+  if (config_.max_unjudged_steps > 0 && unjudged_in_a_row_ >= config_.max_unjudged_steps) {
+    state_ = TrackingState::kTracking;
+  }
 }
 
 double AugmentedMcl::InjectionProbability() const {

@@ -127,6 +127,8 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
         mcl_.Update((c.log_mean_likelihood -
                      unknown * config_.lidar.beam_weight * field_.unknown_value()) /
                     terms);
+      } else {
+        mcl_.Unjudged();
       }
       if (mcl_.state() == TrackingState::kRecovering) {
         Recover(beams, relative_observations, beacons, camera_cov);

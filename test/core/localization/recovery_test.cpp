@@ -27,8 +27,9 @@ TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
   c.near_candidates = -1;
   c.far_gain = std::nan("");
   c.far_confirm_steps = -1;
+  c.max_unjudged_steps = -1;
   const ValidationErrors e = c.Validate();
-  ASSERT_EQ(e.size(), 8u);
+  ASSERT_EQ(e.size(), 9u);
   EXPECT_NE(e[0].find("alpha_slow"), std::string::npos);
   EXPECT_NE(e[1].find("alpha_fast"), std::string::npos);
   EXPECT_NE(e[2].find("recover_p"), std::string::npos);
@@ -37,6 +38,7 @@ TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
   EXPECT_NE(e[5].find("near_candidates"), std::string::npos);
   EXPECT_NE(e[6].find("far_gain"), std::string::npos);
   EXPECT_NE(e[7].find("far_confirm_steps"), std::string::npos);
+  EXPECT_NE(e[8].find("max_unjudged_steps"), std::string::npos);
   EXPECT_THROW(AugmentedMcl{c}, std::invalid_argument);
 }
 
@@ -57,6 +59,47 @@ TEST(AugmentedMclTest, AlarmOnlyWhenTheShortAverageFallsWellBelowTheLongOne) {
   EXPECT_EQ(mcl.state(), TrackingState::kRecovering);
   EXPECT_LE(steps, 15);  // alpha_fast = 0.1: w_fast halves in about 7 steps
   EXPECT_GT(mcl.InjectionProbability(), config.recover_p);
+}
+
+// An alarm is a verdict on judged fits: steps that cannot be judged (new ground, where an
+// uncertain filter does not extend its maps) end it after max_unjudged_steps in a row, and the
+// averages, which only judged steps move, bring it back if the fit is still poor.
+TEST(AugmentedMclTest, AnAlarmDoesNotOutliveTheEvidenceForIt) {
+  RecoveryConfig config;
+  config.warmup_steps = 10;
+  for (int limit : {0, 1, 10}) {
+    config.max_unjudged_steps = limit;
+    AugmentedMcl mcl(config);
+    for (int k = 0; k < 200; ++k) mcl.Update(std::log(1.0));
+    for (int k = 0; k < 12; ++k) mcl.Update(std::log(0.5));  // clearly worse: uncertain
+    ASSERT_EQ(mcl.state(), TrackingState::kUncertain) << "limit " << limit;
+    const double p = mcl.InjectionProbability();
+    for (int k = 1; k < std::max(limit, 1); ++k) {
+      mcl.Unjudged();
+      EXPECT_EQ(mcl.state(), TrackingState::kUncertain) << "limit " << limit << " step " << k;
+    }
+    mcl.Unjudged();
+    EXPECT_EQ(mcl.state(), limit == 0 ? TrackingState::kUncertain : TrackingState::kTracking)
+        << "limit " << limit;
+    for (int k = 0; k < 500; ++k) mcl.Unjudged();
+    if (limit == 0) EXPECT_EQ(mcl.state(), TrackingState::kUncertain);  // waits for evidence
+    EXPECT_DOUBLE_EQ(mcl.InjectionProbability(), p) << "unjudged steps moved the averages";
+    mcl.Update(std::log(0.5));  // judged again, still poor: the alarm is back at once
+    EXPECT_NE(mcl.state(), TrackingState::kTracking) << "limit " << limit;
+  }
+  // A judged step between unjudged ones starts the count again.
+  config.max_unjudged_steps = 3;
+  AugmentedMcl mcl(config);
+  for (int k = 0; k < 200; ++k) mcl.Update(std::log(1.0));
+  for (int k = 0; k < 12; ++k) mcl.Update(std::log(0.5));
+  mcl.Unjudged();
+  mcl.Unjudged();
+  mcl.Update(std::log(0.5));
+  mcl.Unjudged();
+  mcl.Unjudged();
+  EXPECT_NE(mcl.state(), TrackingState::kTracking);
+  mcl.Unjudged();
+  EXPECT_EQ(mcl.state(), TrackingState::kTracking);
 }
 
 // Two identical 4 x 4 m rooms 10 m apart (walls, a cabinet in the same corner of each), mapped:

@@ -61,6 +61,12 @@ struct RecoveryConfig {
   /// estimate 0.3 m off, and mapped there for 700 s); a kidnap's far fit keeps winning.
   /// 0 = at once.
   int far_confirm_steps = 20;
+  /// A state other than kTracking returns to kTracking after this many steps in a row whose fit
+  /// could not be judged (Unjudged: too few beams on known cells). While uncertain the maps are
+  /// not extended, so on new ground nothing would ever be judged again and the verdict would
+  /// hold for good (a building run stayed uncertain for 838 s at 0.04 m error, drifting on
+  /// odometry into unmapped rooms). 0 = the state waits for a judged step.
+  int max_unjudged_steps = 10;
   ValidationErrors Validate() const;
 };
 
@@ -73,6 +79,9 @@ class AugmentedMcl {
   /// likelihood divided by the number of informative terms). NaN: nothing was measured, the
   /// averages and state stay.
   void Update(double log_likelihood_per_term);
+  /// A step with a measurement whose fit cannot be judged (new ground): after
+  /// max_unjudged_steps of these in a row the state returns to kTracking (the averages stay).
+  void Unjudged();
   /// p = max(0, 1 - w_fast / w_slow), 0 during warm-up.
   double InjectionProbability() const;
   TrackingState state() const { return state_; }
@@ -84,6 +93,7 @@ class AugmentedMcl {
   double w_slow_ = 0.0;
   double w_fast_ = 0.0;
   int steps_ = 0;
+  int unjudged_in_a_row_ = 0;
   TrackingState state_ = TrackingState::kTracking;
 };
 
