@@ -20,6 +20,7 @@
 #include "entropy_explorer/ros/controller_params.h"
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/planning_conversions.h"
+#include "entropy_explorer/ros/step_stamps.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
@@ -41,7 +42,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     const control::GuardStats& g = follower_->guard_stats();
     NODELET_INFO("controller: t = %.1f s, guard changed %lu of %lu commands (%lu slowed, %lu "
                  "slid, %lu stopped, %lu backed off); %lu speed-limited by clearance",
-                 last_stamp_.toSec(), static_cast<unsigned long>(g.interventions),
+                 stamps_.last().toSec(), static_cast<unsigned long>(g.interventions),
                  static_cast<unsigned long>(g.commands), static_cast<unsigned long>(g.slowed),
                  static_cast<unsigned long>(g.slid), static_cast<unsigned long>(g.stopped),
                  static_cast<unsigned long>(g.backed_off),
@@ -87,13 +88,16 @@ class ControllerNodelet : public nodelet::Nodelet {
   void OnStep(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan) {
     const ros::Time stamp = pose->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again; an older one is dropped.
-    if (has_last_ && stamp <= last_stamp_) {
-      if (stamp == last_stamp_) Publish(stamp, last_command_);
-      return;
+    switch (stamps_.Arrive(stamp)) {
+      case ros_ring::StepArrival::kResent:
+        Publish(stamp, last_command_);
+        return;
+      case ros_ring::StepArrival::kOld:
+        return;
+      case ros_ring::StepArrival::kNew:
+        break;
     }
-    const double dt = has_last_ ? (stamp - last_stamp_).toSec() : config_.first_step_dt_s;
-    last_stamp_ = stamp;
-    has_last_ = true;
+    const double dt = stamps_.Answer(stamp, config_.first_step_dt_s);
 
     const std::optional<std::vector<Vec2>> path = ros_conv::FromPathMsg(*plan);
     if (!path || plan->header.frame_id != config_.map_frame) {
@@ -166,8 +170,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<Pose> pose_sub_;
   message_filters::Subscriber<Plan> plan_sub_;
   std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan>> sync_;
-  ros::Time last_stamp_;
-  bool has_last_ = false;
+  ros_ring::StepStamps stamps_;
   Vec2 last_command_ = Vec2::Zero();
   unsigned rejected_ = 0;
   std::uint64_t steps_ = 0;

@@ -22,6 +22,7 @@
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/exploration_params.h"
 #include "entropy_explorer/ros/grid_messages.h"
+#include "entropy_explorer/ros/step_stamps.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
@@ -93,12 +94,17 @@ class ExplorationNodelet : public nodelet::Nodelet {
 
   void OnStep(const PoseMsg::ConstPtr& pose, const MapStep::ConstPtr& step) {
     const ros::Time& stamp = pose->header.stamp;
-    if (has_last_ && stamp <= last_stamp_) {
-      if (stamp == last_stamp_) Publish(stamp);
-      return;
+    // A re-sent step (lockstep watchdog) gets the same answer again; an older one is dropped.
+    switch (stamps_.Arrive(stamp)) {
+      case ros_ring::StepArrival::kResent:
+        Publish(stamp);
+        return;
+      case ros_ring::StepArrival::kOld:
+        return;
+      case ros_ring::StepArrival::kNew:
+        break;
     }
-    has_last_ = true;
-    last_stamp_ = stamp;
+    stamps_.Answer(stamp);
     (void)step;
     const Vec2 robot = ros_conv::ToEigen(pose->pose.pose.position);
     if (!map_ || !ros_conv::AllFinite(robot.x(), robot.y())) {
@@ -207,8 +213,7 @@ class ExplorationNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<MapStep> step_sub_;
   std::unique_ptr<message_filters::TimeSynchronizer<PoseMsg, MapStep>> sync_;
   ros::ServiceServer pause_srv_, resume_srv_, stop_srv_;
-  ros::Time last_stamp_;
-  bool has_last_ = false;
+  ros_ring::StepStamps stamps_;
   bool stop_logged_ = false;
   unsigned rejected_maps_ = 0;
   double known_fraction_ = 0.0;

@@ -26,6 +26,7 @@
 #include "entropy_explorer/ros/localization_conversions.h"
 #include "entropy_explorer/ros/localization_params.h"
 #include "entropy_explorer/ros/mapping_conversions.h"
+#include "entropy_explorer/ros/step_stamps.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
@@ -96,21 +97,20 @@ class LocalizationNodelet : public nodelet::Nodelet {
               const Odometry::ConstPtr& truth, const Scan::ConstPtr& scan) {
     const ros::Time stamp = odom->header.stamp;
     // A re-sent step (lockstep watchdog) gets the stored answer; an older one is dropped.
-    if (has_last_ && stamp <= last_stamp_) {
-      if (stamp == last_stamp_) {
-        ++resent_steps_;
+    switch (stamps_.Arrive(stamp)) {
+      case ros_ring::StepArrival::kResent:
         Republish();
-      } else {
-        ++old_stamps_;
+        return;
+      case ros_ring::StepArrival::kOld:
         NODELET_WARN_THROTTLE(1.0,
                               "localization: dropped step at t = %.3f s older than %.3f s "
                               "(%u so far)",
-                              stamp.toSec(), last_stamp_.toSec(), old_stamps_);
-      }
-      return;
+                              stamp.toSec(), stamps_.last().toSec(), stamps_.old());
+        return;
+      case ros_ring::StepArrival::kNew:
+        break;
     }
-    has_last_ = true;
-    last_stamp_ = stamp;
+    stamps_.Answer(stamp);
     const std::uint32_t step = steps_++;
 
     Vec2 odom_position = Vec2::Zero(), truth_position = Vec2::Zero();
@@ -213,7 +213,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
     map_pub_.publish(map_msg_);
     pose_pub_.publish(pose_msg_);
     tf_pub_.publish(tf_msg_);
-    PublishStatus(last_stamp_);
+    PublishStatus(stamps_.last());
   }
 
   void PublishStatus(const ros::Time& stamp) {
@@ -228,8 +228,8 @@ class LocalizationNodelet : public nodelet::Nodelet {
     s->rejected_bad_covariance = rejected_covariance_;
     s->rejected_wrong_frame = rejected_frame_;
     s->rejected_odometry = rejected_odometry_;
-    s->resent_steps = resent_steps_;
-    s->old_stamps_dropped = old_stamps_;
+    s->resent_steps = stamps_.resent();
+    s->old_stamps_dropped = stamps_.old();
     s->resamples = static_cast<std::uint32_t>(localizer_->stats().resamples);
     s->degenerate_corrections =
         static_cast<std::uint32_t>(localizer_->stats().degenerate_corrections);
@@ -268,8 +268,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
   std::unique_ptr<Sync3> sync3_;
   std::unique_ptr<SyncScan> sync_scan_;
 
-  bool has_last_ = false;
-  ros::Time last_stamp_;
+  ros_ring::StepStamps stamps_;
   Vec2 map_to_odom_ = Vec2::Zero();
   std::vector<Vec2> observations_;
   Mat2 camera_cov_ = Mat2::Identity();
@@ -277,8 +276,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
   tf2_msgs::TFMessageConstPtr tf_msg_;
   BeaconMapConstPtr map_msg_;
   std::uint32_t steps_ = 0, empty_steps_ = 0, rejected_nonfinite_ = 0, rejected_covariance_ = 0,
-                rejected_frame_ = 0, rejected_odometry_ = 0, resent_steps_ = 0, old_stamps_ = 0,
-                rejected_scans_ = 0;
+                rejected_frame_ = 0, rejected_odometry_ = 0, rejected_scans_ = 0;
 };
 
 }  // namespace entropy_explorer

@@ -22,6 +22,7 @@
 #include "entropy_explorer/ros/map_builder.h"
 #include "entropy_explorer/ros/mapping_conversions.h"
 #include "entropy_explorer/ros/mapping_params.h"
+#include "entropy_explorer/ros/step_stamps.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
@@ -87,13 +88,15 @@ class MappingNodelet : public nodelet::Nodelet {
   void OnScan(const Scan::ConstPtr& scan) {
     const ros::Time stamp = scan->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again, not a new computation.
-    if (has_last_ && stamp <= last_stamp_) {
-      if (stamp == last_stamp_) {
+    switch (stamps_.Arrive(stamp)) {
+      case ros_ring::StepArrival::kResent:
         step_pub_.publish(last_step_);
-      } else {
+        return;
+      case ros_ring::StepArrival::kOld:
         Skipped("scan older than the last one");
-      }
-      return;
+        return;
+      case ros_ring::StepArrival::kNew:
+        break;
     }
     std::string problem = ros_conv::LaserScanProblem(*scan);
     if (problem.empty()) {
@@ -125,7 +128,9 @@ class MappingNodelet : public nodelet::Nodelet {
                 ? "empty frame_id"
                 : "no transform to " + config_.fixed_frame + " at the scan's stamp");
     // The ring still gets its step when the scan was the step's only one.
-    if (!has_last_ || scan->header.stamp > last_stamp_) EndStep(scan->header.stamp);
+    if (stamps_.Classify(scan->header.stamp) == ros_ring::StepArrival::kNew) {
+      EndStep(scan->header.stamp);
+    }
   }
 
   void Skipped(const std::string& why) {
@@ -160,8 +165,7 @@ class MappingNodelet : public nodelet::Nodelet {
     step->normalized_entropy = builder_->NormalizedEntropy();
     step_pub_.publish(step);
     last_step_ = step;
-    last_stamp_ = stamp;
-    has_last_ = true;
+    stamps_.Answer(stamp);
     ++steps_;
   }
 
@@ -200,8 +204,7 @@ class MappingNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<Scan> scan_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<Scan>> filter_;
   MapStep::ConstPtr last_step_;
-  ros::Time last_stamp_;
-  bool has_last_ = false;
+  ros_ring::StepStamps stamps_;
   unsigned steps_ = 0;
   unsigned integrated_ = 0;
   unsigned skipped_ = 0;

@@ -14,6 +14,7 @@
 #include "entropy_explorer/core/control/pd_controller.h"
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/route_params.h"
+#include "entropy_explorer/ros/step_stamps.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
@@ -58,14 +59,16 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
       return;
     }
     // A re-sent step (lockstep watchdog) gets the same answer again, not a new computation.
-    if (has_last_ && stamp <= last_stamp_) {
-      if (stamp == last_stamp_) Publish(stamp, last_command_);
-      return;
+    switch (stamps_.Arrive(stamp)) {
+      case ros_ring::StepArrival::kResent:
+        Publish(stamp, last_command_);
+        return;
+      case ros_ring::StepArrival::kOld:
+        return;
+      case ros_ring::StepArrival::kNew:
+        break;
     }
-    const double dt = has_last_ ? (stamp - last_stamp_).toSec() : 0.0;
-    last_command_ = pd_->Compute(position, dt);
-    last_stamp_ = stamp;
-    has_last_ = true;
+    last_command_ = pd_->Compute(position, stamps_.Answer(stamp));
     Publish(stamp, last_command_);
     if (pd_->Done() && config_.shutdown_when_done && ++done_steps_ > config_.done_hold_steps) {
       NODELET_INFO("route follower: route complete at t = %.1f s, shutting down", stamp.toSec());
@@ -100,8 +103,7 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
   std::unique_ptr<control::PdController> pd_;
   ros::Publisher cmd_pub_, cmd_stamped_pub_, path_pub_;
   ros::Subscriber pose_sub_;
-  ros::Time last_stamp_;
-  bool has_last_ = false;
+  ros_ring::StepStamps stamps_;
   Vec2 last_command_ = Vec2::Zero();
   int done_steps_ = 0;
   unsigned rejected_ = 0;
