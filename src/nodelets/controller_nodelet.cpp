@@ -88,15 +88,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   void OnStep(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan) {
     const ros::Time stamp = pose->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again; an older one is dropped.
-    switch (stamps_.Arrive(stamp)) {
-      case ros_ring::StepArrival::kResent:
-        Publish(stamp, last_command_);
-        return;
-      case ros_ring::StepArrival::kOld:
-        return;
-      case ros_ring::StepArrival::kNew:
-        break;
-    }
+    if (!stamps_.Admit(stamp, [&] { Publish(stamp, last_command_); })) return;
     const double dt = stamps_.Answer(stamp, config_.first_step_dt_s);
 
     const std::optional<std::vector<Vec2>> path = ros_conv::FromPathMsg(*plan);

@@ -95,15 +95,7 @@ class ExplorationNodelet : public nodelet::Nodelet {
   void OnStep(const PoseMsg::ConstPtr& pose, const MapStep::ConstPtr& step) {
     const ros::Time& stamp = pose->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again; an older one is dropped.
-    switch (stamps_.Arrive(stamp)) {
-      case ros_ring::StepArrival::kResent:
-        Publish(stamp);
-        return;
-      case ros_ring::StepArrival::kOld:
-        return;
-      case ros_ring::StepArrival::kNew:
-        break;
-    }
+    if (!stamps_.Admit(stamp, [&] { Publish(stamp); })) return;
     stamps_.Answer(stamp);
     (void)step;
     const Vec2 robot = ros_conv::ToEigen(pose->pose.pose.position);

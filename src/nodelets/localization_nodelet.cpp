@@ -97,19 +97,13 @@ class LocalizationNodelet : public nodelet::Nodelet {
               const Odometry::ConstPtr& truth, const Scan::ConstPtr& scan) {
     const ros::Time stamp = odom->header.stamp;
     // A re-sent step (lockstep watchdog) gets the stored answer; an older one is dropped.
-    switch (stamps_.Arrive(stamp)) {
-      case ros_ring::StepArrival::kResent:
-        Republish();
-        return;
-      case ros_ring::StepArrival::kOld:
-        NODELET_WARN_THROTTLE(1.0,
-                              "localization: dropped step at t = %.3f s older than %.3f s "
-                              "(%u so far)",
-                              stamp.toSec(), stamps_.last().toSec(), stamps_.old());
-        return;
-      case ros_ring::StepArrival::kNew:
-        break;
-    }
+    const auto drop = [&] {
+      NODELET_WARN_THROTTLE(1.0,
+                            "localization: dropped step at t = %.3f s older than %.3f s "
+                            "(%u so far)",
+                            stamp.toSec(), stamps_.last().toSec(), stamps_.old());
+    };
+    if (!stamps_.Admit(stamp, [this] { Republish(); }, drop)) return;
     stamps_.Answer(stamp);
     const std::uint32_t step = steps_++;
 

@@ -88,15 +88,10 @@ class MappingNodelet : public nodelet::Nodelet {
   void OnScan(const Scan::ConstPtr& scan) {
     const ros::Time stamp = scan->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again, not a new computation.
-    switch (stamps_.Arrive(stamp)) {
-      case ros_ring::StepArrival::kResent:
-        step_pub_.publish(last_step_);
-        return;
-      case ros_ring::StepArrival::kOld:
-        Skipped("scan older than the last one");
-        return;
-      case ros_ring::StepArrival::kNew:
-        break;
+    if (!stamps_.Admit(
+            stamp, [this] { step_pub_.publish(last_step_); },
+            [this] { Skipped("scan older than the last one"); })) {
+      return;
     }
     std::string problem = ros_conv::LaserScanProblem(*scan);
     if (problem.empty()) {

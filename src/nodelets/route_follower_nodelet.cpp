@@ -59,15 +59,7 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
       return;
     }
     // A re-sent step (lockstep watchdog) gets the same answer again, not a new computation.
-    switch (stamps_.Arrive(stamp)) {
-      case ros_ring::StepArrival::kResent:
-        Publish(stamp, last_command_);
-        return;
-      case ros_ring::StepArrival::kOld:
-        return;
-      case ros_ring::StepArrival::kNew:
-        break;
-    }
+    if (!stamps_.Admit(stamp, [&] { Publish(stamp, last_command_); })) return;
     last_command_ = pd_->Compute(position, stamps_.Answer(stamp));
     Publish(stamp, last_command_);
     if (pd_->Done() && config_.shutdown_when_done && ++done_steps_ > config_.done_hold_steps) {

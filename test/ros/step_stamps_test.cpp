@@ -41,5 +41,23 @@ TEST(StepStampsTest, AnswerReturnsTheTimeSinceThePreviousAnsweredStep) {
   EXPECT_EQ(s.Arrive(ros::Time(2.2)), StepArrival::kOld);
 }
 
+TEST(StepStampsTest, AdmitGivesEachArrivalItsAnswer) {
+  StepStamps s;
+  int resent = 0, dropped = 0;
+  const auto resend = [&resent] { ++resent; };
+  const auto drop = [&dropped] { ++dropped; };
+  EXPECT_TRUE(s.Admit(ros::Time(1.0), resend, drop));
+  EXPECT_TRUE(s.Admit(ros::Time(1.0), resend, drop));  // not answered yet: still new
+  s.Answer(ros::Time(1.0));
+  EXPECT_FALSE(s.Admit(ros::Time(1.0), resend, drop));
+  EXPECT_FALSE(s.Admit(ros::Time(0.5), resend, drop));
+  EXPECT_FALSE(s.Admit(ros::Time(0.5), resend));  // no drop action: only counted
+  EXPECT_EQ(resent, 1);
+  EXPECT_EQ(dropped, 1);
+  EXPECT_EQ(s.resent(), 1u);
+  EXPECT_EQ(s.old(), 2u);
+  EXPECT_TRUE(s.Admit(ros::Time(1.5), resend, drop));
+}
+
 }  // namespace
 }  // namespace entropy_explorer::ros_ring

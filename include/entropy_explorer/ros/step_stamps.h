@@ -27,6 +27,26 @@ class StepStamps {
     if (a == StepArrival::kOld) ++old_;
     return a;
   }
+  /// Arrive() with the two answers every ring nodelet gives: `resend()` for a re-sent step,
+  /// `drop()` for an old one. True only for a new step, which the caller then computes.
+  template <typename Resend, typename Drop>
+  bool Admit(const ros::Time& stamp, Resend resend, Drop drop) {
+    switch (Arrive(stamp)) {
+      case StepArrival::kResent:
+        resend();
+        return false;
+      case StepArrival::kOld:
+        drop();
+        return false;
+      case StepArrival::kNew:
+        break;
+    }
+    return true;
+  }
+  template <typename Resend>
+  bool Admit(const ros::Time& stamp, Resend resend) {
+    return Admit(stamp, resend, [] {});
+  }
   /// The same classification without counting (for a second look at one step's stamp).
   StepArrival Classify(const ros::Time& stamp) const {
     if (!has_last_ || stamp > last_) return StepArrival::kNew;
