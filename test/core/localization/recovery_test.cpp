@@ -360,6 +360,56 @@ TEST(SlamRecoveryTest, BeaconsOnlyModeIgnoresTheScan) {
   EXPECT_EQ(log.stats.recovering_steps, 0);
 }
 
+// Ranges of a 120-beam scan from the centre of a 4 x 4 m box, each scaled by `scale`.
+std::vector<float> BoxScan(double scale) {
+  std::vector<float> r(120);
+  for (int i = 0; i < 120; ++i) {
+    const double a = -M_PI + i * 2.0 * M_PI / 120.0;
+    r[i] = static_cast<float>(scale * std::min(2.0 / std::max(std::abs(std::cos(a)), 1e-9),
+                                               2.0 / std::max(std::abs(std::sin(a)), 1e-9)));
+  }
+  return r;
+}
+
+// The wiring in Slam: a filter alarmed by poorly fitting scans, whose next scans all end on
+// unmapped cells (new ground), is back to tracking after max_unjudged_steps; with the rule off
+// it stays alarmed however long the new ground lasts.
+TEST(SlamRecoveryTest, AnAlarmEndsOnNewGroundWhereNothingCanBeJudged) {
+  for (int limit : {0, 10}) {
+    SlamConfig config;
+    config.sensors = Sensors::kLidar;
+    config.recovery.warmup_steps = 20;
+    config.recovery.max_unjudged_steps = limit;
+    Slam slam(config, Vec2::Zero());
+    const Mat2 camera = 0.01 * Mat2::Identity();
+    auto step = [&slam, &camera](const std::vector<float>& ranges) {
+      mapping::ScanView scan;
+      scan.ranges = ranges.data();
+      scan.count = static_cast<int>(ranges.size());
+      scan.angle_min_rad = -M_PI;
+      scan.angle_increment_rad = 2.0 * M_PI / 120.0;
+      scan.range_min_m = 0.1;
+      scan.range_max_m = 5.0;
+      ASSERT_EQ(slam.Step(Vec2::Zero(), {}, camera, &scan), StepStatus::kOk);
+    };
+    const std::vector<float> room = BoxScan(1.0), wrong = BoxScan(0.8);
+    for (int k = 0; k < 200; ++k) step(room);  // the room is mapped and fits
+    ASSERT_TRUE(slam.likelihood_field().Active());
+    ASSERT_EQ(slam.tracking_state(), TrackingState::kTracking);
+    int k = 0;
+    for (; k < 50 && slam.tracking_state() == TrackingState::kTracking; ++k) step(wrong);
+    ASSERT_NE(slam.tracking_state(), TrackingState::kTracking) << "limit " << limit;
+    // New ground: every return ends 4.5 m out, beyond the mapped walls.
+    const std::vector<float> far(120, 4.5f);
+    for (int j = 0; j < 30; ++j) step(far);
+    if (limit == 0) {
+      EXPECT_NE(slam.tracking_state(), TrackingState::kTracking);
+    } else {
+      EXPECT_EQ(slam.tracking_state(), TrackingState::kTracking);
+    }
+  }
+}
+
 TEST(SensorsTest, NamesRoundTripAndUnknownNamesAreRefused) {
   for (Sensors s : {Sensors::kBeacons, Sensors::kLidar, Sensors::kBoth}) {
     EXPECT_EQ(ParseSensors(ToString(s)), s);
