@@ -239,6 +239,18 @@ world::World Room() {
   return w;
 }
 
+// A view of `ranges` with the simulated LiDAR's geometry (its beam angles and range limits).
+mapping::ScanView LidarView(const std::vector<float>& ranges, const sim::LidarConfig& lidar) {
+  mapping::ScanView scan;
+  scan.ranges = ranges.data();
+  scan.count = static_cast<int>(ranges.size());
+  scan.angle_min_rad = lidar.angle_min_rad;
+  scan.angle_increment_rad = lidar.angle_increment_rad;
+  scan.range_min_m = lidar.min_range_m;
+  scan.range_max_m = lidar.max_range_m;
+  return scan;
+}
+
 // Drives a loop (3,3) -> (17,3) -> (17,11) -> (3,11) -> (3,3) at 1 m/s. At step `kidnap_step`
 // the odometry is told of a jump `jump` that did not happen (to the filter, the same as a
 // kidnap by -jump). Returns the error after each step and the state log.
@@ -276,13 +288,7 @@ RunLog Drive(Sensors sensors, int steps, int kidnap_step, const Vec2& jump, std:
     if (k == kidnap_step) displacement += jump;
     simulator.Scan(&ranges);
     simulator.ObserveBeacons(&observations);
-    mapping::ScanView scan;
-    scan.ranges = ranges.data();
-    scan.count = static_cast<int>(ranges.size());
-    scan.angle_min_rad = simulator.lidar().angle_min_rad;
-    scan.angle_increment_rad = simulator.lidar().angle_increment_rad;
-    scan.range_min_m = simulator.lidar().min_range_m;
-    scan.range_max_m = simulator.lidar().max_range_m;
+    const mapping::ScanView scan = LidarView(ranges, simulator.lidar());
     EXPECT_EQ(slam.Step(displacement, observations, simulator.camera_covariance(), &scan),
               StepStatus::kOk);
     log.error.push_back((slam.Mean() - simulator.true_position()).norm());
@@ -360,11 +366,12 @@ TEST(SlamRecoveryTest, BeaconsOnlyModeIgnoresTheScan) {
   EXPECT_EQ(log.stats.recovering_steps, 0);
 }
 
-// Ranges of a 120-beam scan from the centre of a 4 x 4 m box, each scaled by `scale`.
-std::vector<float> BoxScan(double scale) {
-  std::vector<float> r(120);
-  for (int i = 0; i < 120; ++i) {
-    const double a = -M_PI + i * 2.0 * M_PI / 120.0;
+// Ranges of the simulated LiDAR's scan from the centre of a 4 x 4 m box, each scaled by `scale`.
+std::vector<float> BoxScan(const sim::LidarConfig& lidar, double scale) {
+  const int beams = static_cast<int>(std::lround(2.0 * M_PI / lidar.angle_increment_rad));
+  std::vector<float> r(beams);
+  for (int i = 0; i < beams; ++i) {
+    const double a = lidar.angle_min_rad + i * lidar.angle_increment_rad;
     r[i] = static_cast<float>(scale * std::min(2.0 / std::max(std::abs(std::cos(a)), 1e-9),
                                                2.0 / std::max(std::abs(std::sin(a)), 1e-9)));
   }
@@ -382,25 +389,19 @@ TEST(SlamRecoveryTest, AnAlarmEndsOnNewGroundWhereNothingCanBeJudged) {
     config.recovery.max_unjudged_steps = limit;
     Slam slam(config, Vec2::Zero());
     const Mat2 camera = 0.01 * Mat2::Identity();
-    auto step = [&slam, &camera](const std::vector<float>& ranges) {
-      mapping::ScanView scan;
-      scan.ranges = ranges.data();
-      scan.count = static_cast<int>(ranges.size());
-      scan.angle_min_rad = -M_PI;
-      scan.angle_increment_rad = 2.0 * M_PI / 120.0;
-      scan.range_min_m = 0.1;
-      scan.range_max_m = 5.0;
+    const sim::LidarConfig lidar;
+    auto step = [&slam, &camera, &lidar](const std::vector<float>& ranges) {
+      const mapping::ScanView scan = LidarView(ranges, lidar);
       ASSERT_EQ(slam.Step(Vec2::Zero(), {}, camera, &scan), StepStatus::kOk);
     };
-    const std::vector<float> room = BoxScan(1.0), wrong = BoxScan(0.8);
+    const std::vector<float> room = BoxScan(lidar, 1.0), wrong = BoxScan(lidar, 0.8);
     for (int k = 0; k < 200; ++k) step(room);  // the room is mapped and fits
     ASSERT_TRUE(slam.likelihood_field().Active());
     ASSERT_EQ(slam.tracking_state(), TrackingState::kTracking);
-    int k = 0;
-    for (; k < 50 && slam.tracking_state() == TrackingState::kTracking; ++k) step(wrong);
+    for (int k = 0; k < 50 && slam.tracking_state() == TrackingState::kTracking; ++k) step(wrong);
     ASSERT_NE(slam.tracking_state(), TrackingState::kTracking) << "limit " << limit;
     // New ground: every return ends 4.5 m out, beyond the mapped walls.
-    const std::vector<float> far(120, 4.5f);
+    const std::vector<float> far(room.size(), 4.5f);
     for (int j = 0; j < 30; ++j) step(far);
     if (limit == 0) {
       EXPECT_NE(slam.tracking_state(), TrackingState::kTracking);
