@@ -1,5 +1,4 @@
 #include "entropy_explorer/core/world/world_loader.h"
-#include "entropy_explorer/core/common/yaml_node.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -16,6 +15,7 @@
 
 #include "entropy_explorer/core/common/random.h"
 #include "entropy_explorer/core/common/validation.h"
+#include "entropy_explorer/core/common/yaml_node.h"
 #include "entropy_explorer/core/world/world_generator.h"
 #include "entropy_explorer/core/world/world_raster.h"
 
@@ -497,6 +497,367 @@ OccupancyRaster ToRaster(const GrayImage& img, const ImageSpec& spec) {
   return r;
 }
 
+// Reads the optional `name` entry into w->name.
+void ParseName(const YAML::Node& root, Parser* parser, World* w) {
+  if (const YAML::Node n = root["name"]) {
+    if (n.IsScalar()) {
+      w->name = n.Scalar();
+    } else {
+      parser->Error("name", n, std::string("expected a string, got ") + YamlTypeName(n));
+    }
+  }
+}
+
+// Reads image.file into spec->file; false when it is missing or not a file name.
+bool ParseImageFile(const YAML::Node& n, Parser* parser, ImageSpec* spec) {
+  const YAML::Node file = n["file"];
+  if (!file) {
+    parser->Error("image.file", n,
+                  "missing key (path of the occupancy image, relative to the world file)");
+    return false;
+  }
+  if (!file.IsScalar() || file.Scalar().empty()) {
+    parser->Error("image.file", file,
+                  std::string("expected a file name, got ") + YamlTypeName(file));
+    return false;
+  }
+  spec->file = file.Scalar();
+  return true;
+}
+
+// Reads image.resolution (m/pixel, > 0) into spec->resolution; false when missing or invalid.
+bool ParseImageResolution(const YAML::Node& n, Parser* parser, ImageSpec* spec) {
+  const YAML::Node r = n["resolution"];
+  if (!r) {
+    parser->Error("image.resolution", n, "missing key (metres per pixel)");
+    return false;
+  }
+  const auto v = parser->Number(r, "image.resolution");
+  if (v && *v <= 0.0) {
+    parser->Error("image.resolution", r, "resolution " + Num(*v) + " m/pixel must be > 0");
+    return false;
+  }
+  if (!v) return false;
+  spec->resolution = *v;
+  return true;
+}
+
+// Reads image.origin [x, y] or [x, y, 0] into spec->origin; false when missing, invalid or
+// rotated.
+bool ParseImageOrigin(const YAML::Node& n, Parser* parser, ImageSpec* spec) {
+  const YAML::Node o = n["origin"];
+  if (!o) {
+    parser->Error("image.origin", n, "missing key (map position [x, y] of the lower-left pixel)");
+    return false;
+  }
+  const auto p = parser->Point(o, "image.origin", true);
+  if (!p) return false;
+  spec->origin = *p;
+  if (o.size() != 3) return true;
+  const auto yaw = parser->Number(o[2], "image.origin[2]");
+  if (!yaw) return false;
+  if (*yaw != 0.0) {
+    parser->Error("image.origin[2]", o[2],
+                  "rotated maps are not supported (yaw " + Num(*yaw) + ", must be 0)");
+    return false;
+  }
+  return true;
+}
+
+// Reads the optional threshold image.<key> (in [0, 1]) into *out; false when invalid.
+bool ParseImageThreshold(const YAML::Node& n, const char* key, Parser* parser, double* out) {
+  const std::string entry = std::string("image.") + key;
+  const YAML::Node t = n[key];
+  if (!t) return true;
+  const auto v = parser->Number(t, entry);
+  if (!v) return false;
+  if (*v < 0.0 || *v > 1.0) {
+    parser->Error(entry, t, "threshold " + Num(*v) + " must lie in [0, 1]");
+    return false;
+  }
+  *out = *v;
+  return true;
+}
+
+// Reads the optional image.negate (0 or 1) and image.mode (trinary only); false when invalid.
+bool ParseImageNegateAndMode(const YAML::Node& n, Parser* parser, ImageSpec* spec) {
+  bool ok = true;
+  if (const YAML::Node neg = n["negate"]) {
+    const std::string s = neg.IsScalar() ? neg.Scalar() : "";
+    if (s == "0" || s == "false") {
+      spec->negate = false;
+    } else if (s == "1" || s == "true") {
+      spec->negate = true;
+    } else {
+      parser->Error("image.negate", neg,
+                    "expected 0 or 1, got " +
+                        (neg.IsScalar() ? "'" + s + "'" : std::string(YamlTypeName(neg))));
+      ok = false;
+    }
+  }
+  if (const YAML::Node mode = n["mode"]) {
+    if (!mode.IsScalar() || mode.Scalar() != "trinary") {
+      parser->Error("image.mode", mode, "only map_server's 'trinary' mode is supported");
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+// Reads every key of the `image` map into *spec, reporting each problem; false when any key
+// is missing or invalid.
+bool ParseImageSpec(const YAML::Node& n, Parser* parser, ImageSpec* spec) {
+  bool ok = true;
+  if (!ParseImageFile(n, parser, spec)) ok = false;
+  if (!ParseImageResolution(n, parser, spec)) ok = false;
+  if (!ParseImageOrigin(n, parser, spec)) ok = false;
+  if (!ParseImageThreshold(n, "occupied_thresh", parser, &spec->occupied_thresh)) ok = false;
+  if (!ParseImageThreshold(n, "free_thresh", parser, &spec->free_thresh)) ok = false;
+  if (ok && spec->free_thresh > spec->occupied_thresh) {
+    parser->Error("image.free_thresh", n["free_thresh"],
+                  "free_thresh " + Num(spec->free_thresh) + " exceeds occupied_thresh " +
+                      Num(spec->occupied_thresh));
+    ok = false;
+  }
+  if (!ParseImageNegateAndMode(n, parser, spec)) ok = false;
+  return ok;
+}
+
+// Reads the optional `image` section and, when it is valid, the image file into w->raster
+// (a relative file name is taken from base_dir).
+void ParseImage(const YAML::Node& root, const std::string& base_dir,
+                const WorldLoaderConfig& config, Parser* parser, World* w) {
+  const YAML::Node n = root["image"];
+  if (!n) return;
+  if (!parser->Map(n, "image",
+                   "{file, resolution, origin, occupied_thresh, free_thresh, negate}")) {
+    return;
+  }
+  parser->UnknownKeys(
+      n, "image.",
+      {"file", "resolution", "origin", "occupied_thresh", "free_thresh", "negate", "mode"});
+  ImageSpec spec;
+  const bool ok = ParseImageSpec(n, parser, &spec);
+  if (spec.file.empty()) return;
+  const fs::path p(spec.file);
+  const std::string full =
+      p.is_absolute() || base_dir.empty() ? spec.file : (fs::path(base_dir) / p).string();
+  std::string error;
+  const auto img = ReadImage(full, config.max_grid_cells, &error);
+  if (!img) {
+    parser->Error("image.file", n["file"], error);
+  } else if (ok) {
+    w->raster = ToRaster(*img, spec);
+  }
+}
+
+// Reads the `boundary` section, or takes the raster's extent when there is none; clears
+// ctx->have_boundary when no valid boundary results.
+void ParseBoundary(const YAML::Node& root, Parser* parser, Context* ctx, World* w) {
+  if (const YAML::Node b = root["boundary"]) {
+    if (!parser->Map(b, "boundary", "{min: [x, y], max: [x, y]}")) {
+      ctx->have_boundary = false;
+      return;
+    }
+    parser->UnknownKeys(b, "boundary.", {"min", "max"});
+    std::optional<Vec2> lo, hi;
+    if (b["min"]) {
+      lo = parser->Point(b["min"], "boundary.min");
+    } else {
+      parser->Error("boundary.min", b, "missing key (lower-left corner [x, y])");
+    }
+    if (b["max"]) {
+      hi = parser->Point(b["max"], "boundary.max");
+    } else {
+      parser->Error("boundary.max", b, "missing key (upper-right corner [x, y])");
+    }
+    if (lo && hi) {
+      w->boundary_min = *lo;
+      w->boundary_max = *hi;
+    } else {
+      ctx->have_boundary = false;
+    }
+  } else if (w->raster) {
+    w->boundary_min = w->raster->info.origin;
+    w->boundary_max = w->raster->info.origin + Vec2(w->raster->info.width, w->raster->info.height) *
+                                                   w->raster->info.resolution_m;
+  } else {
+    ctx->have_boundary = false;
+    if (!root["image"]) {
+      ctx->errors->push_back(ctx->label +
+                             ": boundary: missing key ({min: [x, y], max: [x, y]}, or an image)");
+    }
+  }
+}
+
+// Reads the required `start` point into w->start; clears ctx->have_start when it is missing
+// or invalid.
+void ParseStart(const YAML::Node& root, Parser* parser, Context* ctx, World* w) {
+  if (const YAML::Node s = root["start"]) {
+    const auto p = parser->Point(s, "start");
+    if (p) {
+      w->start = *p;
+    } else {
+      ctx->have_start = false;
+    }
+  } else {
+    ctx->have_start = false;
+    ctx->errors->push_back(ctx->label + ": start: missing key (robot start position [x, y])");
+  }
+}
+
+// Reads the optional `obstacles` list into w->obstacles, one entry per item (flagged in
+// ctx->bad_obstacle when it did not parse).
+void ParseObstacles(const YAML::Node& root, Parser* parser, Context* ctx, World* w) {
+  const YAML::Node obs = root["obstacles"];
+  if (!obs) return;
+  if (!obs.IsSequence()) {
+    if (!obs.IsNull()) {
+      parser->Error("obstacles", obs,
+                    std::string("expected a list of polygons, got ") + YamlTypeName(obs));
+    }
+    return;
+  }
+  parser->Line("obstacles", obs);
+  for (size_t i = 0; i < obs.size(); ++i) {
+    const std::string entry = Indexed("obstacles", i);
+    const YAML::Node poly = obs[i];
+    Polygon polygon;
+    bool ok = true;
+    parser->Line(entry, poly);
+    if (!poly.IsSequence()) {
+      parser->Error(entry, poly,
+                    std::string("expected a polygon [[x, y], ...], got ") + YamlTypeName(poly));
+      ok = false;
+    } else {
+      for (size_t j = 0; j < poly.size(); ++j) {
+        const auto p = parser->Point(poly[j], Indexed(entry, j));
+        if (p) {
+          polygon.vertices.push_back(*p);
+        } else {
+          ok = false;
+        }
+      }
+    }
+    w->obstacles.push_back(polygon);
+    ctx->bad_obstacle.push_back(!ok);
+  }
+}
+
+// Reads the optional `beacons` list into w->beacons, one entry per item (flagged in
+// ctx->bad_beacon when it did not parse).
+void ParseBeacons(const YAML::Node& root, Parser* parser, Context* ctx, World* w) {
+  const YAML::Node bs = root["beacons"];
+  if (!bs) return;
+  if (!bs.IsSequence()) {
+    if (!bs.IsNull()) {
+      parser->Error("beacons", bs,
+                    std::string("expected a list of points [x, y], got ") + YamlTypeName(bs));
+    }
+    return;
+  }
+  for (size_t i = 0; i < bs.size(); ++i) {
+    const auto p = parser->Point(bs[i], Indexed("beacons", i));
+    w->beacons.push_back(p ? *p : Vec2::Zero());
+    ctx->bad_beacon.push_back(!p);
+  }
+}
+
+struct RandomBeacons {
+  long long count = 0;
+  std::uint64_t seed = 0;
+  double min_wall_distance = 0.0;
+};
+
+// Reads the optional `random_beacons` section; nullopt when it is absent or any key is
+// invalid.
+std::optional<RandomBeacons> ParseRandomBeacons(const YAML::Node& root, Parser* parser) {
+  const YAML::Node rb = root["random_beacons"];
+  if (!rb) return std::nullopt;
+  if (!parser->Map(rb, "random_beacons", "{count: N, seed: S, min_wall_distance: d}")) {
+    return std::nullopt;
+  }
+  parser->UnknownKeys(rb, "random_beacons.", {"count", "seed", "min_wall_distance"});
+  RandomBeacons spec;
+  bool ok = true;
+  if (const YAML::Node c = rb["count"]) {
+    const auto v = parser->Integer(c, "random_beacons.count");
+    if (v && (*v < 1 || *v > 100000)) {
+      parser->Error("random_beacons.count", c,
+                    "count " + std::to_string(*v) + " must lie in 1..100000");
+      ok = false;
+    } else if (v) {
+      spec.count = *v;
+    } else {
+      ok = false;
+    }
+  } else {
+    parser->Error("random_beacons.count", rb, "missing key (number of beacons)");
+    ok = false;
+  }
+  if (const YAML::Node s = rb["seed"]) {
+    const auto v = parser->Seed(s, "random_beacons.seed");
+    if (v) {
+      spec.seed = *v;
+    } else {
+      ok = false;
+    }
+  } else {
+    parser->Error("random_beacons.seed", rb, "missing key (random seed)");
+    ok = false;
+  }
+  if (const YAML::Node d = rb["min_wall_distance"]) {
+    const auto v = parser->Number(d, "random_beacons.min_wall_distance");
+    if (v && *v < 0.0) {
+      parser->Error("random_beacons.min_wall_distance", d,
+                    "distance " + Num(*v) + " m must be >= 0");
+      ok = false;
+    } else if (v) {
+      spec.min_wall_distance = *v;
+    } else {
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return spec;
+}
+
+// Appends spec.count beacons sampled in the free space of a valid world to w->beacons, or
+// reports why they do not fit.
+void PlaceRandomBeacons(const RandomBeacons& spec, const Context& ctx, World* w) {
+  const long attempts = 1000 * static_cast<long>(spec.count) + 100000;
+  const auto points =
+      SampleFreePoints(*w, static_cast<int>(spec.count), DeriveSeed(spec.seed, "random_beacons"),
+                       spec.min_wall_distance, attempts);
+  if (!points) {
+    ctx.Add("random_beacons", "could not place " + std::to_string(spec.count) +
+                                  " beacons in free space at >= " + Num(spec.min_wall_distance) +
+                                  " m from every wall within " + std::to_string(attempts) +
+                                  " random draws");
+  } else {
+    w->beacons.insert(w->beacons.end(), points->begin(), points->end());
+  }
+}
+
+// Parses yaml_text into *root; false (with the parser's message in *errors) when it is not
+// YAML.
+bool LoadYamlRoot(const std::string& yaml_text, const std::string& file_label, YAML::Node* root,
+                  ValidationErrors* errors) {
+  try {
+    *root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    const std::string where = e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) + ":" +
+                                                     std::to_string(e.mark.column + 1)
+                                               : "";
+    errors->push_back(file_label + where + ": not valid YAML: " + e.msg);
+    return false;
+  } catch (const YAML::Exception& e) {
+    errors->push_back(file_label + ": not valid YAML: " + e.what());
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 ValidationErrors WorldLoaderConfig::Validate() const {
@@ -531,18 +892,7 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
   ctx.errors = &result.errors;
 
   YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    const std::string where = e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) + ":" +
-                                                     std::to_string(e.mark.column + 1)
-                                               : "";
-    result.errors.push_back(file_label + where + ": not valid YAML: " + e.msg);
-    return result;
-  } catch (const YAML::Exception& e) {
-    result.errors.push_back(file_label + ": not valid YAML: " + e.what());
-    return result;
-  }
+  if (!LoadYamlRoot(yaml_text, file_label, &root, &result.errors)) return result;
 
   try {
     Parser parser(&ctx);
@@ -556,288 +906,17 @@ WorldLoadResult LoadWorldFromYaml(const std::string& yaml_text, const std::strin
         root, "", std::vector<std::string>(std::begin(kTopLevelKeys), std::end(kTopLevelKeys)));
 
     World w;
-    if (const YAML::Node n = root["name"]) {
-      if (n.IsScalar()) {
-        w.name = n.Scalar();
-      } else {
-        parser.Error("name", n, std::string("expected a string, got ") + YamlTypeName(n));
-      }
-    }
-
-    if (const YAML::Node n = root["image"]) {
-      if (parser.Map(n, "image",
-                     "{file, resolution, origin, occupied_thresh, free_thresh, negate}")) {
-        parser.UnknownKeys(
-            n, "image.",
-            {"file", "resolution", "origin", "occupied_thresh", "free_thresh", "negate", "mode"});
-        ImageSpec spec;
-        bool ok = true;
-        const YAML::Node file = n["file"];
-        if (!file) {
-          parser.Error("image.file", n,
-                       "missing key (path of the occupancy image, relative to the world file)");
-          ok = false;
-        } else if (!file.IsScalar() || file.Scalar().empty()) {
-          parser.Error("image.file", file,
-                       std::string("expected a file name, got ") + YamlTypeName(file));
-          ok = false;
-        } else {
-          spec.file = file.Scalar();
-        }
-        if (const YAML::Node r = n["resolution"]) {
-          const auto v = parser.Number(r, "image.resolution");
-          if (v && *v <= 0.0) {
-            parser.Error("image.resolution", r, "resolution " + Num(*v) + " m/pixel must be > 0");
-            ok = false;
-          } else if (!v) {
-            ok = false;
-          } else {
-            spec.resolution = *v;
-          }
-        } else {
-          parser.Error("image.resolution", n, "missing key (metres per pixel)");
-          ok = false;
-        }
-        if (const YAML::Node o = n["origin"]) {
-          const auto p = parser.Point(o, "image.origin", true);
-          if (!p) {
-            ok = false;
-          } else {
-            spec.origin = *p;
-            if (o.size() == 3) {
-              const auto yaw = parser.Number(o[2], "image.origin[2]");
-              if (!yaw) {
-                ok = false;
-              } else if (*yaw != 0.0) {
-                parser.Error("image.origin[2]", o[2],
-                             "rotated maps are not supported (yaw " + Num(*yaw) + ", must be 0)");
-                ok = false;
-              }
-            }
-          }
-        } else {
-          parser.Error("image.origin", n,
-                       "missing key (map position [x, y] of the lower-left pixel)");
-          ok = false;
-        }
-        auto thresh = [&](const char* key, double* out) {
-          const std::string entry = std::string("image.") + key;
-          if (const YAML::Node t = n[key]) {
-            const auto v = parser.Number(t, entry);
-            if (!v) {
-              ok = false;
-            } else if (*v < 0.0 || *v > 1.0) {
-              parser.Error(entry, t, "threshold " + Num(*v) + " must lie in [0, 1]");
-              ok = false;
-            } else {
-              *out = *v;
-            }
-          }
-        };
-        thresh("occupied_thresh", &spec.occupied_thresh);
-        thresh("free_thresh", &spec.free_thresh);
-        if (ok && spec.free_thresh > spec.occupied_thresh) {
-          parser.Error("image.free_thresh", n["free_thresh"],
-                       "free_thresh " + Num(spec.free_thresh) + " exceeds occupied_thresh " +
-                           Num(spec.occupied_thresh));
-          ok = false;
-        }
-        if (const YAML::Node neg = n["negate"]) {
-          const std::string s = neg.IsScalar() ? neg.Scalar() : "";
-          if (s == "0" || s == "false") {
-            spec.negate = false;
-          } else if (s == "1" || s == "true") {
-            spec.negate = true;
-          } else {
-            parser.Error("image.negate", neg,
-                         "expected 0 or 1, got " +
-                             (neg.IsScalar() ? "'" + s + "'" : std::string(YamlTypeName(neg))));
-            ok = false;
-          }
-        }
-        if (const YAML::Node mode = n["mode"]) {
-          if (!mode.IsScalar() || mode.Scalar() != "trinary") {
-            parser.Error("image.mode", mode, "only map_server's 'trinary' mode is supported");
-            ok = false;
-          }
-        }
-        if (!spec.file.empty()) {
-          const fs::path p(spec.file);
-          const std::string full =
-              p.is_absolute() || base_dir.empty() ? spec.file : (fs::path(base_dir) / p).string();
-          std::string error;
-          const auto img = ReadImage(full, config.max_grid_cells, &error);
-          if (!img) {
-            parser.Error("image.file", file, error);
-            ok = false;
-          } else if (ok) {
-            w.raster = ToRaster(*img, spec);
-          }
-        }
-      }
-    }
-
-    if (const YAML::Node b = root["boundary"]) {
-      if (parser.Map(b, "boundary", "{min: [x, y], max: [x, y]}")) {
-        parser.UnknownKeys(b, "boundary.", {"min", "max"});
-        std::optional<Vec2> lo, hi;
-        if (b["min"]) {
-          lo = parser.Point(b["min"], "boundary.min");
-        } else {
-          parser.Error("boundary.min", b, "missing key (lower-left corner [x, y])");
-        }
-        if (b["max"]) {
-          hi = parser.Point(b["max"], "boundary.max");
-        } else {
-          parser.Error("boundary.max", b, "missing key (upper-right corner [x, y])");
-        }
-        if (lo && hi) {
-          w.boundary_min = *lo;
-          w.boundary_max = *hi;
-        } else {
-          ctx.have_boundary = false;
-        }
-      } else {
-        ctx.have_boundary = false;
-      }
-    } else if (w.raster) {
-      w.boundary_min = w.raster->info.origin;
-      w.boundary_max = w.raster->info.origin + Vec2(w.raster->info.width, w.raster->info.height) *
-                                                   w.raster->info.resolution_m;
-    } else {
-      ctx.have_boundary = false;
-      if (!root["image"]) {
-        result.errors.push_back(
-            file_label + ": boundary: missing key ({min: [x, y], max: [x, y]}, or an image)");
-      }
-    }
-
-    if (const YAML::Node s = root["start"]) {
-      const auto p = parser.Point(s, "start");
-      if (p) {
-        w.start = *p;
-      } else {
-        ctx.have_start = false;
-      }
-    } else {
-      ctx.have_start = false;
-      result.errors.push_back(file_label + ": start: missing key (robot start position [x, y])");
-    }
-
-    if (const YAML::Node obs = root["obstacles"]) {
-      if (obs.IsSequence()) {
-        parser.Line("obstacles", obs);
-        for (size_t i = 0; i < obs.size(); ++i) {
-          const std::string entry = Indexed("obstacles", i);
-          const YAML::Node poly = obs[i];
-          Polygon polygon;
-          bool ok = true;
-          parser.Line(entry, poly);
-          if (!poly.IsSequence()) {
-            parser.Error(entry, poly,
-                         std::string("expected a polygon [[x, y], ...], got ") + YamlTypeName(poly));
-            ok = false;
-          } else {
-            for (size_t j = 0; j < poly.size(); ++j) {
-              const auto p = parser.Point(poly[j], Indexed(entry, j));
-              if (p) {
-                polygon.vertices.push_back(*p);
-              } else {
-                ok = false;
-              }
-            }
-          }
-          w.obstacles.push_back(polygon);
-          ctx.bad_obstacle.push_back(!ok);
-        }
-      } else if (!obs.IsNull()) {
-        parser.Error("obstacles", obs,
-                     std::string("expected a list of polygons, got ") + YamlTypeName(obs));
-      }
-    }
-
-    if (const YAML::Node bs = root["beacons"]) {
-      if (bs.IsSequence()) {
-        for (size_t i = 0; i < bs.size(); ++i) {
-          const auto p = parser.Point(bs[i], Indexed("beacons", i));
-          w.beacons.push_back(p ? *p : Vec2::Zero());
-          ctx.bad_beacon.push_back(!p);
-        }
-      } else if (!bs.IsNull()) {
-        parser.Error("beacons", bs,
-                     std::string("expected a list of points [x, y], got ") + YamlTypeName(bs));
-      }
-    }
-
-    struct RandomBeacons {
-      long long count = 0;
-      std::uint64_t seed = 0;
-      double min_wall_distance = 0.0;
-    };
-    std::optional<RandomBeacons> random_beacons;
-    if (const YAML::Node rb = root["random_beacons"]) {
-      if (parser.Map(rb, "random_beacons", "{count: N, seed: S, min_wall_distance: d}")) {
-        parser.UnknownKeys(rb, "random_beacons.", {"count", "seed", "min_wall_distance"});
-        RandomBeacons spec;
-        bool ok = true;
-        if (const YAML::Node c = rb["count"]) {
-          const auto v = parser.Integer(c, "random_beacons.count");
-          if (v && (*v < 1 || *v > 100000)) {
-            parser.Error("random_beacons.count", c,
-                         "count " + std::to_string(*v) + " must lie in 1..100000");
-            ok = false;
-          } else if (v) {
-            spec.count = *v;
-          } else {
-            ok = false;
-          }
-        } else {
-          parser.Error("random_beacons.count", rb, "missing key (number of beacons)");
-          ok = false;
-        }
-        if (const YAML::Node s = rb["seed"]) {
-          const auto v = parser.Seed(s, "random_beacons.seed");
-          if (v) {
-            spec.seed = *v;
-          } else {
-            ok = false;
-          }
-        } else {
-          parser.Error("random_beacons.seed", rb, "missing key (random seed)");
-          ok = false;
-        }
-        if (const YAML::Node d = rb["min_wall_distance"]) {
-          const auto v = parser.Number(d, "random_beacons.min_wall_distance");
-          if (v && *v < 0.0) {
-            parser.Error("random_beacons.min_wall_distance", d,
-                         "distance " + Num(*v) + " m must be >= 0");
-            ok = false;
-          } else if (v) {
-            spec.min_wall_distance = *v;
-          } else {
-            ok = false;
-          }
-        }
-        if (ok) random_beacons = spec;
-      }
-    }
+    ParseName(root, &parser, &w);
+    ParseImage(root, base_dir, config, &parser, &w);
+    ParseBoundary(root, &parser, &ctx, &w);
+    ParseStart(root, &parser, &ctx, &w);
+    ParseObstacles(root, &parser, &ctx, &w);
+    ParseBeacons(root, &parser, &ctx, &w);
+    const std::optional<RandomBeacons> random_beacons = ParseRandomBeacons(root, &parser);
 
     ValidateInto(w, config, ctx);
 
-    if (result.errors.empty() && random_beacons) {
-      const long attempts = 1000 * static_cast<long>(random_beacons->count) + 100000;
-      const auto points = SampleFreePoints(w, static_cast<int>(random_beacons->count),
-                                           DeriveSeed(random_beacons->seed, "random_beacons"),
-                                           random_beacons->min_wall_distance, attempts);
-      if (!points) {
-        ctx.Add("random_beacons",
-                "could not place " + std::to_string(random_beacons->count) +
-                    " beacons in free space at >= " + Num(random_beacons->min_wall_distance) +
-                    " m from every wall within " + std::to_string(attempts) + " random draws");
-      } else {
-        w.beacons.insert(w.beacons.end(), points->begin(), points->end());
-      }
-    }
+    if (result.errors.empty() && random_beacons) PlaceRandomBeacons(*random_beacons, ctx, &w);
     if (result.errors.empty()) result.world = std::move(w);
   } catch (const YAML::Exception& e) {
     const std::string where = e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : "";
