@@ -124,6 +124,35 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   const double max_distance = max_distance_m.value_or(config_.max_distance_m);
   const GridInfo& info = map.info();
   ComputeEntropyLayers(map, &layers_, config_.layers);
+  ClearScores(info);
+
+  EntropyRanking ranking;
+  ranking.status =
+      ResolveStart(planning_grid, robot, config_.search.start_search_radius_m, &ranking.start);
+  if (ranking.status != SelectionStatus::kOk) return ranking;
+  if (config_.search.reachability_prefilter) {
+    ReachableCells(planning_grid, ranking.start, &reachable_);
+  }
+  blacklisted_.assign(static_cast<size_t>(info.NumCells()), 0);
+  blacklist().Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
+  const bool have_visits = visit_info_ == info;
+
+  // The distance filter bounds the scan to a box around the robot.
+  const CellRange box = CellsAround(info, robot, max_distance);
+  // The guess of the top_k-th G: 0.8 x last cycle's (in goal_selector_bench it moves by up to
+  // 12 % between cycles; 0.9 missed one cycle in five there).
+  const float guess = config_.top_k > 0 && kth_gradient_ > 0.0f
+                          ? 0.8f * kth_gradient_
+                          : std::numeric_limits<float>::infinity();
+  MarkPassingCells(map, robot, max_distance, box, guess);
+  const size_t count = KeepTopK(ListEligible(info, box, guess));
+  ScoreListed(info, robot, beacons, have_visits, count, &ranking);
+  ranking.status =
+      ranking.candidates.empty() ? SelectionStatus::kNoCandidates : SelectionStatus::kOk;
+  return ranking;
+}
+
+void EntropyGoalSelector::ClearScores(const GridInfo& info) {
   if (scores_.rows != info.height || scores_.cols != info.width) {
     scores_.create(info.height, info.width, CV_32FC1);
     scores_.setTo(std::numeric_limits<float>::quiet_NaN());
@@ -135,19 +164,12 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   }
   scored_candidates_.clear();
   max_score_ = 0.0;
+}
 
-  EntropyRanking ranking;
-  ranking.status =
-      ResolveStart(planning_grid, robot, config_.search.start_search_radius_m, &ranking.start);
-  if (ranking.status != SelectionStatus::kOk) return ranking;
+void EntropyGoalSelector::MarkPassingCells(const mapping::OccupancyGrid& map, const Vec2& robot,
+                                           double max_distance, const CellRange& box, float guess) {
+  const GridInfo& info = map.info();
   const bool prefilter = config_.search.reachability_prefilter;
-  if (prefilter) ReachableCells(planning_grid, ranking.start, &reachable_);
-  blacklisted_.assign(static_cast<size_t>(info.NumCells()), 0);
-  blacklist().Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
-  const bool have_visits = visit_info_ == info;
-
-  // The distance filter bounds the scan to a box around the robot.
-  const CellRange box = CellsAround(info, robot, max_distance);
   const float g_min = static_cast<float>(config_.g_min);
   const double min_d2 = config_.min_distance_m * config_.min_distance_m;
   const double max_d2 = max_distance * max_distance;
@@ -182,18 +204,6 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   row_range_.assign(static_cast<size_t>(box_height), {0, -1});
   // A gradient passes when > 0 and >= g_min: the smallest passing value.
   const float g_floor = std::max(g_min, std::numeric_limits<float>::denorm_min());
-  // Histogram of the passing cells' G (G in [0, 1]; scaling by a power of two is exact), so
-  // that only cells in the bins that hold the top_k are listed for nth_element.
-  constexpr int kBins = 1024;
-  auto bin = [](float gradient) {
-    return std::min(static_cast<int>(gradient * static_cast<float>(kBins)), kBins - 1);
-  };
-  const bool limited = config_.top_k > 0;
-  // Bit 0 of a pass byte: the cell passes the filters; bit 1: it passes and its G reaches the
-  // guess of the top_k-th G, 0.8 x last cycle's (in goal_selector_bench it moves by up to 12 %
-  // between cycles; 0.9 missed one cycle in five there).
-  const float guess = limited && kth_gradient_ > 0.0f ? 0.8f * kth_gradient_
-                                                      : std::numeric_limits<float>::infinity();
   // dx2_ falls to its minimum at column x_min and rises after it (IEEE rounding is monotone,
   // so also in doubles): each end of a row's range is a binary search with the same
   // comparison a scan would make.
@@ -214,8 +224,7 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
     const float* g = layers_.gradient.ptr<float>(y) + box.x0;
     const float* l = log_odds.data() + row;
     const std::uint8_t* out = blacklisted_.data() + row;
-    const std::uint8_t* in =
-        prefilter ? reachable_.data() + row : all_reachable_.data() + box.x0;
+    const std::uint8_t* in = prefilter ? reachable_.data() + row : all_reachable_.data() + box.x0;
     std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
     for (int x = xa; x <= xb; ++x) {
       const int passes =
@@ -228,6 +237,17 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
       }
     }
   }
+}
+
+size_t EntropyGoalSelector::ListEligible(const GridInfo& info, const CellRange& box, float guess) {
+  const int box_width = std::max(0, box.x1 - box.x0 + 1);
+  // Histogram of the passing cells' G (G in [0, 1]; scaling by a power of two is exact), so
+  // that only cells in the bins that hold the top_k are listed for nth_element.
+  constexpr int kBins = 1024;
+  auto bin = [](float gradient) {
+    return std::min(static_cast<int>(gradient * static_cast<float>(kBins)), kBins - 1);
+  };
+  const bool limited = config_.top_k > 0;
   // The cells to rank: with top_k, first those that reach the guess: when they are at least
   // top_k, the top_k are among them. Otherwise a histogram of the passing cells' G gives the
   // lowest bin such that the bins from it up hold at least top_k cells, and the cells of
@@ -289,6 +309,11 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
       });
     }
   }
+  return count;
+}
+
+size_t EntropyGoalSelector::KeepTopK(size_t count) {
+  const bool limited = config_.top_k > 0;
   auto by_gradient = [](const Eligible& a, const Eligible& b) {
     return Better(a.gradient, a.index, b.gradient, b.index);
   };
@@ -307,9 +332,15 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   } else {
     kth_gradient_ = 0.0f;  // fewer than top_k eligible
   }
+  return count;
+}
 
+void EntropyGoalSelector::ScoreListed(const GridInfo& info, const Vec2& robot,
+                                      const std::vector<Vec2>& beacons, bool have_visits,
+                                      size_t count, EntropyRanking* ranking) {
   // Scored in the listing's order, then sorted as small keys (score, index, position) and
   // gathered: cheaper than sorting the candidates themselves.
+  const auto first = eligible_.begin();
   sort_keys_.clear();
   for (auto it = first; it != first + static_cast<std::ptrdiff_t>(count); ++it) {
     const Eligible& entry = *it;
@@ -326,13 +357,10 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
   std::sort(sort_keys_.begin(), sort_keys_.end(), [](const SortKey& a, const SortKey& b) {
     return Better(a.score, a.index, b.score, b.index);
   });
-  ranking.candidates.reserve(sort_keys_.size());
+  ranking->candidates.reserve(sort_keys_.size());
   for (const SortKey& key : sort_keys_) {
-    ranking.candidates.push_back(scored_candidates_[static_cast<size_t>(key.position)]);
+    ranking->candidates.push_back(scored_candidates_[static_cast<size_t>(key.position)]);
   }
-  ranking.status =
-      ranking.candidates.empty() ? SelectionStatus::kNoCandidates : SelectionStatus::kOk;
-  return ranking;
 }
 
 SelectionResult EntropyGoalSelector::Select(const mapping::OccupancyGrid& map,

@@ -106,6 +106,21 @@ class EntropyGoalSelector : public SearchingGoalSelector {
   double max_score() const { return max_score_; }
 
  private:
+  /// Sizes scores_ to `info` and resets the cells the last Rank scored to NaN.
+  void ClearScores(const GridInfo& info);
+  /// Fills row_range_ (per row of `box`: the columns within max_distance of `robot`) and pass_
+  /// (bit 0: the cell passes every filter; bit 1: it passes and its G >= guess).
+  void MarkPassingCells(const mapping::OccupancyGrid& map, const Vec2& robot, double max_distance,
+                        const CellRange& box, float guess);
+  /// Lists into eligible_ the passing cells that can be among the top_k; returns how many.
+  size_t ListEligible(const GridInfo& info, const CellRange& box, float guess);
+  /// Cuts the listing to the top_k by G and records kth_gradient_; returns the new count.
+  size_t KeepTopK(size_t count);
+  /// Scores the first `count` listed cells (into scores_ and scored_candidates_) and appends
+  /// them to ranking->candidates, best first.
+  void ScoreListed(const GridInfo& info, const Vec2& robot, const std::vector<Vec2>& beacons,
+                   bool have_visits, size_t count, EntropyRanking* ranking);
+
   EntropyGoalSelectorConfig config_;
   EntropyLayers layers_;
   GridInfo visit_info_;
