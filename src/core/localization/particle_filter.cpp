@@ -14,6 +14,63 @@ namespace {
 
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 
+// Sum over the single-beacon observations of -0.5 (delta + e)^T A (delta + e), delta = p_i -
+// centre, e = centre + z - b: -0.5 delta^T Q delta - delta^T g + k.
+struct QuadraticForm {
+  double q_a = 0.0, q_b = 0.0, q_c = 0.0, g_x = 0.0, g_y = 0.0, k = 0.0;
+
+  // Adds the term of observation z of beacon b (inverse innovation covariance s_inv).
+  void Add(const Vec2& b, const Mat2& s_inv, const Vec2& z, const Vec2& centre) {
+    const double a = s_inv(0, 0), off = 0.5 * (s_inv(0, 1) + s_inv(1, 0)), c = s_inv(1, 1);
+    const double ex = centre.x() - (b.x() - z.x());
+    const double ey = centre.y() - (b.y() - z.y());
+    q_a += a;
+    q_b += off;
+    q_c += c;
+    g_x += a * ex + off * ey;
+    g_y += off * ex + c * ey;
+    k += -0.5 * (a * ex * ex + 2.0 * off * ex * ey + c * ey * ey);
+  }
+
+  // Evaluates the form at every particle (x, y) and adds it to *ll (or stores it, with
+  // overwrite).
+  void AddTo(const Vec2& centre, const std::vector<double>& x, const std::vector<double>& y,
+             bool overwrite, std::vector<double>* ll_out) const {
+    const int n = static_cast<int>(ll_out->size());
+    const double cx0 = centre.x();
+    const double cy0 = centre.y();
+    const double ha = -0.5 * q_a, hc = -0.5 * q_c;
+    double* ll = ll_out->data();
+    if (!overwrite) {
+      for (int i = 0; i < n; ++i) {
+        const double dx = x[i] - cx0;
+        const double dy = y[i] - cy0;
+        ll[i] += ha * dx * dx - q_b * dx * dy + hc * dy * dy - g_x * dx - g_y * dy + k;
+      }
+    } else {
+      for (int i = 0; i < n; ++i) {
+        const double dx = x[i] - cx0;
+        const double dy = y[i] - cy0;
+        ll[i] = ha * dx * dx - q_b * dx * dy + hc * dy * dy - g_x * dx - g_y * dy + k;
+      }
+    }
+  }
+};
+
+enum class BoxReach { kAll, kNone, kSome };
+
+// Whether every, no, or only some point of the box [lo, hi] lies within sqrt(r2) of (cx, cy):
+// its farthest corner and its nearest point decide.
+BoxReach ReachOfBox(const Vec2& lo, const Vec2& hi, double cx, double cy, double r2) {
+  const double far_x = std::max(std::abs(lo.x() - cx), std::abs(hi.x() - cx));
+  const double far_y = std::max(std::abs(lo.y() - cy), std::abs(hi.y() - cy));
+  if (far_x * far_x + far_y * far_y <= r2) return BoxReach::kAll;
+  const double near_x = std::max({lo.x() - cx, 0.0, cx - hi.x()});
+  const double near_y = std::max({lo.y() - cy, 0.0, cy - hi.y()});
+  if (near_x * near_x + near_y * near_y > r2) return BoxReach::kNone;
+  return BoxReach::kSome;
+}
+
 std::string Joined(const ValidationErrors& errors) {
   std::ostringstream out;
   for (size_t i = 0; i < errors.size(); ++i) out << (i ? "; " : "") << errors[i];
@@ -175,22 +232,17 @@ std::vector<int> ParticleFilter::AssignObservations(const std::vector<Vec2>& rel
                         /*confirmed_only=*/true);
 }
 
-CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observations,
-                                        const BeaconSet& mapped_beacons, const Mat2& camera_cov,
-                                        const std::vector<double>* extra_log_likelihoods) {
-  CorrectionStats stats;
-  const int n = NumParticles();
-  const double r2 = config_.association_radius_m * config_.association_radius_m;
-  const bool extra = extra_log_likelihoods != nullptr;
-  if (relative_observations.empty() || mapped_beacons.empty()) {
-    stats.new_beacon_observations = static_cast<int>(relative_observations.size());
-    if (extra) return WithReweight(stats, *extra_log_likelihoods);
-    double sum_w2 = 0.0;
-    for (double lw : log_w_) sum_w2 += std::exp(2.0 * lw);
-    stats.n_eff = 1.0 / sum_w2;
-    return stats;
-  }
+CorrectionStats ParticleFilter::WithoutCorrection(
+    CorrectionStats stats, const std::vector<double>* extra_log_likelihoods) {
+  if (extra_log_likelihoods != nullptr) return WithReweight(stats, *extra_log_likelihoods);
+  double sum_w2 = 0.0;
+  for (double lw : log_w_) sum_w2 += std::exp(2.0 * lw);
+  stats.n_eff = 1.0 / sum_w2;
+  return stats;
+}
 
+ParticleFilter::Cloud ParticleFilter::BoundCloud() const {
+  const int n = NumParticles();
   double lo_x = x_[0], hi_x = x_[0], lo_y = y_[0], hi_y = y_[0];
   for (int i = 1; i < n; ++i) {
     lo_x = std::min(lo_x, x_[i]);
@@ -198,29 +250,102 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
     lo_y = std::min(lo_y, y_[i]);
     hi_y = std::max(hi_y, y_[i]);
   }
-  const Vec2 lo(lo_x, lo_y);
-  const Vec2 hi(hi_x, hi_y);
-  const Vec2 centre = 0.5 * (lo + hi);
-  const double rho = 0.5 * (hi - lo).norm();
-  const double r_b = config_.association_radius_m;
+  Cloud cloud;
+  cloud.lo = Vec2(lo_x, lo_y);
+  cloud.hi = Vec2(hi_x, hi_y);
+  cloud.centre = 0.5 * (cloud.lo + cloud.hi);
+  cloud.rho = 0.5 * (cloud.hi - cloud.lo).norm();
+  return cloud;
+}
 
-  // Sum over the single-beacon observations of -0.5 (delta + e)^T A (delta + e), delta = p_i -
-  // centre, e = centre + z - b: -0.5 delta^T Q delta - delta^T g + k.
-  double q_a = 0.0, q_b = 0.0, q_c = 0.0, g_x = 0.0, g_y = 0.0, k = 0.0;
+int ParticleFilter::NearbyCandidates(const Vec2& z, const BeaconSet& mapped_beacons,
+                                     const Mat2& camera_cov, const Cloud& cloud) {
+  const double r_b = config_.association_radius_m;
+  // Beacons in the cloud's box (shifted by z) grown by r_b: the only ones any q_i can reach.
+  const double bx0 = cloud.lo.x() + z.x() - r_b, bx1 = cloud.hi.x() + z.x() + r_b;
+  const double by0 = cloud.lo.y() + z.y() - r_b, by1 = cloud.hi.y() + z.y() + r_b;
+  candidates_.clear();
+  for (int j = 0; j < static_cast<int>(mapped_beacons.size()); ++j) {
+    if (!mapped_beacons[j].confirmed) continue;
+    const Vec2& b = mapped_beacons[j].position;
+    if (b.x() >= bx0 && b.x() <= bx1 && b.y() >= by0 && b.y() <= by1) candidates_.push_back(j);
+  }
+  if (candidates_.empty()) return 0;
+  // Shorten the list with the triangle inequality: every q_i lies within `rho` of the cloud
+  // centre's prediction qc, so beacon b can be some particle's nearest only when
+  // |qc - b| <= d1 + 2 rho (d1: distance from qc to the nearest beacon), and can associate only
+  // when |qc - b| <= r_b + rho.
+  const Vec2 qc = cloud.centre + z;
+  double d1 = std::numeric_limits<double>::infinity();
+  for (int j : candidates_) d1 = std::min(d1, (mapped_beacons[j].position - qc).norm());
+  const double keep = std::min(d1 + 2.0 * cloud.rho, r_b + cloud.rho);
+  cand_x_.clear();
+  cand_y_.clear();
+  cand_a_.clear();
+  cand_b_.clear();
+  cand_c_.clear();
+  for (int j : candidates_) {
+    const BeaconEstimate& b = mapped_beacons[j];
+    if ((b.position - qc).norm() > keep) continue;
+    cand_x_.push_back(b.position.x());
+    cand_y_.push_back(b.position.y());
+    const Mat2 s_inv = (b.covariance + camera_cov).inverse();
+    cand_a_.push_back(s_inv(0, 0));
+    cand_b_.push_back(0.5 * (s_inv(0, 1) + s_inv(1, 0)));
+    cand_c_.push_back(s_inv(1, 1));
+  }
+  return static_cast<int>(cand_x_.size());
+}
+
+int ParticleFilter::NearestCandidateLogLikelihoods(const Vec2& z, int m) {
+  const int n = NumParticles();
+  const double r2 = config_.association_radius_m * config_.association_radius_m;
+  const double zx = z.x();
+  const double zy = z.y();
+  double* ll = weights_.data();
+  int associated = 0;
+  for (int i = 0; i < n; ++i) {
+    const double qx = x_[i] + zx;
+    const double qy = y_[i] + zy;
+    int best = 0;
+    double best_d2 = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < m; ++c) {
+      const double dx = qx - cand_x_[c];
+      const double dy = qy - cand_y_[c];
+      const double d2 = dx * dx + dy * dy;
+      best = d2 < best_d2 ? c : best;
+      best_d2 = std::min(d2, best_d2);
+    }
+    const double dx = qx - cand_x_[best];
+    const double dy = qy - cand_y_[best];
+    const bool inside = best_d2 <= r2;
+    const double maha =
+        cand_a_[best] * dx * dx + 2.0 * cand_b_[best] * dx * dy + cand_c_[best] * dy * dy;
+    ll[i] = inside ? -0.5 * maha : kNegInf;
+    associated += inside;
+  }
+  return associated;
+}
+
+CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observations,
+                                        const BeaconSet& mapped_beacons, const Mat2& camera_cov,
+                                        const std::vector<double>* extra_log_likelihoods) {
+  CorrectionStats stats;
+  const int n = NumParticles();
+  const double r2 = config_.association_radius_m * config_.association_radius_m;
+  if (relative_observations.empty() || mapped_beacons.empty()) {
+    stats.new_beacon_observations = static_cast<int>(relative_observations.size());
+    return WithoutCorrection(stats, extra_log_likelihoods);
+  }
+
+  const Cloud cloud = BoundCloud();
+  QuadraticForm form;
   bool per_particle = false;
   obs_ll_.resize(n);
   weights_.resize(n);
   // Adds beacon b's term for observation z to the quadratic form (every particle associates).
   auto add_quadratic = [&](const Vec2& b, const Mat2& s_inv, const Vec2& z) {
-    const double a = s_inv(0, 0), off = 0.5 * (s_inv(0, 1) + s_inv(1, 0)), c = s_inv(1, 1);
-    const double ex = centre.x() - (b.x() - z.x());
-    const double ey = centre.y() - (b.y() - z.y());
-    q_a += a;
-    q_b += off;
-    q_c += c;
-    g_x += a * ex + off * ey;
-    g_y += off * ex + c * ey;
-    k += -0.5 * (a * ex * ex + 2.0 * off * ex * ey + c * ey * ey);
+    form.Add(b, s_inv, z, cloud.centre);
     ++stats.associated_observations;
   };
   const bool gated = config_.association == Association::kMahalanobis;
@@ -239,98 +364,35 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
       }
       continue;
     }
-    // Beacons in the cloud's box (shifted by z) grown by r_b: the only ones any q_i can reach.
-    const double bx0 = lo_x + z.x() - r_b, bx1 = hi_x + z.x() + r_b;
-    const double by0 = lo_y + z.y() - r_b, by1 = hi_y + z.y() + r_b;
-    candidates_.clear();
-    for (int j = 0; j < static_cast<int>(mapped_beacons.size()); ++j) {
-      if (!mapped_beacons[j].confirmed) continue;
-      const Vec2& b = mapped_beacons[j].position;
-      if (b.x() >= bx0 && b.x() <= bx1 && b.y() >= by0 && b.y() <= by1) candidates_.push_back(j);
-    }
-    if (candidates_.empty()) {
-      ++stats.new_beacon_observations;
-      continue;
-    }
-    // Shorten the list with the triangle inequality: every q_i lies within `rho` of the cloud
-    // centre's prediction qc, so beacon b can be some particle's nearest only when
-    // |qc - b| <= d1 + 2 rho (d1: distance from qc to the nearest beacon), and can associate only
-    // when |qc - b| <= r_b + rho.
-    const Vec2 qc = centre + z;
-    double d1 = std::numeric_limits<double>::infinity();
-    for (int j : candidates_) d1 = std::min(d1, (mapped_beacons[j].position - qc).norm());
-    const double keep = std::min(d1 + 2.0 * rho, r_b + rho);
-    cand_x_.clear();
-    cand_y_.clear();
-    cand_a_.clear();
-    cand_b_.clear();
-    cand_c_.clear();
-    for (int j : candidates_) {
-      const BeaconEstimate& b = mapped_beacons[j];
-      if ((b.position - qc).norm() > keep) continue;
-      cand_x_.push_back(b.position.x());
-      cand_y_.push_back(b.position.y());
-      const Mat2 s_inv = (b.covariance + camera_cov).inverse();
-      cand_a_.push_back(s_inv(0, 0));
-      cand_b_.push_back(0.5 * (s_inv(0, 1) + s_inv(1, 0)));
-      cand_c_.push_back(s_inv(1, 1));
-    }
-    const int m = static_cast<int>(cand_x_.size());
+    const int m = NearbyCandidates(z, mapped_beacons, camera_cov, cloud);
     if (m == 0) {
       ++stats.new_beacon_observations;
       continue;
     }
-    const double zx = z.x();
-    const double zy = z.y();
     if (m == 1) {
       // One beacon: the particles that associate are those within r_b of c = b - z. When the
       // whole box is (its farthest corner), every particle does and the term joins the quadratic
       // form; when none of it is (its nearest point), no particle does.
-      const double cx = cand_x_[0] - zx;
-      const double cy = cand_y_[0] - zy;
-      const double far_x = std::max(std::abs(lo_x - cx), std::abs(hi_x - cx));
-      const double far_y = std::max(std::abs(lo_y - cy), std::abs(hi_y - cy));
-      if (far_x * far_x + far_y * far_y <= r2) {
+      const BoxReach reach =
+          ReachOfBox(cloud.lo, cloud.hi, cand_x_[0] - z.x(), cand_y_[0] - z.y(), r2);
+      if (reach == BoxReach::kAll) {
         Mat2 s_inv;
         s_inv << cand_a_[0], cand_b_[0], cand_b_[0], cand_c_[0];
         add_quadratic(Vec2(cand_x_[0], cand_y_[0]), s_inv, z);
         continue;
       }
-      const double near_x = std::max({lo_x - cx, 0.0, cx - hi_x});
-      const double near_y = std::max({lo_y - cy, 0.0, cy - hi_y});
-      if (near_x * near_x + near_y * near_y > r2) {
+      if (reach == BoxReach::kNone) {
         ++stats.new_beacon_observations;
         continue;
       }
     }
     // Some particles may associate and others not, or several beacons compete: per particle.
-    double* ll = weights_.data();
-    int associated = 0;
-    for (int i = 0; i < n; ++i) {
-      const double qx = x_[i] + zx;
-      const double qy = y_[i] + zy;
-      int best = 0;
-      double best_d2 = std::numeric_limits<double>::infinity();
-      for (int c = 0; c < m; ++c) {
-        const double dx = qx - cand_x_[c];
-        const double dy = qy - cand_y_[c];
-        const double d2 = dx * dx + dy * dy;
-        best = d2 < best_d2 ? c : best;
-        best_d2 = std::min(d2, best_d2);
-      }
-      const double dx = qx - cand_x_[best];
-      const double dy = qy - cand_y_[best];
-      const bool inside = best_d2 <= r2;
-      const double maha =
-          cand_a_[best] * dx * dx + 2.0 * cand_b_[best] * dx * dy + cand_c_[best] * dy * dy;
-      ll[i] = inside ? -0.5 * maha : kNegInf;
-      associated += inside;
-    }
-    if (associated == 0) {
+    if (NearestCandidateLogLikelihoods(z, m) == 0) {
       ++stats.new_beacon_observations;
       continue;
     }
     ++stats.associated_observations;
+    const double* ll = weights_.data();
     if (per_particle) {
       for (int i = 0; i < n; ++i) obs_ll_[i] += ll[i];
     } else {
@@ -340,30 +402,11 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
   }
 
   if (stats.associated_observations == 0) {
-    if (extra) return WithReweight(stats, *extra_log_likelihoods);
-    double sum_w2 = 0.0;
-    for (double lw : log_w_) sum_w2 += std::exp(2.0 * lw);
-    stats.n_eff = 1.0 / sum_w2;
-    return stats;
+    return WithoutCorrection(stats, extra_log_likelihoods);
   }
-  const double cx0 = centre.x();
-  const double cy0 = centre.y();
-  const double ha = -0.5 * q_a, hc = -0.5 * q_c;
-  double* ll = obs_ll_.data();
-  if (per_particle) {
-    for (int i = 0; i < n; ++i) {
-      const double dx = x_[i] - cx0;
-      const double dy = y_[i] - cy0;
-      ll[i] += ha * dx * dx - q_b * dx * dy + hc * dy * dy - g_x * dx - g_y * dy + k;
-    }
-  } else {
-    for (int i = 0; i < n; ++i) {
-      const double dx = x_[i] - cx0;
-      const double dy = y_[i] - cy0;
-      ll[i] = ha * dx * dx - q_b * dx * dy + hc * dy * dy - g_x * dx - g_y * dy + k;
-    }
-  }
-  if (extra) {
+  form.AddTo(cloud.centre, x_, y_, /*overwrite=*/!per_particle, &obs_ll_);
+  if (extra_log_likelihoods != nullptr) {
+    double* ll = obs_ll_.data();
     const double* e = extra_log_likelihoods->data();
     for (int i = 0; i < n; ++i) ll[i] += e[i];
   }

@@ -168,6 +168,27 @@ class ParticleFilter {
   std::vector<int> AssignObservations(const std::vector<Vec2>& relative_observations,
                                       const BeaconSet& mapped_beacons,
                                       const Mat2& camera_cov) const;
+  /// The stats of a correction without associated observations: n_eff of the weights as they
+  /// are, or the reweight by `extra_log_likelihoods` alone when given.
+  CorrectionStats WithoutCorrection(CorrectionStats stats,
+                                    const std::vector<double>* extra_log_likelihoods);
+  /// The particles' bounding box [lo, hi], its centre and half its diagonal rho.
+  struct Cloud {
+    Vec2 lo;
+    Vec2 hi;
+    Vec2 centre;
+    double rho;
+  };
+  Cloud BoundCloud() const;
+  /// kRadius: fills cand_* with the confirmed beacons that can be some particle's nearest for
+  /// observation z and lie within its reach (the cloud's box and centre bound both); returns
+  /// how many.
+  int NearbyCandidates(const Vec2& z, const BeaconSet& mapped_beacons, const Mat2& camera_cov,
+                       const Cloud& cloud);
+  /// kRadius: per particle, into weights_, -0.5 x the Mahalanobis form of its nearest of the m
+  /// candidates for observation z (-inf beyond association_radius_m); returns how many
+  /// particles associate.
+  int NearestCandidateLogLikelihoods(const Vec2& z, int m);
 
   ParticleFilterConfig config_;
   BlockMt19937_64 rng_;
