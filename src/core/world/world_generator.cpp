@@ -64,6 +64,207 @@ struct WallSpec {
   bool always_door = false;
 };
 
+// The room grid's lines: room columns between xs[i] and xs[i + 1], room rows between hs[r]
+// and hs[r + 1] below the corridor (rows r >= k sit cw higher, above it).
+struct GridLines {
+  int nx = 1;
+  int ny = 1;
+  double half_t = 0.0;  // half the wall thickness
+  bool has_corridor = false;
+  double cw = 0.0;  // corridor width, 0 without one
+  int k = -1;       // the corridor runs between room rows k - 1 and k
+  std::vector<double> xs;
+  std::vector<double> hs;
+
+  double RowBottom(int r) const { return hs[r] + (has_corridor && r >= k ? cw : 0.0); }
+  double RowTop(int r) const { return hs[r + 1] + (has_corridor && r >= k ? cw : 0.0); }
+};
+
+// Draws the corridor's row and the jittered room boundaries.
+GridLines DrawGridLines(const WorldGeneratorConfig& c, std::mt19937_64& layout_rng) {
+  GridLines g;
+  g.nx = c.rooms_x;
+  g.ny = c.rooms_y;
+  const int nx = g.nx, ny = g.ny;
+  const double t = c.wall_thickness_m;
+  g.half_t = 0.5 * t;
+  g.has_corridor = ny >= 2 && c.corridor_width_m > 0.0;
+  g.cw = g.has_corridor ? c.corridor_width_m : 0.0;
+  g.k =
+      g.has_corridor ? 1 + static_cast<int>(layout_rng() % static_cast<std::uint64_t>(ny - 1)) : -1;
+
+  std::vector<double>& xs = g.xs;
+  std::vector<double>& hs = g.hs;
+  xs.resize(nx + 1);
+  hs.resize(ny + 1);
+  xs[0] = 0.0;
+  xs[nx] = c.width_m;
+  for (int i = 1; i < nx; ++i) {
+    const double cell = c.width_m / nx;
+    xs[i] = i * cell + Range(layout_rng, -kJitter, kJitter) * cell;
+  }
+  const double room_height_total = c.height_m - g.cw;
+  hs[0] = 0.0;
+  hs[ny] = room_height_total;
+  for (int r = 1; r < ny; ++r) {
+    const double cell = room_height_total / ny;
+    hs[r] = r * cell + Range(layout_rng, -kJitter, kJitter) * cell;
+  }
+  return g;
+}
+
+// Appends the room interiors (row by row) and the corridor interior to *out.
+void AddRooms(const WorldGeneratorConfig& c, const GridLines& g, GeneratedWorld* out) {
+  const int nx = g.nx, ny = g.ny;
+  const double half_t = g.half_t;
+  for (int r = 0; r < ny; ++r) {
+    for (int i = 0; i < nx; ++i) {
+      const double x0 = g.xs[i] + (i > 0 ? half_t : 0.0);
+      const double x1 = g.xs[i + 1] - (i < nx - 1 ? half_t : 0.0);
+      const double y0 = g.RowBottom(r) + (r > 0 ? half_t : 0.0);
+      const double y1 = g.RowTop(r) - (r < ny - 1 ? half_t : 0.0);
+      out->rooms.push_back({Vec2(x0, y0), Vec2(x1, y1)});
+    }
+  }
+  if (g.has_corridor)
+    out->corridor = GeneratedWorld::Room{Vec2(0.0, g.hs[g.k] + half_t),
+                                         Vec2(c.width_m, g.hs[g.k] + g.cw - half_t)};
+}
+
+// Every wall between neighbouring rooms, or between a room and the corridor (node nx * ny):
+// the vertical ones row by row, then the horizontal ones.
+std::vector<WallSpec> RoomWalls(const WorldGeneratorConfig& c, const GridLines& g,
+                                const std::vector<GeneratedWorld::Room>& rooms) {
+  const int nx = g.nx, ny = g.ny, k = g.k;
+  const double half_t = g.half_t;
+  const int corridor_node = nx * ny;
+  std::vector<WallSpec> walls;
+  for (int r = 0; r < ny; ++r) {
+    const double lo = std::max(0.0, g.RowBottom(r) - (r > 0 ? half_t : 0.0));
+    const double hi = std::min(c.height_m, g.RowTop(r) + (r < ny - 1 ? half_t : 0.0));
+    for (int i = 1; i < nx; ++i) {
+      const auto& room = rooms[r * nx + i];
+      walls.push_back(
+          {true, g.xs[i], lo, hi, room.min.y(), room.max.y(), r * nx + i - 1, r * nx + i, false});
+    }
+  }
+  for (int r = 1; r < ny; ++r) {
+    for (int i = 0; i < nx; ++i) {
+      const double lo = std::max(0.0, g.xs[i] - half_t);
+      const double hi = std::min(c.width_m, g.xs[i + 1] + half_t);
+      const auto& room = rooms[r * nx + i];
+      if (g.has_corridor && r == k) {
+        walls.push_back({false, g.hs[k], lo, hi, room.min.x(), room.max.x(), (r - 1) * nx + i,
+                         corridor_node, true});
+        walls.push_back({false, g.hs[k] + g.cw, lo, hi, room.min.x(), room.max.x(), r * nx + i,
+                         corridor_node, true});
+      } else {
+        walls.push_back({false, g.RowBottom(r), lo, hi, room.min.x(), room.max.x(),
+                         (r - 1) * nx + i, r * nx + i, false});
+      }
+    }
+  }
+  return walls;
+}
+
+// Which walls get a doorway: every corridor wall; of the others a random spanning tree of the
+// `nodes` rooms (shuffled Kruskal) plus extra doors, so every room is reachable.
+std::vector<bool> ChooseDoors(const WorldGeneratorConfig& c, const std::vector<WallSpec>& walls,
+                              int nodes, std::mt19937_64& layout_rng) {
+  Components components(nodes);
+  std::vector<bool> door(walls.size(), false);
+  std::vector<size_t> order;
+  for (size_t i = 0; i < walls.size(); ++i) {
+    if (walls[i].always_door) {
+      door[i] = true;
+      components.Join(walls[i].node_a, walls[i].node_b);
+    } else {
+      order.push_back(i);
+    }
+  }
+  for (size_t i = order.size(); i > 1; --i) {
+    std::swap(order[i - 1], order[layout_rng() % i]);
+  }
+  for (size_t i : order) {
+    const bool extra = NormalSampler::Uniform(layout_rng) < c.extra_door_probability;
+    if (components.Join(walls[i].node_a, walls[i].node_b) || extra) door[i] = true;
+  }
+  return door;
+}
+
+// Adds each wall to w->obstacles, split around a randomly placed doorway where it has one;
+// returns the doorway centres.
+std::vector<Vec2> AddWalls(const WorldGeneratorConfig& c, const std::vector<WallSpec>& walls,
+                           const std::vector<bool>& door, std::mt19937_64& layout_rng, World* w) {
+  const double half_t = 0.5 * c.wall_thickness_m;
+  std::vector<Vec2> door_centres;
+  const double half_door = 0.5 * c.door_width_m;
+  auto add_piece = [&](const WallSpec& ws, double a, double b) {
+    if (b - a < 1e-6) return;
+    if (ws.vertical) {
+      w->obstacles.push_back(Rect(ws.pos - half_t, a, ws.pos + half_t, b));
+    } else {
+      w->obstacles.push_back(Rect(a, ws.pos - half_t, b, ws.pos + half_t));
+    }
+  };
+  for (size_t i = 0; i < walls.size(); ++i) {
+    const WallSpec& ws = walls[i];
+    if (!door[i]) {
+      add_piece(ws, ws.lo, ws.hi);
+      continue;
+    }
+    const double centre = Range(layout_rng, ws.door_lo + kDoorMargin + half_door,
+                                ws.door_hi - kDoorMargin - half_door);
+    add_piece(ws, ws.lo, centre - half_door);
+    add_piece(ws, centre + half_door, ws.hi);
+    door_centres.push_back(ws.vertical ? Vec2(ws.pos, centre) : Vec2(centre, ws.pos));
+  }
+  return door_centres;
+}
+
+// Adds the clutter to w->obstacles: convex polygons (vertices on a circle) whose circumcircle
+// keeps clutter_clearance_m from every wall and doorway, so free space stays connected; a
+// polygon that finds no place within its attempts is left out.
+void AddClutter(const WorldGeneratorConfig& c, const std::vector<GeneratedWorld::Room>& rooms,
+                const std::vector<Vec2>& door_centres, std::mt19937_64& clutter_rng, World* w) {
+  const double half_door = 0.5 * c.door_width_m;
+  const int attempts_per_polygon = 200;
+  for (int n = 0; n < c.clutter_polygons; ++n) {
+    for (int attempt = 0; attempt < attempts_per_polygon; ++attempt) {
+      const auto& room = rooms[clutter_rng() % rooms.size()];
+      const double radius = Range(clutter_rng, c.clutter_min_radius_m, c.clutter_max_radius_m);
+      const int sides = 3 + static_cast<int>(clutter_rng() % 5);
+      const double phase = Range(clutter_rng, 0.0, 2.0 * kPi);
+      std::vector<double> angles(sides);
+      for (int j = 0; j < sides; ++j) {
+        angles[j] = phase + 2.0 * kPi * (j + Range(clutter_rng, -0.3, 0.3)) / sides;
+      }
+      const double gap = radius + c.clutter_clearance_m;
+      if (room.max.x() - room.min.x() <= 2.0 * gap || room.max.y() - room.min.y() <= 2.0 * gap)
+        continue;
+      const Vec2 centre(Range(clutter_rng, room.min.x() + gap, room.max.x() - gap),
+                        Range(clutter_rng, room.min.y() + gap, room.max.y() - gap));
+      bool ok = (centre - w->start).norm() >=
+                radius + std::max(c.clutter_clearance_m, c.start_clearance_m);
+      for (const Vec2& d : door_centres) ok = ok && (centre - d).norm() >= gap + half_door;
+      if (ok) {
+        for (const Segment& s : w->WallSegments()) {
+          if (PointSegmentDistance(centre, s) < gap) {
+            ok = false;
+            break;
+          }
+        }
+      }
+      if (!ok) continue;
+      Polygon poly;
+      for (double a : angles)
+        poly.vertices.push_back(centre + radius * Vec2(std::cos(a), std::sin(a)));
+      w->obstacles.push_back(poly);
+      break;
+    }
+  }
+}
+
 }  // namespace
 
 ValidationErrors WorldGeneratorConfig::Validate() const {
@@ -188,121 +389,17 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
   std::mt19937_64 layout_rng(DeriveSeed(c.seed, "world_generator_layout"));
   std::mt19937_64 clutter_rng(DeriveSeed(c.seed, "world_generator_clutter"));
 
-  const int nx = c.rooms_x, ny = c.rooms_y;
-  const double t = c.wall_thickness_m, half_t = 0.5 * t;
-  const bool has_corridor = ny >= 2 && c.corridor_width_m > 0.0;
-  const double cw = has_corridor ? c.corridor_width_m : 0.0;
-  // The corridor runs between room rows k - 1 and k.
-  const int k =
-      has_corridor ? 1 + static_cast<int>(layout_rng() % static_cast<std::uint64_t>(ny - 1)) : -1;
-
-  std::vector<double> xs(nx + 1), hs(ny + 1);
-  xs[0] = 0.0;
-  xs[nx] = c.width_m;
-  for (int i = 1; i < nx; ++i) {
-    const double cell = c.width_m / nx;
-    xs[i] = i * cell + Range(layout_rng, -kJitter, kJitter) * cell;
-  }
-  const double room_height_total = c.height_m - cw;
-  hs[0] = 0.0;
-  hs[ny] = room_height_total;
-  for (int r = 1; r < ny; ++r) {
-    const double cell = room_height_total / ny;
-    hs[r] = r * cell + Range(layout_rng, -kJitter, kJitter) * cell;
-  }
-  auto row_bottom = [&](int r) { return hs[r] + (has_corridor && r >= k ? cw : 0.0); };
-  auto row_top = [&](int r) { return hs[r + 1] + (has_corridor && r >= k ? cw : 0.0); };
-
+  const GridLines g = DrawGridLines(c, layout_rng);
   GeneratedWorld out;
   World& w = out.world;
   w.name = "generated_seed_" + std::to_string(c.seed);
   w.boundary_min = Vec2::Zero();
   w.boundary_max = Vec2(c.width_m, c.height_m);
+  AddRooms(c, g, &out);
 
-  for (int r = 0; r < ny; ++r) {
-    for (int i = 0; i < nx; ++i) {
-      const double x0 = xs[i] + (i > 0 ? half_t : 0.0);
-      const double x1 = xs[i + 1] - (i < nx - 1 ? half_t : 0.0);
-      const double y0 = row_bottom(r) + (r > 0 ? half_t : 0.0);
-      const double y1 = row_top(r) - (r < ny - 1 ? half_t : 0.0);
-      out.rooms.push_back({Vec2(x0, y0), Vec2(x1, y1)});
-    }
-  }
-  const int corridor_node = nx * ny;
-  if (has_corridor)
-    out.corridor =
-        GeneratedWorld::Room{Vec2(0.0, hs[k] + half_t), Vec2(c.width_m, hs[k] + cw - half_t)};
-
-  std::vector<WallSpec> walls;
-  for (int r = 0; r < ny; ++r) {
-    const double lo = std::max(0.0, row_bottom(r) - (r > 0 ? half_t : 0.0));
-    const double hi = std::min(c.height_m, row_top(r) + (r < ny - 1 ? half_t : 0.0));
-    for (int i = 1; i < nx; ++i) {
-      const auto& room = out.rooms[r * nx + i];
-      walls.push_back(
-          {true, xs[i], lo, hi, room.min.y(), room.max.y(), r * nx + i - 1, r * nx + i, false});
-    }
-  }
-  for (int r = 1; r < ny; ++r) {
-    for (int i = 0; i < nx; ++i) {
-      const double lo = std::max(0.0, xs[i] - half_t);
-      const double hi = std::min(c.width_m, xs[i + 1] + half_t);
-      const auto& room = out.rooms[r * nx + i];
-      if (has_corridor && r == k) {
-        walls.push_back({false, hs[k], lo, hi, room.min.x(), room.max.x(), (r - 1) * nx + i,
-                         corridor_node, true});
-        walls.push_back({false, hs[k] + cw, lo, hi, room.min.x(), room.max.x(), r * nx + i,
-                         corridor_node, true});
-      } else {
-        walls.push_back({false, row_bottom(r), lo, hi, room.min.x(), room.max.x(), (r - 1) * nx + i,
-                         r * nx + i, false});
-      }
-    }
-  }
-
-  // Doors: every corridor wall has one; the others form a random spanning tree of the rooms
-  // (shuffled Kruskal) plus extra doors, so every room is reachable.
-  Components components(corridor_node + 1);
-  std::vector<bool> door(walls.size(), false);
-  std::vector<size_t> order;
-  for (size_t i = 0; i < walls.size(); ++i) {
-    if (walls[i].always_door) {
-      door[i] = true;
-      components.Join(walls[i].node_a, walls[i].node_b);
-    } else {
-      order.push_back(i);
-    }
-  }
-  for (size_t i = order.size(); i > 1; --i) {
-    std::swap(order[i - 1], order[layout_rng() % i]);
-  }
-  for (size_t i : order) {
-    const bool extra = NormalSampler::Uniform(layout_rng) < c.extra_door_probability;
-    if (components.Join(walls[i].node_a, walls[i].node_b) || extra) door[i] = true;
-  }
-
-  std::vector<Vec2> door_centres;
-  const double half_door = 0.5 * c.door_width_m;
-  auto add_piece = [&](const WallSpec& ws, double a, double b) {
-    if (b - a < 1e-6) return;
-    if (ws.vertical) {
-      w.obstacles.push_back(Rect(ws.pos - half_t, a, ws.pos + half_t, b));
-    } else {
-      w.obstacles.push_back(Rect(a, ws.pos - half_t, b, ws.pos + half_t));
-    }
-  };
-  for (size_t i = 0; i < walls.size(); ++i) {
-    const WallSpec& ws = walls[i];
-    if (!door[i]) {
-      add_piece(ws, ws.lo, ws.hi);
-      continue;
-    }
-    const double centre = Range(layout_rng, ws.door_lo + kDoorMargin + half_door,
-                                ws.door_hi - kDoorMargin - half_door);
-    add_piece(ws, ws.lo, centre - half_door);
-    add_piece(ws, centre + half_door, ws.hi);
-    door_centres.push_back(ws.vertical ? Vec2(ws.pos, centre) : Vec2(centre, ws.pos));
-  }
+  const std::vector<WallSpec> walls = RoomWalls(c, g, out.rooms);
+  const std::vector<bool> door = ChooseDoors(c, walls, g.nx * g.ny + 1, layout_rng);
+  const std::vector<Vec2> door_centres = AddWalls(c, walls, door, layout_rng, &w);
 
   const auto start = SampleFreePoints(w, 1, DeriveSeed(c.seed, "world_generator_start"),
                                       c.start_clearance_m, 1000000);
@@ -310,44 +407,7 @@ GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
     throw std::runtime_error("GenerateWorld: no start position with the required clearance");
   w.start = (*start)[0];
 
-  // Clutter: convex polygons (vertices on a circle) whose circumcircle keeps clutter_clearance_m
-  // from every wall and doorway, so free space stays connected; a polygon that finds no place
-  // within its attempts is left out.
-  const int attempts_per_polygon = 200;
-  for (int n = 0; n < c.clutter_polygons; ++n) {
-    for (int attempt = 0; attempt < attempts_per_polygon; ++attempt) {
-      const auto& room = out.rooms[clutter_rng() % out.rooms.size()];
-      const double radius = Range(clutter_rng, c.clutter_min_radius_m, c.clutter_max_radius_m);
-      const int sides = 3 + static_cast<int>(clutter_rng() % 5);
-      const double phase = Range(clutter_rng, 0.0, 2.0 * kPi);
-      std::vector<double> angles(sides);
-      for (int j = 0; j < sides; ++j) {
-        angles[j] = phase + 2.0 * kPi * (j + Range(clutter_rng, -0.3, 0.3)) / sides;
-      }
-      const double gap = radius + c.clutter_clearance_m;
-      if (room.max.x() - room.min.x() <= 2.0 * gap || room.max.y() - room.min.y() <= 2.0 * gap)
-        continue;
-      const Vec2 centre(Range(clutter_rng, room.min.x() + gap, room.max.x() - gap),
-                        Range(clutter_rng, room.min.y() + gap, room.max.y() - gap));
-      bool ok = (centre - w.start).norm() >=
-                radius + std::max(c.clutter_clearance_m, c.start_clearance_m);
-      for (const Vec2& d : door_centres) ok = ok && (centre - d).norm() >= gap + half_door;
-      if (ok) {
-        for (const Segment& s : w.WallSegments()) {
-          if (PointSegmentDistance(centre, s) < gap) {
-            ok = false;
-            break;
-          }
-        }
-      }
-      if (!ok) continue;
-      Polygon poly;
-      for (double a : angles)
-        poly.vertices.push_back(centre + radius * Vec2(std::cos(a), std::sin(a)));
-      w.obstacles.push_back(poly);
-      break;
-    }
-  }
+  AddClutter(c, out.rooms, door_centres, clutter_rng, &w);
 
   const auto beacons = SampleFreePoints(w, c.beacons, DeriveSeed(c.seed, "world_generator_beacons"),
                                         c.beacon_min_wall_distance_m, 1000L * c.beacons + 100000L);
