@@ -96,6 +96,107 @@ int CountReachableFrontierCells(const mapping::OccupancyGrid& map,
   return count;
 }
 
+namespace {
+
+// Collects into *members the 8-connected component of frontier cells that holds `seed`, marking
+// them in *visited (`stack` is scratch).
+void GrowComponent(int seed, const GridInfo& info, const std::vector<std::uint8_t>& frontier,
+                   std::vector<std::uint8_t>* visited, std::vector<int>* stack,
+                   std::vector<int>* members) {
+  const int w = info.width;
+  const int h = info.height;
+  members->clear();
+  (*visited)[seed] = 1;
+  stack->push_back(seed);
+  while (!stack->empty()) {
+    const int i = stack->back();
+    stack->pop_back();
+    members->push_back(i);
+    const int x = i % w;
+    const int y = i / w;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx;
+        const int ny = y + dy;
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const int n = ny * w + nx;
+        if (!frontier[n] || (*visited)[n]) continue;
+        (*visited)[n] = 1;
+        stack->push_back(n);
+      }
+    }
+  }
+}
+
+// The cluster of `members`: its size, centroid and goal, the eligible member nearest the
+// centroid (not blacklisted, not closer than sqrt(min_d2) to the robot, in *reachable unless
+// that is null), ties to the lower index.
+FrontierCluster ClusterOf(const std::vector<int>& members, const GridInfo& info, const Vec2& robot,
+                          double min_d2, const std::vector<std::uint8_t>& blacklisted,
+                          const std::vector<std::uint8_t>* reachable) {
+  const int w = info.width;
+  FrontierCluster cluster;
+  cluster.size = static_cast<int>(members.size());
+  // The centroid in integer cell sums, so that equidistant cells tie exactly and the lower
+  // index wins: |n c - sum|^2 orders cells like their distance to the centroid.
+  const long n = static_cast<long>(members.size());
+  long sx = 0;
+  long sy = 0;
+  for (int i : members) {
+    sx += i % w;
+    sy += i / w;
+  }
+  cluster.centroid = info.origin + Vec2((static_cast<double>(sx) / n + 0.5) * info.resolution_m,
+                                        (static_cast<double>(sy) / n + 0.5) * info.resolution_m);
+  long best_d2 = std::numeric_limits<long>::max();
+  int best_index = -1;
+  for (int i : members) {
+    if (blacklisted[i] || (reachable != nullptr && !(*reachable)[i])) continue;
+    if ((info.CellCenter(info.CellOfIndex(i)) - robot).squaredNorm() < min_d2) continue;
+    const long ex = n * (i % w) - sx;
+    const long ey = n * (i / w) - sy;
+    const long d2 = ex * ex + ey * ey;
+    if (d2 < best_d2) {  // members come in no index order: ties need the index check
+      best_d2 = d2;
+      best_index = i;
+    } else if (d2 == best_d2 && i < best_index) {
+      best_index = i;
+    }
+  }
+  if (best_index >= 0) {
+    cluster.has_goal = true;
+    cluster.goal_cell = info.CellOfIndex(best_index);
+  }
+  return cluster;
+}
+
+// A cluster's goal with the straight-line distance between cell centres from the start, a
+// lower bound of the A* path length.
+struct Option {
+  double bound;
+  int index;
+  int cluster;
+};
+
+// The goals of the clusters that have one, by bound (ties to the lower cell index).
+std::vector<Option> GoalsByBound(const std::vector<FrontierCluster>& clusters, const GridInfo& info,
+                                 const Cell& start) {
+  std::vector<Option> options;
+  const Vec2 start_center = info.CellCenter(start);
+  for (size_t k = 0; k < clusters.size(); ++k) {
+    if (!clusters[k].has_goal) continue;
+    const Cell g = clusters[k].goal_cell;
+    options.push_back(
+        {(info.CellCenter(g) - start_center).norm(), info.Index(g), static_cast<int>(k)});
+  }
+  std::sort(options.begin(), options.end(), [](const Option& a, const Option& b) {
+    return a.bound < b.bound || (a.bound == b.bound && a.index < b.index);
+  });
+  return options;
+}
+
+}  // namespace
+
 FrontierSelector::FrontierSelector(const FrontierSelectorConfig& config)
     : SearchingGoalSelector(Validated(config, "FrontierSelectorConfig").search), config_(config) {}
 
@@ -118,94 +219,24 @@ SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
   const double min_d2 = config_.min_distance_m * config_.min_distance_m;
 
   // 8-connected components of the frontier mask, seeded in index order.
-  const int w = info.width;
-  const int h = info.height;
   visited_.assign(static_cast<size_t>(info.NumCells()), 0);
   std::vector<int> stack;
   std::vector<int> members;
   for (int seed = 0; seed < info.NumCells(); ++seed) {
     if (!frontier_[seed] || visited_[seed]) continue;
-    members.clear();
-    visited_[seed] = 1;
-    stack.push_back(seed);
-    while (!stack.empty()) {
-      const int i = stack.back();
-      stack.pop_back();
-      members.push_back(i);
-      const int x = i % w;
-      const int y = i / w;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = x + dx;
-          const int ny = y + dy;
-          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-          const int n = ny * w + nx;
-          if (!frontier_[n] || visited_[n]) continue;
-          visited_[n] = 1;
-          stack.push_back(n);
-        }
-      }
-    }
+    GrowComponent(seed, info, frontier_, &visited_, &stack, &members);
     if (static_cast<int>(members.size()) < config_.min_cluster_size) continue;
-
-    FrontierCluster cluster;
-    cluster.size = static_cast<int>(members.size());
-    // The centroid in integer cell sums, so that equidistant cells tie exactly and the lower
-    // index wins: |n c - sum|^2 orders cells like their distance to the centroid.
-    const long n = static_cast<long>(members.size());
-    long sx = 0;
-    long sy = 0;
-    for (int i : members) {
-      sx += i % w;
-      sy += i / w;
-    }
-    cluster.centroid = info.origin + Vec2((static_cast<double>(sx) / n + 0.5) * info.resolution_m,
-                                          (static_cast<double>(sy) / n + 0.5) * info.resolution_m);
-    long best_d2 = std::numeric_limits<long>::max();
-    int best_index = -1;
-    for (int i : members) {
-      if (blacklisted_[i] || (prefilter && !reachable_[i])) continue;
-      if ((info.CellCenter(info.CellOfIndex(i)) - robot).squaredNorm() < min_d2) continue;
-      const long ex = n * (i % w) - sx;
-      const long ey = n * (i / w) - sy;
-      const long d2 = ex * ex + ey * ey;
-      if (d2 < best_d2) {  // members come in no index order: ties need the index check
-        best_d2 = d2;
-        best_index = i;
-      } else if (d2 == best_d2 && i < best_index) {
-        best_index = i;
-      }
-    }
-    if (best_index >= 0) {
-      cluster.has_goal = true;
-      cluster.goal_cell = info.CellOfIndex(best_index);
-    }
-    clusters_.push_back(cluster);
+    clusters_.push_back(
+        ClusterOf(members, info, robot, min_d2, blacklisted_, prefilter ? &reachable_ : nullptr));
   }
 
-  // Straight-line distance between cell centres is a lower bound of the A* path length.
-  struct Option {
-    double bound;
-    int index;
-    int cluster;
-  };
-  std::vector<Option> options;
-  const Vec2 start_center = info.CellCenter(start);
-  for (size_t k = 0; k < clusters_.size(); ++k) {
-    if (!clusters_[k].has_goal) continue;
-    const Cell g = clusters_[k].goal_cell;
-    options.push_back(
-        {(info.CellCenter(g) - start_center).norm(), info.Index(g), static_cast<int>(k)});
-  }
+  const std::vector<Option> options = GoalsByBound(clusters_, info, start);
   result.candidates = static_cast<int>(options.size());
   if (options.empty()) {
     result.status = SelectionStatus::kNoCandidates;
     result.stop_reason = StopReason::kNoCandidates;
     return result;
   }
-  std::sort(options.begin(), options.end(), [](const Option& a, const Option& b) {
-    return a.bound < b.bound || (a.bound == b.bound && a.index < b.index);
-  });
 
   double best_length = std::numeric_limits<double>::infinity();
   int best_cluster = -1;
