@@ -6,6 +6,7 @@
 #include <string>
 
 #include "entropy_explorer/ros/conversions.h"
+#include "entropy_explorer/ros/mapping_conversions.h"
 
 namespace entropy_explorer::ros_conv {
 namespace {
@@ -177,6 +178,72 @@ visualization_msgs::MarkerArrayPtr MakeBeaconMarkers(const ros::Time& stamp,
     msg->markers.push_back(text);
   }
   return msg;
+}
+
+void LocalizationInputCounts::CountRejected(ObservationCheck check) {
+  switch (check) {
+    case ObservationCheck::kWrongFrame:
+      ++rejected_frame;
+      break;
+    case ObservationCheck::kNonFinitePosition:
+      ++rejected_nonfinite;
+      break;
+    case ObservationCheck::kInvalidCovariance:
+      ++rejected_covariance;
+      break;
+    case ObservationCheck::kOk:
+      break;
+  }
+}
+
+LocalizationStatusPtr MakeLocalizationStatus(const ros::Time& stamp, const LocalizationNames& names,
+                                             const localization::Localizer& localizer,
+                                             const BeaconMap& published_map,
+                                             const LocalizationInputCounts& counts) {
+  LocalizationStatusPtr s(new LocalizationStatus);
+  s->header.stamp = stamp;
+  s->header.frame_id = names.frame;
+  s->mode = names.mode;
+  s->beacon_mapper = names.beacon_mapper;
+  s->steps = counts.steps;
+  s->empty_observation_steps = counts.empty_observation_steps;
+  s->rejected_nonfinite_observations = counts.rejected_nonfinite;
+  s->rejected_bad_covariance = counts.rejected_covariance;
+  s->rejected_wrong_frame = counts.rejected_frame;
+  s->rejected_odometry = counts.rejected_odometry;
+  s->resent_steps = counts.resent_steps;
+  s->old_stamps_dropped = counts.old_stamps_dropped;
+  const localization::SlamStats& st = localizer.stats();
+  s->resamples = static_cast<std::uint32_t>(st.resamples);
+  s->degenerate_corrections = static_cast<std::uint32_t>(st.degenerate_corrections);
+  s->n_eff = localizer.NEff();
+  s->beacons_mapped = static_cast<std::uint32_t>(
+      std::count_if(published_map.beacons.begin(), published_map.beacons.end(),
+                    [](const BeaconEstimate& b) { return b.confirmed; }));
+  s->sensors = names.sensors;
+  s->tracking_state = localization::ToString(localizer.tracking_state());
+  s->injection_probability = localizer.injection_probability();
+  if (const localization::AugmentedMcl* r = localizer.recovery()) {
+    s->w_fast = r->w_fast();
+    s->w_slow = r->w_slow();
+  }
+  s->lidar_steps = static_cast<std::uint32_t>(st.lidar_steps);
+  s->uncertain_steps = static_cast<std::uint32_t>(st.uncertain_steps);
+  s->recovering_steps = static_cast<std::uint32_t>(st.recovering_steps);
+  s->injected_particles = static_cast<std::uint64_t>(st.injected_particles);
+  s->particles = static_cast<std::uint32_t>(localizer.NumParticles());
+  s->rejected_scans = counts.rejected_scans;
+  return s;
+}
+
+std::string ScanForLocalizer(const sensor_msgs::LaserScan& scan, const std::string& base_frame,
+                             mapping::ScanView* view) {
+  std::string problem = LaserScanProblem(scan);
+  if (problem.empty() && scan.header.frame_id != base_frame) {
+    problem = "frame '" + scan.header.frame_id + "', expected '" + base_frame + "'";
+  }
+  if (problem.empty()) *view = ToScanView(scan, LaserPose2D());
+  return problem;
 }
 
 }  // namespace entropy_explorer::ros_conv

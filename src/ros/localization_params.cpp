@@ -92,6 +92,18 @@ ValidationErrors LocalizationNodeConfig::Validate() const {
   return errors;
 }
 
+bool LocalizationNodeConfig::UsesScan() const {
+  const localization::SlamConfig& s = localizer.slam;
+  return localizer.mode == localization::LocalizationMode::kParticleFilter &&
+         s.sensors != localization::Sensors::kBeacons && s.mapper.type != "fastslam";
+}
+
+std::string LocalizationNodeConfig::MapperName() const {
+  return localizer.mode == localization::LocalizationMode::kParticleFilter
+             ? localizer.slam.mapper.type
+             : "kalman";
+}
+
 LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
   LocalizationNodeConfig c;
   localization::SlamConfig& s = c.localizer.slam;

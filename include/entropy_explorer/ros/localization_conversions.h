@@ -4,6 +4,7 @@
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/time.h>
+#include <sensor_msgs/LaserScan.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <string>
@@ -11,8 +12,11 @@
 
 #include "entropy_explorer/BeaconMap.h"
 #include "entropy_explorer/BeaconObservations.h"
+#include "entropy_explorer/LocalizationStatus.h"
 #include "entropy_explorer/core/common/types.h"
 #include "entropy_explorer/core/localization/beacon.h"
+#include "entropy_explorer/core/localization/localizer.h"
+#include "entropy_explorer/core/mapping/occupancy_grid.h"
 
 namespace entropy_explorer::ros_conv {
 
@@ -71,5 +75,37 @@ visualization_msgs::MarkerArrayPtr MakeBeaconMarkers(const ros::Time& stamp,
                                                      const std::string& frame,
                                                      const localization::BeaconSet& beacons,
                                                      double sigma_scale);
+
+/// What the localization node counted of its input, for localization/status.
+struct LocalizationInputCounts {
+  std::uint32_t steps = 0;
+  std::uint32_t empty_observation_steps = 0;
+  std::uint32_t rejected_nonfinite = 0;
+  std::uint32_t rejected_covariance = 0;
+  std::uint32_t rejected_frame = 0;
+  std::uint32_t rejected_odometry = 0;
+  std::uint32_t rejected_scans = 0;
+  std::uint32_t resent_steps = 0;
+  std::uint32_t old_stamps_dropped = 0;
+  /// Counts a refused beacons/observed under its reason (kOk counts nothing).
+  void CountRejected(ObservationCheck check);
+};
+
+/// The names localization/status reports the configuration under.
+struct LocalizationNames {
+  std::string frame, mode, sensors, beacon_mapper;
+};
+
+/// localization/status after a step: the localizer's state and counts, the number of
+/// confirmed beacons in `published_map`, and the node's input counts.
+LocalizationStatusPtr MakeLocalizationStatus(const ros::Time& stamp, const LocalizationNames& names,
+                                             const localization::Localizer& localizer,
+                                             const BeaconMap& published_map,
+                                             const LocalizationInputCounts& counts);
+
+/// Checks a scan for the localizer, which needs it in the map-aligned base frame (the robot
+/// does not rotate): "" and `view` set (pointing into `scan`) when accepted, else why not.
+std::string ScanForLocalizer(const sensor_msgs::LaserScan& scan, const std::string& base_frame,
+                             mapping::ScanView* view);
 
 }  // namespace entropy_explorer::ros_conv

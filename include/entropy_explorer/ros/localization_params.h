@@ -45,6 +45,10 @@ struct LocalizationNodeConfig {
   int sync_queue_size = 50;
 
   ValidationErrors Validate() const;
+  /// Whether the particle filter weighs with the LiDAR (not with FastSLAM or beacons only).
+  bool UsesScan() const;
+  /// The beacon mapper's name, or "kalman" when no particle filter runs (odometry, truth).
+  std::string MapperName() const;
 };
 
 /// Reads the localization's private parameters and resolves the start (loading ~world_file when
