@@ -15,12 +15,12 @@
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
 
-#include "entropy_explorer/ControllerStatus.h"
 #include "entropy_explorer/core/control/path_follower.h"
+#include "entropy_explorer/ros/controller_messages.h"
 #include "entropy_explorer/ros/controller_params.h"
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/planning_conversions.h"
-#include "entropy_explorer/ros/step_stamps.h"
+#include "entropy_explorer/ros/step_ring.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
@@ -42,7 +42,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     const control::GuardStats& g = follower_->guard_stats();
     NODELET_INFO("controller: t = %.1f s, guard changed %lu of %lu commands (%lu slowed, %lu "
                  "slid, %lu stopped, %lu backed off); %lu speed-limited by clearance",
-                 stamps_.last().toSec(), static_cast<unsigned long>(g.interventions),
+                 ring_.last().toSec(), static_cast<unsigned long>(g.interventions),
                  static_cast<unsigned long>(g.commands), static_cast<unsigned long>(g.slowed),
                  static_cast<unsigned long>(g.slid), static_cast<unsigned long>(g.stopped),
                  static_cast<unsigned long>(g.backed_off),
@@ -88,8 +88,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   void OnStep(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan) {
     const ros::Time stamp = pose->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again; an older one is dropped.
-    if (!stamps_.Admit(stamp, [&] { Publish(stamp, last_command_); })) return;
-    const double dt = stamps_.Answer(stamp, config_.first_step_dt_s);
+    if (!ring_.Admit(stamp)) return;
+    const double dt = ring_.Answer(stamp, config_.first_step_dt_s);
 
     const std::optional<std::vector<Vec2>> path = ros_conv::FromPathMsg(*plan);
     if (!path || plan->header.frame_id != config_.map_frame) {
@@ -100,51 +100,17 @@ class ControllerNodelet : public nodelet::Nodelet {
                     stamp.toSec());
     }
     const Vec2 position = ros_conv::ToEigen(pose->pose.pose.position);
+    Vec2 u = Vec2::Zero();
     if (pose->header.frame_id != config_.map_frame || !position.allFinite()) {
       Reject("pose refused (frame '" + pose->header.frame_id + "', must be finite in '" +
              config_.map_frame + "'); commanding zero");
-      last_command_ = Vec2::Zero();
     } else {
-      last_command_ = follower_->Compute(position, dt);
+      u = follower_->Compute(position, dt);
     }
-    Publish(stamp, last_command_);
-    PublishStatus(stamp);
+    ros_conv::PublishCommand(stamp, config_.base_frame, u, cmd_stamped_pub_, cmd_pub_, &ring_);
+    status_pub_.publish(ros_conv::MakeControllerStatus(stamp, config_.map_frame, *follower_,
+                                                       rejected_));
     if (++steps_ % kGuardLogEverySteps == 0) LogGuardStats();
-  }
-
-  void PublishStatus(const ros::Time& stamp) {
-    ControllerStatusPtr status(new ControllerStatus);
-    status->header.stamp = stamp;
-    status->header.frame_id = config_.map_frame;
-    status->has_map = follower_->has_map();
-    status->path_poses = static_cast<std::uint32_t>(follower_->path().size());
-    status->waypoint_index = static_cast<std::uint32_t>(follower_->waypoint_index());
-    const control::SafeCommand& safety = follower_->last_safety();
-    status->clearance_m = safety.clearance_m;
-    status->speed_limit_mps = safety.speed_limit_mps;
-    status->guard_action = control::ToString(safety.action);
-    status->guard_scale = safety.scale;
-    status->guard_backed_off_now = safety.backed_off;
-    const control::GuardStats& g = follower_->guard_stats();
-    status->guarded_commands = static_cast<std::uint32_t>(g.commands);
-    status->guard_interventions = static_cast<std::uint32_t>(g.interventions);
-    status->guard_slowed = static_cast<std::uint32_t>(g.slowed);
-    status->guard_slid = static_cast<std::uint32_t>(g.slid);
-    status->guard_stopped = static_cast<std::uint32_t>(g.stopped);
-    status->guard_backed_off = static_cast<std::uint32_t>(g.backed_off);
-    status->speed_limited = static_cast<std::uint32_t>(g.speed_limited);
-    status->rejected_messages = rejected_;
-    status_pub_.publish(status);
-  }
-
-  void Publish(const ros::Time& stamp, const Vec2& u) {
-    geometry_msgs::TwistStampedPtr stamped(new geometry_msgs::TwistStamped);
-    stamped->header.stamp = stamp;
-    stamped->header.frame_id = config_.base_frame;
-    stamped->twist.linear.x = u.x();
-    stamped->twist.linear.y = u.y();
-    cmd_stamped_pub_.publish(stamped);
-    cmd_pub_.publish(boost::make_shared<geometry_msgs::Twist>(stamped->twist));
   }
 
   void Reject(const std::string& why) {
@@ -162,8 +128,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<Pose> pose_sub_;
   message_filters::Subscriber<Plan> plan_sub_;
   std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan>> sync_;
-  ros_ring::StepStamps stamps_;
-  Vec2 last_command_ = Vec2::Zero();
+  ros_ring::StepRing ring_;
   unsigned rejected_ = 0;
   std::uint64_t steps_ = 0;
 };

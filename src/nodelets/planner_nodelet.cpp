@@ -13,12 +13,11 @@
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
 
-#include "entropy_explorer/PlannerStatus.h"
-#include "entropy_explorer/core/planning/path_smoothing.h"
 #include "entropy_explorer/core/planning/replanner.h"
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/planner_params.h"
 #include "entropy_explorer/ros/planning_conversions.h"
+#include "entropy_explorer/ros/step_ring.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
@@ -70,12 +69,8 @@ class PlannerNodelet : public nodelet::Nodelet {
   void OnStep(const Pose::ConstPtr& pose, const Goal::ConstPtr& goal) {
     const ros::Time stamp = pose->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again; an older one is dropped.
-    if (has_last_ && stamp <= last_stamp_) {
-      if (stamp == last_stamp_) Publish(stamp);
-      return;
-    }
-    last_stamp_ = stamp;
-    has_last_ = true;
+    if (!ring_.Admit(stamp)) return;
+    ring_.Answer(stamp);
     const Vec2 position = ros_conv::ToEigen(pose->pose.pose.position);
     std::optional<Vec2> target;
     if (!ros_conv::IsNoGoal(*goal)) target = ros_conv::ToEigen(goal->pose.position);
@@ -114,31 +109,17 @@ class PlannerNodelet : public nodelet::Nodelet {
       last_plan_ = ros_conv::ToPathMsg(replanner_->path(), config_.map_frame, stamp, plan_stamp_);
       published_version_ = replanner_->path_version();
     }
-    PlannerStatusPtr status(new PlannerStatus);
-    status->header.stamp = stamp;
-    status->header.frame_id = config_.map_frame;
-    status->has_map = replanner_->has_map();
-    status->has_goal = replanner_->goal().has_value();
-    status->replan_reason = planning::ToString(last_outcome_.reason);
-    status->last_status =
-        replanner_->plans() > 0 ? planning::ToString(replanner_->last_status()) : "";
-    status->plans = static_cast<std::uint32_t>(replanner_->plans());
-    status->failures = static_cast<std::uint32_t>(replanner_->failures());
-    status->path_poses = static_cast<std::uint32_t>(replanner_->path().size());
-    status->path_length_m = planning::PolylineLength(replanner_->path());
-    status->last_planning_time_ms = planning_time_ms_;
-    status->rejected_messages = rejected_;
-    status->path_narrow = replanner_->path_narrow();
-    status->narrow_plans = static_cast<std::uint32_t>(replanner_->narrow_plans());
     // Status before plan: exploration learns of a failed query from it on the next step, and the
     // plan is what lets the ring reach that step (published first, the next step could reach
     // exploration before this status did, and same-seed runs chose different goals).
-    status_pub_.publish(status);
+    ring_.Publish(stamp, status_pub_,
+                  ros_conv::MakePlannerStatus(stamp, config_.map_frame, *replanner_, last_outcome_,
+                                              planning_time_ms_, rejected_));
 
     // The same poses re-stamped: a new message per step, the path content shared by value.
     nav_msgs::PathPtr plan(new nav_msgs::Path(*last_plan_));
     plan->header.stamp = stamp;
-    plan_pub_.publish(plan);
+    ring_.Publish(stamp, plan_pub_, plan);
   }
 
   void Reject(const std::string& why) {
@@ -156,8 +137,8 @@ class PlannerNodelet : public nodelet::Nodelet {
   GridInfo info_;
   std::vector<float> probability_;
   std::vector<std::uint8_t> known_;
-  ros::Time last_stamp_, plan_stamp_;
-  bool has_last_ = false;
+  ros_ring::StepRing ring_;
+  ros::Time plan_stamp_;
   planning::ReplanOutcome last_outcome_;
   nav_msgs::PathPtr last_plan_;
   std::uint64_t published_version_ = 0;

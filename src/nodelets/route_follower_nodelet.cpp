@@ -12,9 +12,11 @@
 #include <memory>
 
 #include "entropy_explorer/core/control/pd_controller.h"
+#include "entropy_explorer/ros/controller_messages.h"
 #include "entropy_explorer/ros/conversions.h"
+#include "entropy_explorer/ros/planning_conversions.h"
 #include "entropy_explorer/ros/route_params.h"
-#include "entropy_explorer/ros/step_stamps.h"
+#include "entropy_explorer/ros/step_ring.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
@@ -40,7 +42,8 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
     } else {
       pose_sub_ = nh.subscribe(config_.pose_source, 10, &RouteFollowerNodelet::OnOdometry, this);
     }
-    PublishRoute();
+    path_pub_.publish(
+        ros_conv::ToPathMsg(config_.Route(), config_.map_frame, ros::Time(), ros::Time()));
     NODELET_INFO("route follower: %zu waypoints x %d loops, pose from '%s'",
                  config_.waypoints.size(), config_.loops, config_.pose_source.c_str());
   }
@@ -59,44 +62,20 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
       return;
     }
     // A re-sent step (lockstep watchdog) gets the same answer again, not a new computation.
-    if (!stamps_.Admit(stamp, [&] { Publish(stamp, last_command_); })) return;
-    last_command_ = pd_->Compute(position, stamps_.Answer(stamp));
-    Publish(stamp, last_command_);
+    if (!ring_.Admit(stamp)) return;
+    const Vec2 u = pd_->Compute(position, ring_.Answer(stamp));
+    ros_conv::PublishCommand(stamp, "base_link", u, cmd_stamped_pub_, cmd_pub_, &ring_);
     if (pd_->Done() && config_.shutdown_when_done && ++done_steps_ > config_.done_hold_steps) {
       NODELET_INFO("route follower: route complete at t = %.1f s, shutting down", stamp.toSec());
       ros::requestShutdown();
     }
   }
 
-  void Publish(const ros::Time& stamp, const Vec2& u) {
-    geometry_msgs::TwistStampedPtr stamped(new geometry_msgs::TwistStamped);
-    stamped->header.stamp = stamp;
-    stamped->header.frame_id = "base_link";
-    stamped->twist.linear.x = u.x();
-    stamped->twist.linear.y = u.y();
-    cmd_stamped_pub_.publish(stamped);
-    cmd_pub_.publish(boost::make_shared<geometry_msgs::Twist>(stamped->twist));
-  }
-
-  void PublishRoute() {
-    nav_msgs::PathPtr path(new nav_msgs::Path);
-    path->header.frame_id = config_.map_frame;
-    for (const Vec2& w : config_.Route()) {
-      geometry_msgs::PoseStamped pose;
-      pose.header.frame_id = config_.map_frame;
-      pose.pose.position = ros_conv::ToPoint(w);
-      pose.pose.orientation.w = 1.0;
-      path->poses.push_back(pose);
-    }
-    path_pub_.publish(path);
-  }
-
   ros_params::RouteFollowerConfig config_;
   std::unique_ptr<control::PdController> pd_;
   ros::Publisher cmd_pub_, cmd_stamped_pub_, path_pub_;
   ros::Subscriber pose_sub_;
-  ros_ring::StepStamps stamps_;
-  Vec2 last_command_ = Vec2::Zero();
+  ros_ring::StepRing ring_;
   int done_steps_ = 0;
   unsigned rejected_ = 0;
 };

@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include "entropy_explorer/core/planning/path_smoothing.h"
 #include "entropy_explorer/ros/conversions.h"
 
 namespace entropy_explorer::ros_conv {
@@ -84,6 +85,28 @@ geometry_msgs::PoseStamped MakeNoGoal(const ros::Time& stamp) {
   msg.pose.position.y = std::numeric_limits<double>::quiet_NaN();
   msg.pose.orientation.w = 1.0;
   return msg;
+}
+
+PlannerStatusPtr MakePlannerStatus(const ros::Time& stamp, const std::string& frame,
+                                   const planning::Replanner& replanner,
+                                   const planning::ReplanOutcome& outcome,
+                                   double last_planning_time_ms, std::uint32_t rejected_messages) {
+  PlannerStatusPtr status(new PlannerStatus);
+  status->header.stamp = stamp;
+  status->header.frame_id = frame;
+  status->has_map = replanner.has_map();
+  status->has_goal = replanner.goal().has_value();
+  status->replan_reason = planning::ToString(outcome.reason);
+  status->last_status = replanner.plans() > 0 ? planning::ToString(replanner.last_status()) : "";
+  status->plans = static_cast<std::uint32_t>(replanner.plans());
+  status->failures = static_cast<std::uint32_t>(replanner.failures());
+  status->path_poses = static_cast<std::uint32_t>(replanner.path().size());
+  status->path_length_m = planning::PolylineLength(replanner.path());
+  status->last_planning_time_ms = last_planning_time_ms;
+  status->rejected_messages = rejected_messages;
+  status->path_narrow = replanner.path_narrow();
+  status->narrow_plans = static_cast<std::uint32_t>(replanner.narrow_plans());
+  return status;
 }
 
 }  // namespace entropy_explorer::ros_conv

@@ -12,6 +12,8 @@
 
 #include "entropy_explorer/core/common/grid_info.h"
 #include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/planning/replanner.h"
+#include "entropy_explorer/PlannerStatus.h"
 
 namespace entropy_explorer::ros_conv {
 
@@ -41,5 +43,12 @@ bool IsNoGoal(const geometry_msgs::PoseStamped& msg);
 
 /// A "no goal" message stamped `stamp` (empty frame, NaN position).
 geometry_msgs::PoseStamped MakeNoGoal(const ros::Time& stamp);
+
+/// planner/status after a step: the replanner's state, the step's outcome, the wall time of
+/// the last query that ran (ms) and the number of messages the node refused.
+PlannerStatusPtr MakePlannerStatus(const ros::Time& stamp, const std::string& frame,
+                                   const planning::Replanner& replanner,
+                                   const planning::ReplanOutcome& outcome,
+                                   double last_planning_time_ms, std::uint32_t rejected_messages);
 
 }  // namespace entropy_explorer::ros_conv
