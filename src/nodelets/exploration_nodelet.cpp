@@ -10,19 +10,18 @@
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 
-#include <limits>
 #include <memory>
 #include <optional>
 
 #include "entropy_explorer/BeaconMap.h"
-#include "entropy_explorer/ExplorationStatus.h"
 #include "entropy_explorer/MapStep.h"
 #include "entropy_explorer/PlannerStatus.h"
 #include "entropy_explorer/core/exploration/exploration_state.h"
 #include "entropy_explorer/ros/conversions.h"
+#include "entropy_explorer/ros/exploration_messages.h"
 #include "entropy_explorer/ros/exploration_params.h"
 #include "entropy_explorer/ros/grid_messages.h"
-#include "entropy_explorer/ros/step_stamps.h"
+#include "entropy_explorer/ros/step_ring.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
@@ -92,12 +91,11 @@ class ExplorationNodelet : public nodelet::Nodelet {
     }
   }
 
-  void OnStep(const PoseMsg::ConstPtr& pose, const MapStep::ConstPtr& step) {
+  void OnStep(const PoseMsg::ConstPtr& pose, const MapStep::ConstPtr& /*step*/) {
     const ros::Time& stamp = pose->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again; an older one is dropped.
-    if (!stamps_.Admit(stamp, [&] { Publish(stamp); })) return;
-    stamps_.Answer(stamp);
-    (void)step;
+    if (!ring_.Admit(stamp)) return;
+    ring_.Answer(stamp);
     const Vec2 robot = ros_conv::ToEigen(pose->pose.pose.position);
     if (!map_ || !ros_conv::AllFinite(robot.x(), robot.y())) {
       Publish(stamp);  // nothing to decide on yet: re-emit "no goal"
@@ -109,68 +107,23 @@ class ExplorationNodelet : public nodelet::Nodelet {
     }
     if (last_.phase == exploration::ExplorationPhase::kStopped && !stop_logged_) {
       stop_logged_ = true;
-      NODELET_INFO("exploration: stopped at t = %.1f s: %s (%d goals, %d blacklisted, %d moved, "
-                   "%d wider window, %d nearest frontier, %d narrow passage; %d reachable "
-                   "frontier cells%s)",
-                   stamp.toSec(), exploration::ToString(last_.stop_reason),
-                   state_->goals_selected(), state_->goals_blacklisted(), state_->goals_moved(),
-                   state_->wider_window_selections(), state_->nearest_frontier_selections(),
-                   state_->narrow_passage_selections(), last_.reachable_frontier_cells,
-                   last_.robot_in_inflation ? ", the robot in the inflation band" : "");
+      NODELET_INFO("exploration: stopped at t = %.1f s: %s", stamp.toSec(),
+                   ros_conv::DescribeStop(last_, *state_).c_str());
     }
     Publish(stamp);
-    if (last_.selection_ran && config_.publish_layers) PublishLayers(stamp);
-  }
-
-  void Publish(const ros::Time& stamp) {
-    geometry_msgs::PoseStampedPtr goal(new geometry_msgs::PoseStamped);
-    goal->header.stamp = stamp;
-    goal->header.frame_id = config_.map_frame;
-    goal->pose.orientation.w = 1.0;
-    const bool has_goal = last_.has_goal && last_.phase == exploration::ExplorationPhase::kExploring;
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    goal->pose.position.x = has_goal ? last_.goal.x() : nan;  // NaN = no goal (README)
-    goal->pose.position.y = has_goal ? last_.goal.y() : nan;
-    goal_pub_.publish(goal);
-
-    ExplorationStatusPtr status(new ExplorationStatus);
-    status->header = goal->header;
-    status->state = exploration::ToString(last_.phase);
-    status->stop_reason = exploration::ToString(last_.stop_reason);
-    status->coverage = known_fraction_;  // share of map cells observed (truth-free)
-    status->normalized_entropy = map_ ? map_->NormalizedEntropy() : 1.0;
-    status->has_goal = has_goal;
-    status->goal = ros_conv::ToPoint(last_.goal);
-    status->goal_score = last_.terms.score;
-    status->goal_gradient = last_.terms.gradient;
-    status->goal_distance_m = last_.terms.distance_m;
-    status->goal_visit = last_.terms.visit;
-    status->goal_beacon_term = last_.terms.beacon_term;
-    status->goals_selected = state_->goals_selected();
-    status->goals_blacklisted = state_->goals_blacklisted();
-    status->selection_source = exploration::ToString(last_.source);
-    status->wider_window_selections = state_->wider_window_selections();
-    status->nearest_frontier_selections = state_->nearest_frontier_selections();
-    status->narrow_passage_selections = state_->narrow_passage_selections();
-    status->goals_moved = state_->goals_moved();
-    status->reachable_frontier_cells = last_.reachable_frontier_cells;
-    status->robot_in_inflation = last_.robot_in_inflation;
-    status_pub_.publish(status);
-  }
-
-  void PublishLayers(const ros::Time& stamp) {
-    const auto* entropy = dynamic_cast<const exploration::EntropyGoalSelector*>(&state_->selector());
-    if (entropy == nullptr || !map_) return;
-    const GridInfo& info = map_->info();
-    const cv::Mat* layers[] = {&entropy->layers().entropy, &entropy->layers().gradient,
-                               &entropy->visits(), &entropy->scores()};
-    const double scale[] = {std::log(2.0), 1.0, 1.0, entropy->max_score()};
-    for (size_t i = 0; i < layer_pubs_.size(); ++i) {
-      if (layer_pubs_[i].getNumSubscribers() == 0) continue;
-      const GridInfo& layer_info = i == 2 ? entropy->visit_info() : info;
-      layer_pubs_[i].publish(ros_conv::LayerToGridMsg(*layers[i], scale[i], layer_info,
-                                                      config_.map_frame, stamp));
+    if (last_.selection_ran && config_.publish_layers && map_) {
+      ros_conv::PublishSelectorLayers(state_->selector(), *map_, config_.map_frame, stamp,
+                                      layer_pubs_);
     }
+  }
+
+  // The step's answer, kept for a re-send: the goal, then the status.
+  void Publish(const ros::Time& stamp) {
+    const std::string& frame = config_.map_frame;
+    ring_.Publish(stamp, goal_pub_, ros_conv::MakeGoalMsg(stamp, frame, last_));
+    ring_.Publish(stamp, status_pub_,
+                  ros_conv::MakeExplorationStatus(stamp, frame, last_, *state_, known_fraction_,
+                                                  map_ ? map_->NormalizedEntropy() : 1.0));
   }
 
   bool OnPause(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
@@ -205,7 +158,7 @@ class ExplorationNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<MapStep> step_sub_;
   std::unique_ptr<message_filters::TimeSynchronizer<PoseMsg, MapStep>> sync_;
   ros::ServiceServer pause_srv_, resume_srv_, stop_srv_;
-  ros_ring::StepStamps stamps_;
+  ros_ring::StepRing ring_;
   bool stop_logged_ = false;
   unsigned rejected_maps_ = 0;
   double known_fraction_ = 0.0;
