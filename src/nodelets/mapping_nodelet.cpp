@@ -2,14 +2,12 @@
 // OctoMap mirror, emits one mapping/step per step of the ring, publishes the map every few steps
 // and saves it on request or when unloaded.
 #include <message_filters/subscriber.h>
-#include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
-#include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,13 +15,12 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <string>
 
-#include "entropy_explorer/MapStep.h"
 #include "entropy_explorer/SaveMap.h"
 #include "entropy_explorer/ros/map_builder.h"
+#include "entropy_explorer/ros/map_outputs.h"
 #include "entropy_explorer/ros/mapping_conversions.h"
 #include "entropy_explorer/ros/mapping_params.h"
-#include "entropy_explorer/ros/step_stamps.h"
-#include "entropy_explorer/ros/topics.h"
+#include "entropy_explorer/ros/step_ring.h"
 
 namespace entropy_explorer {
 
@@ -48,14 +45,7 @@ class MappingNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    marker_style_.height_colour = config_.markers_height_colour;
-    marker_style_.colour.r = config_.marker_colour[0];
-    marker_style_.colour.g = config_.marker_colour[1];
-    marker_style_.colour.b = config_.marker_colour[2];
-    marker_style_.colour.a = config_.marker_colour[3];
-    map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 5, true);
-    entropy_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map_entropy", 5, true);
-    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("octomap/occupied_cells", 1);
+    outputs_ = std::make_unique<ros_mapping::MapOutputs>(nh, config_);
 
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     // tf on this nodelet's own queue, not a listener thread: the simulator publishes a step's
@@ -77,7 +67,7 @@ class MappingNodelet : public nodelet::Nodelet {
         });
     scan_sub_.subscribe(nh, "scan", config_.scan_queue_size);
     // Advertised last: a listener that sees mapping/step knows the scans are subscribed.
-    step_pub_ = nh.advertise<MapStep>("mapping/step", ros_topics::kPerStepQueue);
+    outputs_->AdvertiseStep(nh);
     save_srv_ = getPrivateNodeHandle().advertiseService("save_map", &MappingNodelet::OnSave, this);
     NODELET_INFO("mapping: %s, pose %s <- %s, laser mounted on %s",
                  builder_->HasGrid() ? "grid bounded by the world / bounds" : "grid grows to fit",
@@ -88,11 +78,7 @@ class MappingNodelet : public nodelet::Nodelet {
   void OnScan(const Scan::ConstPtr& scan) {
     const ros::Time stamp = scan->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again, not a new computation.
-    if (!stamps_.Admit(
-            stamp, [this] { step_pub_.publish(last_step_); },
-            [this] { Skipped("scan older than the last one"); })) {
-      return;
-    }
+    if (!ring_.Admit(stamp, [] {}, [this] { Skipped("scan older than the last one"); })) return;
     std::string problem = ros_conv::LaserScanProblem(*scan);
     if (problem.empty()) {
       const ros_conv::LaserPoseLookup pose =
@@ -123,7 +109,7 @@ class MappingNodelet : public nodelet::Nodelet {
                 ? "empty frame_id"
                 : "no transform to " + config_.fixed_frame + " at the scan's stamp");
     // The ring still gets its step when the scan was the step's only one.
-    if (stamps_.Classify(scan->header.stamp) == ros_ring::StepArrival::kNew) {
+    if (ring_.Classify(scan->header.stamp) == ros_ring::StepArrival::kNew) {
       EndStep(scan->header.stamp);
     }
   }
@@ -135,33 +121,8 @@ class MappingNodelet : public nodelet::Nodelet {
   }
 
   void EndStep(const ros::Time& stamp) {
-    MapStep::Ptr step(new MapStep);
-    step->map_published = builder_->HasGrid() && steps_ % config_.publish_every_n_steps == 0;
-    // The map goes out before the step, so a stage woken by the step already has it.
-    if (step->map_published) {
-      nav_msgs::OccupancyGrid::Ptr map(new nav_msgs::OccupancyGrid);
-      ros_conv::ToOccupancyGridMsg(*builder_->grid(), config_.fixed_frame, stamp, map.get());
-      map_pub_.publish(map);
-      nav_msgs::OccupancyGrid::Ptr entropy(new nav_msgs::OccupancyGrid);
-      ros_conv::ToEntropyGridMsg(*builder_->grid(), config_.fixed_frame, stamp, entropy.get());
-      entropy_pub_.publish(entropy);
-    }
-    if (builder_->HasGrid() && steps_ % config_.markers_every_n_steps == 0 &&
-        markers_pub_.getNumSubscribers() > 0) {
-      markers_pub_.publish(
-          boost::make_shared<visualization_msgs::MarkerArray>(ros_conv::MakeOccupiedCellMarkers(
-              builder_->mirror()->OccupiedCellCentres(config_.marker_occupied_thresh),
-              builder_->grid()->info().resolution_m, config_.fixed_frame, stamp, marker_style_)));
-    }
-    step->header.stamp = stamp;
-    step->header.frame_id = config_.fixed_frame;
-    step->scans_integrated = integrated_;
-    step->scans_skipped = skipped_;
-    step->normalized_entropy = builder_->NormalizedEntropy();
-    step_pub_.publish(step);
-    last_step_ = step;
-    stamps_.Answer(stamp);
-    ++steps_;
+    outputs_->Publish(stamp, steps_++, builder_.get(), integrated_, skipped_, &ring_);
+    ring_.Answer(stamp);
   }
 
   bool OnSave(SaveMap::Request& req, SaveMap::Response& res) {
@@ -191,15 +152,13 @@ class MappingNodelet : public nodelet::Nodelet {
 
   ros_params::MappingNodeConfig config_;
   std::unique_ptr<ros_mapping::MapBuilder> builder_;
-  ros_conv::OccupiedMarkerStyle marker_style_;
-  ros::Publisher map_pub_, entropy_pub_, markers_pub_, step_pub_;
+  std::unique_ptr<ros_mapping::MapOutputs> outputs_;
   ros::ServiceServer save_srv_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   message_filters::Subscriber<Scan> scan_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<Scan>> filter_;
-  MapStep::ConstPtr last_step_;
-  ros_ring::StepStamps stamps_;
+  ros_ring::StepRing ring_;
   unsigned steps_ = 0;
   unsigned integrated_ = 0;
   unsigned skipped_ = 0;
