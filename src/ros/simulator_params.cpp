@@ -44,6 +44,16 @@ ValidationErrors SimulatorNodeConfig::Validate() const {
   return errors;
 }
 
+sim::LockstepConfig LockstepConfigOf(const SimulatorNodeConfig& config) {
+  sim::LockstepConfig gate;
+  gate.lockstep = config.lockstep;
+  gate.dt_s = config.sim.dt_s;
+  gate.real_time_factor = config.real_time_factor;
+  gate.watchdog_timeout_s = config.watchdog_timeout_s;
+  gate.watchdog_max_resends = config.watchdog_max_resends;
+  return gate;
+}
+
 SimulatorNodeConfig LoadSimulatorNodeConfig(const ros::NodeHandle& pnh) {
   SimulatorNodeConfig c;
   ValidationErrors e;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "entropy_explorer/core/sim/fault_schedule.h"
+#include "entropy_explorer/core/sim/lockstep_gate.h"
 #include "entropy_explorer/core/sim/simulator.h"
 #include "entropy_explorer/core/sim/step_listeners.h"
 #include "entropy_explorer/core/world/world.h"
@@ -40,6 +41,9 @@ struct SimulatorNodeConfig {
 
 /// Reads the simulator's private parameters; throws ConfigError listing every problem.
 SimulatorNodeConfig LoadSimulatorNodeConfig(const ros::NodeHandle& pnh);
+
+/// The lockstep gate's settings (lockstep, dt, pacing, watchdog) of a simulator node config.
+sim::LockstepConfig LockstepConfigOf(const SimulatorNodeConfig& config);
 
 /// Loads and validates the world file; throws ConfigError with every error the loader found.
 world::World LoadWorldOrThrow(const std::string& path);
