@@ -40,13 +40,13 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   void LogGuardStats() {
     const control::GuardStats& g = follower_->guard_stats();
-    NODELET_INFO("controller: t = %.1f s, guard changed %lu of %lu commands (%lu slowed, %lu "
-                 "slid, %lu stopped, %lu backed off); %lu speed-limited by clearance",
-                 ring_.last().toSec(), static_cast<unsigned long>(g.interventions),
-                 static_cast<unsigned long>(g.commands), static_cast<unsigned long>(g.slowed),
-                 static_cast<unsigned long>(g.slid), static_cast<unsigned long>(g.stopped),
-                 static_cast<unsigned long>(g.backed_off),
-                 static_cast<unsigned long>(g.speed_limited));
+    NODELET_INFO(
+        "controller: t = %.1f s, guard changed %lu of %lu commands (%lu slowed, %lu "
+        "slid, %lu stopped, %lu backed off); %lu speed-limited by clearance",
+        ring_.last().toSec(), static_cast<unsigned long>(g.interventions),
+        static_cast<unsigned long>(g.commands), static_cast<unsigned long>(g.slowed),
+        static_cast<unsigned long>(g.slid), static_cast<unsigned long>(g.stopped),
+        static_cast<unsigned long>(g.backed_off), static_cast<unsigned long>(g.speed_limited));
   }
 
   void onInit() override {
@@ -108,8 +108,8 @@ class ControllerNodelet : public nodelet::Nodelet {
       u = follower_->Compute(position, dt);
     }
     ros_conv::PublishCommand(stamp, config_.base_frame, u, cmd_stamped_pub_, cmd_pub_, &ring_);
-    status_pub_.publish(ros_conv::MakeControllerStatus(stamp, config_.map_frame, *follower_,
-                                                       rejected_));
+    status_pub_.publish(
+        ros_conv::MakeControllerStatus(stamp, config_.map_frame, *follower_, rejected_));
     if (++steps_ % kGuardLogEverySteps == 0) LogGuardStats();
   }
 

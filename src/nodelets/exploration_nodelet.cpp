@@ -6,12 +6,12 @@
 #include <message_filters/time_synchronizer.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 
 #include <memory>
 #include <optional>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "entropy_explorer/BeaconMap.h"
 #include "entropy_explorer/MapStep.h"
@@ -48,15 +48,16 @@ class ExplorationNodelet : public nodelet::Nodelet {
     status_pub_ =
         nh.advertise<ExplorationStatus>("exploration/status", ros_topics::kPerStepQueue, true);
     for (const char* layer : {"entropy", "gradient", "visit", "score"}) {
-      layer_pubs_.push_back(nh.advertise<nav_msgs::OccupancyGrid>(
-          std::string("exploration/") + layer, 1, true));
+      layer_pubs_.push_back(
+          nh.advertise<nav_msgs::OccupancyGrid>(std::string("exploration/") + layer, 1, true));
     }
     map_sub_ = nh.subscribe("map", 2, &ExplorationNodelet::OnMap, this);
     beacons_sub_ = nh.subscribe("beacons/map", 10, &ExplorationNodelet::OnBeacons, this);
     planner_sub_ = nh.subscribe("planner/status", 10, &ExplorationNodelet::OnPlannerStatus, this);
     pose_sub_.subscribe(nh, "pose", 20);
     step_sub_.subscribe(nh, "mapping/step", 20);
-    sync_ = std::make_unique<message_filters::TimeSynchronizer<PoseMsg, MapStep>>(pose_sub_, step_sub_, 20);
+    sync_ = std::make_unique<message_filters::TimeSynchronizer<PoseMsg, MapStep>>(pose_sub_,
+                                                                                  step_sub_, 20);
     sync_->registerCallback(&ExplorationNodelet::OnStep, this);
     pause_srv_ = nh.advertiseService("exploration/pause", &ExplorationNodelet::OnPause, this);
     resume_srv_ = nh.advertiseService("exploration/resume", &ExplorationNodelet::OnResume, this);
@@ -69,8 +70,9 @@ class ExplorationNodelet : public nodelet::Nodelet {
       known_fraction_ = ros_conv::KnownFraction(*msg);
     } else {
       ++rejected_maps_;
-      NODELET_WARN_THROTTLE(5.0, "exploration: map rejected (rotated origin or size mismatch), %u so far",
-                            rejected_maps_);
+      NODELET_WARN_THROTTLE(
+          5.0, "exploration: map rejected (rotated origin or size mismatch), %u so far",
+          rejected_maps_);
     }
   }
 

@@ -1,31 +1,23 @@
 // Localization nodelet: one step of the lockstep ring per odom + beacons/observed pair (SPEC
 // section 5). Publishes, in this order: beacons/map, pose, tf map -> odom, then particles and
 // beacons/markers every N steps, then localization/status.
-#include <geometry_msgs/PoseArray.h>
-#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
-#include <tf2_msgs/TFMessage.h>
-#include <visualization_msgs/MarkerArray.h>
 
-#include <algorithm>
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
 #include <vector>
 
-#include "entropy_explorer/BeaconMap.h"
 #include "entropy_explorer/BeaconObservations.h"
-#include "entropy_explorer/LocalizationStatus.h"
 #include "entropy_explorer/core/localization/localizer.h"
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/localization_conversions.h"
 #include "entropy_explorer/ros/localization_inputs.h"
+#include "entropy_explorer/ros/localization_outputs.h"
 #include "entropy_explorer/ros/localization_params.h"
-#include "entropy_explorer/ros/mapping_conversions.h"
 #include "entropy_explorer/ros/step_ring.h"
-#include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer {
 
@@ -44,29 +36,17 @@ class LocalizationNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    names_ = {config_.map_frame, config_.mode_name, config_.sensors_name, config_.MapperName()};
-    pose_pub_ =
-        nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("pose", ros_topics::kPerStepQueue);
-    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
-    map_pub_ = nh.advertise<BeaconMap>("beacons/map", ros_topics::kPerStepQueue);
-    particles_pub_ = nh.advertise<geometry_msgs::PoseArray>("particles", 2);
-    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("beacons/markers", 2);
-    status_pub_ =
-        nh.advertise<LocalizationStatus>("localization/status", ros_topics::kPerStepQueue);
-
-    const ros_loc::StepExtra extra =
-        config_.localizer.mode == localization::LocalizationMode::kGroundTruth
-            ? ros_loc::StepExtra::kGroundTruth
-            : (config_.UsesScan() ? ros_loc::StepExtra::kScan : ros_loc::StepExtra::kNone);
+    outputs_ = std::make_unique<ros_loc::LocalizationOutputs>(nh, config_);
     inputs_ = std::make_unique<ros_loc::StepInputs>(
-        nh, extra, config_.sync_queue_size,
+        nh, ros_loc::StepExtraOf(config_), config_.sync_queue_size,
         [this](const auto& odom, const auto& obs, const auto& truth, const auto& scan) {
           OnStep(odom, obs, truth, scan);
         });
-    NODELET_INFO("localization: mode %s, sensors %s, beacon mapper %s, %d particles, start "
-                 "(%.2f, %.2f)",
-                 config_.mode_name.c_str(), config_.sensors_name.c_str(), names_.beacon_mapper.c_str(),
-                 config_.localizer.slam.pf.num_particles, config_.start.x(), config_.start.y());
+    NODELET_INFO(
+        "localization: mode %s, sensors %s, beacon mapper %s, %d particles, start "
+        "(%.2f, %.2f)",
+        config_.mode_name.c_str(), config_.sensors_name.c_str(), config_.MapperName().c_str(),
+        config_.localizer.slam.pf.num_particles, config_.start.x(), config_.start.y());
   }
 
   void OnStep(const Odometry::ConstPtr& odom, const Observations::ConstPtr& obs,
@@ -80,11 +60,13 @@ class LocalizationNodelet : public nodelet::Nodelet {
                             "(%u so far)",
                             stamp.toSec(), ring_.last().toSec(), ring_.stamps().old());
     };
-    if (!ring_.Admit(stamp, [this] { PublishStatus(ring_.last()); }, drop)) return;
+    if (!ring_.Admit(
+            stamp, [this] { outputs_->PublishStatus(ring_.last(), *localizer_, Counts()); }, drop))
+      return;
     ring_.Answer(stamp);
     const std::uint32_t step = counts_.steps++;
     if (Localize(*odom, *obs, truth, scan)) map_to_odom_ = localizer_->Mean() - odom_position_;
-    Publish(stamp, step);
+    outputs_->Publish(stamp, step, *localizer_, map_to_odom_, Counts(), &ring_);
   }
 
   // One localizer step on the step's messages; false when they were refused (estimate kept).
@@ -135,52 +117,23 @@ class LocalizationNodelet : public nodelet::Nodelet {
     return false;
   }
 
-  // The step's answer, kept for a re-send: the beacon map first (exploration reads it when
-  // mapping/step arrives, which the tf below triggers on another thread; published after, it
-  // raced that step and same-seed runs chose different goals), then pose and tf; particles and
-  // markers every N steps; then the status.
-  void Publish(const ros::Time& stamp, std::uint32_t step) {
-    const std::string& map = config_.map_frame;
-    const localization::BeaconSet beacons = localizer_->Beacons();
-    map_msg_ = ros_conv::MakeBeaconMap(stamp, map, beacons);
-    ring_.Publish(stamp, map_pub_, map_msg_);
-    ring_.Publish(stamp, pose_pub_,
-                  ros_conv::MakePoseWithCovariance(stamp, map, localizer_->Mean(),
-                                                   localizer_->Covariance()));
-    tf2_msgs::TFMessagePtr tf(new tf2_msgs::TFMessage);
-    tf->transforms.push_back(
-        ros_conv::TranslationTransform(stamp, map, config_.odom_frame, map_to_odom_));
-    ring_.Publish(stamp, tf_pub_, tf);
-    if (step % config_.particles_every_n_steps == 0 && particles_pub_.getNumSubscribers() > 0) {
-      particles_pub_.publish(ros_conv::MakeParticleArray(stamp, map, localizer_->Particles()));
-    }
-    if (step % config_.markers_every_n_steps == 0 && markers_pub_.getNumSubscribers() > 0) {
-      markers_pub_.publish(
-          ros_conv::MakeBeaconMarkers(stamp, map, beacons, config_.markers_sigma_scale));
-    }
-    PublishStatus(stamp);
-  }
-
-  void PublishStatus(const ros::Time& stamp) {
+  const ros_conv::LocalizationInputCounts& Counts() {
     counts_.resent_steps = ring_.stamps().resent();
     counts_.old_stamps_dropped = ring_.stamps().old();
-    status_pub_.publish(
-        ros_conv::MakeLocalizationStatus(stamp, names_, *localizer_, *map_msg_, counts_));
+    return counts_;
   }
 
   ros_params::LocalizationNodeConfig config_;
   std::unique_ptr<localization::Localizer> localizer_;
-  ros::Publisher pose_pub_, tf_pub_, map_pub_, particles_pub_, markers_pub_, status_pub_;
+  std::unique_ptr<ros_loc::LocalizationOutputs> outputs_;
   std::unique_ptr<ros_loc::StepInputs> inputs_;
 
   ros_ring::StepRing ring_;
   ros_conv::LocalizationInputCounts counts_;
-  ros_conv::LocalizationNames names_;
   Vec2 map_to_odom_ = Vec2::Zero();
   Vec2 odom_position_ = Vec2::Zero();
   std::vector<Vec2> observations_;
   Mat2 camera_cov_ = Mat2::Identity();
-  BeaconMapPtr map_msg_;
 };
 
 }  // namespace entropy_explorer

@@ -78,7 +78,9 @@ class MappingNodelet : public nodelet::Nodelet {
   void OnScan(const Scan::ConstPtr& scan) {
     const ros::Time stamp = scan->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again, not a new computation.
-    if (!ring_.Admit(stamp, [] {}, [this] { Skipped("scan older than the last one"); })) return;
+    if (!ring_.Admit(
+            stamp, [] {}, [this] { Skipped("scan older than the last one"); }))
+      return;
     std::string problem = ros_conv::LaserScanProblem(*scan);
     if (problem.empty()) {
       const ros_conv::LaserPoseLookup pose =

@@ -45,15 +45,15 @@ class PlannerNodelet : public nodelet::Nodelet {
         pose_sub_, goal_sub_, config_.sync_queue_size);
     sync_->registerCallback(&PlannerNodelet::OnStep, this);
     const planning::InflationConfig& inflation = config_.replanner.inflation;
-    const std::string narrow = inflation.HasNarrow() ? "down to a margin of " +
-                                                           std::to_string(inflation.narrow_margin_m) +
-                                                           " m"
-                                                     : "off";
-    NODELET_INFO("planner: %s, replan every %d steps, inflation %.2f + %.2f m, soft band %.2f m "
-                 "at %.2f m per cell, narrow passages %s", config_.planner.c_str(),
-                 config_.replanner.replan_every_n_steps, inflation.robot_radius_m,
-                 inflation.margin_m, inflation.soft_margin_m, inflation.soft_cost_m,
-                 narrow.c_str());
+    const std::string narrow =
+        inflation.HasNarrow()
+            ? "down to a margin of " + std::to_string(inflation.narrow_margin_m) + " m"
+            : "off";
+    NODELET_INFO(
+        "planner: %s, replan every %d steps, inflation %.2f + %.2f m, soft band %.2f m "
+        "at %.2f m per cell, narrow passages %s",
+        config_.planner.c_str(), config_.replanner.replan_every_n_steps, inflation.robot_radius_m,
+        inflation.margin_m, inflation.soft_margin_m, inflation.soft_cost_m, narrow.c_str());
   }
 
   void OnMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {

@@ -6,10 +6,10 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 
 #include <memory>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "entropy_explorer/core/control/pd_controller.h"
 #include "entropy_explorer/ros/controller_messages.h"

@@ -5,12 +5,12 @@
 #include <geometry_msgs/Twist.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_msgs/Header.h>
 #include <std_srvs/Trigger.h>
 
 #include <memory>
+#include <pluginlib/class_list_macros.hpp>
 #include <string>
 
 #include "entropy_explorer/ros/simulator_loop.h"

@@ -4,6 +4,13 @@
 
 namespace entropy_explorer::ros_loc {
 
+StepExtra StepExtraOf(const ros_params::LocalizationNodeConfig& config) {
+  if (config.localizer.mode == localization::LocalizationMode::kGroundTruth) {
+    return StepExtra::kGroundTruth;
+  }
+  return config.UsesScan() ? StepExtra::kScan : StepExtra::kNone;
+}
+
 StepInputs::StepInputs(ros::NodeHandle& nh, StepExtra extra, int queue_size, Callback callback)
     : callback_(std::move(callback)) {
   const int q = queue_size;

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "entropy_explorer/BeaconObservations.h"
+#include "entropy_explorer/ros/localization_params.h"
 
 namespace entropy_explorer::ros_loc {
 
@@ -19,6 +20,9 @@ enum class StepExtra {
   kGroundTruth,  ///< + ground_truth (the ground-truth mode)
   kScan,         ///< + scan (the particle filter weighing with the LiDAR)
 };
+
+/// The extra input the configured localizer needs.
+StepExtra StepExtraOf(const ros_params::LocalizationNodeConfig& config);
 
 /// The localization step's inputs: odom, beacons/observed and, per StepExtra, ground_truth or
 /// scan, matched by exact stamp. Each complete set calls the callback once; a missing extra
