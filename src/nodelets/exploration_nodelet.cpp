@@ -7,7 +7,6 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
-#include <std_srvs/Trigger.h>
 
 #include <memory>
 #include <optional>
@@ -59,9 +58,7 @@ class ExplorationNodelet : public nodelet::Nodelet {
     sync_ = std::make_unique<message_filters::TimeSynchronizer<PoseMsg, MapStep>>(pose_sub_,
                                                                                   step_sub_, 20);
     sync_->registerCallback(&ExplorationNodelet::OnStep, this);
-    pause_srv_ = nh.advertiseService("exploration/pause", &ExplorationNodelet::OnPause, this);
-    resume_srv_ = nh.advertiseService("exploration/resume", &ExplorationNodelet::OnResume, this);
-    stop_srv_ = nh.advertiseService("exploration/stop", &ExplorationNodelet::OnStop, this);
+    services_ = ros_conv::AdvertiseExplorationServices(nh, state_.get());
     NODELET_INFO("exploration: %s goal selector", config_.goal_selector.c_str());
   }
 
@@ -128,25 +125,6 @@ class ExplorationNodelet : public nodelet::Nodelet {
                                                   map_ ? map_->NormalizedEntropy() : 1.0));
   }
 
-  bool OnPause(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-    state_->Pause();
-    res.success = true;
-    res.message = "exploration paused";
-    return true;
-  }
-  bool OnResume(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-    res.success = state_->phase() != exploration::ExplorationPhase::kStopped;
-    if (res.success) state_->Resume();
-    res.message = res.success ? "exploration resumed" : "exploration has stopped and cannot resume";
-    return true;
-  }
-  bool OnStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-    state_->Stop();
-    res.success = true;
-    res.message = "exploration stopped by the user";
-    return true;
-  }
-
   ros_params::ExplorationNodeConfig config_;
   std::unique_ptr<exploration::ExplorationState> state_;
   std::optional<mapping::OccupancyGrid> map_;
@@ -159,7 +137,7 @@ class ExplorationNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<PoseMsg> pose_sub_;
   message_filters::Subscriber<MapStep> step_sub_;
   std::unique_ptr<message_filters::TimeSynchronizer<PoseMsg, MapStep>> sync_;
-  ros::ServiceServer pause_srv_, resume_srv_, stop_srv_;
+  std::vector<ros::ServiceServer> services_;
   ros_ring::StepRing ring_;
   bool stop_logged_ = false;
   unsigned rejected_maps_ = 0;

@@ -1,5 +1,7 @@
 #include "entropy_explorer/ros/exploration_messages.h"
 
+#include <std_srvs/Trigger.h>
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -87,6 +89,37 @@ void PublishSelectorLayers(const exploration::GoalSelector& selector,
     const GridInfo& info = i == 2 ? entropy->visit_info() : map.info();
     pubs[i].publish(LayerToGridMsg(*layers[i], scale[i], info, frame, stamp));
   }
+}
+
+std::vector<ros::ServiceServer> AdvertiseExplorationServices(ros::NodeHandle& nh,
+                                                             exploration::ExplorationState* state) {
+  using Request = std_srvs::Trigger::Request;
+  using Response = std_srvs::Trigger::Response;
+  using Handler = boost::function<bool(Request&, Response&)>;
+  std::vector<ros::ServiceServer> servers;
+  servers.push_back(nh.advertiseService<Request, Response>(
+      "exploration/pause", Handler([state](Request&, Response& res) {
+        state->Pause();
+        res.success = true;
+        res.message = "exploration paused";
+        return true;
+      })));
+  servers.push_back(nh.advertiseService<Request, Response>(
+      "exploration/resume", Handler([state](Request&, Response& res) {
+        res.success = state->phase() != exploration::ExplorationPhase::kStopped;
+        if (res.success) state->Resume();
+        res.message =
+            res.success ? "exploration resumed" : "exploration has stopped and cannot resume";
+        return true;
+      })));
+  servers.push_back(nh.advertiseService<Request, Response>(
+      "exploration/stop", Handler([state](Request&, Response& res) {
+        state->Stop();
+        res.success = true;
+        res.message = "exploration stopped by the user";
+        return true;
+      })));
+  return servers;
 }
 
 }  // namespace entropy_explorer::ros_conv

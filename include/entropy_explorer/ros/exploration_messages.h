@@ -1,7 +1,9 @@
 #pragma once
 
 #include <geometry_msgs/PoseStamped.h>
+#include <ros/node_handle.h>
 #include <ros/publisher.h>
+#include <ros/service_server.h>
 #include <ros/time.h>
 
 #include <string>
@@ -35,5 +37,10 @@ std::string DescribeStop(const exploration::ExplorationStep& step,
 void PublishSelectorLayers(const exploration::GoalSelector& selector,
                            const mapping::OccupancyGrid& map, const std::string& frame,
                            const ros::Time& stamp, const std::vector<ros::Publisher>& pubs);
+
+/// exploration/pause, exploration/resume and exploration/stop (std_srvs/Trigger) acting on
+/// `state`, which must outlive the returned servers. Resume fails once exploration stopped.
+std::vector<ros::ServiceServer> AdvertiseExplorationServices(ros::NodeHandle& nh,
+                                                             exploration::ExplorationState* state);
 
 }  // namespace entropy_explorer::ros_conv
