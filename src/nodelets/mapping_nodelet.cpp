@@ -9,8 +9,6 @@
 #include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
 
-#include <algorithm>
-#include <chrono>
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
 #include <string>
@@ -54,12 +52,7 @@ class MappingNodelet : public nodelet::Nodelet {
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh, false);
     filter_ = std::make_unique<tf2_ros::MessageFilter<Scan>>(
         scan_sub_, *tf_buffer_, config_.fixed_frame, config_.scan_queue_size, nh);
-    // Waiting for the scan frame in each of these frames waits for every transform the pose
-    // lookup needs (the tree connects them).
-    std::vector<std::string> targets{config_.fixed_frame, config_.base_frame, config_.MountFrame()};
-    std::sort(targets.begin(), targets.end());
-    targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
-    filter_->setTargetFrames(targets);
+    filter_->setTargetFrames(config_.TfTargetFrames());
     filter_->registerCallback(&MappingNodelet::OnScan, this);
     filter_->registerFailureCallback(
         [this](const Scan::ConstPtr& scan, tf2_ros::FilterFailureReason reason) {
@@ -81,23 +74,8 @@ class MappingNodelet : public nodelet::Nodelet {
     if (!ring_.Admit(
             stamp, [] {}, [this] { Skipped("scan older than the last one"); }))
       return;
-    std::string problem = ros_conv::LaserScanProblem(*scan);
-    if (problem.empty()) {
-      const ros_conv::LaserPoseLookup pose =
-          ros_conv::LookupLaserPose(*tf_buffer_, config_.fixed_frame, config_.base_frame,
-                                    config_.MountFrame(), scan->header.frame_id, stamp);
-      if (pose.pose) {
-        const auto start = std::chrono::steady_clock::now();
-        const ros_mapping::IntegrateResult result =
-            builder_->Integrate(ros_conv::ToScanView(*scan, *pose.pose, config_.max_range_m));
-        integrate_ms_ +=
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                .count();
-        if (result != ros_mapping::IntegrateResult::kIntegrated) problem = ToString(result);
-      } else {
-        problem = pose.reason + ": " + pose.detail;
-      }
-    }
+    const std::string problem =
+        ros_mapping::IntegrateScan(*scan, *tf_buffer_, config_, builder_.get(), &integrate_ms_);
     if (problem.empty()) {
       ++integrated_;
     } else {

@@ -3,10 +3,29 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <chrono>
+
 #include "entropy_explorer/ros/mapping_conversions.h"
 #include "entropy_explorer/ros/topics.h"
 
 namespace entropy_explorer::ros_mapping {
+
+std::string IntegrateScan(const sensor_msgs::LaserScan& scan, const tf2_ros::Buffer& tf,
+                          const ros_params::MappingNodeConfig& config, MapBuilder* builder,
+                          double* integrate_ms) {
+  std::string problem = ros_conv::LaserScanProblem(scan);
+  if (!problem.empty()) return problem;
+  const ros_conv::LaserPoseLookup pose =
+      ros_conv::LookupLaserPose(tf, config.fixed_frame, config.base_frame, config.MountFrame(),
+                                scan.header.frame_id, scan.header.stamp);
+  if (!pose.pose) return pose.reason + ": " + pose.detail;
+  const auto start = std::chrono::steady_clock::now();
+  const IntegrateResult result =
+      builder->Integrate(ros_conv::ToScanView(scan, *pose.pose, config.max_range_m));
+  *integrate_ms +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result == IntegrateResult::kIntegrated ? "" : ToString(result);
+}
 
 MapOutputs::MapOutputs(ros::NodeHandle& nh, const ros_params::MappingNodeConfig& config)
     : config_(config) {

@@ -1,5 +1,7 @@
 #include "entropy_explorer/ros/mapping_params.h"
 
+#include <algorithm>
+
 #include <XmlRpcValue.h>
 
 #include <cmath>
@@ -88,6 +90,13 @@ ValidationErrors MappingNodeConfig::Validate() const {
     e.push_back("scan_queue_size must be >= 1, got " + std::to_string(scan_queue_size));
   }
   return e;
+}
+
+std::vector<std::string> MappingNodeConfig::TfTargetFrames() const {
+  std::vector<std::string> targets{fixed_frame, base_frame, MountFrame()};
+  std::sort(targets.begin(), targets.end());
+  targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+  return targets;
 }
 
 MappingNodeConfig LoadMappingNodeConfig(const ros::NodeHandle& pnh) {

@@ -3,6 +3,10 @@
 #include <ros/node_handle.h>
 #include <ros/publisher.h>
 #include <ros/time.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tf2_ros/buffer.h>
+
+#include <string>
 
 #include "entropy_explorer/MapStep.h"
 #include "entropy_explorer/ros/map_builder.h"
@@ -11,6 +15,13 @@
 #include "entropy_explorer/ros/step_ring.h"
 
 namespace entropy_explorer::ros_mapping {
+
+/// Integrates `scan` into `builder` at the laser's pose in the fixed frame at the scan's stamp
+/// (looked up in `tf` through the base and mount frames): "" when integrated, else why the
+/// scan was skipped. Adds the integration's wall time to `*integrate_ms`.
+std::string IntegrateScan(const sensor_msgs::LaserScan& scan, const tf2_ros::Buffer& tf,
+                          const ros_params::MappingNodeConfig& config, MapBuilder* builder,
+                          double* integrate_ms);
 
 /// What the mapping stage publishes per step, in this order: `map` and `map_entropy` (latched)
 /// every publish_every_n_steps steps once there is a grid, `octomap/occupied_cells` every

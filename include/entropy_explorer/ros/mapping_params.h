@@ -4,6 +4,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "entropy_explorer/core/common/grid_info.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
@@ -51,6 +52,9 @@ struct MappingNodeConfig {
   std::string MountFrame() const {
     return laser_mount_frame.empty() ? base_frame : laser_mount_frame;
   }
+  /// The frames a scan waits for in the tf filter: fixed, base and mount, each once. Waiting
+  /// for the scan frame in each of them waits for every transform the pose lookup needs.
+  std::vector<std::string> TfTargetFrames() const;
 };
 
 /// Reads the mapping nodelet's private parameters; throws ConfigError listing every problem.
