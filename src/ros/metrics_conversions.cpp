@@ -24,6 +24,10 @@ MetricsPtr ToMetricsMsg(const metrics::StepMetrics& m, const ros::Time& stamp) {
   return msg;
 }
 
+MetricsPtr ToMetricsMsg(const metrics::StepMetrics& m, const ros_msgs::StepClock& clock) {
+  return ToMetricsMsg(m, clock.StampOf(m.step));
+}
+
 GridInfo ToGridInfo(const nav_msgs::MapMetaData& info) {
   GridInfo g;
   g.width = static_cast<int>(info.width);
@@ -47,6 +51,65 @@ std::vector<Vec2> ToBeaconPositions(const BeaconMap& map) {
     if (b.confirmed) points.push_back(ToEigen(b.position));
   }
   return points;
+}
+
+metrics::StepRecord TruePositionPart(const nav_msgs::Odometry& truth) {
+  metrics::StepRecord part;
+  part.true_position = ToEigen(truth.pose.pose.position);
+  return part;
+}
+
+metrics::StepRecord OdometryPart(const nav_msgs::Odometry& odom) {
+  metrics::StepRecord part;
+  part.odom_position = ToEigen(odom.pose.pose.position);
+  return part;
+}
+
+metrics::StepRecord EstimatePart(const geometry_msgs::PoseWithCovarianceStamped& pose) {
+  metrics::StepRecord part;
+  part.estimated_position = ToEigen(pose.pose.pose.position);
+  return part;
+}
+
+metrics::StepRecord SimulatorPart(const SimulatorStatus& status) {
+  metrics::StepRecord part;
+  part.collisions = status.collisions;
+  part.path_length_m = status.path_length_m;
+  return part;
+}
+
+metrics::StepRecord BeaconMapPart(const BeaconMap& map) {
+  metrics::StepRecord part;
+  part.mapped_beacons = ToBeaconPositions(map);
+  return part;
+}
+
+metrics::StepRecord EntropyPart(const MapStep& step) {
+  metrics::StepRecord part;
+  part.normalized_entropy = step.normalized_entropy;
+  return part;
+}
+
+metrics::StepRecord PlanPart(const nav_msgs::Path& plan) {
+  metrics::StepRecord part;
+  part.plan = ToPolyline(plan);
+  return part;
+}
+
+metrics::StepRecord PlanningTimePart(const PlannerStatus& status) {
+  metrics::StepRecord part;
+  part.planning_time_ms = status.last_planning_time_ms;
+  return part;
+}
+
+metrics::StepRecord ExplorationPart(const ExplorationStatus& status) {
+  metrics::StepRecord part;
+  part.goals_blacklisted = status.goals_blacklisted;
+  if (status.reachable_frontier_cells >= 0) {
+    part.reachable_frontier_cells = status.reachable_frontier_cells;
+  }
+  if (!status.stop_reason.empty()) part.stop_reason = status.stop_reason;
+  return part;
 }
 
 }  // namespace entropy_explorer::ros_conv
