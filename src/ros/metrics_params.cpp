@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "entropy_explorer/ros/params.h"
+#include "entropy_explorer/ros/simulator_params.h"
 
 namespace entropy_explorer::ros_params {
 namespace {
@@ -54,19 +56,10 @@ void ReadConfigDictionary(const ros::NodeHandle& pnh, std::map<std::string, std:
 }  // namespace
 
 ValidationErrors MetricsNodeConfig::Validate() const {
-  ValidationErrors e = run.Validate();
+  ValidationErrors e = session.Validate();
   if (world_file.empty()) e.push_back("world_file is required (path to the run's world YAML)");
-  if (!std::isfinite(robot_radius_m) || robot_radius_m < 0.0) {
-    e.push_back("robot_radius_m must be finite and >= 0, got " + std::to_string(robot_radius_m));
-  }
-  if (!std::isfinite(dt_s) || dt_s < 1e-9) {
-    e.push_back("dt_s must be >= 1e-9 s, got " + std::to_string(dt_s));
-  }
   if (!std::isfinite(start_time_s) || start_time_s < 0.0) {
     e.push_back("start_time_s must be finite and >= 0, got " + std::to_string(start_time_s));
-  }
-  if (publish_every_n_steps < 1) {
-    e.push_back("publish_every_n_steps must be >= 1, got " + std::to_string(publish_every_n_steps));
   }
   if (queue_size < 1) e.push_back("queue_size must be >= 1, got " + std::to_string(queue_size));
   return e;
@@ -74,27 +67,37 @@ ValidationErrors MetricsNodeConfig::Validate() const {
 
 MetricsNodeConfig LoadMetricsNodeConfig(const ros::NodeHandle& pnh) {
   MetricsNodeConfig c;
+  metrics::RunSessionConfig& s = c.session;
   ValidationErrors e;
   Read(pnh, "world_file", &c.world_file, &e);
   Read(pnh, "faults_file", &c.faults_file, &e);
-  Read(pnh, "seed", &c.seed, &e);
-  Read(pnh, "results", &c.results, &e);
-  Read(pnh, "robot_radius_m", &c.robot_radius_m, &e);
-  Read(pnh, "beacon_association_radius_m", &c.run.beacon_association_radius_m, &e);
-  int split_step = static_cast<int>(c.run.split_step);
+  Read(pnh, "seed", &s.seed, &e);
+  Read(pnh, "results", &s.results_path, &e);
+  Read(pnh, "robot_radius_m", &s.robot_radius_m, &e);
+  Read(pnh, "beacon_association_radius_m", &s.run.beacon_association_radius_m, &e);
+  int split_step = static_cast<int>(s.run.split_step);
   Read(pnh, "split_step", &split_step, &e);
-  c.run.split_step = split_step;
-  Read(pnh, "max_sim_time_s", &c.run.max_sim_time_s, &e);
-  Read(pnh, "dt_s", &c.dt_s, &e);
+  s.run.split_step = split_step;
+  Read(pnh, "max_sim_time_s", &s.run.max_sim_time_s, &e);
+  Read(pnh, "dt_s", &s.dt_s, &e);
   Read(pnh, "start_time_s", &c.start_time_s, &e);
-  Read(pnh, "publish_every_n_steps", &c.publish_every_n_steps, &e);
-  Read(pnh, "shutdown_on_stop", &c.shutdown_on_stop, &e);
+  Read(pnh, "publish_every_n_steps", &s.publish_every_n_steps, &e);
+  Read(pnh, "shutdown_on_stop", &s.end_on_stop, &e);
   Read(pnh, "queue_size", &c.queue_size, &e);
-  ReadConfigDictionary(pnh, &c.config, &e);
+  ReadConfigDictionary(pnh, &s.config, &e);
   const ValidationErrors v = c.Validate();
   e.insert(e.end(), v.begin(), v.end());
   ThrowIfInvalid("metrics (" + pnh.getNamespace() + ")", e);
   return c;
+}
+
+std::unique_ptr<metrics::RunSession> LoadRunSession(const ros::NodeHandle& pnh,
+                                                    MetricsNodeConfig* config) {
+  *config = LoadMetricsNodeConfig(pnh);
+  world::World world = LoadWorldOrThrow(config->world_file);
+  config->session.run.faults =
+      ToFaultWindows(LoadFaultsOrThrow(config->faults_file, world, config->session.robot_radius_m));
+  return std::make_unique<metrics::RunSession>(std::move(world), config->session);
 }
 
 std::vector<metrics::FaultWindow> ToFaultWindows(const sim::FaultSchedule& schedule) {

@@ -150,12 +150,12 @@ TEST(MetricsParamsTest, ValidateNamesEveryBadField) {
   c.world_file = "w.yaml";
   EXPECT_TRUE(c.Validate().empty());
   c.world_file.clear();
-  c.robot_radius_m = -1.0;
-  c.dt_s = 0.0;
+  c.session.robot_radius_m = -1.0;
+  c.session.dt_s = 0.0;
   c.start_time_s = std::numeric_limits<double>::quiet_NaN();
-  c.publish_every_n_steps = 0;
+  c.session.publish_every_n_steps = 0;
   c.queue_size = 0;
-  c.run.beacon_association_radius_m = -1.0;
+  c.session.run.beacon_association_radius_m = -1.0;
   const ValidationErrors e = c.Validate();
   ASSERT_EQ(e.size(), 7u);
   std::string all;
