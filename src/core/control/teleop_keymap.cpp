@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::control {
 
 ValidationErrors TeleopConfig::Validate() const {
@@ -24,8 +26,7 @@ ValidationErrors TeleopConfig::Validate() const {
 }
 
 TeleopKeymap::TeleopKeymap(const TeleopConfig& config) : config_(config), speed_mps_(config.speed_mps) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) throw std::invalid_argument("invalid teleop config: " + errors.front());
+  ThrowIfErrors(config.Validate(), "invalid TeleopConfig:");
 }
 
 void TeleopKeymap::Press(TeleopKey key, double now_s) {

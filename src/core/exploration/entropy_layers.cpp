@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::exploration {
 namespace {
 
@@ -159,10 +161,7 @@ void FloorMagnitude(const cv::Rect& gradient_box, float floor_value, EntropyLaye
 
 void ComputeEntropyLayers(const mapping::OccupancyGrid& map, EntropyLayers* layers,
                           const EntropyLayersConfig& config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    throw std::invalid_argument("EntropyLayersConfig: " + errors.front());
-  }
+  ThrowIfErrors(config.Validate(), "invalid EntropyLayersConfig:");
   const GridInfo& info = map.info();
   const int w = info.width;
   const int h = info.height;

@@ -174,7 +174,7 @@ OccupancyGrid::OccupancyGrid(const GridInfo& info, const OccupancyGridConfig& co
     problems += "\n  resolution_m must be finite and > 0, got " + Num(info.resolution_m);
   }
   if (!info.origin.allFinite()) problems += "\n  grid origin must be finite";
-  if (!problems.empty()) throw std::invalid_argument("OccupancyGrid:" + problems);
+  if (!problems.empty()) throw std::invalid_argument("invalid OccupancyGrid:" + problems);
 
   l_free_ = static_cast<float>(config.l_free);
   l_occ_ = static_cast<float>(config.l_occ);

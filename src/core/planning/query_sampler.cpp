@@ -6,6 +6,7 @@
 #include <string>
 
 #include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/common/validation.h"
 
 namespace entropy_explorer::planning {
 
@@ -31,11 +32,7 @@ std::vector<PlanningQuery> SampleReachableQueries(const PlanningGrid& grid,
     errors.push_back("candidates has " + std::to_string(candidates.size()) + " entries, the grid " +
                      std::to_string(grid.info.NumCells()) + " cells");
   }
-  if (!errors.empty()) {
-    std::string message = "SampleReachableQueries:";
-    for (const std::string& e : errors) message += " " + e + ";";
-    throw std::invalid_argument(message);
-  }
+  ThrowIfErrors(errors, "invalid SampleReachableQueries input:");
   const std::vector<int> label = LabelFreeComponents(grid);
   std::vector<int> pool;
   for (int i = 0; i < grid.info.NumCells(); ++i) {

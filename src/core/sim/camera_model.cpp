@@ -20,12 +20,7 @@ ValidationErrors CameraConfig::Validate() const {
 }
 
 CameraModel::CameraModel(const CameraConfig& config) : config_(config) {
-  const ValidationErrors errors = config_.Validate();
-  if (!errors.empty()) {
-    std::string what = "invalid CameraConfig:";
-    for (const std::string& e : errors) what += "\n  " + e;
-    throw std::invalid_argument(what);
-  }
+  ThrowIfErrors(config_.Validate(), "invalid CameraConfig:");
 }
 
 void CameraModel::Observe(const SegmentIndex& index, const std::vector<Vec2>& beacons,

@@ -42,12 +42,7 @@ double LidarConfig::EffectiveAngleIncrement() const {
 }
 
 LidarModel::LidarModel(const LidarConfig& config) : config_(config) {
-  const ValidationErrors errors = config_.Validate();
-  if (!errors.empty()) {
-    std::string what = "invalid LidarConfig:";
-    for (const std::string& e : errors) what += "\n  " + e;
-    throw std::invalid_argument(what);
-  }
+  ThrowIfErrors(config_.Validate(), "invalid LidarConfig:");
   config_.angle_increment_rad = config_.EffectiveAngleIncrement();
   directions_.reserve(config_.num_rays);
   for (int i = 0; i < config_.num_rays; ++i) {

@@ -11,12 +11,7 @@ namespace entropy_explorer::sim {
 namespace {
 
 const SimulatorConfig& CheckedConfig(const SimulatorConfig& config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string what = "invalid SimulatorConfig:";
-    for (const std::string& e : errors) what += "\n  " + e;
-    throw std::invalid_argument(what);
-  }
+  ThrowIfErrors(config.Validate(), "invalid SimulatorConfig:");
   return config;
 }
 

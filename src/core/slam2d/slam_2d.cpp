@@ -132,7 +132,7 @@ ValidationErrors Slam2dConfig::Validate() const {
 }
 
 Slam2d::Slam2d(const Slam2dConfig& config) : config_(config) {
-  ThrowIfErrors(config.Validate(), "Slam2dConfig is invalid:");
+  ThrowIfErrors(config.Validate(), "invalid Slam2dConfig:");
   config_.field.z_max_m = config_.max_range_m;
 }
 

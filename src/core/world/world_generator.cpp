@@ -380,12 +380,7 @@ std::optional<std::vector<Vec2>> SampleFreePoints(const World& world, int count,
 }
 
 GeneratedWorld GenerateWorldLayout(const WorldGeneratorConfig& c) {
-  const ValidationErrors errors = c.Validate();
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument("WorldGeneratorConfig: " + all);
-  }
+  ThrowIfErrors(c.Validate(), "invalid WorldGeneratorConfig:");
   std::mt19937_64 layout_rng(DeriveSeed(c.seed, "world_generator_layout"));
   std::mt19937_64 clutter_rng(DeriveSeed(c.seed, "world_generator_clutter"));
 

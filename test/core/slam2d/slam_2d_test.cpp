@@ -66,7 +66,7 @@ TEST(Slam2dConfigValidate, DefaultsAreValidAndEachBadFieldIsNamed) {
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& ex) {
     const std::string what = ex.what();
-    EXPECT_NE(what.find("Slam2dConfig is invalid"), std::string::npos) << what;
+    EXPECT_NE(what.find("invalid Slam2dConfig:"), std::string::npos) << what;
     for (const std::string& f : fields) EXPECT_NE(what.find(f), std::string::npos) << f;
   }
 }

@@ -43,10 +43,10 @@ inline void ThrowIfErrors(const ValidationErrors& errors, const std::string& hea
 }
 
 /// `config` itself when config.Validate() finds nothing, else throws as ThrowIfErrors with the
-/// heading "<name> is invalid:" (for member initialisers).
+/// heading "invalid <name>:" (for member initialisers).
 template <typename Config>
 const Config& Validated(const Config& config, const std::string& name) {
-  ThrowIfErrors(config.Validate(), name + " is invalid:");
+  ThrowIfErrors(config.Validate(), "invalid " + name + ":");
   return config;
 }
 
