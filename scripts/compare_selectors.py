@@ -25,6 +25,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import ee_runs  # noqa: E402
+from eval import stats  # noqa: E402
 
 CSV_COLUMNS = ["world", "selector", "seed", "returncode", "wall_s", "stop_reason", "sim_time_s",
                "coverage", "time_to_0.9_s", "time_to_0.95_s", "time_to_0.99_s",
@@ -75,11 +76,10 @@ def row_of(world, selector, seed, run, threshold):
 
 
 def mean_std(values):
+    """Mean and sample std (eval.stats) of `values`; (None, None) for none."""
     if not values:
         return None, None
-    m = sum(values) / len(values)
-    s = math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1)) if len(values) > 1 else 0.0
-    return m, s
+    return stats.mean(values), stats.std(values)
 
 
 def fmt_ms(values, digits):

@@ -18,12 +18,16 @@ def mean(values):
 
 
 def std(values):
-    """Population standard deviation (as the results JSON's "std")."""
+    """Sample standard deviation (n - 1), the one convention of every script: the spread of a
+    quantity over runs or seeds. 0 for a single value, None for none. (A results JSON's "std" is
+    another quantity: the spread of one run's per-step samples, over all its steps.)"""
     v = finite(values)
     if not v:
         return None
+    if len(v) == 1:
+        return 0.0
     m = sum(v) / len(v)
-    return math.sqrt(sum((x - m) ** 2 for x in v) / len(v))
+    return math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
 
 
 def median(values):
@@ -41,8 +45,7 @@ def ci95(values):
     n = len(v)
     if n < 2:
         return None
-    m = sum(v) / n
-    s = math.sqrt(sum((x - m) ** 2 for x in v) / (n - 1))
+    s = std(v)
     t = _T975[n - 2] if n - 1 <= len(_T975) else 1.96
     return t * s / math.sqrt(n)
 

@@ -33,10 +33,11 @@ class MeanStdMedian(unittest.TestCase):
         self.assertIsNone(stats.mean([]))
         self.assertIsNone(stats.mean([None, NAN]))
 
-    def test_std_is_the_population_std(self):
-        # Mean 5, squared deviations sum to 32 over 8 values: population std 2 (sample 2.138).
-        self.assertAlmostEqual(stats.std([2, 4, 4, 4, 5, 5, 7, 9]), 2.0)
-        self.assertAlmostEqual(stats.std([2, 4, 4, 4, 5, 5, 7, 9, None, NAN]), 2.0)
+    def test_std_is_the_sample_std(self):
+        # Mean 5, squared deviations sum to 32 over 8 values: sample std sqrt(32 / 7) = 2.138
+        # (the population std would be 2).
+        self.assertAlmostEqual(stats.std([2, 4, 4, 4, 5, 5, 7, 9]), math.sqrt(32.0 / 7.0))
+        self.assertAlmostEqual(stats.std([2, 4, 4, 4, 5, 5, 7, 9, None, NAN]), math.sqrt(32.0 / 7.0))
 
     def test_std_of_one_value_is_zero_and_of_none_is_none(self):
         self.assertEqual(stats.std([3.5]), 0.0)
