@@ -26,7 +26,9 @@
 #include "entropy_explorer/core/exploration/exploration_state.h"
 #include "entropy_explorer/core/exploration/frontier_selector.h"
 #include "entropy_explorer/core/exploration/goal_selector.h"
+#include "entropy_explorer/core/exploration/planning_grid_cache.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
+#include "entropy_explorer/core/planning/reachability.h"
 #include "entropy_explorer/core/planning/replanner.h"
 #include "entropy_explorer/core/sim/segment_index.h"
 #include "entropy_explorer/core/world/world.h"
@@ -323,7 +325,7 @@ void BM_ReachableCells(benchmark::State& state) {
   std::vector<std::uint8_t> reachable;
   const Cell start = f.map.info().WorldToCell(f.robot);
   for (auto _ : state) {
-    exploration::ReachableCells(f.planning_grid, start, &reachable);
+    planning::ReachableCells(f.planning_grid, start, &reachable);
     benchmark::DoNotOptimize(reachable.data());
   }
 }

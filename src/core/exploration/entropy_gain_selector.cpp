@@ -9,6 +9,7 @@
 #include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/exploration/entropy_layers.h"
 #include "entropy_explorer/core/exploration/frontier_selector.h"
+#include "entropy_explorer/core/planning/reachability.h"
 
 namespace entropy_explorer::exploration {
 ValidationErrors EntropyGainSelectorConfig::Validate() const {

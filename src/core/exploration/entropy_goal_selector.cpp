@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "entropy_explorer/core/common/validation.h"
+#include "entropy_explorer/core/exploration/cell_search.h"
+#include "entropy_explorer/core/planning/reachability.h"
 
 namespace entropy_explorer::exploration {
 namespace {

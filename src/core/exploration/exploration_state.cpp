@@ -7,7 +7,10 @@
 #include <utility>
 
 #include "entropy_explorer/core/common/validation.h"
+#include "entropy_explorer/core/exploration/cell_search.h"
 #include "entropy_explorer/core/exploration/frontier_selector.h"
+#include "entropy_explorer/core/exploration/searching_goal_selector.h"
+#include "entropy_explorer/core/planning/reachability.h"
 
 namespace entropy_explorer::exploration {
 ValidationErrors ExplorationConfig::Validate() const {

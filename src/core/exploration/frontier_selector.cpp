@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "entropy_explorer/core/common/validation.h"
+#include "entropy_explorer/core/planning/reachability.h"
 
 namespace entropy_explorer::exploration {
 ValidationErrors FrontierSelectorConfig::Validate() const {

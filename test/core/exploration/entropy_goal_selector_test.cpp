@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/exploration/planning_grid_cache.h"
 #include "test_maps.h"
 
 namespace entropy_explorer::exploration {

@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include "entropy_explorer/core/exploration/goal_selector_factory.h"
+#include "entropy_explorer/core/exploration/planning_grid_cache.h"
+#include "entropy_explorer/core/planning/reachability.h"
 #include "test_maps.h"
 
 namespace entropy_explorer::exploration {

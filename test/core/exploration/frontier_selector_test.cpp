@@ -8,6 +8,8 @@
 #include <stdexcept>
 
 #include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/exploration/planning_grid_cache.h"
+#include "entropy_explorer/core/planning/reachability.h"
 #include "test_maps.h"
 
 namespace entropy_explorer::exploration {

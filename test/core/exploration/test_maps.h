@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "entropy_explorer/core/exploration/goal_selector.h"
+#include "entropy_explorer/core/exploration/planning_grid_cache.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
 
 namespace entropy_explorer::exploration::testing {
@@ -66,6 +66,18 @@ inline void ExpectOneErrorPerField(const ValidationErrors& errors,
     for (const std::string& e : errors) found = found || e.rfind(field + " = ", 0) == 0;
     EXPECT_TRUE(found) << field;
   }
+}
+
+/// Planning grid from rows of '#' (blocked) and anything else (free); rows[0] is y = 0, 1 m cells.
+inline planning::PlanningGrid GridFromRows(const std::vector<std::string>& rows) {
+  planning::PlanningGrid grid;
+  grid.info.width = static_cast<int>(rows.front().size());
+  grid.info.height = static_cast<int>(rows.size());
+  grid.info.resolution_m = 1.0;
+  for (const std::string& row : rows) {
+    for (char ch : row) grid.blocked.push_back(ch == '#' ? 1 : 0);
+  }
+  return grid;
 }
 
 }  // namespace entropy_explorer::exploration::testing

@@ -10,6 +10,7 @@
 #include "entropy_explorer/core/exploration/exploration_state.h"
 #include "entropy_explorer/core/exploration/frontier_selector.h"
 #include "entropy_explorer/core/exploration/goal_selector_factory.h"
+#include "entropy_explorer/core/exploration/planning_grid_cache.h"
 #include "test_maps.h"
 
 namespace entropy_explorer::exploration {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "entropy_explorer/core/common/types.h"
-#include "entropy_explorer/core/exploration/goal_selector.h"
+#include "entropy_explorer/core/exploration/searching_goal_selector.h"
 
 namespace entropy_explorer::exploration {
 

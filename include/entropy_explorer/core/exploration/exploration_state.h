@@ -8,6 +8,7 @@
 #include "entropy_explorer/core/common/types.h"
 #include "entropy_explorer/core/exploration/frontier_selector.h"
 #include "entropy_explorer/core/exploration/goal_selector.h"
+#include "entropy_explorer/core/exploration/planning_grid_cache.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
 #include "entropy_explorer/core/planning/planning_grid.h"
 
