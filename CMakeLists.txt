@@ -82,6 +82,14 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(DIRECTORY launch config rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
+# ---- Test support: oracles shared by the tests and the benchmarks (test/support/*.cpp) -------------
+if(CATKIN_ENABLE_TESTING OR BUILD_BENCHMARKS)
+  file(GLOB TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS test/support/*.cpp)
+  add_library(entropy_explorer_test_support STATIC ${TEST_SUPPORT_SOURCES})
+  target_include_directories(entropy_explorer_test_support PUBLIC test)
+  target_link_libraries(entropy_explorer_test_support PUBLIC entropy_explorer_core)
+endif()
+
 # ---- Tests --------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
   # One gtest program per core area: test/core/<area>/*_test.cpp -> test_core_<area>.
@@ -93,7 +101,8 @@ if(CATKIN_ENABLE_TESTING)
       if(area_tests)
         catkin_add_gtest(test_core_${area} ${area_tests}
           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-        target_link_libraries(test_core_${area} entropy_explorer_core gtest_main)
+        target_link_libraries(test_core_${area} entropy_explorer_core entropy_explorer_test_support
+          gtest_main)
         target_compile_definitions(test_core_${area} PRIVATE
           EE_SOURCE_DIR="${EE_SOURCE_DIR}")
       endif()
@@ -141,7 +150,8 @@ if(BUILD_BENCHMARKS)
   foreach(bench_source ${BENCH_SOURCES})
     get_filename_component(bench ${bench_source} NAME_WE)
     add_executable(${bench} ${bench_source})
-    target_link_libraries(${bench} entropy_explorer_core benchmark::benchmark)
+    target_link_libraries(${bench} entropy_explorer_core entropy_explorer_test_support
+      benchmark::benchmark)
     target_compile_definitions(${bench} PRIVATE EE_SOURCE_DIR="${EE_SOURCE_DIR}")
   endforeach()
 endif()

@@ -12,6 +12,7 @@
 
 #include "entropy_explorer/core/planning/astar_planner.h"
 #include "entropy_explorer/core/planning/movingai.h"
+#include "support/astar_reference.h"
 
 namespace {
 

@@ -32,6 +32,7 @@
 #include "entropy_explorer/core/planning/replanner.h"
 #include "entropy_explorer/core/sim/segment_index.h"
 #include "entropy_explorer/core/world/world.h"
+#include "support/astar_reference.h"
 
 namespace {
 

@@ -8,6 +8,7 @@
 
 #include "entropy_explorer/core/planning/movingai.h"
 #include "entropy_explorer/core/planning/path_smoothing.h"
+#include "support/astar_reference.h"
 #include "test_grids.h"
 
 namespace entropy_explorer::planning {

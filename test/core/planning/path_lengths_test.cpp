@@ -9,6 +9,7 @@
 
 #include "entropy_explorer/core/common/random.h"
 #include "entropy_explorer/core/planning/astar_planner.h"
+#include "support/astar_reference.h"
 #include "test_grids.h"
 
 namespace entropy_explorer::planning {

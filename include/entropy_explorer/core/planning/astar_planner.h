@@ -114,23 +114,6 @@ class AStarPlanner {
   std::uint64_t queue_last_ = 0;
 };
 
-/// Plain textbook A* with the same costs, rules and heuristic: std::priority_queue with lazy
-/// deletion, std::vector<double> g allocated per query, bounds checks per neighbour. It is the
-/// baseline of bench/astar_bench.cpp and the oracle of the tests; it never smooths
-/// (path_m = the cell centres). Not thread-safe.
-class AStarReference {
- public:
-  explicit AStarReference(long max_expansions = AStarConfig().max_expansions)
-      : max_expansions_(max_expansions) {}
-  PlanResult Plan(const PlanningGrid& grid, const Cell& start, const Cell& goal) const;
-  /// Textbook Dijkstra with the same moves and costs (std::priority_queue, ForEachMove): the
-  /// baseline and oracle of AStarPlanner::PathLengths, whose lengths it gives bit for bit.
-  void PathLengths(const PlanningGrid& grid, const Cell& start, std::vector<double>* length) const;
-
- private:
-  long max_expansions_;
-};
-
 /// Checks start and goal against the grid: kOk or the matching failure status
 /// (outside before blocked, start before goal).
 PlanStatus CheckEndpoints(const PlanningGrid& grid, const Cell& start, const Cell& goal);
