@@ -100,8 +100,8 @@ PlanResult AStarReference::Plan(const PlanningGrid& grid, const Cell& start,
       if (g_next < g[next_index]) {
         g[next_index] = g_next;
         parent[next_index] = index;
-        open.emplace(g_next + Octile(goal.x() - next.x(), goal.y() - next.y(), resolution),
-                     -g_next, next_index);
+        open.emplace(g_next + Octile(goal.x() - next.x(), goal.y() - next.y(), resolution), -g_next,
+                     next_index);
       }
     });
   }

@@ -29,8 +29,8 @@ std::optional<Cell> NearestFreeCell(const planning::PlanningGrid& grid, const Ce
                                     int radius_cells);
 
 /// The cell nearest to `cell` (Euclidean between centres, ties by lower index) within
-/// `radius_cells` whose entry in `reachable` (planning::ReachableCells over `info`) is set; nullopt when
-/// none is.
+/// `radius_cells` whose entry in `reachable` (planning::ReachableCells over `info`) is set; nullopt
+/// when none is.
 std::optional<Cell> NearestReachableCell(const GridInfo& info,
                                          const std::vector<std::uint8_t>& reachable,
                                          const Cell& cell, int radius_cells);
