@@ -1,7 +1,8 @@
 // The core must stay ROS-free (STYLE.md): no ros/, *_msgs/, *_srvs/, tf2_ros/, nodelet/,
 // pluginlib/ or rosbag/ include, nor a header generated from this package's msg/ or srv/,
-// anywhere under include/entropy_explorer/core or src/core. OctoMap's include path is
-// /usr/include, where Debian also keeps ROS headers, so the compiler cannot catch this.
+// anywhere under include/entropy_explorer/core, src/core or test/support (the oracles linked
+// with the core into its tests and benchmarks). OctoMap's include path is /usr/include, where
+// Debian also keeps ROS headers, so the compiler cannot catch this.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -63,7 +64,7 @@ std::vector<std::string> FindRosIncludes(const fs::path& dir,
 
 TEST(RosFreeCore, NoRosHeadersInCore) {
   const fs::path root(EE_SOURCE_DIR);
-  for (const char* sub : {"include/entropy_explorer/core", "src/core"}) {
+  for (const char* sub : {"include/entropy_explorer/core", "src/core", "test/support"}) {
     ASSERT_TRUE(fs::is_directory(root / sub)) << sub;
     const auto hits = FindRosIncludes(root / sub, GeneratedHeaders(root));
     EXPECT_TRUE(hits.empty()) << "ROS include in the core: " << (hits.empty() ? "" : hits.front());
