@@ -28,10 +28,31 @@
 namespace entropy_explorer {
 namespace {
 
-// Controller defaults (config/controller.yaml) the time bound is derived from.
-constexpr double kMaxSpeed = 1.0;         // pd/max_speed_mps
-constexpr double kReachTolerance = 0.35;  // pd/waypoint_tolerance_m (<= 0.2) + control noise slack
+// Test-only thresholds (not configuration): the goal counts as reached within kReachRadiusM
+// (above the controller's pd/waypoint_tolerance_m, with slack for the control noise), and the
+// blocked goal is held for kBlockedGoalSteps steps.
+constexpr double kReachRadiusM = 0.35;
 constexpr int kBlockedGoalSteps = 30;
+
+// The parameters the launch loaded (config/controller.yaml, config/simulator.yaml) that the
+// bounds are derived from.
+struct RingParams {
+  double max_speed_mps = 0.0;         // controller/pd/max_speed_mps, v_max
+  double waypoint_tolerance_m = 0.0;  // controller/pd/waypoint_tolerance_m
+  double step_noise_m = 0.0;          // sigma_u * dt: simulator/control_noise_std_mps * dt_s
+};
+
+void ReadRingParams(const ros::NodeHandle& nh, RingParams* params) {
+  double control_noise_std_mps = 0.0, dt_s = 0.0;
+  ASSERT_TRUE(nh.getParam("controller/pd/max_speed_mps", params->max_speed_mps))
+      << "controller/pd/max_speed_mps not set (config/controller.yaml)";
+  ASSERT_TRUE(nh.getParam("controller/pd/waypoint_tolerance_m", params->waypoint_tolerance_m))
+      << "controller/pd/waypoint_tolerance_m not set";
+  ASSERT_TRUE(nh.getParam("simulator/control_noise_std_mps", control_noise_std_mps))
+      << "simulator/control_noise_std_mps not set (config/simulator.yaml)";
+  ASSERT_TRUE(nh.getParam("simulator/dt_s", dt_s)) << "simulator/dt_s not set";
+  params->step_noise_m = control_noise_std_mps * dt_s;
+}
 
 struct Ring {
   ros::Publisher pose_pub, goal_pub;
@@ -87,6 +108,12 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
   pnh.getParam("goal_y", gy);
   pnh.getParam("blocked_goal_x", bx);
   pnh.getParam("blocked_goal_y", by);
+  RingParams params;
+  ReadRingParams(nh, &params);
+  if (HasFatalFailure()) return;
+  ASSERT_GT(params.max_speed_mps, 0.0);
+  ASSERT_LT(params.waypoint_tolerance_m, kReachRadiusM)
+      << "the reach radius must exceed the controller's waypoint tolerance";
 
   // The true world as the mapping stage would publish it: 0.1 m cells, 1 m margin.
   const world::World world = ros_params::LoadWorldOrThrow(world_file);
@@ -147,9 +174,7 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
   // kp * tolerance before each advance), near walls (the clearance speed limit) and the control
   // noise, plus 5 s for the final exponential approach (e-folding 1 / kp = 1 s from ~1 m) and
   // the first steps.
-  auto reached = [&] {
-    return ring.truth && (ring.Position() - ring.goal).norm() < kReachTolerance;
-  };
+  auto reached = [&] { return ring.truth && (ring.Position() - ring.goal).norm() < kReachRadiusM; };
   ASSERT_TRUE(SpinUntil(ring, 100.0, [&] {
     return !ring.plans.empty() && !ring.plans.back().second.empty();
   })) << "no plan within 100 s sim";
@@ -160,7 +185,7 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
       << "first plan from (" << first_plan.front().x() << ", " << first_plan.front().y()
       << ") to (" << first_plan.back().x() << ", " << first_plan.back().y() << "), "
       << first_plan.size() << " poses, at t = " << plan_time_s;
-  const double bound_s = plan_time_s + 1.5 * length_m / kMaxSpeed + 5.0;
+  const double bound_s = plan_time_s + 1.5 * length_m / params.max_speed_mps + 5.0;
   const bool ok = SpinUntil(ring, bound_s, reached);
   ASSERT_TRUE(ring.truth);
   ASSERT_TRUE(ok) << "goal (" << gx << ", " << gy << ") not reached by t = " << bound_s
@@ -194,7 +219,8 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
   EXPECT_EQ(ring.planner_status->path_poses, 0u);
   // With zero commands only the control noise moves the robot: a random walk of
   // sigma_u dt = 0.01 m per step, so about 0.01 * sqrt(30) = 0.055 m; 5 sigma = 0.27 m.
-  EXPECT_LT((ring.Position() - parked).norm(), 5 * 0.01 * std::sqrt(kBlockedGoalSteps + 5.0));
+  EXPECT_LT((ring.Position() - parked).norm(),
+            5 * params.step_noise_m * std::sqrt(kBlockedGoalSteps + 5.0));
 
   // Throughout: no collision, and no plan crosses an occupied cell of the true world.
   ASSERT_TRUE(ring.sim_status);

@@ -1,11 +1,12 @@
 // Records the SLAM round trip (simulator -> localization -> route follower steering by the SLAM
 // estimate) step by step and checks it against bounds derived from the noise levels.
 //
-// Noise model (config/simulator.yaml, config/localization.yaml): control noise sigma_u =
-// 0.1 m/s at dt = 0.1 s, so naive odometry is a random walk with sigma_p = sigma_u dt = 0.01 m
-// per axis and step; after k steps its error per axis is N(0, k sigma_p^2) and its norm is
-// Rayleigh with sigma_k = sigma_p sqrt(k), mean sigma_k sqrt(pi / 2). The start is known to
-// init_std = 0.05 m per axis.
+// Noise model, read from the parameters the launch loaded from config/simulator.yaml and
+// config/localization.yaml: control noise sigma_u (simulator/control_noise_std_mps, 0.1 m/s) at
+// dt (simulator/dt_s, 0.1 s), so naive odometry is a random walk with sigma_p = sigma_u dt =
+// 0.01 m per axis and step; after k steps its error per axis is N(0, k sigma_p^2) and its norm
+// is Rayleigh with sigma_k = sigma_p sqrt(k), mean sigma_k sqrt(pi / 2). The start is known to
+// init_std (localization/init_std_m, 0.05 m) per axis.
 //
 // Bounds:
 // - SLAM error, every step: the beacons are mapped from the first steps' estimates (8 of the 9
@@ -18,8 +19,9 @@
 //   seed the comparison is a coin with loaded odds (a Rayleigh draw can end near zero: in 30 seeds
 //   the smallest final odometry error was 0.034 m), so that one is logged; the seed-averaged
 //   comparison is the slam_eval table (0.035 m vs 0.27 m over 30 seeds).
-// - Every true beacon is mapped exactly once within r_b = 1 m, no spurious beacon, and every
-//   mapped beacon lies within the same anchor bound 0.25 m of its true beacon.
+// - Every true beacon is mapped exactly once within r_b (localization/association_radius_m,
+//   1 m), no spurious beacon, and every mapped beacon lies within the same anchor bound 0.25 m
+//   of its true beacon.
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <gtest/gtest.h>
@@ -42,11 +44,28 @@ namespace {
 
 using entropy_explorer::Vec2;
 
-constexpr double kSigmaP = 0.1 * 0.1;  // sigma_u * dt, metres per axis and step
-constexpr double kInitStd = 0.05;
-constexpr double kAnchorSteps = 20.0;
+// Test-only constants of the bounds (not configuration).
+constexpr double kAnchorSteps = 20.0;   // steps whose estimates anchor the beacon map
 constexpr double kRayleigh999 = 3.717;  // sqrt(-2 ln 0.001)
-constexpr double kAssociationRadius = 1.0;
+
+// The values the run was launched with (the simulator and localization parameters).
+struct RunParams {
+  double sigma_p_m = 0.0;             // sigma_u * dt, metres per axis and step
+  double init_std_m = 0.0;            // of the known start, per axis
+  double association_radius_m = 0.0;  // r_b
+};
+
+void ReadRunParams(const ros::NodeHandle& nh, RunParams* params) {
+  double control_noise_std_mps = 0.0, dt_s = 0.0;
+  ASSERT_TRUE(nh.getParam("simulator/control_noise_std_mps", control_noise_std_mps))
+      << "simulator/control_noise_std_mps not set (config/simulator.yaml)";
+  ASSERT_TRUE(nh.getParam("simulator/dt_s", dt_s)) << "simulator/dt_s not set";
+  ASSERT_TRUE(nh.getParam("localization/init_std_m", params->init_std_m))
+      << "localization/init_std_m not set (config/localization.yaml)";
+  ASSERT_TRUE(nh.getParam("localization/association_radius_m", params->association_radius_m))
+      << "localization/association_radius_m not set";
+  params->sigma_p_m = control_noise_std_mps * dt_s;
+}
 
 struct StepRecord {
   bool has_truth = false, has_odom = false;
@@ -64,6 +83,9 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
   const auto world = entropy_explorer::world::LoadWorldFile(world_file);
   ASSERT_TRUE(world.ok());
   const std::vector<Vec2>& true_beacons = world.world->beacons;
+  RunParams run_params;
+  ReadRunParams(nh, &run_params);
+  if (HasFatalFailure()) return;
 
   std::map<std::uint64_t, StepRecord> steps;
   entropy_explorer::BeaconMap::ConstPtr beacon_map;
@@ -174,9 +196,10 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
             0u);
 
   const double k = static_cast<double>(run.size() - 1);
-  const double anchor_sigma = std::sqrt(kInitStd * kInitStd + kAnchorSteps * kSigmaP * kSigmaP);
+  const double anchor_sigma = std::sqrt(run_params.init_std_m * run_params.init_std_m +
+                                        kAnchorSteps * run_params.sigma_p_m * run_params.sigma_p_m);
   const double max_bound = kRayleigh999 * anchor_sigma;
-  const double expected_odom_final = kSigmaP * std::sqrt(k) * std::sqrt(M_PI / 2.0);
+  const double expected_odom_final = run_params.sigma_p_m * std::sqrt(k) * std::sqrt(M_PI / 2.0);
   const double slam_final = (run.back().pose - run.back().truth).norm();
   const double odom_final = (run.back().odom - run.back().truth).norm();
   std::printf(
@@ -202,7 +225,7 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
     double best = 1e9;
     for (const auto& m : confirmed) {
       const double d = (Vec2(m.position.x, m.position.y) - b).norm();
-      if (d <= kAssociationRadius) ++near;
+      if (d <= run_params.association_radius_m) ++near;
       best = std::min(best, d);
     }
     EXPECT_EQ(near, 1) << "true beacon (" << b.x() << ", " << b.y() << ")";
