@@ -27,9 +27,21 @@ from PIL import Image
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 SIM_TIME_S = 20.0
-RTF = 2.0
 INTERVAL_S = 2.0
-WALL_TIMEOUT_S = 240
+# A grab takes 0.1-1.5 s of wall time on a loaded 2-core machine, and up to 3x that on a machine
+# three times slower. Paced at 1x real time, the due times (every INTERVAL_S of sim) are 2 s of
+# wall apart, so a grab of up to 4.5 s skips at most two of them: of the 10 due times within the
+# run at least every third is taken, and the last frame taken is within a grab of the end, in
+# the second half. A slower machine also slows the simulator, which only leaves more wall time
+# per due time.
+RTF = 1.0
+DUE_TIMES = int(SIM_TIME_S / INTERVAL_S)
+MIN_FRAMES = DUE_TIMES // 3
+RVIZ_TIMEOUT_S = 120
+# run.sh's whole run: RViz's start (RVIZ_TIMEOUT_S at most), then the launch, the paced run and
+# the final frame and video; the part after RViz is given ten times the run's wall length plus
+# two minutes. capture.test's time-limit must exceed this.
+WALL_TIMEOUT_S = RVIZ_TIMEOUT_S + 10 * SIM_TIME_S / RTF + 120
 
 FREE = (255, 255, 255)
 UNKNOWN = (162, 89, 176)
@@ -69,7 +81,8 @@ class OffscreenCapture(unittest.TestCase):
                 ", ".join(t for t, _ in missing), " ".join(p for _, p in missing)))
         cls.out = tempfile.mkdtemp(prefix="ee_capture_")
         env = dict(os.environ, RUN_DIR=cls.out, WORLD="round_trip", SEED="1", RTF=str(RTF),
-                   CAPTURE_INTERVAL_S=str(INTERVAL_S), EXTRA_ARGS="max_sim_time:=%g" % SIM_TIME_S)
+                   CAPTURE_INTERVAL_S=str(INTERVAL_S), RVIZ_TIMEOUT_S=str(RVIZ_TIMEOUT_S),
+                   EXTRA_ARGS="max_sim_time:=%g" % SIM_TIME_S)
         for var in ("DISPLAY", "XVFB_DISPLAY", "WAYLAND_DISPLAY"):
             env.pop(var, None)
         try:
@@ -114,9 +127,9 @@ class OffscreenCapture(unittest.TestCase):
 
     def test_frames_follow_sim_time(self):
         rows = self.captured()
-        # 20 s of sim at a 2 s interval is 10 due times; at RTF 2 each is 1 s of wall time apart,
-        # and a grab takes 0.1-1.5 s on a loaded 2-core machine, so at least every third is taken.
-        self.assertGreaterEqual(len(rows), 3, "too few frames: %s%s" % (rows, self.context()))
+        # At least every third due time is taken (see RTF).
+        self.assertGreaterEqual(len(rows), MIN_FRAMES,
+                                "too few frames: %s%s" % (rows, self.context()))
         times = [float(r["sim_time_s"]) for r in rows]
         # Frame k is taken at the first clock in its own interval: one frame per interval.
         bins = [int((t - times[0]) / INTERVAL_S + 1e-6) for t in times]
@@ -177,7 +190,7 @@ class OffscreenCapture(unittest.TestCase):
 
     def test_frames_are_not_blank_and_the_map_grows(self):
         rows = self.captured()
-        self.assertGreaterEqual(len(rows), 3, self.context())
+        self.assertGreaterEqual(len(rows), MIN_FRAMES, self.context())
         m2 = float(self.scale) ** 2
         free = []
         for r in rows:
