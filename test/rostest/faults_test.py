@@ -17,12 +17,23 @@ import tempfile
 import unittest
 
 import rosbag
+import yaml
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
 import ee_runs  # noqa: E402
 
-START_NS = 1000000000  # config/simulator.yaml: start_time_s 1.0, dt_s 0.1, in integer ns
-DT_NS = 100000000
+
+def config(name):
+    """config/<name> of this package, the file the launch files load."""
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config",
+                           name)) as f:
+        return yaml.safe_load(f)
+
+
+# Step k is stamped start_time_s + k dt_s (config/simulator.yaml), here in integer ns.
+SIMULATOR = config("simulator.yaml")
+START_NS = int(round(SIMULATOR["start_time_s"] * 1e9))
+DT_NS = int(round(SIMULATOR["dt_s"] * 1e9))
 KIDNAP_TO = (12.0, 8.0)
 
 BAD = """faults:

@@ -23,13 +23,26 @@ import tempfile
 import unittest
 
 import rosbag
+import yaml
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
 import ee_runs  # noqa: E402
 
+
+def config(name):
+    """config/<name> of this package, the file the launch files load."""
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config",
+                           name)) as f:
+        return yaml.safe_load(f)
+
+
+# Step k is stamped start_time_s + k dt_s (config/simulator.yaml), here in integer ns.
+SIMULATOR = config("simulator.yaml")
+START_NS = int(round(SIMULATOR["start_time_s"] * 1e9))
+DT_NS = int(round(SIMULATOR["dt_s"] * 1e9))
+PARTICLES_EVERY_N_STEPS = config("localization.yaml")["particles_every_n_steps"]
+
 MAX_SIM_TIME_S = 20.0
-START_NS = 1000000000  # config/simulator.yaml: start_time_s 1.0, dt_s 0.1, in integer ns
-DT_NS = 100000000
 
 SIMULATOR_PER_STEP = ["/clock", "/scan", "/beacons/observed", "/odom", "/ground_truth",
                       "/simulator/status"]
@@ -136,10 +149,10 @@ class Recording(unittest.TestCase):
             missing = set(self.expected(last)) - seen.get(pair, set())
             self.assertFalse(missing, "tf %s -> %s missing at %d steps" % (pair + (len(missing),)))
 
-    def test_particles_every_fifth_step(self):
-        # config/localization.yaml: particles_every_n_steps 5.
+    def test_particles_every_n_steps(self):
         stamps = {stamp_ns(m) for _, m in self.messages["/particles"]}
-        expected = {s for k, s in enumerate(self.expected(self.steps - 2)) if k % 5 == 0}
+        expected = {s for k, s in enumerate(self.expected(self.steps - 2))
+                    if k % PARTICLES_EVERY_N_STEPS == 0}
         self.assertTrue(expected <= stamps, "particles missing at %s" % sorted(expected - stamps))
 
     def test_results_count_the_same_steps(self):
