@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/exploration/cell_search.h"
 #include "entropy_explorer/core/exploration/entropy_layers.h"
 #include "entropy_explorer/core/exploration/searching_goal_selector.h"
 
