@@ -169,7 +169,7 @@ BENCHMARK(BM_ParticleFilter_UpdateNaiveAoS)->Unit(benchmark::kMicrosecond);
 void BM_FastSlam_Update(benchmark::State& state) {
   const Scene scene = MakeScene(30, 10);
   BeaconMapperConfig mc;
-  mc.type = "fastslam";
+  mc.type = BeaconMapperType::kFastSlam;
   FastSlam fs(BenchConfig(), mc);
   fs.Initialize(Vec2::Zero());
   std::vector<Vec2> all;
@@ -190,7 +190,7 @@ BENCHMARK(BM_FastSlam_Update)->Unit(benchmark::kMicrosecond);
 
 /// One full Slam::Step (predict, correct, mapper update) per mapper, 10 beacons in view, after
 /// the map has been built: the per-step cost the localization nodelet pays.
-void BM_Slam_Step(benchmark::State& state, const std::string& type) {
+void BM_Slam_Step(benchmark::State& state, BeaconMapperType type) {
   const Scene scene = MakeScene(10, 10);
   SlamConfig c;
   c.mapper.type = type;
@@ -202,10 +202,12 @@ void BM_Slam_Step(benchmark::State& state, const std::string& type) {
     f = (f + 1) % kFrames;
   }
 }
-BENCHMARK_CAPTURE(BM_Slam_Step, kalman, std::string("kalman"))->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Slam_Step, particle, std::string("particle"))->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Slam_Step, hybrid, std::string("hybrid"))->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Slam_Step, fastslam, std::string("fastslam"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Slam_Step, kalman, BeaconMapperType::kKalman)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Slam_Step, particle, BeaconMapperType::kParticle)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Slam_Step, hybrid, BeaconMapperType::kHybrid)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Slam_Step, fastslam, BeaconMapperType::kFastSlam)
+    ->Unit(benchmark::kMicrosecond);
 
 /// A 20 x 14 m room (walls and three boxes, every cell certain) in a 0.1 m log-odds grid, its
 /// likelihood field, and 30 beams of a scan from (10, 7) ray-marched through it (up to 15 m, so

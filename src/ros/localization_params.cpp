@@ -67,6 +67,9 @@ ValidationErrors LocalizationNodeConfig::Validate() const {
   };
   check(localization::ParseLocalizationMode(mode_name).has_value(),
         "parameter 'mode' must be one of pf, odometry, ground_truth; got '" + mode_name + "'");
+  check(localization::ParseBeaconMapperType(beacon_mapper_name).has_value(),
+        "parameter 'beacon_mapper' must be one of kalman, particle, hybrid, fastslam; got '" +
+            beacon_mapper_name + "'");
   check(localization::ParseSensors(sensors_name).has_value(),
         "parameter 'sensors' must be one of beacons, lidar, both; got '" + sensors_name + "'");
   check(localization::ParseAssociation(association_name).has_value(),
@@ -95,13 +98,14 @@ ValidationErrors LocalizationNodeConfig::Validate() const {
 bool LocalizationNodeConfig::UsesScan() const {
   const localization::SlamConfig& s = localizer.slam;
   return localizer.mode == localization::LocalizationMode::kParticleFilter &&
-         s.sensors != localization::Sensors::kBeacons && s.mapper.type != "fastslam";
+         s.sensors != localization::Sensors::kBeacons &&
+         s.mapper.type != localization::BeaconMapperType::kFastSlam;
 }
 
 std::string LocalizationNodeConfig::MapperName() const {
   return localizer.mode == localization::LocalizationMode::kParticleFilter
-             ? localizer.slam.mapper.type
-             : "kalman";
+             ? ToString(localizer.slam.mapper.type)
+             : ToString(localization::BeaconMapperType::kKalman);
 }
 
 LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
@@ -109,7 +113,10 @@ LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
   localization::SlamConfig& s = c.localizer.slam;
   ValidationErrors e;
   Read(pnh, "mode", &c.mode_name, &e);
-  Read(pnh, "beacon_mapper", &s.mapper.type, &e);
+  Read(pnh, "beacon_mapper", &c.beacon_mapper_name, &e);
+  if (const auto type = localization::ParseBeaconMapperType(c.beacon_mapper_name)) {
+    s.mapper.type = *type;
+  }
   std::uint64_t seed = 0;
   Read(pnh, "seed", &seed, &e);
   s.pf.seed = seed;

@@ -95,7 +95,7 @@ struct Run {
 };
 
 Run RunOnce(const entropy_explorer::world::World& world, const std::vector<Vec2>& route,
-            const std::string& mapper, std::uint64_t seed, int max_steps, bool steer_by_truth) {
+            loc::BeaconMapperType mapper, std::uint64_t seed, int max_steps, bool steer_by_truth) {
   entropy_explorer::sim::SimulatorConfig sc;
   sc.seed = seed;
   entropy_explorer::sim::Simulator sim(world, sc);
@@ -321,9 +321,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   for (const std::string& m : mappers) {
-    loc::BeaconMapperConfig c;
-    c.type = m;
-    if (!c.Validate().empty()) {
+    if (!loc::ParseBeaconMapperType(m)) {
       std::cerr << "slam_eval: unknown mapper '" << m << "' (kalman, particle, hybrid, fastslam)\n";
       return 2;
     }
@@ -352,8 +350,8 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<Run>> runs;
     for (const std::string& m : mappers) {
       for (int s = 0; s < seeds; ++s) {
-        runs[m].push_back(
-            RunOnce(*loaded.world, route, m, first_seed + s, max_steps, steer_by_truth));
+        runs[m].push_back(RunOnce(*loaded.world, route, *loc::ParseBeaconMapperType(m),
+                                  first_seed + s, max_steps, steer_by_truth));
       }
     }
     PrintTables(name, seeds, runs, mappers);

@@ -251,13 +251,30 @@ TEST(LocalizationNodeConfigTest, UnknownNamesListTheAllowedValues) {
   LocalizationNodeConfig c = ValidConfig();
   c.mode_name = "amcl";
   c.resample_name = "sometimes";
-  c.localizer.slam.mapper.type = "ekf";
+  c.beacon_mapper_name = "ekf";
   const ValidationErrors e = c.Validate();
   EXPECT_TRUE(
       HasMessageContaining(e, "'mode' must be one of pf, odometry, ground_truth; got 'amcl'"));
   EXPECT_TRUE(HasMessageContaining(e, "'resample' must be one of adaptive, always"));
-  EXPECT_TRUE(HasMessageContaining(e, "beacon_mapper.type"));
-  EXPECT_TRUE(HasMessageContaining(e, "kalman, particle, hybrid, fastslam"));
+  EXPECT_TRUE(HasMessageContaining(
+      e, "parameter 'beacon_mapper' must be one of kalman, particle, hybrid, fastslam; got 'ekf'"));
+}
+
+TEST(LocalizationNodeConfigTest, EveryMapperNameIsValidAndNamesTheMapper) {
+  for (const std::string name : {"kalman", "particle", "hybrid", "fastslam"}) {
+    LocalizationNodeConfig c = ValidConfig();
+    c.beacon_mapper_name = name;
+    EXPECT_TRUE(c.Validate().empty()) << name;
+    c.localizer.slam.mapper.type = *localization::ParseBeaconMapperType(name);
+    EXPECT_EQ(c.MapperName(), name);
+    EXPECT_EQ(c.UsesScan(), name != std::string("fastslam")) << name;
+    c.localizer.mode = localization::LocalizationMode::kOdometry;
+    EXPECT_EQ(c.MapperName(), "kalman") << name;
+    EXPECT_FALSE(c.UsesScan()) << name;
+  }
+  LocalizationNodeConfig c = ValidConfig();
+  c.beacon_mapper_name = "";
+  EXPECT_TRUE(HasMessageContaining(c.Validate(), "parameter 'beacon_mapper' must be one of"));
 }
 
 TEST(LocalizationNodeConfigTest, EveryInvalidNumberIsReportedTogether) {

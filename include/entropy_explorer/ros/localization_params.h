@@ -22,6 +22,8 @@ struct LocalizationNodeConfig {
   /// DeriveSeed(seed, "beacon_reservoir"), independent of the simulator's streams.
   localization::LocalizerConfig localizer;
   std::string mode_name = "pf";
+  /// ~beacon_mapper as given; localizer.slam.mapper.type is parsed from it.
+  std::string beacon_mapper_name = "kalman";
   /// ~sensors (beacons | lidar | both), ~lidar/* (the likelihood field, ~lidar/map_resolution_m)
   /// and ~recovery/* (augmented MCL): see config/localization.yaml.
   std::string sensors_name = "both";

@@ -2,14 +2,36 @@
 
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/localization/fast_slam.h"
 #include "entropy_explorer/core/localization/hybrid_beacon_mapper.h"
 #include "entropy_explorer/core/localization/kalman_beacon_mapper.h"
 #include "entropy_explorer/core/localization/particle_beacon_mapper.h"
 
 namespace entropy_explorer::localization {
+
+const char* ToString(BeaconMapperType type) {
+  switch (type) {
+    case BeaconMapperType::kKalman:
+      return "kalman";
+    case BeaconMapperType::kParticle:
+      return "particle";
+    case BeaconMapperType::kHybrid:
+      return "hybrid";
+    case BeaconMapperType::kFastSlam:
+      return "fastslam";
+  }
+  return "unknown";
+}
+
+std::optional<BeaconMapperType> ParseBeaconMapperType(const std::string& name) {
+  for (BeaconMapperType t : {BeaconMapperType::kKalman, BeaconMapperType::kParticle,
+                             BeaconMapperType::kHybrid, BeaconMapperType::kFastSlam}) {
+    if (name == ToString(t)) return t;
+  }
+  return std::nullopt;
+}
 
 ValidationErrors BeaconMapperConfig::Validate() const {
   ValidationErrors errors;
@@ -18,8 +40,6 @@ ValidationErrors BeaconMapperConfig::Validate() const {
     out << "beacon_mapper." << field << " = " << value << ": " << rule;
     errors.push_back(out.str());
   };
-  if (type != "kalman" && type != "particle" && type != "hybrid" && type != "fastslam")
-    bad("type", "\"" + type + "\"", "must be one of kalman, particle, hybrid, fastslam");
   if (!(std::isfinite(association_radius_m) && association_radius_m > 0.0))
     bad("association_radius_m", association_radius_m, "must be finite and > 0");
   if (association != Association::kRadius && association != Association::kMahalanobis)
@@ -49,15 +69,17 @@ ValidationErrors BeaconMapperConfig::Validate() const {
 }
 
 std::unique_ptr<BeaconMapper> MakeBeaconMapper(const BeaconMapperConfig& config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string joined;
-    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
-    throw std::invalid_argument("invalid BeaconMapperConfig: " + joined);
+  ThrowIfErrors(config.Validate(), "invalid BeaconMapperConfig:");
+  switch (config.type) {
+    case BeaconMapperType::kKalman:
+      return std::make_unique<KalmanBeaconMapper>(config);
+    case BeaconMapperType::kParticle:
+      return std::make_unique<ParticleBeaconMapper>(config);
+    case BeaconMapperType::kHybrid:
+      return std::make_unique<HybridBeaconMapper>(config);
+    case BeaconMapperType::kFastSlam:
+      break;
   }
-  if (config.type == "kalman") return std::make_unique<KalmanBeaconMapper>(config);
-  if (config.type == "particle") return std::make_unique<ParticleBeaconMapper>(config);
-  if (config.type == "hybrid") return std::make_unique<HybridBeaconMapper>(config);
   return std::make_unique<FastSlam>(ParticleFilterConfig{}, config);
 }
 

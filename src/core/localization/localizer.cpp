@@ -48,7 +48,7 @@ Localizer::Localizer(const LocalizerConfig& config, const Vec2& start) : config_
     return;
   }
   BeaconMapperConfig kalman = config.slam.mapper;
-  kalman.type = "kalman";
+  kalman.type = BeaconMapperType::kKalman;
   oracle_mapper_ = std::make_unique<KalmanBeaconMapper>(kalman);
   mean_ = start;
   const double s0 = config.mode == LocalizationMode::kOdometry ? config.slam.pf.init_std_m

@@ -70,7 +70,7 @@ Slam::Slam(const SlamConfig& config, const Vec2& start)
       mcl_(config.recovery),
       recovery_rng_(DeriveSeed(config.pf.seed, "recovery")) {
   if (!start.allFinite()) throw std::invalid_argument("Slam: non-finite start position");
-  if (config.mapper.type == "fastslam") {
+  if (config.mapper.type == BeaconMapperType::kFastSlam) {
     fastslam_ = std::make_unique<FastSlam>(config.pf, config.mapper);
     fastslam_->Initialize(start);
   } else {

@@ -122,7 +122,7 @@ ParticleFilter Cloud(double std_m, std::uint64_t seed) {
 }
 
 // The mappers with a particle filter behind them, checked through the BeaconMapper interface.
-class MapperAssociationTest : public ::testing::TestWithParam<std::string> {
+class MapperAssociationTest : public ::testing::TestWithParam<BeaconMapperType> {
  protected:
   BeaconMapperConfig Config() const {
     BeaconMapperConfig c;
@@ -251,8 +251,11 @@ TEST_P(MapperAssociationTest, BeaconsSeenInTheSameStepAreNotMerged) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Mappers, MapperAssociationTest,
-                         ::testing::Values("kalman", "particle", "hybrid"),
-                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+                         ::testing::Values(BeaconMapperType::kKalman, BeaconMapperType::kParticle,
+                                           BeaconMapperType::kHybrid),
+                         [](const ::testing::TestParamInfo<BeaconMapperType>& p) {
+                           return std::string(ToString(p.param));
+                         });
 
 TEST(BeaconMapperConfigTest, EveryBadAssociationFieldIsNamed) {
   BeaconMapperConfig c;

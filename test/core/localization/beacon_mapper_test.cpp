@@ -4,7 +4,11 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "entropy_explorer/core/localization/fast_slam.h"
 #include "entropy_explorer/core/localization/hybrid_beacon_mapper.h"
@@ -196,51 +200,66 @@ TEST(HybridBeaconMapperTest, SwitchesToKalmanFusionAfterNSwitchObservations) {
   EXPECT_EQ(fused.observation_count, 4);
 }
 
+TEST(BeaconMapperTypeTest, EveryNameParsesToItsTypeAndBack) {
+  const std::vector<std::pair<std::string, BeaconMapperType>> names = {
+      {"kalman", BeaconMapperType::kKalman},
+      {"particle", BeaconMapperType::kParticle},
+      {"hybrid", BeaconMapperType::kHybrid},
+      {"fastslam", BeaconMapperType::kFastSlam}};
+  for (const auto& [name, type] : names) {
+    EXPECT_EQ(ParseBeaconMapperType(name), type) << name;
+    EXPECT_EQ(ToString(type), name);
+  }
+}
+
+TEST(BeaconMapperTypeTest, UnknownNamesAreRejected) {
+  for (const std::string name : {"ekf", "magic", "", "Kalman", "fastslam ", "unknown"}) {
+    EXPECT_EQ(ParseBeaconMapperType(name), std::nullopt) << "'" << name << "'";
+  }
+}
+
 TEST(BeaconMapperFactoryTest, MakesEveryType) {
   BeaconMapperConfig config;
-  config.type = "kalman";
+  config.type = BeaconMapperType::kKalman;
   EXPECT_NE(dynamic_cast<KalmanBeaconMapper*>(MakeBeaconMapper(config).get()), nullptr);
-  config.type = "particle";
+  config.type = BeaconMapperType::kParticle;
   auto particle = MakeBeaconMapper(config);
   EXPECT_NE(dynamic_cast<ParticleBeaconMapper*>(particle.get()), nullptr);
   EXPECT_EQ(dynamic_cast<HybridBeaconMapper*>(particle.get()), nullptr);
-  config.type = "hybrid";
+  config.type = BeaconMapperType::kHybrid;
   EXPECT_NE(dynamic_cast<HybridBeaconMapper*>(MakeBeaconMapper(config).get()), nullptr);
-  config.type = "fastslam";
+  config.type = BeaconMapperType::kFastSlam;
   EXPECT_NE(dynamic_cast<FastSlam*>(MakeBeaconMapper(config).get()), nullptr);
 }
 
-TEST(BeaconMapperFactoryTest, UnknownTypeAndBadFieldsAreReported) {
+TEST(BeaconMapperFactoryTest, BadFieldsAreReported) {
   BeaconMapperConfig config;
-  config.type = "ekf";
   config.association_radius_m = -1.0;
   config.reservoir_size = 0;
   config.vote_fraction = 0.0;
   config.hybrid_switch_count = 0;
   config.fastslam_gate_chi2 = std::nan("");
   const ValidationErrors errors = config.Validate();
-  ASSERT_EQ(errors.size(), 6u);
-  EXPECT_NE(errors[0].find("beacon_mapper.type = \"ekf\": must be one of kalman, particle, hybrid, "
-                           "fastslam"),
-            std::string::npos)
-      << errors[0];
-  EXPECT_NE(errors[1].find("association_radius_m = -1"), std::string::npos) << errors[1];
-  EXPECT_NE(errors[2].find("reservoir_size = 0"), std::string::npos);
-  EXPECT_NE(errors[3].find("vote_fraction = 0"), std::string::npos);
-  EXPECT_NE(errors[4].find("hybrid_switch_count = 0"), std::string::npos);
-  EXPECT_NE(errors[5].find("fastslam_gate_chi2"), std::string::npos);
+  ASSERT_EQ(errors.size(), 5u);
+  EXPECT_NE(errors[0].find("association_radius_m = -1"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find("reservoir_size = 0"), std::string::npos);
+  EXPECT_NE(errors[2].find("vote_fraction = 0"), std::string::npos);
+  EXPECT_NE(errors[3].find("hybrid_switch_count = 0"), std::string::npos);
+  EXPECT_NE(errors[4].find("fastslam_gate_chi2"), std::string::npos);
   config = BeaconMapperConfig{};
   config.fastslam_new_landmark_chi2 = 5.0;
   ASSERT_EQ(config.Validate().size(), 1u);
   EXPECT_NE(config.Validate()[0].find("fastslam_new_landmark_chi2 = 5: must be finite and >= "
                                       "fastslam_gate_chi2"),
             std::string::npos);
-  config.type = "ekf";
+  config.reservoir_size = 0;
   try {
     MakeBeaconMapper(config);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("\"ekf\""), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("reservoir_size = 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fastslam_new_landmark_chi2 = 5"), std::string::npos)
+        << e.what();
   }
 }
 

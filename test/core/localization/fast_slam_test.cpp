@@ -21,7 +21,7 @@ FastSlam::LandmarkMap OneLandmark(const Vec2& mean, double var) {
 
 FastSlam MakeFastSlam(double gate, double new_landmark) {
   BeaconMapperConfig config;
-  config.type = "fastslam";
+  config.type = BeaconMapperType::kFastSlam;
   config.fastslam_gate_chi2 = gate;
   config.fastslam_new_landmark_chi2 = new_landmark;
   config.confirm_observations = 1;
@@ -123,7 +123,7 @@ TEST(FastSlamTest, FullFilterMapsAndLocalizesAStaticScene) {
   // a few camera sigmas (0.1 m noise, 30 looks: the landmark EKF std is ~0.1 / sqrt(30)
   // plus the initial pose spread 0.05), and the particle mean stays at the start.
   BeaconMapperConfig config;
-  config.type = "fastslam";
+  config.type = BeaconMapperType::kFastSlam;
   ParticleFilterConfig pfc;
   pfc.num_particles = 300;
   pfc.seed = 2;
@@ -152,7 +152,7 @@ TEST(FastSlamTest, FullFilterMapsAndLocalizesAStaticScene) {
 
 TEST(FastSlamTest, AsAMapperItFollowsTheExternalFiltersResampling) {
   BeaconMapperConfig config;
-  config.type = "fastslam";
+  config.type = BeaconMapperType::kFastSlam;
   config.confirm_observations = 1;  // the filter weights against the one-look landmark
   std::unique_ptr<BeaconMapper> mapper = MakeBeaconMapper(config);
   auto* fs = dynamic_cast<FastSlam*>(mapper.get());
@@ -197,7 +197,7 @@ TEST(FastSlamTest, TwoObservationsNearOneLandmarkTakeItOnceAndTheOtherStartsANew
 
 TEST(FastSlamTest, TentativeLandmarksDoNotWeightTheParticle) {
   BeaconMapperConfig config;
-  config.type = "fastslam";
+  config.type = BeaconMapperType::kFastSlam;
   config.confirm_observations = 3;
   config.merge_chi2 = 0.0;
   ParticleFilterConfig pfc;
@@ -219,7 +219,7 @@ TEST(FastSlamTest, TentativeLandmarksDoNotWeightTheParticle) {
 
 TEST(FastSlamTest, PublishedLandmarksAreConfirmedAfterNObservations) {
   BeaconMapperConfig config;
-  config.type = "fastslam";
+  config.type = BeaconMapperType::kFastSlam;
   config.confirm_observations = 3;
   ParticleFilterConfig pfc;
   pfc.num_particles = 50;
@@ -243,7 +243,7 @@ TEST(FastSlamTest, ConfirmedDuplicatesThatAgreeAreMerged) {
   two.push_back(OneLandmark(Vec2(5.3, 0.0), 0.05)[0]);
   for (double merge : {0.0, 9.21}) {
     BeaconMapperConfig config;
-    config.type = "fastslam";
+    config.type = BeaconMapperType::kFastSlam;
     config.confirm_observations = 1;
     config.merge_chi2 = merge;
     ParticleFilterConfig pfc;

@@ -57,7 +57,7 @@ struct RunErrors {
   int beacons = 0;
 };
 
-RunErrors RunLoop(const std::string& type, std::uint64_t seed) {
+RunErrors RunLoop(BeaconMapperType type, std::uint64_t seed) {
   sim::SimulatorConfig sc;
   sc.dt_s = kDt;
   sc.control_noise_std_mps = kControlNoise;
@@ -88,7 +88,7 @@ RunErrors RunLoop(const std::string& type, std::uint64_t seed) {
   return out;
 }
 
-class SlamEndToEndTest : public ::testing::TestWithParam<std::string> {};
+class SlamEndToEndTest : public ::testing::TestWithParam<BeaconMapperType> {};
 
 TEST_P(SlamEndToEndTest, ErrorStaysBoundedAndEndsWellBelowOdometry) {
   // Bounds from the noise: naive odometry is a random walk with sigma_step = 0.02 m per axis,
@@ -113,8 +113,8 @@ TEST_P(SlamEndToEndTest, ErrorStaysBoundedAndEndsWellBelowOdometry) {
     std::printf(
         "[ %s seed %d ] slam last-lap mean %.3f m, max %.3f m; odometry final %.3f m; "
         "%d beacons\n",
-        GetParam().c_str(), static_cast<int>(seed), e.slam_last_lap_mean, e.slam_max, e.odom_final,
-        e.beacons);
+        ToString(GetParam()), static_cast<int>(seed), e.slam_last_lap_mean, e.slam_max,
+        e.odom_final, e.beacons);
   }
   const double slam_mean = slam_sum / seeds.size();
   const double odom_mean = odom_sum / seeds.size();
@@ -123,7 +123,11 @@ TEST_P(SlamEndToEndTest, ErrorStaysBoundedAndEndsWellBelowOdometry) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMappers, SlamEndToEndTest,
-                         ::testing::Values("kalman", "particle", "hybrid", "fastslam"));
+                         ::testing::Values(BeaconMapperType::kKalman, BeaconMapperType::kParticle,
+                                           BeaconMapperType::kHybrid, BeaconMapperType::kFastSlam),
+                         [](const ::testing::TestParamInfo<BeaconMapperType>& p) {
+                           return std::string(ToString(p.param));
+                         });
 
 }  // namespace
 }  // namespace entropy_explorer::localization

@@ -14,7 +14,9 @@
 namespace entropy_explorer::localization {
 namespace {
 
-const std::vector<std::string> kMapperTypes = {"kalman", "particle", "hybrid", "fastslam"};
+const std::vector<BeaconMapperType> kMapperTypes = {
+    BeaconMapperType::kKalman, BeaconMapperType::kParticle, BeaconMapperType::kHybrid,
+    BeaconMapperType::kFastSlam};
 
 std::string ConstructionError(const SlamConfig& config) {
   try {
@@ -44,27 +46,22 @@ TEST(SlamConfigTest, EachInvalidFieldGivesAClearMessage) {
   c.mapper.association_radius_m = -1.0;
   EXPECT_NE(ConstructionError(c).find("beacon_mapper.association_radius_m = -1"),
             std::string::npos);
-  c = SlamConfig{};
-  c.mapper.type = "magic";
-  EXPECT_NE(ConstructionError(c).find("beacon_mapper.type = \"magic\": must be one of kalman, "
-                                      "particle, hybrid, fastslam"),
-            std::string::npos);
 }
 
 TEST(SlamConfigTest, AllProblemsAreListedTogether) {
   SlamConfig c;
   c.pf.num_particles = -3;
   c.pf.init_std_m = -1.0;
-  c.mapper.type = "";
+  c.mapper.reservoir_size = 0;
   EXPECT_EQ(c.Validate().size(), 3u);
   const std::string message = ConstructionError(c);
   EXPECT_NE(message.find("num_particles"), std::string::npos);
   EXPECT_NE(message.find("init_std_m"), std::string::npos);
-  EXPECT_NE(message.find("beacon_mapper.type"), std::string::npos);
-  for (const std::string& type : kMapperTypes) {
+  EXPECT_NE(message.find("beacon_mapper.reservoir_size"), std::string::npos);
+  for (BeaconMapperType type : kMapperTypes) {
     SlamConfig ok;
     ok.mapper.type = type;
-    EXPECT_TRUE(ok.Validate().empty()) << type;
+    EXPECT_TRUE(ok.Validate().empty()) << ToString(type);
   }
 }
 
@@ -76,7 +73,7 @@ TEST(SlamTest, NonFiniteOrInvalidInputIsRefusedWithoutChangingState) {
   asymmetric(0, 1) = 0.005;
   Mat2 indefinite;
   indefinite << 0.01, 0.02, 0.02, 0.01;
-  for (const std::string& type : kMapperTypes) {
+  for (BeaconMapperType type : kMapperTypes) {
     SlamConfig c;
     c.mapper.type = type;
     c.pf.num_particles = 200;
@@ -97,7 +94,7 @@ TEST(SlamTest, NonFiniteOrInvalidInputIsRefusedWithoutChangingState) {
               StepStatus::kInvalidCameraCovariance);
     EXPECT_EQ(slam.Step(Vec2(0.1, 0.0), {Vec2(2.0, 0.0)}, Mat2::Zero()),
               StepStatus::kInvalidCameraCovariance);
-    EXPECT_EQ(slam.Particles(), particles) << type;
+    EXPECT_EQ(slam.Particles(), particles) << ToString(type);
     ASSERT_EQ(slam.Beacons().size(), beacons.size());
     EXPECT_EQ(slam.Beacons()[0].position, beacons[0].position);
     EXPECT_EQ(slam.stats().steps, 1);
@@ -107,7 +104,7 @@ TEST(SlamTest, NonFiniteOrInvalidInputIsRefusedWithoutChangingState) {
 }
 
 TEST(SlamTest, WithNothingInViewTheCovarianceGrowsAsARandomWalk) {
-  for (const std::string& type : kMapperTypes) {
+  for (BeaconMapperType type : kMapperTypes) {
     SlamConfig c;
     c.mapper.type = type;
     c.pf.num_particles = 1000;
@@ -119,9 +116,9 @@ TEST(SlamTest, WithNothingInViewTheCovarianceGrowsAsARandomWalk) {
     // Per axis: 0.05^2 + 100 * 0.01^2 = 0.0125 m^2; a sample variance of 1000 particles has
     // relative std sqrt(2 / 1000) = 4.5 %; allow 5 of them.
     const Mat2 cov = slam.Covariance();
-    EXPECT_NEAR(cov(0, 0), 0.0125, 0.22 * 0.0125) << type;
-    EXPECT_NEAR(cov(1, 1), 0.0125, 0.22 * 0.0125) << type;
-    EXPECT_NEAR(slam.Mean().x(), 5.0, 5.0 * std::sqrt(0.0125 / 1000)) << type;
+    EXPECT_NEAR(cov(0, 0), 0.0125, 0.22 * 0.0125) << ToString(type);
+    EXPECT_NEAR(cov(1, 1), 0.0125, 0.22 * 0.0125) << ToString(type);
+    EXPECT_NEAR(slam.Mean().x(), 5.0, 5.0 * std::sqrt(0.0125 / 1000)) << ToString(type);
     EXPECT_TRUE(slam.Beacons().empty());
     EXPECT_EQ(slam.stats().resamples, 0);
   }
@@ -153,7 +150,7 @@ struct TinyWorld {
   Mat2 CameraCov() const { return sigma_c * sigma_c * Mat2::Identity(); }
 };
 
-SlamConfig TinyConfig(const std::string& type, std::uint64_t seed) {
+SlamConfig TinyConfig(BeaconMapperType type, std::uint64_t seed) {
   SlamConfig c;
   c.mapper.type = type;
   c.pf.process_noise_std_m = 0.02;  // = TinyWorld::sigma_step
@@ -163,7 +160,7 @@ SlamConfig TinyConfig(const std::string& type, std::uint64_t seed) {
 }
 
 TEST(SlamRobustnessTest, LongBlindStretchThenRecoveryWhenBeaconsReturn) {
-  for (const std::string& type : kMapperTypes) {
+  for (BeaconMapperType type : kMapperTypes) {
     TinyWorld world(21);
     world.beacons = {Vec2(0.0, 2.0), Vec2(2.0, -2.0), Vec2(-2.0, -1.0), Vec2(1.0, 3.0)};
     Slam slam(TinyConfig(type, 1), Vec2::Zero());
@@ -180,7 +177,7 @@ TEST(SlamRobustnessTest, LongBlindStretchThenRecoveryWhenBeaconsReturn) {
     // Without corrections the cloud is a random walk: each blind step adds 0.02^2 per axis. The
     // sample variance of 1000 particles has relative std ~4.5 %; allow 5 of them.
     const double expected = cov_at_blind_start(0, 0) + blind_steps * 0.02 * 0.02;
-    EXPECT_NEAR(slam.Covariance()(0, 0), expected, 0.22 * expected) << type;
+    EXPECT_NEAR(slam.Covariance()(0, 0), expected, 0.22 * expected) << ToString(type);
     for (int k = 0; k < 300; ++k) {  // back to the start
       world.Move(-step);
       ASSERT_EQ(slam.Step(-step, world.Observe(), world.CameraCov()), StepStatus::kOk);
@@ -194,13 +191,13 @@ TEST(SlamRobustnessTest, LongBlindStretchThenRecoveryWhenBeaconsReturn) {
     // Back among beacons mapped from the start (pose spread 0.05 m, camera 0.1 m), the error
     // returns to the map's accuracy, ~0.1 m; 0.3 m is 3x that, while the blind drift had a
     // per-axis std of sqrt(~460) * 0.02 = 0.43 m.
-    EXPECT_LT(error_sum / 50.0, 0.3) << type;
-    EXPECT_LT(slam.Covariance().trace(), 0.1 * expected) << type;
+    EXPECT_LT(error_sum / 50.0, 0.3) << ToString(type);
+    EXPECT_LT(slam.Covariance().trace(), 0.1 * expected) << ToString(type);
   }
 }
 
 TEST(SlamRobustnessTest, ObservationBetweenTwoBeaconsDoesNotBreakTheFilter) {
-  for (const std::string& type : kMapperTypes) {
+  for (BeaconMapperType type : kMapperTypes) {
     TinyWorld world(22);
     world.beacons = {Vec2(4.0, 0.0), Vec2(6.0, 0.0)};
     world.range_m = 10.0;
@@ -209,20 +206,20 @@ TEST(SlamRobustnessTest, ObservationBetweenTwoBeaconsDoesNotBreakTheFilter) {
       world.Move(Vec2::Zero());
       ASSERT_EQ(slam.Step(Vec2::Zero(), world.Observe(), world.CameraCov()), StepStatus::kOk);
     }
-    ASSERT_EQ(slam.Beacons().size(), 2u) << type;
+    ASSERT_EQ(slam.Beacons().size(), 2u) << ToString(type);
     // A spurious detection exactly between them (1 m from each, = r_b).
     ASSERT_EQ(slam.Step(Vec2::Zero(), {Vec2(5.0, 0.0) - world.truth}, world.CameraCov()),
               StepStatus::kOk);
-    for (const Vec2& p : slam.Particles()) ASSERT_TRUE(p.allFinite()) << type;
+    for (const Vec2& p : slam.Particles()) ASSERT_TRUE(p.allFinite()) << ToString(type);
     EXPECT_TRUE(slam.Mean().allFinite());
-    EXPECT_LE(slam.Beacons().size(), 3u) << type;
+    EXPECT_LE(slam.Beacons().size(), 3u) << ToString(type);
     for (int k = 0; k < 20; ++k) {
       world.Move(Vec2::Zero());
       ASSERT_EQ(slam.Step(Vec2::Zero(), world.Observe(), world.CameraCov()), StepStatus::kOk);
     }
     // One bad look among 40 shifts a beacon by at most ~1 m / 21 (fused with 20 good ones);
     // the estimate returns within 2 camera sigmas.
-    EXPECT_LT((slam.Mean() - world.truth).norm(), 0.2) << type;
+    EXPECT_LT((slam.Mean() - world.truth).norm(), 0.2) << ToString(type);
   }
 }
 
@@ -230,7 +227,7 @@ TEST(SlamRobustnessTest, BeaconSeenOnceIsNeverConfirmedAndHarmless) {
   // The report's mapper (radius association, confirmed at once) keeps the one-off look as a
   // beacon; the default one keeps it tentative, and drops it unless it is FastSLAM's.
   for (const bool report : {true, false}) {
-    for (const std::string& type : kMapperTypes) {
+    for (BeaconMapperType type : kMapperTypes) {
       TinyWorld world(23);
       world.beacons = {Vec2(2.0, 2.0), Vec2(-2.0, 1.0)};
       SlamConfig config = TinyConfig(type, 3);
@@ -253,14 +250,14 @@ TEST(SlamRobustnessTest, BeaconSeenOnceIsNeverConfirmedAndHarmless) {
         if ((b.position - Vec2(0.0, -4.0)).norm() < 0.5) {
           ++seen_once;
           confirmed += b.confirmed;
-          EXPECT_EQ(b.observation_count, 1) << type;
+          EXPECT_EQ(b.observation_count, 1) << ToString(type);
         }
       }
-      const int kept = report || type == "fastslam" ? 1 : 0;
-      EXPECT_EQ(seen_once, kept) << type << (report ? " report" : "");
-      EXPECT_EQ(confirmed, report ? 1 : 0) << type << (report ? " report" : "");
+      const int kept = report || type == BeaconMapperType::kFastSlam ? 1 : 0;
+      EXPECT_EQ(seen_once, kept) << ToString(type) << (report ? " report" : "");
+      EXPECT_EQ(confirmed, report ? 1 : 0) << ToString(type) << (report ? " report" : "");
       // Two beacons in view all the time: error of the order of the camera noise.
-      EXPECT_LT((slam.Mean() - world.truth).norm(), 0.3) << type;
+      EXPECT_LT((slam.Mean() - world.truth).norm(), 0.3) << ToString(type);
     }
   }
 }

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,9 +13,22 @@
 
 namespace entropy_explorer::localization {
 
+/// Which beacon mapper builds the map (the launch argument `beacon_mapper:=`; SPEC section 6,
+/// "Beacon mappers").
+enum class BeaconMapperType {
+  kKalman,    ///< "kalman": one Kalman-fused Gaussian per beacon
+  kParticle,  ///< "particle": a point cluster per beacon
+  kHybrid,    ///< "hybrid": a point cluster, then Kalman fusion after hybrid_switch_count looks
+  kFastSlam,  ///< "fastslam": per-particle landmark EKFs (FastSLAM 1.0)
+};
+/// "kalman", "particle", "hybrid" or "fastslam".
+const char* ToString(BeaconMapperType type);
+/// The type named `name` ("kalman", "particle", "hybrid", "fastslam"); nullopt for any other
+/// string.
+std::optional<BeaconMapperType> ParseBeaconMapperType(const std::string& name);
+
 struct BeaconMapperConfig {
-  /// One of "kalman", "particle", "hybrid", "fastslam" (SPEC section 6, "Beacon mappers").
-  std::string type = "kalman";
+  BeaconMapperType type = BeaconMapperType::kKalman;
   /// kalman / particle / hybrid: kMahalanobis (gate and one-to-one) or kRadius (the report's
   /// nearest beacon within association_radius_m; particle / hybrid: the report's cluster vote).
   Association association = Association::kMahalanobis;
@@ -78,9 +92,9 @@ class BeaconMapper {
   virtual BeaconSet Beacons() const = 0;
 };
 
-/// Makes the mapper named by config.type. Throws std::invalid_argument when the config does not
-/// validate. "fastslam" returns a FastSlam used as a mapper over an external particle filter;
-/// Slam runs FastSLAM as the full filter instead.
+/// Makes the mapper config.type selects. Throws std::invalid_argument listing every error when
+/// the config does not validate. kFastSlam returns a FastSlam used as a mapper over an external
+/// particle filter; Slam runs FastSLAM as the full filter instead.
 std::unique_ptr<BeaconMapper> MakeBeaconMapper(const BeaconMapperConfig& config);
 
 }  // namespace entropy_explorer::localization

@@ -28,7 +28,7 @@ std::optional<Sensors> ParseSensors(const std::string& name);
 
 struct SlamConfig {
   ParticleFilterConfig pf;
-  /// mapper.type == "fastslam" runs FastSlam as the whole filter (with pf's particle settings);
+  /// mapper.type == kFastSlam runs FastSlam as the whole filter (with pf's particle settings);
   /// FastSLAM weighs with its beacons only.
   BeaconMapperConfig mapper;
   Sensors sensors = Sensors::kBoth;
@@ -74,7 +74,7 @@ struct SlamStats {
 
 /// The localization pipeline of one step (SPEC section 6): particle filter predict, correction
 /// against the mapper's current beacons, mapper update; or the FastSLAM filter when
-/// config.mapper.type == "fastslam". Map frame, metres. Not thread-safe.
+/// config.mapper.type == kFastSlam. Map frame, metres. Not thread-safe.
 class Slam {
  public:
   /// The start position is known (SPEC section 5). Throws std::invalid_argument listing every
