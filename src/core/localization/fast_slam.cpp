@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/localization/kalman_beacon_mapper.h"
 
 namespace entropy_explorer::localization {
@@ -17,11 +17,7 @@ ParticleFilterConfig Checked(const ParticleFilterConfig& pf_config,
                              const BeaconMapperConfig& config) {
   ValidationErrors errors = pf_config.Validate();
   for (const std::string& e : config.Validate()) errors.push_back(e);
-  if (!errors.empty()) {
-    std::string joined;
-    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
-    throw std::invalid_argument("invalid FastSlam config: " + joined);
-  }
+  ThrowIfErrors(errors, "invalid FastSlam config:");
   // Each particle carries its own landmark map, indexed like the particles: the count is fixed.
   ParticleFilterConfig fixed = pf_config;
   fixed.kld.enabled = false;

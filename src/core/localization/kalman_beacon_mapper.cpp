@@ -2,7 +2,8 @@
 
 #include <Eigen/LU>
 #include <algorithm>
-#include <stdexcept>
+
+#include "entropy_explorer/core/common/validation.h"
 
 namespace entropy_explorer::localization {
 
@@ -18,8 +19,7 @@ void FuseGaussians(const Vec2& p1, const Mat2& cov1, const Vec2& p2, const Mat2&
 }
 
 KalmanBeaconMapper::KalmanBeaconMapper(const BeaconMapperConfig& config) : config_(config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) throw std::invalid_argument("invalid BeaconMapperConfig: " + errors.front());
+  ThrowIfErrors(config.Validate(), "invalid BeaconMapperConfig:");
 }
 
 void KalmanBeaconMapper::Update(const std::vector<Vec2>& relative_observations,

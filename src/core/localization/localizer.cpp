@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/validation.h"
+
 namespace entropy_explorer::localization {
 
 const char* ToString(LocalizationMode mode) {
@@ -36,12 +38,7 @@ ValidationErrors LocalizerConfig::Validate() const {
 }
 
 Localizer::Localizer(const LocalizerConfig& config, const Vec2& start) : config_(config) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) {
-    std::string joined;
-    for (const std::string& e : errors) joined += (joined.empty() ? "" : "; ") + e;
-    throw std::invalid_argument("invalid LocalizerConfig: " + joined);
-  }
+  ThrowIfErrors(config.Validate(), "invalid LocalizerConfig:");
   if (!start.allFinite()) throw std::invalid_argument("Localizer: non-finite start position");
   if (config.mode == LocalizationMode::kParticleFilter) {
     slam_ = std::make_unique<Slam>(config.slam, start);

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <limits>
-#include <stdexcept>
 
 #include "entropy_explorer/core/common/random.h"
+#include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/localization/kalman_beacon_mapper.h"
 
 namespace entropy_explorer::localization {
@@ -14,8 +14,7 @@ ParticleBeaconMapper::ParticleBeaconMapper(const BeaconMapperConfig& config,
     : config_(config),
       kalman_after_observations_(kalman_after_observations),
       rng_(DeriveSeed(config.seed, "beacon_reservoir")) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty()) throw std::invalid_argument("invalid BeaconMapperConfig: " + errors.front());
+  ThrowIfErrors(config.Validate(), "invalid BeaconMapperConfig:");
 }
 
 void ParticleBeaconMapper::AddPoint(Beacon* beacon, const Vec2& p) {

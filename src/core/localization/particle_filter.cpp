@@ -7,7 +7,8 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
-#include <stdexcept>
+
+#include "entropy_explorer/core/common/validation.h"
 
 namespace entropy_explorer::localization {
 namespace {
@@ -69,12 +70,6 @@ BoxReach ReachOfBox(const Vec2& lo, const Vec2& hi, double cx, double cy, double
   const double near_y = std::max({lo.y() - cy, 0.0, cy - hi.y()});
   if (near_x * near_x + near_y * near_y > r2) return BoxReach::kNone;
   return BoxReach::kSome;
-}
-
-std::string Joined(const ValidationErrors& errors) {
-  std::ostringstream out;
-  for (size_t i = 0; i < errors.size(); ++i) out << (i ? "; " : "") << errors[i];
-  return out.str();
 }
 
 }  // namespace
@@ -172,9 +167,7 @@ std::vector<int> SystematicResample(const std::vector<double>& weights, double u
 
 ParticleFilter::ParticleFilter(const ParticleFilterConfig& config)
     : config_(config), rng_(DeriveSeed(config.seed, "particle_filter")) {
-  const ValidationErrors errors = config.Validate();
-  if (!errors.empty())
-    throw std::invalid_argument("invalid ParticleFilterConfig: " + Joined(errors));
+  ThrowIfErrors(config.Validate(), "invalid ParticleFilterConfig:");
   Initialize(Vec2::Zero());
 }
 

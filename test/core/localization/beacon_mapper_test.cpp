@@ -252,15 +252,38 @@ TEST(BeaconMapperFactoryTest, BadFieldsAreReported) {
   EXPECT_NE(config.Validate()[0].find("fastslam_new_landmark_chi2 = 5: must be finite and >= "
                                       "fastslam_gate_chi2"),
             std::string::npos);
-  config.reservoir_size = 0;
+}
+
+// What `make()` throws as std::invalid_argument, or "" when it does not throw.
+template <typename Make>
+std::string ConstructionError(Make make) {
   try {
-    MakeBeaconMapper(config);
-    FAIL() << "expected std::invalid_argument";
+    make();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("reservoir_size = 0"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("fastslam_new_landmark_chi2 = 5"), std::string::npos)
-        << e.what();
+    return e.what();
   }
+  return "";
+}
+
+TEST(BeaconMapperFactoryTest, EveryMapperListsEveryErrorOnItsOwnLine) {
+  BeaconMapperConfig config;
+  config.reservoir_size = 0;
+  config.fastslam_new_landmark_chi2 = 5.0;
+  const ValidationErrors errors = config.Validate();
+  ASSERT_EQ(errors.size(), 2u);
+  const std::string expected = "invalid BeaconMapperConfig:\n  " + errors[0] + "\n  " + errors[1];
+  EXPECT_NE(errors[0].find("reservoir_size = 0"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find("fastslam_new_landmark_chi2 = 5"), std::string::npos) << errors[1];
+  for (BeaconMapperType type : {BeaconMapperType::kKalman, BeaconMapperType::kParticle,
+                                BeaconMapperType::kHybrid, BeaconMapperType::kFastSlam}) {
+    config.type = type;
+    EXPECT_EQ(ConstructionError([&] { MakeBeaconMapper(config); }), expected) << ToString(type);
+  }
+  EXPECT_EQ(ConstructionError([&] { KalmanBeaconMapper m(config); }), expected);
+  EXPECT_EQ(ConstructionError([&] { ParticleBeaconMapper m(config); }), expected);
+  EXPECT_EQ(ConstructionError([&] { HybridBeaconMapper m(config); }), expected);
+  EXPECT_EQ(ConstructionError([&] { FastSlam m(ParticleFilterConfig{}, config); }),
+            "invalid FastSlam config:\n  " + errors[0] + "\n  " + errors[1]);
 }
 
 }  // namespace

@@ -24,12 +24,16 @@ TEST(LocalizerTest, InvalidConfigThrowsListingTheProblems) {
   LocalizerConfig c;
   c.slam.pf.num_particles = 0;
   c.ground_truth_std_m = 0.0;
+  const ValidationErrors errors = c.Validate();
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_NE(errors[0].find("num_particles"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find("ground_truth_std_m"), std::string::npos) << errors[1];
   try {
     Localizer l(c, Vec2::Zero());
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("num_particles"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("ground_truth_std_m"), std::string::npos);
+    EXPECT_EQ(std::string(e.what()),
+              "invalid LocalizerConfig:\n  " + errors[0] + "\n  " + errors[1]);
   }
 }
 

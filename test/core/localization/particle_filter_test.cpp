@@ -128,11 +128,17 @@ TEST(ParticleFilterConfigTest, EveryBadFieldIsReported) {
 TEST(ParticleFilterConfigTest, ConstructorRejectsInvalidConfig) {
   ParticleFilterConfig c;
   c.num_particles = 0;
+  c.init_std_m = -1.0;
+  const ValidationErrors errors = c.Validate();
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_NE(errors[0].find("num_particles = 0"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find("init_std_m = -1"), std::string::npos) << errors[1];
   try {
     ParticleFilter pf(c);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("num_particles = 0"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()),
+              "invalid ParticleFilterConfig:\n  " + errors[0] + "\n  " + errors[1]);
   }
 }
 
