@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/exploration/frontier_cells.h"
 #include "entropy_explorer/core/exploration/searching_goal_selector.h"
 
 namespace entropy_explorer::exploration {
@@ -62,17 +63,5 @@ class FrontierSelector : public SearchingGoalSelector {
   std::vector<std::uint8_t> blacklisted_;
   std::vector<FrontierCluster> clusters_;
 };
-
-/// Marks frontier cells of `map` (definition above) in `mask` (NumCells() entries).
-void FrontierMask(const mapping::OccupancyGrid& map, std::vector<std::uint8_t>* mask);
-
-/// The number of frontier cells (FrontierMask's definition) connected to `start` in
-/// `planning_grid` by A*'s moves, counted up to `limit` (returns min(count, limit)). The fill
-/// stops at the limit, so the cost is the area searched until `limit` frontier cells are found
-/// (all of the robot's component only when fewer are left). `reachable` is scratch space.
-/// `planning_grid` must have the map's GridInfo (RequireMatchingGrids).
-int CountReachableFrontierCells(const mapping::OccupancyGrid& map,
-                                const planning::PlanningGrid& planning_grid, const Cell& start,
-                                int limit, std::vector<std::uint8_t>* reachable);
 
 }  // namespace entropy_explorer::exploration
