@@ -39,9 +39,12 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="max_sim_time" value="$(arg max_sim_time)"/>
-    <!-- The nodelets of one manager share one subscriber link per topic, so this waits for the
-         first of metrics and recorder; the simulator's startup_settle_s covers the other. -->
-    <arg name="min_status_subscribers" value="$(eval 1 if arg('record') != '' else 0)"/>
+    <!-- Step 0 waits until the metrics nodelet (always loaded below, and last) subscribes to
+         simulator/status: loaded after the first steps (seen under load), it missed them and the
+         results differed (normalized_entropy.start, cross-track samples). The nodelets of one
+         manager share one subscriber link per topic, so a recorder beside it adds no count; the
+         simulator's startup_settle_s covers the later of the two. -->
+    <arg name="min_status_subscribers" value="1"/>
   </include>
   <include file="$(find entropy_explorer)/launch/include/localization.launch.xml">
     <arg name="manager" value="manager"/>

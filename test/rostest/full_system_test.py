@@ -4,7 +4,9 @@
 - on `default` the robot explores by itself to >= 95 % coverage of the reachable free area with
   zero collisions, within the sim-time bound below;
 - the same seed twice gives the same results JSON (all keys but the wall-clock ones);
-- bad launch arguments (unknown world, unknown variant name) fail fast, naming the argument.
+- bad launch arguments (unknown world, unknown variant name) fail fast, naming the argument;
+- a metrics nodelet that loads seconds after the others still sees every step (step 0 waits
+  for it), so a loaded machine cannot cut the start off the results.
 
 Sim-time bound: the default world has ~240 m^2 of reachable floor; the LiDAR sweeps a 10 m wide
 band, so covering it needs ~25-40 m of travel plus the detours through doorways between rooms,
@@ -66,6 +68,42 @@ class FullSystem(unittest.TestCase):
         self.assertIsNotNone(a)
         self.assertIsNotNone(b)
         self.assertEqual(strip_wall(a), strip_wall(b))
+
+    def test_a_late_metrics_nodelet_still_sees_every_step(self):
+        # explore.launch and metrics.launch.xml copied, the metrics loader started 4 s late
+        # (the others load at once), as on a machine too busy to load it in time.
+        package = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+        late = os.path.join(self.tmp, "late")
+        os.makedirs(late, exist_ok=True)
+        delay = os.path.join(late, "delay.sh")
+        with open(delay, "w") as f:
+            f.write('#!/bin/bash\nsleep 4\nexec "$@"\n')
+        os.chmod(delay, 0o755)
+        with open(os.path.join(package, "launch", "include", "metrics.launch.xml")) as f:
+            metrics_xml = f.read()
+        loader = '<node pkg="nodelet" type="nodelet" name="metrics"'
+        self.assertIn(loader, metrics_xml)
+        with open(os.path.join(late, "metrics.launch.xml"), "w") as f:
+            f.write(metrics_xml.replace(loader, loader.replace("<node", '<node launch-prefix="%s"'
+                                                               % delay)))
+        with open(os.path.join(package, "launch", "explore.launch")) as f:
+            explore_xml = f.read()
+        include = "$(find entropy_explorer)/launch/include/metrics.launch.xml"
+        self.assertIn(include, explore_xml)
+        explore = os.path.join(late, "explore.launch")
+        with open(explore, "w") as f:
+            f.write(explore_xml.replace(include, os.path.join(late, "metrics.launch.xml")))
+        path = os.path.join(late, "late.json")
+        args = ["world:=default", "seed:=1", "results:=" + path,
+                "max_sim_time:=%g" % MAX_SIM_TIME_S]
+        port = ee_runs.free_port()
+        code, out = ee_runs.roslaunch(["roslaunch", "-p", str(port), explore] + args, port, 900)
+        self.assertTrue(os.path.exists(path), "no results JSON; output tail:\n" + out[-3000:])
+        with open(path) as f:
+            data = json.load(f)
+        _, _, a = self.results[0]
+        self.assertIsNotNone(a)
+        self.assertEqual(strip_wall(data), strip_wall(a))
 
     def test_unknown_world_fails_fast_naming_it(self):
         code, out = launch(["world:=no_such_world", "max_sim_time:=5"], timeout_s=120)
