@@ -211,7 +211,9 @@ TEST(LikelihoodFieldTest, KnownFreeAtAgreesWithKnownFreeCells) {
       agree += field.KnownFreeAt(centre, clearance) == (listed[i] != 0) ? 1 : 0;
     }
     EXPECT_EQ(agree, info.NumCells()) << "clearance " << clearance;
-    if (clearance == 0.1) EXPECT_GT(cells.size(), 100u);
+    if (clearance == 0.1) {
+      EXPECT_GT(cells.size(), 100u);
+    }
   }
   EXPECT_FALSE(field.KnownFreeAt(info.origin - Vec2(1.0, 1.0), 0.0)) << "outside the grid";
 }

@@ -82,7 +82,9 @@ TEST(AugmentedMclTest, AnAlarmDoesNotOutliveTheEvidenceForIt) {
     EXPECT_EQ(mcl.state(), limit == 0 ? TrackingState::kUncertain : TrackingState::kTracking)
         << "limit " << limit;
     for (int k = 0; k < 500; ++k) mcl.Unjudged();
-    if (limit == 0) EXPECT_EQ(mcl.state(), TrackingState::kUncertain);  // waits for evidence
+    if (limit == 0) {
+      EXPECT_EQ(mcl.state(), TrackingState::kUncertain);  // waits for evidence
+    }
     EXPECT_DOUBLE_EQ(mcl.InjectionProbability(), p) << "unjudged steps moved the averages";
     mcl.Update(std::log(0.5));  // judged again, still poor: the alarm is back at once
     EXPECT_NE(mcl.state(), TrackingState::kTracking) << "limit " << limit;
