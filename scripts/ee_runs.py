@@ -144,6 +144,20 @@ def _roslaunch_once(cmd, port, timeout_s, log_path):
             return -1, None
 
 
+def package_config(name):
+    """config/<name> of this package (the file the launch files load), parsed YAML."""
+    import yaml
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config", name)) as f:
+        return yaml.safe_load(f)
+
+
+def step_clock_ns():
+    """(start, dt) of the simulator's step clock in integer ns: step k is stamped start + k dt
+    (start_time_s and dt_s of config/simulator.yaml)."""
+    simulator = package_config("simulator.yaml")
+    return int(round(simulator["start_time_s"] * 1e9)), int(round(simulator["dt_s"] * 1e9))
+
+
 def launch_and_wait(launch_args, timeout_s, launch="explore.launch"):
     """`roslaunch entropy_explorer <launch> <launch_args...>` (strings "name:=value") on a
     private master, waited for: (returncode, output text); -1 when it ran past `timeout_s`."""

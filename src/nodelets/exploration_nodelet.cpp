@@ -20,6 +20,7 @@
 #include "entropy_explorer/ros/exploration_messages.h"
 #include "entropy_explorer/ros/exploration_params.h"
 #include "entropy_explorer/ros/grid_messages.h"
+#include "entropy_explorer/ros/localization_conversions.h"
 #include "entropy_explorer/ros/step_ring.h"
 #include "entropy_explorer/ros/topics.h"
 
@@ -73,12 +74,7 @@ class ExplorationNodelet : public nodelet::Nodelet {
     }
   }
 
-  void OnBeacons(const BeaconMap::ConstPtr& msg) {
-    beacons_.clear();
-    for (const auto& b : msg->beacons) {
-      if (b.confirmed) beacons_.push_back(ros_conv::ToEigen(b.position));
-    }
-  }
+  void OnBeacons(const BeaconMap::ConstPtr& msg) { beacons_ = ros_conv::ToBeaconPositions(*msg); }
 
   // A failed planning query that left the robot without a path means the planner cannot reach
   // the current goal: the state machine blacklists it and selects another on the next step.

@@ -95,6 +95,15 @@ geometry_msgs::PoseArrayPtr MakeParticleArray(const ros::Time& stamp, const std:
   return msg;
 }
 
+std::vector<Vec2> ToBeaconPositions(const BeaconMap& map) {
+  std::vector<Vec2> points;
+  points.reserve(map.beacons.size());
+  for (const auto& b : map.beacons) {
+    if (b.confirmed) points.push_back(ToEigen(b.position));
+  }
+  return points;
+}
+
 BeaconMapPtr MakeBeaconMap(const ros::Time& stamp, const std::string& frame,
                            const localization::BeaconSet& beacons) {
   BeaconMapPtr msg(new BeaconMap);

@@ -44,15 +44,6 @@ std::vector<Vec2> ToPolyline(const nav_msgs::Path& path) {
   return points;
 }
 
-std::vector<Vec2> ToBeaconPositions(const BeaconMap& map) {
-  std::vector<Vec2> points;
-  points.reserve(map.beacons.size());
-  for (const auto& b : map.beacons) {
-    if (b.confirmed) points.push_back(ToEigen(b.position));
-  }
-  return points;
-}
-
 metrics::StepRecord TruePositionPart(const nav_msgs::Odometry& truth) {
   metrics::StepRecord part;
   part.true_position = ToEigen(truth.pose.pose.position);

@@ -51,7 +51,7 @@ TEST(StepStampsTest, AdmitGivesEachArrivalItsAnswer) {
   s.Answer(ros::Time(1.0));
   EXPECT_FALSE(s.Admit(ros::Time(1.0), resend, drop));
   EXPECT_FALSE(s.Admit(ros::Time(0.5), resend, drop));
-  EXPECT_FALSE(s.Admit(ros::Time(0.5), resend));  // no drop action: only counted
+  EXPECT_FALSE(s.Admit(ros::Time(0.5), resend, [] {}));  // no drop action: only counted
   EXPECT_EQ(resent, 1);
   EXPECT_EQ(dropped, 1);
   EXPECT_EQ(s.resent(), 1u);

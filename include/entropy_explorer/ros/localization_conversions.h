@@ -53,6 +53,9 @@ geometry_msgs::PoseWithCovarianceStampedPtr MakePoseWithCovariance(const ros::Ti
 geometry_msgs::PoseArrayPtr MakeParticleArray(const ros::Time& stamp, const std::string& frame,
                                               const std::vector<Vec2>& particles);
 
+/// The positions of the confirmed mapped beacons, metres (tentative ones are left out).
+std::vector<Vec2> ToBeaconPositions(const BeaconMap& map);
+
 BeaconMapPtr MakeBeaconMap(const ros::Time& stamp, const std::string& frame,
                            const localization::BeaconSet& beacons);
 

@@ -16,6 +16,7 @@
 #include "entropy_explorer/SimulatorStatus.h"
 #include "entropy_explorer/core/common/grid_info.h"
 #include "entropy_explorer/core/metrics/run_metrics.h"
+#include "entropy_explorer/ros/localization_conversions.h"
 #include "entropy_explorer/ros/simulator_messages.h"
 
 namespace entropy_explorer::ros_conv {
@@ -32,8 +33,6 @@ GridInfo ToGridInfo(const nav_msgs::MapMetaData& info);
 /// The (x, y) of every pose of a path, metres.
 std::vector<Vec2> ToPolyline(const nav_msgs::Path& path);
 
-/// The positions of the confirmed mapped beacons, metres (tentative ones are left out).
-std::vector<Vec2> ToBeaconPositions(const BeaconMap& map);
 
 // The part of a step's record that one message reports, for metrics::RunSession (step and
 // time_s are left at 0: the session takes the step from the message's stamp).

@@ -43,10 +43,6 @@ class StepStamps {
     }
     return true;
   }
-  template <typename Resend>
-  bool Admit(const ros::Time& stamp, Resend resend) {
-    return Admit(stamp, resend, [] {});
-  }
   /// The same classification without counting (for a second look at one step's stamp).
   StepArrival Classify(const ros::Time& stamp) const {
     if (!has_last_ || stamp > last_) return StepArrival::kNew;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "entropy_explorer/core/world/world_raster.h"
+#include "test_room.h"
 
 namespace entropy_explorer::metrics {
 namespace {
@@ -13,14 +14,7 @@ namespace {
 // A 4 x 3 m empty room. On the 0.5 m grid with 0.5 m margin (10 x 8 cells from (-0.5, -0.5))
 // the free cell centres are x = 0.25 ... 3.75 (8 columns), y = 0.25 ... 2.75 (6 rows); the
 // outermost ones are 0.25 m from the wall (0.5 m to the wall cell's centre minus half a cell).
-world::World Room() {
-  world::World w;
-  w.name = "room";
-  w.boundary_min = Vec2(0.0, 0.0);
-  w.boundary_max = Vec2(4.0, 3.0);
-  w.start = Vec2(1.0, 1.0);
-  return w;
-}
+world::World Room() { return EmptyRoom(); }
 
 GridInfo RoomGrid() { return world::WorldGridInfo(Room(), 0.5, 0.5); }
 

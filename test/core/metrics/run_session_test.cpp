@@ -10,17 +10,14 @@
 
 #include "entropy_explorer/core/metrics/results_json.h"
 #include "entropy_explorer/core/world/world_raster.h"
+#include "test_room.h"
 
 namespace entropy_explorer::metrics {
 namespace {
 
-// A 4 x 3 m empty room with one true beacon.
+// The empty room with one true beacon.
 world::World Room() {
-  world::World w;
-  w.name = "room";
-  w.boundary_min = Vec2(0.0, 0.0);
-  w.boundary_max = Vec2(4.0, 3.0);
-  w.start = Vec2(1.0, 1.0);
+  world::World w = EmptyRoom();
   w.beacons = {Vec2(2.0, 2.0)};
   return w;
 }
