@@ -20,5 +20,9 @@ startup_settle_s: 1.0         # then wall seconds for the other nodelets to conn
 step_listeners:               # off-ring listeners acking on simulator/step_ack (std_msgs/Header)
   max_lag_steps: 20           # the simulator stays at most this many steps ahead of each
   timeout_s: 5.0              # wall seconds one may hold the simulator before it is dropped
+remote_subscribers:           # nodes outside the manager (rosbag record, rostopic, RViz), not acking
+  pace: true                  # publish a step only while each has read all but max_lag_messages
+  max_lag_messages: 10        # per link; rosbag record drops beyond its queue of 100
+  timeout_s: 5.0              # wall seconds one may hold the simulator before it is ignored
 start_time_s: 1.0             # sim time of step 0 (tf treats stamp 0 as "latest")
 command_timeout_s: 0.5        # free-running: a command older than this (sim s) decays to zero

@@ -7,6 +7,8 @@
   <arg name="seed" default="0" doc="master seed of every random stream"/>
   <arg name="rviz" default="false" doc="start RViz (needs a display)"/>
   <arg name="record" default="" doc="bag path to record to; empty = no recording"/>
+  <arg name="wait_for_subscribers" default="0" doc="nodes outside the manager (rosbag record -a, rostopic echo) to wait for before step 0, so they get every step"/>
+  <arg name="pace_subscribers" default="true" doc="stay at most remote_subscribers/max_lag_messages (config/simulator.yaml) ahead of what each subscriber outside the manager has read; false = the old unpaced ring, which loses their messages under load"/>
   <arg name="results" default="" doc="path of the results JSON; empty = none"/>
   <arg name="real_time_factor" default="0" doc="sim s per wall s; 0 = as fast as possible"/>
   <arg name="max_sim_time" default="900" doc="time limit of the run, sim seconds"/>
@@ -45,6 +47,8 @@
          manager share one subscriber link per topic, so a recorder beside it adds no count; the
          simulator's startup_settle_s covers the later of the two. -->
     <arg name="min_status_subscribers" value="1"/>
+    <arg name="min_remote_subscribers" value="$(arg wait_for_subscribers)"/>
+    <arg name="pace_remote_subscribers" value="$(arg pace_subscribers)"/>
   </include>
   <include file="$(find entropy_explorer)/launch/include/localization.launch.xml">
     <arg name="manager" value="manager"/>

@@ -19,3 +19,10 @@ uint32 kidnaps
 # ~step_listeners/max_lag_steps ahead of each), and those dropped for not acking in time.
 uint32 step_listeners
 uint32 step_listeners_dropped
+# Subscribers outside the nodelet manager (rosbag record, rostopic, RViz) on topics only the
+# manager publishes: the simulator stays at most ~remote_subscribers/max_lag_messages ahead of
+# what each has read. Those ignored for holding it too long, and the messages they report having
+# dropped (their subscription queue was full; 0 when paced).
+uint32 remote_subscribers
+uint32 remote_subscribers_ignored
+uint64 remote_messages_dropped

@@ -18,6 +18,7 @@ SimulatorLoop::SimulatorLoop(const ros_params::SimulatorNodeConfig& config,
       sim_(std::move(sim)),
       gate_(std::make_unique<sim::LockstepGate>(ros_params::LockstepConfigOf(config))),
       listeners_(std::make_unique<sim::StepListeners>(config.step_listeners)),
+      remote_(std::make_unique<sim::RemoteSubscribers>(config.remote_subscribers)),
       stamps_(config.start_time_s, config.sim.dt_s),
       outputs_(std::make_unique<ros_msgs::SimulatorOutputs>(nh, sim_->world(), config.map_frame)),
       command_publishers_(std::move(command_publishers)) {}
@@ -112,6 +113,10 @@ void SimulatorLoop::RunSteps() {
       wake_.wait_for(lock, std::chrono::milliseconds(10));
       continue;
     }
+    if (HoldForRemoteSubscribers(&lock, config_.remote_subscribers.max_lag_messages)) {
+      wake_.wait_for(lock, std::chrono::milliseconds(2));
+      continue;
+    }
     Vec2 u = command_;
     if (action == sim::GateAction::kAdvanceWithoutCommand) {
       ++counts_.watchdog_advances;
@@ -126,6 +131,7 @@ void SimulatorLoop::RunSteps() {
     last_command_ = u;
     if (config_.max_sim_time_s > 0.0 && sim_->time_s() >= config_.max_sim_time_s - 1e-9) {
       PublishStep();
+      DrainRemoteSubscribers(&lock);
       ROS_INFO("simulator: reached max_sim_time_s %.1f at step %ld (%d collisions)",
                config_.max_sim_time_s, static_cast<long>(sim_->step()), sim_->collisions());
       if (config_.shutdown_at_end) ros::requestShutdown();
@@ -149,6 +155,57 @@ bool SimulatorLoop::HoldForListeners() {
   return holds;
 }
 
+// Whether the next step must wait for a subscriber outside the manager that has read less than
+// all but `max_lag` of the messages queued for it. Asks the subscribers that may be behind for
+// their counts, with mutex_ released (a call takes about a millisecond, and a stopped node up to
+// remote_subscribers/timeout_s); called with it held.
+bool SimulatorLoop::HoldForRemoteSubscribers(std::unique_lock<std::mutex>* lock,
+                                             std::int64_t max_lag) {
+  if (!config_.remote_subscribers.pace) return false;
+  lock->unlock();
+  remote_->OnSent(remote_links_.Sent());
+  const double now_s = ros::WallTime::now().toSec();
+  const double answer_s = std::min(1.0, config_.remote_subscribers.timeout_s);
+  for (const std::string& node : remote_->NodesToAsk(now_s, max_lag)) {
+    std::vector<sim::RemoteLinkCount> received;
+    std::string error;
+    if (!remote_links_.Ask(node, answer_s, &received, &error)) {
+      ROS_WARN("simulator: remote subscriber %s: %s; not waiting for it", node.c_str(),
+               error.c_str());
+      remote_->OnNoAnswer(node, ros::WallTime::now().toSec());
+      continue;
+    }
+    for (const sim::RemoteLinkCount& d : remote_->OnReceived(node, received)) {
+      ROS_WARN("simulator: remote subscriber %s dropped %ld messages on %s (its queue was full)",
+               node.c_str(), static_cast<long>(d.dropped), d.topic.c_str());
+    }
+  }
+  std::vector<std::string> ignored;
+  const bool holds = remote_->Holds(ros::WallTime::now().toSec(), &ignored);
+  lock->lock();
+  for (const std::string& node : ignored) {
+    ++counts_.remote_subscribers_ignored;
+    ROS_WARN("simulator: remote subscriber %s read nothing for %.1f s while more than %d "
+             "messages behind; no longer waiting for it",
+             node.c_str(), config_.remote_subscribers.timeout_s,
+             config_.remote_subscribers.max_lag_messages);
+  }
+  counts_.remote_subscribers = static_cast<unsigned>(remote_links_.nodes());
+  counts_.remote_messages_dropped = static_cast<std::uint64_t>(remote_->messages_dropped());
+  return holds;
+}
+
+// At the end of a run: until every remote subscriber has read every message queued for it (or
+// remote_subscribers/timeout_s), so that a recorder beside the launch gets the last steps too.
+void SimulatorLoop::DrainRemoteSubscribers(std::unique_lock<std::mutex>* lock) {
+  const double deadline_s = ros::WallTime::now().toSec() + config_.remote_subscribers.timeout_s;
+  while (running_ && ros::WallTime::now().toSec() < deadline_s) {
+    HoldForRemoteSubscribers(lock, 0);
+    if (remote_->max_lag() == 0) return;
+    wake_.wait_for(*lock, std::chrono::milliseconds(2));
+  }
+}
+
 // Step 0 waits for a command publisher (lockstep) and for `min_status_subscribers` listeners
 // on simulator/status (a recorder) and `min_step_listeners` on simulator/step_ack, so the first
 // steps reach everyone who should see them; then for the in-process links to come up.
@@ -161,7 +218,8 @@ void SimulatorLoop::WaitForPipeline() {
   auto ready = [&] {
     return static_cast<int>(listening()) >= config_.min_step_listeners &&
            (!config_.lockstep || commands() > 0) &&
-           static_cast<int>(outputs_->status_subscribers()) >= config_.min_status_subscribers;
+           static_cast<int>(outputs_->status_subscribers()) >= config_.min_status_subscribers &&
+           RemoteSubscribersSettled();
   };
   const std::vector<std::string> pending = ros_ring::WaitForPipeline(
       ready, [this] { return running_ && ros::ok(); }, config_.startup_timeout_s,
@@ -173,10 +231,40 @@ void SimulatorLoop::WaitForPipeline() {
   if (!ready()) {
     ROS_WARN(
         "simulator: pipeline not ready after %.1f s (command publishers: %u, status "
-        "subscribers: %u of %d, step listeners: %zu of %d); starting anyway",
+        "subscribers: %u of %d, step listeners: %zu of %d, remote subscribers: %d of %d); "
+        "starting anyway",
         config_.startup_timeout_s, commands(), outputs_->status_subscribers(),
-        config_.min_status_subscribers, listening(), config_.min_step_listeners);
+        config_.min_status_subscribers, listening(), config_.min_step_listeners, RemoteNodes(),
+        config_.min_remote_subscribers);
   }
+}
+
+// Nodes outside the manager subscribed to one of its topics (before step 0: loop thread only).
+int SimulatorLoop::RemoteNodes() {
+  remote_links_.Sent();
+  return static_cast<int>(remote_links_.nodes());
+}
+
+// Whether min_remote_subscribers nodes outside the manager subscribe, and their links have not
+// changed for startup_settle_s: `rosbag record -a` subscribes topic by topic, and under load
+// that takes longer than one settle time, so "the first link is up" is not enough.
+//
+// A node on sim time blocks until /clock gives a valid time, and `rosbag record` subscribes to
+// nothing before that: until enough remote nodes subscribe, /clock is published every 0.5 s
+// wall at the step before step 0 (start_time_s - dt_s), a time no step has, so nothing of a
+// step's is repeated (a recorder may record one such /clock before step 0's).
+bool SimulatorLoop::RemoteSubscribersSettled() {
+  if (config_.min_remote_subscribers == 0) return true;
+  const double now_s = ros::WallTime::now().toSec();
+  if (RemoteNodes() < config_.min_remote_subscribers) {
+    if (now_s - pre_start_clock_s_ >= 0.5) {
+      pre_start_clock_s_ = now_s;
+      outputs_->PublishClock(ros::Time(std::max(1e-3, config_.start_time_s - config_.sim.dt_s)));
+    }
+    return false;
+  }
+  return now_s - remote_links_.links_changed_s() >=
+         std::max(0.5, config_.startup_settle_s);
 }
 
 // Called with mutex_ held.

@@ -45,6 +45,9 @@ SimulatorStatusPtr MakeSimulatorStatus(const ros::Time& stamp, const sim::Simula
   status->kidnaps = static_cast<std::uint32_t>(sim.kidnaps());
   status->step_listeners = static_cast<std::uint32_t>(listeners.size());
   status->step_listeners_dropped = listeners.dropped_total();
+  status->remote_subscribers = counts.remote_subscribers;
+  status->remote_subscribers_ignored = counts.remote_subscribers_ignored;
+  status->remote_messages_dropped = counts.remote_messages_dropped;
   for (const std::size_t i : sim.active_faults()) {
     status->active_faults.push_back(sim::FaultKindName(sim.faults().faults()[i].kind));
     status->active_fault_indices.push_back(static_cast<std::uint32_t>(i));
@@ -74,6 +77,12 @@ void SimulatorOutputs::Publish(const SimulatorStepMessages& step,
   scan_pub_.publish(step.scan);
   beacons_pub_.publish(step.beacons);
   status_pub_.publish(status);
+}
+
+void SimulatorOutputs::PublishClock(const ros::Time& t) const {
+  rosgraph_msgs::Clock clock;
+  clock.clock = t;
+  clock_pub_.publish(clock);
 }
 
 }  // namespace entropy_explorer::ros_msgs

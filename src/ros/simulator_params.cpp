@@ -11,8 +11,9 @@ namespace entropy_explorer::ros_params {
 
 ValidationErrors SimulatorNodeConfig::Validate() const {
   ValidationErrors errors = sim.Validate();
-  const ValidationErrors listener_errors = step_listeners.Validate();
-  errors.insert(errors.end(), listener_errors.begin(), listener_errors.end());
+  for (const ValidationErrors& more : {step_listeners.Validate(), remote_subscribers.Validate()}) {
+    errors.insert(errors.end(), more.begin(), more.end());
+  }
   auto check = [&errors](bool ok, const std::string& message) {
     if (!ok) errors.push_back(message);
   };
@@ -32,6 +33,8 @@ ValidationErrors SimulatorNodeConfig::Validate() const {
         "min_status_subscribers must be >= 0, got " + std::to_string(min_status_subscribers));
   check(min_step_listeners >= 0,
         "min_step_listeners must be >= 0, got " + std::to_string(min_step_listeners));
+  check(min_remote_subscribers >= 0,
+        "min_remote_subscribers must be >= 0, got " + std::to_string(min_remote_subscribers));
   check(std::isfinite(max_sim_time_s) && max_sim_time_s >= 0.0,
         "max_sim_time_s must be >= 0 (0 = no limit), got " + std::to_string(max_sim_time_s));
   check(std::isfinite(start_time_s) && start_time_s > 0.0,
@@ -79,6 +82,10 @@ SimulatorNodeConfig LoadSimulatorNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "min_step_listeners", &c.min_step_listeners, &e);
   Read(pnh, "step_listeners/max_lag_steps", &c.step_listeners.max_lag_steps, &e);
   Read(pnh, "step_listeners/timeout_s", &c.step_listeners.timeout_s, &e);
+  Read(pnh, "min_remote_subscribers", &c.min_remote_subscribers, &e);
+  Read(pnh, "remote_subscribers/pace", &c.remote_subscribers.pace, &e);
+  Read(pnh, "remote_subscribers/max_lag_messages", &c.remote_subscribers.max_lag_messages, &e);
+  Read(pnh, "remote_subscribers/timeout_s", &c.remote_subscribers.timeout_s, &e);
   Read(pnh, "startup_settle_s", &c.startup_settle_s, &e);
   Read(pnh, "max_sim_time_s", &c.max_sim_time_s, &e);
   Read(pnh, "shutdown_at_end", &c.shutdown_at_end, &e);

@@ -1,4 +1,5 @@
-// The simulator nodelet's configuration checks (~step_listeners/*, ~min_step_listeners).
+// The simulator nodelet's configuration checks (~step_listeners/*, ~min_step_listeners,
+// ~remote_subscribers/*, ~min_remote_subscribers).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -32,6 +33,19 @@ TEST(SimulatorParamsTest, BadStepListenerSettingsAreNamed) {
   EXPECT_TRUE(Names(e, "min_step_listeners must be >= 0, got -1"));
   EXPECT_TRUE(Names(e, "step_listeners/max_lag_steps must be >= 1, got 0"));
   EXPECT_TRUE(Names(e, "step_listeners/timeout_s must be > 0"));
+}
+
+TEST(SimulatorParamsTest, BadRemoteSubscriberSettingsAreNamed) {
+  SimulatorNodeConfig c;
+  c.world_file = "world.yaml";
+  c.min_remote_subscribers = -2;
+  c.remote_subscribers.max_lag_messages = 0;
+  c.remote_subscribers.timeout_s = 0.0;
+  const ValidationErrors e = c.Validate();
+  EXPECT_EQ(e.size(), 3u);
+  EXPECT_TRUE(Names(e, "min_remote_subscribers must be >= 0, got -2"));
+  EXPECT_TRUE(Names(e, "remote_subscribers/max_lag_messages must be >= 1, got 0"));
+  EXPECT_TRUE(Names(e, "remote_subscribers/timeout_s must be > 0"));
 }
 
 }  // namespace

@@ -11,6 +11,10 @@ roslaunch on its own master), then the bag is opened with Debian's rosbag module
 - the results JSON of the same run counts the same steps;
 - map_from_bag builds a map from the bag, using every scan.
 
+The same run recorded by `rosbag record -a` beside the launch, in a process of its own
+(rosbag_record_beside.launch), is checked for the same steps on the same per-step topics: the
+simulator paces itself to what subscribers outside the manager have read, so none is lost.
+
 The simulator's own topics cover every step up to the last. It ends the run at max_sim_time
 without waiting for the ring, so for the last step the stages after it (pose, plan, command, ...)
 may not have published before the shutdown: those are checked on every step but the last.
@@ -57,15 +61,21 @@ def stamp_ns(msg):
     return None
 
 
-class Recording(unittest.TestCase):
+class RecordedRun(unittest.TestCase):
+    """A run and its bag, read once per class: LAUNCH with ARGS, the bag at bag_path."""
+    LAUNCH = "explore.launch"
+
+    @classmethod
+    def launch_args(cls):
+        return ["world:=default", "seed:=1", "record:=" + cls.bag_path,
+                "results:=" + cls.results_path, "max_sim_time:=%g" % MAX_SIM_TIME_S]
+
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="ee_recording_")
         cls.bag_path = os.path.join(cls.tmp, "run.bag")
         cls.results_path = os.path.join(cls.tmp, "run.json")
-        cls.code, cls.out = launch(["world:=default", "seed:=1", "record:=" + cls.bag_path,
-                                    "results:=" + cls.results_path,
-                                    "max_sim_time:=%g" % MAX_SIM_TIME_S], timeout_s=180)
+        cls.code, cls.out = launch(cls.launch_args(), timeout_s=180, launch=cls.LAUNCH)
         with open(os.path.join(cls.tmp, "launch.log"), "w") as f:
             f.write(cls.out)
         cls.messages = {}  # topic -> [(bag time ns, msg)]
@@ -85,25 +95,23 @@ class Recording(unittest.TestCase):
     def expected(self, last_step):
         return [START_NS + k * DT_NS for k in range(last_step + 1)]
 
-    def test_bag_is_closed_and_lz4(self):
-        self.assertFalse(os.path.exists(self.bag_path + ".active"))
-        self.assertEqual(self.compression, "lz4")
-
-    def test_every_topic_is_present(self):
-        for topic in SIMULATOR_PER_STEP + RING_PER_STEP + SOMETIMES:
-            self.assertIn(topic, self.messages, "topic %s missing from the bag" % topic)
-
-    def test_run_has_the_steps_of_its_sim_time(self):
-        # Steps 0 .. max_sim_time / dt: the simulator stops once it has simulated max_sim_time.
-        self.assertEqual(self.steps, int(round(MAX_SIM_TIME_S * 1e9 / DT_NS)) + 1)
+    BAG_TIME_IS_STAMP = True
+    # Waiting for remote subscribers, the simulator publishes /clock at the step before step 0.
+    PRE_START_CLOCK = False
 
     def check_once_per_step(self, topic, last_step):
         entries = self.messages.get(topic, [])
+        if topic == "/clock" and self.PRE_START_CLOCK:
+            entries = [(t, m) for t, m in entries if stamp_ns(m) != START_NS - DT_NS]
         stamps = [stamp_ns(m) for _, m in entries]
         expected = self.expected(last_step)
-        for t, m in entries:
-            self.assertEqual(t, stamp_ns(m), "%s: bag time is not the header stamp" % topic)
+        if self.BAG_TIME_IS_STAMP:
+            for t, m in entries:
+                self.assertEqual(t, stamp_ns(m), "%s: bag time is not the header stamp" % topic)
         in_run = [s for s in stamps if s <= expected[-1]]
+        missing = sorted(set(expected) - set(in_run))
+        self.assertFalse(missing, "%s: %d of %d steps missing, the first at stamp %s ns" % (
+            topic, len(missing), len(expected), missing[:1]))
         self.assertEqual(sorted(set(in_run)), expected,
                          "%s: steps missing or off the step grid" % topic)
         self.assertLessEqual(len(stamps) - len(set(stamps)), self.resends,
@@ -118,6 +126,21 @@ class Recording(unittest.TestCase):
     def test_ring_topics_once_per_step(self):
         for topic in RING_PER_STEP:
             self.check_once_per_step(topic, self.steps - 2)
+
+    def test_run_has_the_steps_of_its_sim_time(self):
+        # Steps 0 .. max_sim_time / dt: the simulator stops once it has simulated max_sim_time.
+        self.assertEqual(self.steps, int(round(MAX_SIM_TIME_S * 1e9 / DT_NS)) + 1)
+
+
+class Recording(RecordedRun):
+
+    def test_bag_is_closed_and_lz4(self):
+        self.assertFalse(os.path.exists(self.bag_path + ".active"))
+        self.assertEqual(self.compression, "lz4")
+
+    def test_every_topic_is_present(self):
+        for topic in SIMULATOR_PER_STEP + RING_PER_STEP + SOMETIMES:
+            self.assertIn(topic, self.messages, "topic %s missing from the bag" % topic)
 
     def test_cmd_vel_with_every_stamped_command(self):
         # cmd_vel has no stamp (written at the latest stamp the recorder saw, which may already
@@ -173,6 +196,38 @@ class Recording(unittest.TestCase):
         return True
 
 
+class RosbagRecordBeside(RecordedRun):
+    """The same run recorded by `rosbag record -a` in a process of its own."""
+    LAUNCH = "rosbag_record_beside.launch"
+    # rosbag record stamps a message with the /clock time at which it arrived.
+    BAG_TIME_IS_STAMP = False
+    PRE_START_CLOCK = True
+
+    @classmethod
+    def launch_args(cls):
+        return ["bag:=" + cls.bag_path, "results:=" + cls.results_path,
+                "max_sim_time:=%g" % MAX_SIM_TIME_S]
+
+    def test_recorder_was_paced_and_dropped_nothing(self):
+        statuses = [m for _, m in self.messages["/simulator/status"]]
+        self.assertGreaterEqual(max(s.remote_subscribers for s in statuses), 1,
+                                "the simulator never saw rosbag record as a remote subscriber")
+        self.assertEqual(statuses[-1].remote_messages_dropped, 0)
+        self.assertEqual(statuses[-1].remote_subscribers_ignored, 0)
+
+    def test_results_count_the_same_steps(self):
+        with open(self.results_path) as f:
+            results = json.load(f)
+        self.assertIn(results["steps"], (self.steps - 1, self.steps))
+
+
+def suite():
+    """Both runs' tests, in one result file."""
+    loader = unittest.TestLoader()
+    return unittest.TestSuite([loader.loadTestsFromTestCase(Recording),
+                               loader.loadTestsFromTestCase(RosbagRecordBeside)])
+
+
 if __name__ == "__main__":
     import rosunit
-    rosunit.unitrun("entropy_explorer", "recording", Recording)
+    rosunit.unitrun("entropy_explorer", "recording", "__main__.suite")

@@ -14,17 +14,20 @@
 #include <vector>
 
 #include "entropy_explorer/core/sim/lockstep_gate.h"
+#include "entropy_explorer/core/sim/remote_subscribers.h"
 #include "entropy_explorer/core/sim/simulator.h"
 #include "entropy_explorer/core/sim/step_listeners.h"
 #include "entropy_explorer/ros/simulator_messages.h"
 #include "entropy_explorer/ros/simulator_outputs.h"
+#include "entropy_explorer/ros/remote_links.h"
 #include "entropy_explorer/ros/simulator_params.h"
 
 namespace entropy_explorer::ros_sim {
 
 /// The simulator's step loop, on a thread of its own: waits for the pipeline, then publishes a
 /// step, waits for the lockstep gate (the command for the step, pacing, the watchdog's
-/// re-sends) and for step listeners that are too far behind, steps the plant, until
+/// re-sends), for step listeners that are too far behind and for subscribers outside the
+/// manager that have not read enough of what was sent (sim::RemoteSubscribers), steps the plant, until
 /// max_sim_time_s or Stop(). Commands, acks and resets come in from ROS callbacks on other
 /// threads; every entry point is thread-safe.
 class SimulatorLoop {
@@ -53,6 +56,10 @@ class SimulatorLoop {
   void Loop();
   void RunSteps();
   bool HoldForListeners();
+  bool HoldForRemoteSubscribers(std::unique_lock<std::mutex>* lock, std::int64_t max_lag);
+  void DrainRemoteSubscribers(std::unique_lock<std::mutex>* lock);
+  int RemoteNodes();
+  bool RemoteSubscribersSettled();
   void WaitForPipeline();
   void PublishStep();
   void LogKidnaps();
@@ -61,6 +68,10 @@ class SimulatorLoop {
   std::unique_ptr<sim::Simulator> sim_;
   std::unique_ptr<sim::LockstepGate> gate_;
   std::unique_ptr<sim::StepListeners> listeners_;
+  // Touched by the loop thread only (the ROS callbacks never do), so used without mutex_.
+  std::unique_ptr<sim::RemoteSubscribers> remote_;
+  RemoteLinks remote_links_;
+  double pre_start_clock_s_ = 0.0;  // wall time /clock was last published before step 0
   ros_msgs::StepClock stamps_;
   std::unique_ptr<ros_msgs::SimulatorOutputs> outputs_;
   std::unique_ptr<ros_msgs::SimulatorStepMessages> step_msgs_;

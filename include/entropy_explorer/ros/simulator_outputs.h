@@ -43,6 +43,9 @@ struct SimulatorCounts {
   unsigned rejected_commands = 0;
   unsigned watchdog_resends = 0;
   unsigned watchdog_advances = 0;
+  unsigned remote_subscribers = 0;          // nodes outside the manager, on its own topics
+  unsigned remote_subscribers_ignored = 0;  // ignored after holding for remote_subscribers/timeout_s
+  std::uint64_t remote_messages_dropped = 0;
 };
 
 /// simulator/status for the current step: collisions, path length, kidnaps, active faults,
@@ -61,6 +64,8 @@ class SimulatorOutputs {
   /// (the last message of a step).
   void Publish(const SimulatorStepMessages& step, const SimulatorStatusPtr& status) const;
   std::uint32_t status_subscribers() const { return status_pub_.getNumSubscribers(); }
+  /// /clock alone (before step 0, for nodes on sim time that wait for a valid time).
+  void PublishClock(const ros::Time& t) const;
 
  private:
   ros::Publisher clock_pub_, tf_pub_, odom_pub_, truth_pub_, scan_pub_, beacons_pub_, status_pub_;

@@ -6,6 +6,7 @@
 
 #include "entropy_explorer/core/sim/fault_schedule.h"
 #include "entropy_explorer/core/sim/lockstep_gate.h"
+#include "entropy_explorer/core/sim/remote_subscribers.h"
 #include "entropy_explorer/core/sim/simulator.h"
 #include "entropy_explorer/core/sim/step_listeners.h"
 #include "entropy_explorer/core/world/world.h"
@@ -25,6 +26,8 @@ struct SimulatorNodeConfig {
   int min_status_subscribers = 0;       // wait for this many simulator/status subscribers (recorders)
   int min_step_listeners = 0;           // and for this many listeners acking on simulator/step_ack
   sim::StepListenerConfig step_listeners;  // ~step_listeners/max_lag_steps, ~step_listeners/timeout_s
+  int min_remote_subscribers = 0;       // and for this many nodes outside the manager (rosbag record)
+  sim::RemoteSubscriberConfig remote_subscribers;  // ~remote_subscribers/pace, max_lag_messages, timeout_s
   double startup_settle_s = 1.0;        // wall seconds between "pipeline ready" and step 0
   double max_sim_time_s = 0.0;          // stop stepping after this much sim time; 0 = no limit
   bool shutdown_at_end = false;         // shut the manager down at max_sim_time_s (ends the launch)
