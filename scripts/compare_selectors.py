@@ -25,6 +25,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import ee_runs  # noqa: E402
+import provenance  # noqa: E402
 from eval import stats  # noqa: E402
 
 CSV_COLUMNS = ["world", "selector", "seed", "returncode", "wall_s", "stop_reason", "sim_time_s",
@@ -82,11 +83,11 @@ def mean_std(values):
     return stats.mean(values), stats.std(values)
 
 
-def fmt_ms(values, digits):
-    m, s = mean_std(values)
-    if m is None:
+def fmt_ms(ms, digits):
+    """"mean ± std" of a {"mean", "std"} figure, "-" for None."""
+    if ms is None:
         return "-"
-    return "%.*f ± %.*f" % (digits, m, digits, s)
+    return "%.*f ± %.*f" % (digits, ms["mean"], digits, ms["std"])
 
 
 def paired_ratio(rows, base_rows, key):
@@ -100,49 +101,86 @@ def paired_ratio(rows, base_rows, key):
     return (a / b if b > 0 else None), len(pairs)
 
 
-def table(rows, worlds, selectors, threshold, baseline="frontier"):
-    pct = "%g %%" % (threshold * 100)
-    lines = ["| world | selector | runs | reached %s | time to %s (s) | path to %s (m) | "
-             "time / %s | path / %s | stop reasons | collisions |" % (pct, pct, pct, baseline, baseline),
-             "|---|---|---|---|---|---|---|---|---|---|"]
+def group_figures(group, base_group, is_baseline):
+    """The figures of one (world, selector) row of the table."""
+    times = [r["_time"] for r in group if r["_time"] is not None]
+    paths = [r["_path"] for r in group if r["_path"] is not None]
+    collisions = [r["collisions"] for r in group if r["collisions"] is not None]
+    g = {"runs": len(group), "reached": len(times),
+         "stop_reasons": dict(collections.Counter(r["stop_reason"] for r in group)),
+         "collisions": sum(collisions), "runs_with_collisions": sum(1 for c in collisions if c > 0)}
+    for name, values in (("time_s", times), ("path_m", paths)):
+        m, sd = mean_std(values)
+        g[name] = None if m is None else {"mean": m, "std": sd}
+    if not is_baseline and base_group:
+        for name, key in (("time_ratio", "_time"), ("path_ratio", "_path")):
+            ratio, n = paired_ratio(group, base_group, key)
+            g[name] = {"ratio": ratio, "n": n}
+    return g
+
+
+def table_figures(rows, worlds, selectors, threshold, baseline="frontier"):
+    """Per world and selector, and the geometric means of the ratios over the worlds."""
     by = collections.defaultdict(list)
     for r in rows:
         by[(r["world"], r["selector"])].append(r)
-    log_ratios = collections.defaultdict(lambda: {"_time": [], "_path": []})
+    groups = []
+    log_ratios = collections.defaultdict(lambda: {"time_ratio": [], "path_ratio": []})
     for w in worlds:
         for s in selectors:
-            group = by[(w, s)]
-            if not group:
+            if not by[(w, s)]:
                 continue
-            times = [r["_time"] for r in group if r["_time"] is not None]
-            paths = [r["_path"] for r in group if r["_path"] is not None]
-            ratio_cells = []
-            for key in ("_time", "_path"):
-                if s == baseline or not by[(w, baseline)]:
-                    ratio_cells.append("")
-                    continue
-                ratio, n = paired_ratio(group, by[(w, baseline)], key)
-                if ratio is None:
-                    ratio_cells.append("-")
-                else:
-                    ratio_cells.append("%.2f (n=%d)" % (ratio, n))
-                    log_ratios[s][key].append(math.log(ratio))
-            reasons = collections.Counter(r["stop_reason"] for r in group)
-            reason_text = ", ".join("%s %d" % (k, v) for k, v in sorted(reasons.items()))
-            collisions = [r["collisions"] for r in group if r["collisions"] is not None]
-            hit = sum(1 for c in collisions if c > 0)
-            lines.append("| %s | %s | %d | %d | %s | %s | %s | %s | %s | %d (%d runs) |" % (
-                w, s, len(group), len(times), fmt_ms(times, 1), fmt_ms(paths, 1), ratio_cells[0],
-                ratio_cells[1], reason_text, sum(collisions), hit))
-    summary = []
+            g = dict(world=w, selector=s, **group_figures(by[(w, s)], by[(w, baseline)], s == baseline))
+            groups.append(g)
+            for key in ("time_ratio", "path_ratio"):
+                if g.get(key) and g[key]["ratio"] is not None:
+                    log_ratios[s][key].append(math.log(g[key]["ratio"]))
+    means = []
     for s in selectors:
-        if s == baseline or not log_ratios[s]["_time"]:
+        logs = log_ratios[s]
+        if s == baseline or not logs["time_ratio"]:
             continue
-        gt = math.exp(sum(log_ratios[s]["_time"]) / len(log_ratios[s]["_time"]))
-        gp = math.exp(sum(log_ratios[s]["_path"]) / len(log_ratios[s]["_path"]))
-        summary.append("%s / %s over %d worlds (geometric mean of the per-world ratios): time %.2f, "
-                       "path %.2f" % (s, baseline, len(log_ratios[s]["_time"]), gt, gp))
+        means.append({"selector": s, "baseline": baseline, "worlds": len(logs["time_ratio"]),
+                      "time": math.exp(sum(logs["time_ratio"]) / len(logs["time_ratio"])),
+                      "path": math.exp(sum(logs["path_ratio"]) / len(logs["path_ratio"]))})
+    return {"threshold": threshold, "baseline": baseline, "groups": groups, "geometric_means": means}
+
+
+def table(figures):
+    """The markdown table and the geometric-mean lines of table_figures."""
+    pct = "%g %%" % (figures["threshold"] * 100)
+    baseline = figures["baseline"]
+    lines = ["| world | selector | runs | reached %s | time to %s (s) | path to %s (m) | "
+             "time / %s | path / %s | stop reasons | collisions |" % (pct, pct, pct, baseline, baseline),
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for g in figures["groups"]:
+        ratio_cells = []
+        for key in ("time_ratio", "path_ratio"):
+            r = g.get(key)
+            ratio_cells.append("" if r is None else "-" if r["ratio"] is None
+                               else "%.2f (n=%d)" % (r["ratio"], r["n"]))
+        reason_text = ", ".join("%s %d" % (k, v) for k, v in sorted(g["stop_reasons"].items()))
+        lines.append("| %s | %s | %d | %d | %s | %s | %s | %s | %s | %d (%d runs) |" % (
+            g["world"], g["selector"], g["runs"], g["reached"], fmt_ms(g["time_s"], 1),
+            fmt_ms(g["path_m"], 1), ratio_cells[0], ratio_cells[1], reason_text, g["collisions"],
+            g["runs_with_collisions"]))
+    summary = ["%s / %s over %d worlds (geometric mean of the per-world ratios): time %.2f, path %.2f"
+               % (m["selector"], m["baseline"], m["worlds"], m["time"], m["path"])
+               for m in figures["geometric_means"]]
     return lines, summary
+
+
+def render(figures):
+    """table.md's text (also the README's `numbers:compare` section) from the sweep's figures."""
+    lines, summary = table(figures)
+    notes = ["", "Seeds %s, max_sim_time %g s per run, %d runs in %.0f s wall (%d at a time)." % (
+        figures["seeds"], figures["max_sim_time_s"], figures["runs"], figures["wall_s"], figures["jobs"]),
+        "Mean ± std over the runs that reached the threshold; a run that never reached it is "
+        "counted in `runs` but not in `reached`. Ratios: mean of the selector over mean of "
+        "frontier on the seeds where both reached it (n)."]
+    if figures["missing_runs"]:
+        notes.append("Runs without results JSON: " + ", ".join(figures["missing_runs"]))
+    return "\n".join(lines + notes + [""] + summary) + "\n"
 
 
 def main():
@@ -159,6 +197,7 @@ def main():
     p.add_argument("--reuse", action="store_true")
     p.add_argument("--extra", default="", help="more launch arguments, e.g. 'planner:=rrt'")
     a = p.parse_args()
+    prov = provenance.collect(provenance.command_line(sys.argv))
 
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     out = os.path.abspath(a.out or os.path.join(root, "runs", time.strftime("%Y%m%d-%H%M%S") + "-compare"))
@@ -188,22 +227,20 @@ def main():
         writer = csv.DictWriter(f, fieldnames=CSV_COLUMNS, extrasaction="ignore")
         writer.writeheader()
         writer.writerows(rows)
-    lines, summary = table(rows, [w[0] for w in worlds], selectors, a.threshold)
+    figures = table_figures(rows, [w[0] for w in worlds], selectors, a.threshold)
     missing = [r for r in rows if r["stop_reason"] == "no_results"]
-    notes = ["", "Seeds %s, max_sim_time %g s per run, %d runs in %.0f s wall (%d at a time)." % (
-        a.seeds, a.max_sim_time, len(rows), wall, a.jobs),
-        "Mean ± std over the runs that reached the threshold; a run that never reached it is "
-        "counted in `runs` but not in `reached`. Ratios: mean of the selector over mean of "
-        "frontier on the seeds where both reached it (n)."]
-    if missing:
-        notes.append("Runs without results JSON: " + ", ".join(
-            "%s/%s/s%d" % (r["world"], r["selector"], r["seed"]) for r in missing))
-    text = "\n".join(lines + notes + [""] + summary) + "\n"
+    figures.update({"seeds": a.seeds, "worlds": [w[0] for w in worlds], "selectors": selectors,
+                    "max_sim_time_s": a.max_sim_time, "extra": a.extra, "runs": len(rows),
+                    "wall_s": wall, "jobs": a.jobs,
+                    "missing_runs": ["%s/%s/s%d" % (r["world"], r["selector"], r["seed"]) for r in missing]})
+    text = render(figures)
     with open(os.path.join(out, "table.md"), "w") as f:
         f.write(text)
+    provenance.write_numbers(os.path.join(out, "numbers.json"), "compare", prov, figures)
     print()
     print(text)
-    print("csv:   %s\ntable: %s" % (os.path.join(out, "runs.csv"), os.path.join(out, "table.md")))
+    print("csv:   %s\ntable: %s\nnumbers: %s" % (os.path.join(out, "runs.csv"), os.path.join(out, "table.md"),
+                                                os.path.join(out, "numbers.json")))
     return 0 if not missing else 1
 
 

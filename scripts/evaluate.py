@@ -19,7 +19,6 @@ import datetime
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 import traceback
@@ -29,6 +28,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from eval import beacons, bagdata, control, exploration, planners, slam, stats  # noqa: E402
 from eval.report import Report  # noqa: E402
 from eval.runner import run_all  # noqa: E402
+import provenance  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXPERIMENTS = "ABCDE"
@@ -58,14 +58,6 @@ def parse_args(argv):
     if a.teleop_bag and not os.path.isfile(a.teleop_bag):
         p.error("--teleop-bag: no such file: %s" % a.teleop_bag)
     return a
-
-
-def git_commit():
-    try:
-        return subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE,
-                              stderr=subprocess.DEVNULL, timeout=10).stdout.decode().strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
 
 
 def all_runs_table(report, runs):
@@ -124,6 +116,7 @@ def consistency(report, runs):
 
 def main(argv):
     a = parse_args(argv)
+    prov = provenance.collect(provenance.command_line([sys.argv[0]] + list(argv)))
     start = time.monotonic()
     stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
     out = os.path.abspath(a.out or os.path.join(ROOT, "runs", "eval-" + stamp))
@@ -149,7 +142,7 @@ def main(argv):
              "`roslaunch entropy_explorer explore.launch` in lockstep, recorded; its folder under "
              "`runs/` has results.json, run.bag, launch.log (and map.* when saved). Numbers in the "
              "tables are the runs' results JSON unless a column says `bag:`."
-             % ("Quick" if a.quick else "Full", stamp, git_commit(), len(specs), len(failed), a.jobs,
+             % ("Quick" if a.quick else "Full", stamp, prov["commit"], len(specs), len(failed), a.jobs,
                 os.cpu_count() or 0))
     errors = []
     for letter in EXPERIMENTS:
@@ -175,7 +168,8 @@ def main(argv):
     consistency(report, [s for s in specs if s.results is not None])
     wall = time.monotonic() - start
     report.p("Wall time: %.0f s (runs %.0f s, analysis %.0f s)." % (wall, runs_wall, wall - runs_wall))
-    report.write({"mode": "quick" if a.quick else "full", "wall_time_s": wall, "runs_wall_time_s": runs_wall,
+    report.write({"schema": provenance.SCHEMA, "kind": "evaluate", "provenance": prov,
+                  "mode": "quick" if a.quick else "full", "wall_time_s": wall, "runs_wall_time_s": runs_wall,
                   "runs": {s.name: {"dir": os.path.relpath(s.dir, out), "args": s.args,
                                     "returncode": s.returncode, "wall_s": s.wall_s} for s in specs},
                   "failed_runs": failed, "failed_experiments": errors})

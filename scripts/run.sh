@@ -96,6 +96,9 @@ PY
   fi
 fi
 
+# Provenance (commit, date, machine, command) of the code that is about to run, for numbers.json.
+cmd="WORLD=$world SEED=$seed RTF=$rtf LAUNCH=$launch_file${EXTRA_ARGS:+ EXTRA_ARGS='$EXTRA_ARGS'} scripts/run.sh $*"
+/usr/bin/python3 "$here/scripts/provenance.py" --command "${cmd% }" > "$out/provenance.json" || true
 echo "Running $launch_file on world '$world' (seed $seed, real_time_factor $rtf); logs in $out"
 status=0
 extra=()
@@ -120,9 +123,11 @@ if $capture_ok; then
 fi
 echo
 echo "==== summary ===="
-[ -f "$out/run.bag" ] && /usr/bin/python3 "$here/scripts/summarize_run.py" "$out/run.bag" || echo "no bag was written"
+summary=("$out/run.bag" --numbers "$out/numbers.json")
+[ -s "$out/provenance.json" ] && summary+=(--provenance "$out/provenance.json")
+[ -f "$out/results.json" ] && summary+=(--results "$out/results.json")
+[ -f "$out/run.bag" ] && /usr/bin/python3 "$here/scripts/summarize_run.py" "${summary[@]}" || echo "no bag was written"
 if [ -f "$out/results.json" ]; then
-  /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print("stop reason:      %s after %.1f s sim (%.1fx real time)" % (d["stop_reason"], d["sim_time_s"], d["real_time_factor"])); print("coverage:         %.3f (95%% at %s s)" % (d["coverage"], d["time_to_coverage_s"]["0.95"]))' "$out/results.json" || true
   echo "results:          $out/results.json"
 elif [ "$launch_file" = explore.launch ]; then
   # roslaunch exits 0 even when the nodelet manager died; the missing results tell.

@@ -33,6 +33,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import ee_runs  # noqa: E402
+import provenance  # noqa: E402
 
 SHIPPED = sorted(os.path.splitext(os.path.basename(p))[0]
                  for p in glob.glob(os.path.join(HERE, "..", "config", "worlds", "*.yaml")))
@@ -46,6 +47,7 @@ SELECTORS = ["entropy", "frontier", "entropy_gain"]
 PLANNERS = ["astar", "rrt"]
 SENSORS = ["both", "beacons", "lidar"]
 HELD_MEAN_M, HELD_MAX_M, COVERAGE = 0.15, 0.5, 0.95
+FAILURE_KINDS = ("crash", "hang", "collision_while_held", "diverged", "early_stop")
 
 
 def draw_faults(rng, horizon_s, start):
@@ -145,6 +147,16 @@ def classify(run):
     return kinds
 
 
+def summary_lines(figures):
+    """The soak summary (also the README's `numbers:soak` section) from its figures."""
+    f = figures
+    lines = ["==== soak summary (seed %d) ====" % f["seed"],
+             "runs: %d in %.0f s wall (%d at a time)" % (f["n"], f["wall_s"], f["jobs"])]
+    lines += ["%-22s %d" % (k + ":", f["counts"][k]) for k in FAILURE_KINDS]
+    lines += ["%s %s: %s" % (x["kind"], x["run"], x["reproduce"]) for x in f["failures"]]
+    return lines
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--n", type=int, default=200)
@@ -153,6 +165,7 @@ def main(argv=None):
     p.add_argument("--out", default=None)
     p.add_argument("--dry-run", action="store_true", help="draw and list the runs, run nothing")
     a = p.parse_args(argv)
+    prov = provenance.collect(provenance.command_line(sys.argv[:1] + (sys.argv[1:] if argv is None else argv)))
     if a.n < 1:
         p.error("--n must be >= 1, got %d" % a.n)
     out = os.path.abspath(a.out or os.path.join(HERE, "..", "runs", "soak-seed%d" % a.seed))
@@ -167,7 +180,7 @@ def main(argv=None):
     start = time.monotonic()
     ee_runs.run_all([r for r, _ in drawn], jobs=a.jobs, log=lambda m: print(m, flush=True))
     wall = time.monotonic() - start
-    counts = {k: [] for k in ("crash", "hang", "collision_while_held", "diverged", "early_stop")}
+    counts = {k: [] for k in FAILURE_KINDS}
     with open(os.path.join(out, "soak.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["run", "world", "seed", "beacon_mapper", "goal_selector", "planner",
@@ -184,14 +197,16 @@ def main(argv=None):
                         run.args["localization_sensors"], "faults" in run.args, run.returncode,
                         d.get("stop_reason"), d.get("coverage"), err.get("mean"), err.get("max"),
                         d.get("collisions"), " ".join(kinds), reproduce(run, world_cmd)])
-    print("\n==== soak summary (seed %d) ====" % a.seed)
-    print("runs: %d in %.0f s wall (%d at a time)" % (a.n, wall, a.jobs))
-    for k, runs in counts.items():
-        print("%-22s %d" % (k + ":", len(runs)))
-    for k, runs in counts.items():
-        for run, world_cmd in runs:
-            print("%s %s: %s" % (k, run.name, reproduce(run, world_cmd)))
+    figures = {"n": a.n, "seed": a.seed, "jobs": a.jobs, "wall_s": wall,
+               "counts": {k: len(runs) for k, runs in counts.items()},
+               "failures": [{"kind": k, "run": run.name, "reproduce": reproduce(run, world_cmd)}
+                            for k, runs in counts.items() for run, world_cmd in runs]}
+    print()
+    for line in summary_lines(figures):
+        print(line)
     print("csv: %s" % os.path.join(out, "soak.csv"))
+    provenance.write_numbers(os.path.join(out, "numbers.json"), "soak", prov, figures)
+    print("numbers: %s" % os.path.join(out, "numbers.json"))
     return 1 if any(counts.values()) else 0
 
 
