@@ -5,6 +5,7 @@
 #   make compare  goal selectors: time and path to 95 % coverage over worlds x seeds
 #   make evaluate [QUICK=1]  rerun the report's experiments into runs/eval-*/report.md
 #   make slam   graph SLAM of the real Intel log (slam_from_bag), scored with its relations
+#   make readme-numbers [FROM=a/numbers.json ...]  README's measured sections from numbers.json
 SHELL := /bin/bash
 ROOT := $(CURDIR)
 # A dot-directory: roslaunch/rosrun search the package folder following links, and would
@@ -138,6 +139,12 @@ slam: build
 	    echo "== relations error, odometry"; $$bin/relations_error $(SLAM_OUT)/slam.odom.tum $(SLAM_RELATIONS); \
 	    echo "== relations error, slam_from_bag"; $$bin/relations_error $(SLAM_OUT)/slam.tum $(SLAM_RELATIONS); \
 	  fi && echo "maps: $(SLAM_OUT)/odometry_vs_slam.png (odometry left, SLAM right)"
+
+# README.md's marked sections (<!-- numbers:KIND begin/end -->) from numbers.json files: the
+# newest of each kind under runs/, or the FROM files, copied to doc/numbers/ (committed).
+.PHONY: readme-numbers
+readme-numbers:
+	@/usr/bin/python3 $(ROOT)/scripts/readme_numbers.py $(if $(FROM),--from $(FROM))
 
 clean:
 	rm -rf build bench-results

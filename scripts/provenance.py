@@ -24,7 +24,8 @@ import shlex
 import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# realpath: the workspace reaches scripts/ through a link, and git must run in the checkout.
+ROOT = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
 SCHEMA = 1
 KINDS = ("run", "compare", "evaluate", "soak")
 
@@ -50,7 +51,7 @@ def command_line(argv):
     """argv as one shell-quoted line, a script path under the checkout relative to it."""
     argv = list(argv)
     if argv:
-        path = os.path.abspath(argv[0])
+        path = os.path.realpath(argv[0])
         if path.startswith(ROOT + os.sep):
             argv[0] = os.path.relpath(path, ROOT)
     return " ".join(shlex.quote(a) for a in argv)

@@ -124,7 +124,7 @@ def main(argv):
         else:
             prov = provenance.collect(provenance.command_line(sys.argv))
         # Relative to the checkout, so that the README does not show where it was cloned.
-        bag = os.path.abspath(a.bag)
+        bag = os.path.realpath(a.bag)
         if bag.startswith(provenance.ROOT + os.sep):
             f["bag"] = os.path.relpath(bag, provenance.ROOT)
         provenance.write_numbers(a.numbers, "run", prov, f)

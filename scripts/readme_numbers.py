@@ -1,0 +1,270 @@
+#!/usr/bin/env python3
+"""`make readme-numbers [FROM="a/numbers.json b/numbers.json"]`: regenerate README.md's measured
+sections from numbers.json files, so that every figure in them was measured, at a stated commit.
+
+A section is the lines between `<!-- numbers:KIND begin -->` and `<!-- numbers:KIND end -->`,
+KIND one of run, compare, evaluate, soak, each at most once. Its text is generated from
+doc/numbers/KIND.json (committed, since runs/ is not): a line naming the commit, date, machine
+and command the numbers were measured with, then the command's own summary or table. Without
+--from, each marked kind takes the newest numbers.json of that kind under runs/ (by its
+provenance date) and copies it to doc/numbers/KIND.json; a kind with none under runs/ keeps its
+doc/numbers file. With --from, only the given files are copied. Then README.md is regenerated
+from doc/numbers/. --check regenerates in memory and exits 1 when a section differs.
+
+usage: readme_numbers.py [--from FILE ...] [--check] [--readme README.md]
+                         [--numbers-dir doc/numbers] [--runs-dir runs]
+Exit status: 0 done (or up to date), 1 --check found a difference, 2 bad input (the message
+names the file and what is wrong)."""
+import argparse
+import datetime
+import difflib
+import json
+import os
+import re
+import shutil
+import sys
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+sys.path.insert(0, HERE)
+import compare_selectors  # noqa: E402
+import provenance  # noqa: E402
+import soak  # noqa: E402
+import summarize_run  # noqa: E402
+
+ROOT = os.path.dirname(HERE)
+MARKER = re.compile(r"^<!-- numbers:(\S+) (begin|end) -->\s*$")
+PROVENANCE_KEYS = (("commit",), ("date_utc",), ("machine", "nproc"), ("machine", "arch"), ("command",))
+
+
+class NumbersError(Exception):
+    """Bad input: a README's markers, a numbers.json; the message names the file."""
+
+
+def rel(path):
+    path = os.path.realpath(path)
+    return os.path.relpath(path, ROOT) if path.startswith(ROOT + os.sep) else path
+
+
+def parse_sections(text, path):
+    """{kind: (begin, end)} line indices of the markers in `text` (the README at `path`)."""
+    sections, open_kind, begin = {}, None, None
+    for i, line in enumerate(text.split("\n")):
+        m = MARKER.match(line)
+        if not m:
+            if line.lstrip().startswith("<!-- numbers:"):  # a mention inside a line is text
+                raise NumbersError("%s:%d: malformed marker %r (expected `<!-- numbers:KIND begin -->` "
+                                   "or `... end -->` alone on its line)" % (rel(path), i + 1, line.strip()))
+            continue
+        kind, edge = m.groups()
+        where = "%s:%d" % (rel(path), i + 1)
+        if kind not in provenance.KINDS:
+            raise NumbersError("%s: unknown section kind %r (known: %s)" % (where, kind,
+                                                                           ", ".join(provenance.KINDS)))
+        if edge == "begin":
+            if open_kind is not None:
+                raise NumbersError("%s: numbers:%s begins inside numbers:%s (begun at line %d)"
+                                   % (where, kind, open_kind, begin + 1))
+            if kind in sections:
+                raise NumbersError("%s: a second numbers:%s section" % (where, kind))
+            open_kind, begin = kind, i
+        else:
+            if open_kind != kind:
+                raise NumbersError("%s: numbers:%s end without its begin" % (where, kind))
+            sections[kind] = (begin, i)
+            open_kind = None
+    if open_kind is not None:
+        raise NumbersError("%s:%d: numbers:%s begin without its end marker"
+                           % (rel(path), begin + 1, open_kind))
+    return sections
+
+
+def load_numbers(path, kind=None):
+    """A numbers.json as a dict, checked for what the README needs; `kind` when it must be one."""
+    try:
+        with open(path) as f:
+            doc = json.load(f)
+    except FileNotFoundError:
+        raise NumbersError("%s: no such file" % rel(path))
+    except ValueError as e:
+        raise NumbersError("%s: not valid JSON: %s" % (rel(path), e))
+    except OSError as e:
+        raise NumbersError("%s: unreadable: %s" % (rel(path), e))
+    if not isinstance(doc, dict):
+        raise NumbersError("%s: not a JSON object" % rel(path))
+    if doc.get("schema") != provenance.SCHEMA:
+        raise NumbersError("%s: schema is %r, expected %d" % (rel(path), doc.get("schema"), provenance.SCHEMA))
+    if doc.get("kind") not in provenance.KINDS:
+        raise NumbersError("%s: kind is %r, expected one of %s" % (rel(path), doc.get("kind"),
+                                                                 ", ".join(provenance.KINDS)))
+    if kind is not None and doc["kind"] != kind:
+        raise NumbersError("%s: kind is %r, expected %r" % (rel(path), doc["kind"], kind))
+    for keys in PROVENANCE_KEYS:
+        value = doc.get("provenance")
+        for k in keys:
+            value = value.get(k) if isinstance(value, dict) else None
+        if value is None:
+            raise NumbersError("%s: provenance lacks %s" % (rel(path), ".".join(keys)))
+    try:
+        datetime.datetime.strptime(doc["provenance"]["date_utc"], "%Y-%m-%dT%H:%M:%SZ")
+    except (TypeError, ValueError):
+        raise NumbersError("%s: provenance.date_utc %r is not YYYY-mm-ddTHH:MM:SSZ"
+                           % (rel(path), doc["provenance"]["date_utc"]))
+    figures_key = "numbers" if doc["kind"] == "evaluate" else "figures"
+    if not isinstance(doc.get(figures_key), (dict, list)):
+        raise NumbersError("%s: no %s" % (rel(path), figures_key))
+    return doc
+
+
+def render_run(doc):
+    return ["```", "==== summary ===="] + summarize_run.summary_lines(doc["figures"]) + ["```"]
+
+
+def render_compare(doc):
+    return compare_selectors.render(doc["figures"]).rstrip("\n").split("\n")
+
+
+def render_soak(doc):
+    return ["```"] + soak.summary_lines(doc["figures"]) + ["```"]
+
+
+def render_evaluate(doc):
+    """Every aggregated figure of the evaluation (mean ± 95 % CI over runs), by table and key."""
+    lines = ["%s mode, %d runs (%d failed), %.0f s wall." % (doc["mode"], len(doc["runs"]),
+                                                           len(doc["failed_runs"]), doc["wall_time_s"]),
+             "", "| table | key | runs | mean ± 95 % CI |", "|---|---|---|---|"]
+    for n in doc["numbers"]:
+        if n.get("agg") == "mean_ci95":
+            lines.append("| %s | `%s` | %s | %s |" % (n["table"], n["key"], ", ".join(n["runs"]), n["text"]))
+    return lines
+
+
+RENDERERS = {"run": render_run, "compare": render_compare, "evaluate": render_evaluate, "soak": render_soak}
+
+
+def render_section(doc, path):
+    """The lines of a section (without its markers) generated from numbers.json `doc` at `path`."""
+    p = doc["provenance"]
+    date = datetime.datetime.strptime(p["date_utc"], "%Y-%m-%dT%H:%M:%SZ").strftime("%Y-%m-%d %H:%M UTC")
+    head = ("Measured at commit `%s` on %s (%d cores, %s) with `%s`; generated by `make readme-numbers` "
+            "from `%s`." % (p["commit"], date, p["machine"]["nproc"], p["machine"]["arch"], p["command"],
+                            rel(path)))
+    try:
+        body = RENDERERS[doc["kind"]](doc)
+    except (KeyError, TypeError, ValueError, IndexError) as e:
+        raise NumbersError("%s: figures do not fit the %s section (%s: %s)"
+                           % (rel(path), doc["kind"], type(e).__name__, e))
+    return [head, ""] + body + [""]
+
+
+def generate(readme_text, readme_path, numbers_dir):
+    """readme_text with every marked section regenerated from numbers_dir/KIND.json."""
+    lines = readme_text.split("\n")
+    sections = parse_sections(readme_text, readme_path)
+    for kind, (begin, end) in sorted(sections.items(), key=lambda kv: -kv[1][0]):
+        path = os.path.join(numbers_dir, kind + ".json")
+        lines[begin + 1:end] = render_section(load_numbers(path, kind), path)
+    return "\n".join(lines)
+
+
+def check(readme_path, numbers_dir):
+    """The unified diff of README.md against what numbers_dir generates ("" when they agree)."""
+    with open(readme_path) as f:
+        text = f.read()
+    new = generate(text, readme_path, numbers_dir)
+    return "".join(difflib.unified_diff(text.splitlines(True), new.splitlines(True),
+                                        rel(readme_path), "generated from " + rel(numbers_dir)))
+
+
+def newest(runs_dir, kind, warn):
+    """The newest numbers.json of `kind` under runs_dir (by provenance date), or None."""
+    best = None
+    for d, _, files in os.walk(runs_dir):
+        if "numbers.json" not in files:
+            continue
+        path = os.path.join(d, "numbers.json")
+        try:
+            with open(path) as f:
+                doc = json.load(f)
+        except (OSError, ValueError) as e:
+            warn("skipping %s: %s" % (rel(path), e))
+            continue
+        if not isinstance(doc, dict) or doc.get("kind") != kind or not isinstance(doc.get("provenance"), dict):
+            continue  # an older evaluate numbers.json has no kind: not a source
+        key = (str(doc["provenance"].get("date_utc")), os.path.getmtime(path))
+        if best is None or key > best[0]:
+            best = (key, path)
+    return best and best[1]
+
+
+def update(readme_path, numbers_dir, runs_dir, sources, log=print):
+    """Copy the chosen numbers.json files into numbers_dir, regenerate README.md; True if changed."""
+    with open(readme_path) as f:
+        text = f.read()
+    kinds = parse_sections(text, readme_path)
+    chosen = {}
+    for src in sources:
+        doc = load_numbers(src)
+        if doc["kind"] not in kinds:
+            raise NumbersError("%s: a %s numbers.json, but %s has no numbers:%s section"
+                               % (rel(src), doc["kind"], rel(readme_path), doc["kind"]))
+        if doc["kind"] in chosen:
+            raise NumbersError("%s: a second %s numbers.json (after %s)" % (rel(src), doc["kind"],
+                                                                          rel(chosen[doc["kind"]])))
+        chosen[doc["kind"]] = src
+    if not sources:
+        for kind in kinds:
+            src = newest(runs_dir, kind, log) if os.path.isdir(runs_dir) else None
+            if src:
+                load_numbers(src, kind)
+                chosen[kind] = src
+            elif not os.path.exists(os.path.join(numbers_dir, kind + ".json")):
+                raise NumbersError("numbers:%s: no %s numbers.json under %s and no %s"
+                                   % (kind, kind, rel(runs_dir), rel(os.path.join(numbers_dir, kind + ".json"))))
+            else:
+                log("numbers:%s: none under %s, keeping %s" % (kind, rel(runs_dir),
+                                                              rel(os.path.join(numbers_dir, kind + ".json"))))
+    os.makedirs(numbers_dir, exist_ok=True)
+    for kind, src in sorted(chosen.items()):
+        dst = os.path.join(numbers_dir, kind + ".json")
+        if os.path.abspath(src) != os.path.abspath(dst):
+            shutil.copyfile(src, dst)
+        log("numbers:%s: %s -> %s" % (kind, rel(src), rel(dst)))
+    new = generate(text, readme_path, numbers_dir)
+    if new != text:
+        with open(readme_path, "w") as f:
+            f.write(new)
+    log("%s: %s" % (rel(readme_path), "regenerated" if new != text else "up to date"))
+    return new != text
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--from", dest="sources", nargs="+", default=[], metavar="FILE",
+                   help="numbers.json files to take (default: the newest of each kind under --runs-dir)")
+    p.add_argument("--check", action="store_true",
+                   help="exit 1 when a section differs from what --numbers-dir generates; change nothing")
+    p.add_argument("--readme", default=os.path.join(ROOT, "README.md"))
+    p.add_argument("--numbers-dir", default=os.path.join(ROOT, "doc", "numbers"))
+    p.add_argument("--runs-dir", default=os.path.join(ROOT, "runs"))
+    a = p.parse_args(argv)
+    if a.check and a.sources:
+        p.error("--check takes no --from: it compares with --numbers-dir")
+    try:
+        if a.check:
+            diff = check(a.readme, a.numbers_dir)
+            if diff:
+                sys.stdout.write(diff)
+                print("readme_numbers: %s differs from what %s generates; run `make readme-numbers`"
+                      % (rel(a.readme), rel(a.numbers_dir)), file=sys.stderr)
+                return 1
+            return 0
+        update(a.readme, a.numbers_dir, a.runs_dir, a.sources,
+               log=lambda m: print("readme_numbers: " + m))
+    except NumbersError as e:
+        print("readme_numbers: error: %s" % e, file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

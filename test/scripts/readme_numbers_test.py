@@ -1,0 +1,395 @@
+#!/usr/bin/env python3
+"""README.md's measured sections against doc/numbers/*.json, and scripts/readme_numbers.py and
+scripts/provenance.py themselves: a section regenerated in memory must equal the README's; a
+changed number in a numbers.json makes the check fail; bad markers, a missing or malformed
+numbers.json and figures that do not fit give an error naming the file and what is wrong; the
+newest numbers.json of a kind under runs/ is the one taken; provenance marks a dirty tree.
+No ROS master; /usr/bin/python3 (the sweeps' modules are imported)."""
+import copy
+import datetime
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import compare_selectors  # noqa: E402
+import provenance  # noqa: E402
+import readme_numbers  # noqa: E402
+from readme_numbers import NumbersError  # noqa: E402
+
+SCRIPT = os.path.join(ROOT, "scripts", "readme_numbers.py")
+WHEN = datetime.datetime(2026, 12, 21, 5, 40, 12, tzinfo=datetime.timezone.utc)
+PROV = {"commit": "abc1234", "date_utc": "2026-12-21T05:40:12Z",
+        "machine": {"nproc": 2, "arch": "x86_64"}, "command": "scripts/run.sh"}
+
+RUN_FIGURES = {"bag": "runs/x/run.bag", "steps_recorded": 2172, "sim_first_s": 1.0, "sim_last_s": 218.1,
+               "collisions": 0, "path_length_m": 108.8874, "rejected_commands": 0, "watchdog_resends": 0,
+               "watchdog_advances": 0, "odometry_error_m": {"final": 0.525, "mean": 0.178, "max": 0.569},
+               "slam_error_m": {"final": 0.085, "mean": 0.069, "max": 0.128}, "world": "default",
+               "seed": 0, "stop_reason": "no_candidates", "sim_time_s": 217.0, "real_time_factor": 4.998,
+               "coverage": 1.0, "time_to_coverage_s": {"0.9": 147, "0.95": 189, "0.99": 191},
+               "beacons": {"true": 12, "mapped": 12, "spurious": 0}}
+
+
+def compare_figures():
+    rows = []
+    for sel, base in (("frontier", 80.0), ("entropy_gain", 60.0)):
+        for seed in (0, 1):
+            t = base + 10 * seed
+            rows.append({"world": "default", "selector": sel, "seed": seed, "_time": t, "_path": 0.7 * t,
+                         "stop_reason": "no_candidates", "collisions": seed})
+    f = compare_selectors.table_figures(rows, ["default"], ["frontier", "entropy_gain"], 0.95)
+    f.update({"seeds": "0-1", "worlds": ["default"], "selectors": ["frontier", "entropy_gain"],
+              "max_sim_time_s": 600.0, "extra": "", "runs": 4, "wall_s": 91.7, "jobs": 2,
+              "missing_runs": []})
+    return f
+
+
+SOAK_FIGURES = {"n": 2, "seed": 1, "jobs": 2, "wall_s": 40.2,
+                "counts": {"crash": 0, "hang": 0, "collision_while_held": 0, "diverged": 1, "early_stop": 0},
+                "failures": [{"kind": "diverged", "run": "soak001", "reproduce": "roslaunch x"}]}
+
+README = """# title
+
+Text before, naming `<!-- numbers:run begin -->` inside a line.
+
+<!-- numbers:run begin -->
+stale text
+<!-- numbers:run end -->
+
+Between.
+
+<!-- numbers:compare begin -->
+<!-- numbers:compare end -->
+
+Text after.
+"""
+
+
+class Fixture(unittest.TestCase):
+    """A temporary checkout: README.md, doc/numbers/, runs/."""
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = self.tmp.name
+        self.readme = os.path.join(self.dir, "README.md")
+        self.numbers = os.path.join(self.dir, "doc", "numbers")
+        self.runs = os.path.join(self.dir, "runs")
+        os.makedirs(self.numbers)
+        os.makedirs(self.runs)
+        self.write_readme(README)
+        self.write(os.path.join(self.numbers, "run.json"), "run", RUN_FIGURES)
+        self.write(os.path.join(self.numbers, "compare.json"), "compare", compare_figures())
+        self.log = []
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def write_readme(self, text):
+        with open(self.readme, "w") as f:
+            f.write(text)
+
+    def read_readme(self):
+        with open(self.readme) as f:
+            return f.read()
+
+    def write(self, path, kind, figures, prov=None):
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        provenance.write_numbers(path, kind, dict(prov or PROV), figures)
+        return path
+
+    def edit_json(self, path, change):
+        with open(path) as f:
+            doc = json.load(f)
+        change(doc)
+        with open(path, "w") as f:
+            json.dump(doc, f)
+
+    def update(self, sources=()):
+        return readme_numbers.update(self.readme, self.numbers, self.runs, list(sources), log=self.log.append)
+
+    def check(self):
+        return readme_numbers.check(self.readme, self.numbers)
+
+    def assertError(self, fn, *fragments):
+        with self.assertRaises(NumbersError) as cm:
+            fn()
+        for fragment in fragments:
+            self.assertIn(fragment, str(cm.exception))
+        return str(cm.exception)
+
+
+class ShippedReadme(unittest.TestCase):
+    def test_readme_sections_equal_what_doc_numbers_generates(self):
+        readme = os.path.join(ROOT, "README.md")
+        with open(readme) as f:
+            kinds = readme_numbers.parse_sections(f.read(), readme)
+        self.assertLessEqual({"run", "compare"}, set(kinds), "README.md lost its run or compare section")
+        diff = readme_numbers.check(readme, os.path.join(ROOT, "doc", "numbers"))
+        self.assertEqual(diff, "", "README.md differs from doc/numbers (run `make readme-numbers`):\n" + diff)
+
+
+class Generate(Fixture):
+    def test_sections_regenerated_text_outside_kept_and_check_agrees(self):
+        self.assertNotEqual(self.check(), "", "a stale section passed the check")
+        self.assertTrue(self.update())
+        text = self.read_readme()
+        self.assertNotIn("stale text", text)
+        for kept in ("# title\n\nText before, naming `<!-- numbers:run begin -->` inside a line.\n\n"
+                     "<!-- numbers:run begin -->\n", "\nBetween.\n",
+                     "<!-- numbers:compare end -->\n\nText after.\n"):
+            self.assertIn(kept, text)
+        self.assertIn("steps recorded:   2172 (sim 1.0 s .. 218.1 s)", text)
+        self.assertIn("path length:      108.89 m", text)
+        self.assertIn("beacons:          12 of 12 mapped, 0 spurious", text)
+        self.assertIn("| default | entropy_gain | 2 | 2 | 65.0 ± 7.1 | 45.5 ± 4.9 | 0.76 (n=2) |", text)
+        self.assertEqual(self.check(), "")
+        self.assertFalse(self.update(), "a second update changed an up-to-date README")
+
+    def test_each_section_states_commit_date_machine_and_command(self):
+        self.update()
+        text = self.read_readme()
+        head = ("Measured at commit `abc1234` on 2026-12-21 05:40 UTC (2 cores, x86_64) with "
+                "`scripts/run.sh`; generated by `make readme-numbers` from `%s`."
+                % os.path.join(self.numbers, "run.json"))
+        self.assertIn(head, text)
+        self.assertEqual(text.count("Measured at commit `abc1234`"), 2)
+
+    def test_a_changed_number_fails_the_check(self):
+        self.update()
+        path = os.path.join(self.numbers, "run.json")
+        self.edit_json(path, lambda d: d["figures"].update(collisions=3))
+        diff = self.check()
+        self.assertIn("-collisions:       0", diff)
+        self.assertIn("+collisions:       3", diff)
+
+    def test_a_changed_compare_figure_fails_the_check(self):
+        self.update()
+        path = os.path.join(self.numbers, "compare.json")
+        self.edit_json(path, lambda d: d["figures"]["groups"][1]["time_s"].update(mean=61.0))
+        self.assertIn("61.0 ± 7.1", self.check())
+
+    def test_a_changed_commit_fails_the_check(self):
+        self.update()
+        self.edit_json(os.path.join(self.numbers, "compare.json"),
+                       lambda d: d["provenance"].update(commit="def5678-dirty"))
+        self.assertIn("+Measured at commit `def5678-dirty`", self.check())
+
+    def test_soak_and_evaluate_sections(self):
+        self.write_readme(README + "<!-- numbers:soak begin -->\n<!-- numbers:soak end -->\n"
+                          "<!-- numbers:evaluate begin -->\n<!-- numbers:evaluate end -->\n")
+        self.write(os.path.join(self.numbers, "soak.json"), "soak", SOAK_FIGURES)
+        evaluate = {"schema": 1, "kind": "evaluate", "provenance": PROV, "mode": "quick", "wall_time_s": 140.4,
+                    "runs": {"c_a": {}, "c_b": {}}, "failed_runs": [], "failed_experiments": [],
+                    "numbers": [{"table": "c", "run": "c_a", "key": "coverage", "text": "0.99"},
+                                {"table": "c", "runs": ["c_a", "c_b"], "key": "coverage", "agg": "mean_ci95",
+                                 "text": "0.98 ± 0.01"}]}
+        with open(os.path.join(self.numbers, "evaluate.json"), "w") as f:
+            json.dump(evaluate, f)
+        self.update()
+        text = self.read_readme()
+        self.assertIn("diverged:              1\n", text)
+        self.assertIn("diverged soak001: roslaunch x", text)
+        self.assertIn("quick mode, 2 runs (0 failed), 140 s wall.", text)
+        self.assertIn("| c | `coverage` | c_a, c_b | 0.98 ± 0.01 |", text)
+        self.assertNotIn("| 0.99 |", text, "a single run's cell is not an aggregate")
+
+
+class Sources(Fixture):
+    def test_newest_numbers_json_of_each_kind_under_runs_is_taken_and_copied(self):
+        older = dict(PROV, date_utc="2026-12-20T10:00:00Z", commit="0000001")
+        newer = dict(PROV, date_utc="2026-12-21T06:00:00Z", commit="0000002")
+        self.write(os.path.join(self.runs, "b", "numbers.json"), "run", RUN_FIGURES, older)
+        self.write(os.path.join(self.runs, "a", "numbers.json"), "run", dict(RUN_FIGURES, collisions=7), newer)
+        os.makedirs(os.path.join(self.runs, "eval-old"))
+        with open(os.path.join(self.runs, "eval-old", "numbers.json"), "w") as f:
+            json.dump({"mode": "quick", "numbers": []}, f)  # an evaluate file from before provenance
+        os.makedirs(os.path.join(self.runs, "broken"))
+        with open(os.path.join(self.runs, "broken", "numbers.json"), "w") as f:
+            f.write("{not json")
+        self.update()
+        with open(os.path.join(self.numbers, "run.json")) as f:
+            self.assertEqual(json.load(f)["provenance"]["commit"], "0000002")
+        text = self.read_readme()
+        self.assertIn("collisions:       7", text)
+        self.assertIn("Measured at commit `0000002` on 2026-12-21 06:00 UTC", text)
+        self.assertTrue(any("keeping" in m and "compare.json" in m for m in self.log), self.log)
+        self.assertTrue(any("skipping" in m and "broken" in m for m in self.log), self.log)
+
+    def test_from_takes_only_the_given_file(self):
+        self.update()
+        src = self.write(os.path.join(self.dir, "elsewhere", "numbers.json"), "compare", compare_figures(),
+                         dict(PROV, commit="fedcba9"))
+        self.write(os.path.join(self.runs, "r", "numbers.json"), "run", dict(RUN_FIGURES, collisions=9),
+                   dict(PROV, date_utc="2027-01-01T00:00:00Z"))
+        self.update([src])
+        text = self.read_readme()
+        self.assertIn("Measured at commit `fedcba9`", text)
+        self.assertNotIn("collisions:       9", text, "--from also took the newest run under runs/")
+
+    def test_from_a_kind_the_readme_does_not_mark_is_refused(self):
+        src = self.write(os.path.join(self.dir, "s", "numbers.json"), "soak", SOAK_FIGURES)
+        self.assertError(lambda: self.update([src]), src, "soak numbers.json", "has no numbers:soak section")
+
+    def test_two_sources_of_one_kind_are_refused(self):
+        a = self.write(os.path.join(self.dir, "a", "numbers.json"), "run", RUN_FIGURES)
+        b = self.write(os.path.join(self.dir, "b", "numbers.json"), "run", RUN_FIGURES)
+        self.assertError(lambda: self.update([a, b]), b, "a second run numbers.json")
+
+    def test_a_marked_kind_without_any_numbers_is_an_error(self):
+        os.remove(os.path.join(self.numbers, "run.json"))
+        self.assertError(self.update, "numbers:run", "no run numbers.json under", "run.json")
+
+
+class BadInput(Fixture):
+    def readme_error(self, text, *fragments):
+        self.write_readme(text)
+        return self.assertError(self.check, self.readme, *fragments)
+
+    def test_begin_without_end(self):
+        self.readme_error("a\n<!-- numbers:run begin -->\nb\n", ":2:", "numbers:run begin without its end")
+
+    def test_end_without_begin(self):
+        self.readme_error("a\n<!-- numbers:run end -->\n", ":2:", "numbers:run end without its begin")
+
+    def test_mismatched_end(self):
+        self.readme_error("<!-- numbers:run begin -->\n<!-- numbers:compare end -->\n", ":2:",
+                          "numbers:compare end without its begin")
+
+    def test_nested_sections(self):
+        self.readme_error("<!-- numbers:run begin -->\n<!-- numbers:compare begin -->\n", ":2:",
+                          "numbers:compare begins inside numbers:run (begun at line 1)")
+
+    def test_second_section_of_a_kind(self):
+        self.readme_error(README + "<!-- numbers:run begin -->\n<!-- numbers:run end -->\n",
+                          ":15:", "a second numbers:run section")
+
+    def test_unknown_kind(self):
+        self.readme_error("<!-- numbers:bench begin -->\n<!-- numbers:bench end -->\n", ":1:",
+                          "unknown section kind 'bench'")
+
+    def test_malformed_marker(self):
+        self.readme_error("<!-- numbers:run begin\n", ":1:", "malformed marker")
+
+    def json_error(self, content, *fragments):
+        path = os.path.join(self.numbers, "run.json")
+        with open(path, "w") as f:
+            f.write(content if isinstance(content, str) else json.dumps(content))
+        return self.assertError(self.check, path, *fragments)
+
+    def good(self):
+        return {"schema": 1, "kind": "run", "provenance": copy.deepcopy(PROV), "figures": dict(RUN_FIGURES)}
+
+    def test_malformed_json(self):
+        self.json_error('{"schema": 1, "kind": "run",', "not valid JSON", "line 1")
+
+    def test_not_an_object(self):
+        self.json_error([1, 2], "not a JSON object")
+
+    def test_missing_file(self):
+        os.remove(os.path.join(self.numbers, "run.json"))
+        self.assertError(self.check, os.path.join(self.numbers, "run.json"), "no such file")
+
+    def test_wrong_schema_and_kind(self):
+        self.json_error(dict(self.good(), schema=2), "schema is 2, expected 1")
+        self.json_error(dict(self.good(), kind="compare"), "kind is 'compare', expected 'run'")
+        self.json_error(dict(self.good(), kind="bench"), "kind is 'bench', expected one of")
+
+    def test_provenance_gaps(self):
+        for keys in (("commit",), ("date_utc",), ("command",), ("machine", "nproc"), ("machine", "arch")):
+            doc = self.good()
+            d = doc["provenance"]
+            for k in keys[:-1]:
+                d = d[k]
+            del d[keys[-1]]
+            self.json_error(doc, "provenance lacks " + ".".join(keys))
+        doc = self.good()
+        doc["provenance"]["date_utc"] = "yesterday"
+        self.json_error(doc, "provenance.date_utc 'yesterday' is not YYYY-mm-ddTHH:MM:SSZ")
+
+    def test_figures_missing_or_not_fitting(self):
+        doc = self.good()
+        del doc["figures"]
+        self.json_error(doc, "no figures")
+        doc = self.good()
+        del doc["figures"]["steps_recorded"]
+        self.json_error(doc, "figures do not fit the run section", "KeyError", "steps_recorded")
+
+
+class Cli(Fixture):
+    def cli(self, *args):
+        p = subprocess.run(["/usr/bin/python3", SCRIPT, "--readme", self.readme, "--numbers-dir", self.numbers,
+                            "--runs-dir", self.runs] + list(args), stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE)
+        return p.returncode, p.stdout.decode(), p.stderr.decode()
+
+    def test_exit_codes(self):
+        code, out, err = self.cli("--check")
+        self.assertEqual(code, 1, out + err)
+        self.assertIn("-stale text", out)
+        self.assertIn("run `make readme-numbers`", err)
+        code, out, err = self.cli()
+        self.assertEqual(code, 0, out + err)
+        self.assertIn("README.md: regenerated", out)
+        self.assertEqual(self.cli("--check")[0], 0)
+        with open(os.path.join(self.numbers, "compare.json"), "w") as f:
+            f.write("[")
+        code, out, err = self.cli("--check")
+        self.assertEqual(code, 2)
+        self.assertIn("readme_numbers: error: %s: not valid JSON" % os.path.join(self.numbers, "compare.json"),
+                      err)
+        code, _, err = self.cli("--check", "--from", self.readme)
+        self.assertEqual(code, 2)
+        self.assertIn("--check takes no --from", err)
+
+
+class Provenance(unittest.TestCase):
+    def git(self, repo, *args):
+        subprocess.run(["git", "-C", repo, "-c", "user.name=t", "-c", "user.email=t@t"] + list(args),
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    def test_commit_with_dirty_mark(self):
+        with tempfile.TemporaryDirectory() as repo:
+            self.assertEqual(provenance.git_commit(repo), "unknown")
+            self.git(repo, "init", "-q")
+            with open(os.path.join(repo, "a.txt"), "w") as f:
+                f.write("1\n")
+            self.git(repo, "add", "a.txt")
+            self.git(repo, "commit", "-q", "-m", "one")
+            head = subprocess.run(["git", "-C", repo, "rev-parse", "--short", "HEAD"],
+                                  stdout=subprocess.PIPE, check=True).stdout.decode().strip()
+            self.assertEqual(provenance.git_commit(repo), head)
+            with open(os.path.join(repo, "untracked.txt"), "w") as f:
+                f.write("x\n")
+            self.assertEqual(provenance.git_commit(repo), head, "an untracked file made the tree dirty")
+            with open(os.path.join(repo, "a.txt"), "w") as f:
+                f.write("2\n")
+            self.assertEqual(provenance.git_commit(repo), head + "-dirty")
+
+    def test_collect_and_write(self):
+        p = provenance.collect("make run", root=ROOT, now=WHEN)
+        self.assertEqual(p["date_utc"], "2026-12-21T05:40:12Z")
+        self.assertEqual(p["machine"], {"nproc": len(os.sched_getaffinity(0)), "arch": os.uname().machine})
+        self.assertEqual(p["command"], "make run")
+        self.assertRegex(p["commit"], r"^[0-9a-f]{4,40}(-dirty)?$")
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "numbers.json")
+            provenance.write_numbers(path, "soak", p, SOAK_FIGURES)
+            self.assertEqual(readme_numbers.load_numbers(path, "soak")["figures"], SOAK_FIGURES)
+            with self.assertRaises(ValueError):
+                provenance.write_numbers(path, "bench", p, {})
+
+    def test_command_line_quotes_and_shortens_the_script(self):
+        line = provenance.command_line([os.path.join(ROOT, "scripts", "soak.py"), "--out", "a b"])
+        self.assertEqual(line, "scripts/soak.py --out 'a b'")
+
+
+if __name__ == "__main__":
+    import rosunit
+    # --gtest_output=xml:PATH (from CMakeLists.txt) names the result file.
+    rosunit.unitrun("entropy_explorer", "readme_numbers", "__main__")
