@@ -111,6 +111,15 @@ class QuickEvaluation(unittest.TestCase):
         self.assertEqual(self.numbers["failed_runs"], [])
         self.assertEqual(self.numbers["failed_experiments"], [])
 
+    def test_numbers_json_carries_its_provenance(self):
+        """What `make readme-numbers` needs: kind, commit, UTC date, machine, command."""
+        sys.path.insert(0, os.path.join(rospkg.RosPack().get_path("entropy_explorer"), "scripts"))
+        import readme_numbers
+        doc = readme_numbers.load_numbers(os.path.join(self.out, "numbers.json"), "evaluate")
+        self.assertIn("--quick", doc["provenance"]["command"])
+        self.assertEqual(doc["provenance"]["machine"]["nproc"], len(os.sched_getaffinity(0)))
+        self.assertRegex(doc["provenance"]["commit"], r"^([0-9a-f]{4,40}(-dirty)?|unknown)$")
+
     def test_every_plot_is_a_non_blank_image(self):
         for name in PLOTS:
             path = os.path.join(self.out, name)
