@@ -127,14 +127,35 @@ def render_soak(doc):
     return ["```"] + soak.summary_lines(doc["figures"]) + ["```"]
 
 
+def runs_label(names):
+    """A row label for aggregated runs named <prefix>_s<seed>: the prefix and the count."""
+    if len(names) == 1:
+        return names[0]
+    prefix = re.sub(r"_s?$", "", os.path.commonprefix(list(names)))
+    return "%s (%d runs)" % (prefix or "runs", len(names))
+
+
 def render_evaluate(doc):
-    """Every aggregated figure of the evaluation (mean ± 95 % CI over runs), by table and key."""
-    lines = ["%s mode, %d runs (%d failed), %.0f s wall." % (doc["mode"], len(doc["runs"]),
-                                                           len(doc["failed_runs"]), doc["wall_time_s"]),
-             "", "| table | key | runs | mean ± 95 % CI |", "|---|---|---|---|"]
+    """Every aggregated figure of the evaluation (mean ± 95 % CI over runs): one table per report
+    table, a row per group of runs, a column per results-JSON key."""
+    tables = {}
     for n in doc["numbers"]:
-        if n.get("agg") == "mean_ci95":
-            lines.append("| %s | `%s` | %s | %s |" % (n["table"], n["key"], ", ".join(n["runs"]), n["text"]))
+        if n.get("agg") != "mean_ci95":
+            continue
+        t = tables.setdefault(n["table"], {"keys": [], "rows": {}})
+        if n["key"] not in t["keys"]:
+            t["keys"].append(n["key"])
+        t["rows"].setdefault(runs_label(n["runs"]), {})[n["key"]] = n["text"]
+    if not tables:
+        raise ValueError("no mean_ci95 entries in numbers")
+    lines = ["%s mode, %d runs (%d failed), %.0f s wall. Mean ± 95 %% CI (Student t) over the runs "
+             "of each row, from their results JSON:" % (doc["mode"], len(doc["runs"]),
+                                                        len(doc["failed_runs"]), doc["wall_time_s"])]
+    for name, t in tables.items():
+        lines += ["", "| %s | %s |" % (name, " | ".join("`%s`" % k for k in t["keys"])),
+                  "|---|" + "---|" * len(t["keys"])]
+        for label, cells in t["rows"].items():
+            lines.append("| %s | %s |" % (label, " | ".join(cells.get(k, "") for k in t["keys"])))
     return lines
 
 

@@ -84,8 +84,8 @@ def summary_lines(f):
                      % (f["stop_reason"], f["sim_time_s"], f["real_time_factor"]))
     if f.get("coverage") is not None:
         t95 = (f.get("time_to_coverage_s") or {}).get("0.95")
-        lines.append("coverage:         %.3f (95%% at %s)" % (f["coverage"],
-                                                             "never" if t95 is None else "%g s" % t95))
+        lines.append("coverage:         %.3f (%s)" % (f["coverage"], "95% not reached" if t95 is None
+                                                         else "95%% at %g s" % t95))
     b = f.get("beacons")
     if b and b.get("true") is not None:
         lines.append("beacons:          %s of %s mapped, %s spurious" % (b["mapped"], b["true"], b["spurious"]))

@@ -20,6 +20,7 @@ sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import compare_selectors  # noqa: E402
 import provenance  # noqa: E402
 import readme_numbers  # noqa: E402
+import summarize_run  # noqa: E402
 from readme_numbers import NumbersError  # noqa: E402
 
 SCRIPT = os.path.join(ROOT, "scripts", "readme_numbers.py")
@@ -184,20 +185,60 @@ class Generate(Fixture):
         self.write_readme(README + "<!-- numbers:soak begin -->\n<!-- numbers:soak end -->\n"
                           "<!-- numbers:evaluate begin -->\n<!-- numbers:evaluate end -->\n")
         self.write(os.path.join(self.numbers, "soak.json"), "soak", SOAK_FIGURES)
+        numbers = [{"table": "C", "run": "c_entropy_s1", "key": "coverage", "text": "0.99"}]
+        for sel, cov, t95 in (("entropy", "0.98 ± 0.01", "119 ± 9"), ("frontier", "0.97 ± 0.02", "70 ± 4")):
+            runs = ["c_%s_s%d" % (sel, i) for i in (1, 2, 3)]
+            numbers += [{"table": "C-mean", "runs": runs, "key": "coverage", "agg": "mean_ci95", "text": cov},
+                        {"table": "C-mean", "runs": runs, "key": "time_to_coverage_s.[0.95]",
+                         "agg": "mean_ci95", "text": t95}]
+        numbers.append({"table": "D-mean", "runs": ["d_pd_s1"], "key": "collisions", "agg": "mean_ci95",
+                        "text": "0"})
         evaluate = {"schema": 1, "kind": "evaluate", "provenance": PROV, "mode": "quick", "wall_time_s": 140.4,
                     "runs": {"c_a": {}, "c_b": {}}, "failed_runs": [], "failed_experiments": [],
-                    "numbers": [{"table": "c", "run": "c_a", "key": "coverage", "text": "0.99"},
-                                {"table": "c", "runs": ["c_a", "c_b"], "key": "coverage", "agg": "mean_ci95",
-                                 "text": "0.98 ± 0.01"}]}
-        with open(os.path.join(self.numbers, "evaluate.json"), "w") as f:
+                    "numbers": numbers}
+        path = os.path.join(self.numbers, "evaluate.json")
+        with open(path, "w") as f:
             json.dump(evaluate, f)
         self.update()
         text = self.read_readme()
         self.assertIn("diverged:              1\n", text)
         self.assertIn("diverged soak001: roslaunch x", text)
         self.assertIn("quick mode, 2 runs (0 failed), 140 s wall.", text)
-        self.assertIn("| c | `coverage` | c_a, c_b | 0.98 ± 0.01 |", text)
+        self.assertIn("| C-mean | `coverage` | `time_to_coverage_s.[0.95]` |\n|---|---|---|\n"
+                      "| c_entropy (3 runs) | 0.98 ± 0.01 | 119 ± 9 |\n"
+                      "| c_frontier (3 runs) | 0.97 ± 0.02 | 70 ± 4 |\n", text)
+        self.assertIn("| D-mean | `collisions` |\n|---|---|\n| d_pd_s1 | 0 |\n", text)
         self.assertNotIn("| 0.99 |", text, "a single run's cell is not an aggregate")
+        evaluate["numbers"] = numbers[:1]
+        with open(path, "w") as f:
+            json.dump(evaluate, f)
+        self.assertError(self.check, path, "figures do not fit the evaluate section",
+                         "no mean_ci95 entries")
+
+
+class RunSummary(unittest.TestCase):
+    def test_a_run_that_never_reached_95_and_a_run_without_results(self):
+        lines = summarize_run.summary_lines(dict(RUN_FIGURES, coverage=0.874,
+                                                 time_to_coverage_s={"0.9": None, "0.95": None}))
+        self.assertIn("coverage:         0.874 (95% not reached)", lines)
+        demo = {k: RUN_FIGURES[k] for k in ("steps_recorded", "sim_first_s", "sim_last_s", "collisions",
+                                             "path_length_m", "rejected_commands", "watchdog_resends",
+                                             "watchdog_advances", "odometry_error_m")}
+        lines = summarize_run.summary_lines(demo)
+        self.assertEqual(len(lines), 5, lines)
+        self.assertFalse([x for x in lines if x.startswith(("SLAM", "stop", "coverage", "beacons", "bag"))])
+
+    def test_results_figures_take_what_the_summary_shows(self):
+        results = {"world": "maze", "seed": 3, "stop_reason": "max_sim_time", "sim_time_s": 600.0,
+                   "real_time_factor": 80.5, "coverage": 0.9, "time_to_coverage_s": {"0.9": 599},
+                   "beacons": {"true": 9, "mapped": 8, "mse_m2": 0.01, "missed": 1, "spurious": 0},
+                   "config": {"planner": "astar"}}
+        f = summarize_run.results_figures(results)
+        self.assertEqual(f["beacons"], {"true": 9, "mapped": 8, "spurious": 0})
+        self.assertNotIn("config", f)
+        lines = summarize_run.summary_lines(dict(RUN_FIGURES, **f))
+        self.assertIn("stop reason:      max_sim_time after 600.0 s sim (80.5x real time)", lines)
+        self.assertIn("beacons:          8 of 9 mapped, 0 spurious", lines)
 
 
 class Sources(Fixture):
