@@ -57,6 +57,12 @@ def command_line(argv):
     return " ".join(shlex.quote(a) for a in argv)
 
 
+def checkout_relative(text, root=ROOT):
+    """`text` with every path under the checkout made relative to it: figures that do not depend
+    on where the checkout was cloned (the README shows them)."""
+    return text.replace(os.path.realpath(root) + os.sep, "")
+
+
 def collect(command, root=ROOT, now=None):
     """The provenance block: commit, UTC date, machine, `command` (a string)."""
     now = now or datetime.datetime.now(datetime.timezone.utc)

@@ -13,6 +13,7 @@ Each run draws (random.Random(seed), so the same --seed gives the same runs):
   injection format: a kidnap to the world's start, a beacon blackout, a LiDAR dropout, an odometry
   bias or extra beam noise, at random times within the run.
 
+Paths in the summary's commands are relative to the checkout (run them from there).
 A run is given max_sim_time 600 s (1800 s at building scale) and a wall time limit. The summary
 counts, each with the runs and the one command that reproduces each:
 - crashes: the launch ended without a results JSON (manager died, refused arguments);
@@ -199,7 +200,8 @@ def main(argv=None):
                         d.get("collisions"), " ".join(kinds), reproduce(run, world_cmd)])
     figures = {"n": a.n, "seed": a.seed, "jobs": a.jobs, "wall_s": wall,
                "counts": {k: len(runs) for k, runs in counts.items()},
-               "failures": [{"kind": k, "run": run.name, "reproduce": reproduce(run, world_cmd)}
+               "failures": [{"kind": k, "run": run.name,
+                             "reproduce": provenance.checkout_relative(reproduce(run, world_cmd))}
                             for k, runs in counts.items() for run, world_cmd in runs]}
     print()
     for line in summary_lines(figures):

@@ -123,10 +123,7 @@ def main(argv):
                 prov = json.load(fh)
         else:
             prov = provenance.collect(provenance.command_line(sys.argv))
-        # Relative to the checkout, so that the README does not show where it was cloned.
-        bag = os.path.realpath(a.bag)
-        if bag.startswith(provenance.ROOT + os.sep):
-            f["bag"] = os.path.relpath(bag, provenance.ROOT)
+        f["bag"] = provenance.checkout_relative(os.path.realpath(a.bag))
         provenance.write_numbers(a.numbers, "run", prov, f)
         print("numbers:          %s" % a.numbers)
     return 0

@@ -425,6 +425,12 @@ class Provenance(unittest.TestCase):
             with self.assertRaises(ValueError):
                 provenance.write_numbers(path, "bench", p, {})
 
+    def test_paths_under_the_checkout_become_relative(self):
+        text = ("generate_world --out %s/runs/s/worlds/a.yaml && roslaunch x faults:=/elsewhere/f.yaml"
+                % provenance.ROOT)
+        self.assertEqual(provenance.checkout_relative(text),
+                         "generate_world --out runs/s/worlds/a.yaml && roslaunch x faults:=/elsewhere/f.yaml")
+
     def test_command_line_quotes_and_shortens_the_script(self):
         line = provenance.command_line([os.path.join(ROOT, "scripts", "soak.py"), "--out", "a b"])
         self.assertEqual(line, "scripts/soak.py --out 'a b'")
