@@ -57,10 +57,11 @@ def command_line(argv):
     return " ".join(shlex.quote(a) for a in argv)
 
 
-def checkout_relative(text, root=ROOT):
-    """`text` with every path under the checkout made relative to it: figures that do not depend
-    on where the checkout was cloned (the README shows them)."""
-    return text.replace(os.path.realpath(root) + os.sep, "")
+def checkout_relative(text, prefix="", root=ROOT):
+    """`text` with every path under the checkout made relative to it (`prefix` before each, e.g.
+    "$PWD/" for a command to run from the checkout): figures that do not depend on where the
+    checkout was cloned (the README shows them)."""
+    return text.replace(os.path.realpath(root) + os.sep, prefix)
 
 
 def collect(command, root=ROOT, now=None):

@@ -13,7 +13,7 @@ Each run draws (random.Random(seed), so the same --seed gives the same runs):
   injection format: a kidnap to the world's start, a beacon blackout, a LiDAR dropout, an odometry
   bias or extra beam noise, at random times within the run.
 
-Paths in the summary's commands are relative to the checkout (run them from there).
+Paths under the checkout in the summary's commands start with $PWD/: run them from the checkout.
 A run is given max_sim_time 600 s (1800 s at building scale) and a wall time limit. The summary
 counts, each with the runs and the one command that reproduces each:
 - crashes: the launch ended without a results JSON (manager died, refused arguments);
@@ -201,7 +201,7 @@ def main(argv=None):
     figures = {"n": a.n, "seed": a.seed, "jobs": a.jobs, "wall_s": wall,
                "counts": {k: len(runs) for k, runs in counts.items()},
                "failures": [{"kind": k, "run": run.name,
-                             "reproduce": provenance.checkout_relative(reproduce(run, world_cmd))}
+                             "reproduce": provenance.checkout_relative(reproduce(run, world_cmd), "$PWD/")}
                             for k, runs in counts.items() for run, world_cmd in runs]}
     print()
     for line in summary_lines(figures):

@@ -430,6 +430,8 @@ class Provenance(unittest.TestCase):
                 % provenance.ROOT)
         self.assertEqual(provenance.checkout_relative(text),
                          "generate_world --out runs/s/worlds/a.yaml && roslaunch x faults:=/elsewhere/f.yaml")
+        self.assertEqual(provenance.checkout_relative(text, "$PWD/"),
+                         "generate_world --out $PWD/runs/s/worlds/a.yaml && roslaunch x faults:=/elsewhere/f.yaml")
 
     def test_command_line_quotes_and_shortens_the_script(self):
         line = provenance.command_line([os.path.join(ROOT, "scripts", "soak.py"), "--out", "a b"])
