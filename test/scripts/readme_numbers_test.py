@@ -3,10 +3,13 @@
 scripts/provenance.py themselves: a section regenerated in memory must equal the README's; a
 changed number in a numbers.json makes the check fail; bad markers, a missing or malformed
 numbers.json and figures that do not fit give an error naming the file and what is wrong; the
-newest numbers.json of a kind under runs/ is the one taken; provenance marks a dirty tree.
-No ROS master; /usr/bin/python3 (the sweeps' modules are imported)."""
+newest numbers.json of a kind under runs/ is the one taken; provenance marks a dirty tree;
+compare_selectors.py and soak.py (with stand-in runs) write a numbers.json that renders what
+they printed. No ROS master; /usr/bin/python3 (the sweeps' modules are imported)."""
+import contextlib
 import copy
 import datetime
+import io
 import json
 import os
 import subprocess
@@ -18,8 +21,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import compare_selectors  # noqa: E402
+import ee_runs  # noqa: E402
 import provenance  # noqa: E402
 import readme_numbers  # noqa: E402
+import soak  # noqa: E402
 import summarize_run  # noqa: E402
 from readme_numbers import NumbersError  # noqa: E402
 
@@ -387,6 +392,70 @@ class Cli(Fixture):
         code, _, err = self.cli("--check", "--from", self.readme)
         self.assertEqual(code, 2)
         self.assertIn("--check takes no --from", err)
+
+
+def stand_in_run_all(runs, jobs=2, reuse=False, log=print, batch_dir=None):
+    """ee_runs.run_all without roslaunch: each run "finishes" with results made from its args."""
+    for i, run in enumerate(runs):
+        seed = int(run.args.get("seed", 0))
+        t = 60.0 + 10 * seed + (20 if run.args.get("goal_selector") == "frontier" else 0)
+        run.returncode, run.wall_s = 0, 1.5
+        run.results = {"stop_reason": "no_candidates", "sim_time_s": t + 5, "coverage": 1.0,
+                       "time_to_coverage_s": {"0.95": t}, "path_length_to_coverage_m": {"0.95": t / 2},
+                       "collisions": i % 2, "real_time_factor": 50.0, "path_length_m": t / 2 + 3,
+                       "localization_error_m": {"mean": 0.3 if i == 0 else 0.05, "max": 0.6}}
+    return runs
+
+
+class SweepsWriteNumbers(unittest.TestCase):
+    """compare_selectors.py and soak.py end to end with stand-in runs: numbers.json is written,
+    loads as its kind, names the command, and renders what the command wrote and printed."""
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.out = os.path.join(self.tmp.name, "sweep")
+        self.saved = (ee_runs.run_all, ee_runs.generate_world, sys.argv)
+        ee_runs.run_all = stand_in_run_all
+
+    def tearDown(self):
+        ee_runs.run_all, ee_runs.generate_world, sys.argv = self.saved
+        self.tmp.cleanup()
+
+    def test_compare(self):
+        sys.argv = [compare_selectors.__file__, "--worlds", "default", "--seeds", "1-2", "--selectors",
+                    "entropy,frontier", "--out", self.out]
+        with contextlib.redirect_stdout(io.StringIO()) as printed:
+            self.assertEqual(compare_selectors.main(), 0)
+        path = os.path.join(self.out, "numbers.json")
+        doc = readme_numbers.load_numbers(path, "compare")
+        self.assertEqual(doc["provenance"]["command"], "scripts/compare_selectors.py --worlds default "
+                         "--seeds 1-2 --selectors entropy,frontier --out " + self.out)
+        with open(os.path.join(self.out, "table.md")) as f:
+            table = f.read()
+        self.assertEqual(compare_selectors.render(doc["figures"]), table)
+        self.assertIn(table, printed.getvalue())
+        self.assertIn("| default | entropy | 2 | 2 | 75.0 ± 7.1 | 37.5 ± 3.5 | 0.79 (n=2) |", table)
+        section = "\n".join(readme_numbers.render_section(doc, path))
+        self.assertIn(table.rstrip("\n"), section)
+
+    def test_soak(self):
+        def world(seed, out_path, extra=()):
+            os.makedirs(os.path.dirname(out_path), exist_ok=True)
+            with open(out_path, "w") as f:
+                f.write("start: [1.0, 2.0]\n")
+            return out_path
+        ee_runs.generate_world = world
+        sys.argv = [soak.__file__]
+        with contextlib.redirect_stdout(io.StringIO()) as printed:
+            self.assertEqual(soak.main(["--n", "3", "--seed", "5", "--out", self.out]), 1)
+        path = os.path.join(self.out, "numbers.json")
+        doc = readme_numbers.load_numbers(path, "soak")
+        self.assertEqual(doc["provenance"]["command"], "scripts/soak.py --n 3 --seed 5 --out " + self.out)
+        f = doc["figures"]
+        self.assertEqual((f["n"], f["seed"], f["counts"]["diverged"]), (3, 5, 1))
+        self.assertEqual([x["run"] for x in f["failures"]], ["soak000"])
+        for line in soak.summary_lines(f):
+            self.assertIn(line + "\n", printed.getvalue())
 
 
 class Provenance(unittest.TestCase):
