@@ -8,7 +8,8 @@ doc/numbers/KIND.json (committed, since runs/ is not): a line naming the commit,
 and command the numbers were measured with, then the command's own summary or table. Without
 --from, each marked kind takes the newest numbers.json of that kind under runs/ (by its
 provenance date) and copies it to doc/numbers/KIND.json; a kind with none under runs/ keeps its
-doc/numbers file. With --from, only the given files are copied. Then README.md is regenerated
+doc/numbers file, and so does one whose doc/numbers file is newer. With --from, only the given
+files are copied. Then README.md is regenerated
 from doc/numbers/. --check regenerates in memory and exits 1 when a section differs.
 
 usage: readme_numbers.py [--from FILE ...] [--check] [--readme README.md]
@@ -235,15 +236,18 @@ def update(readme_path, numbers_dir, runs_dir, sources, log=print):
     if not sources:
         for kind in kinds:
             src = newest(runs_dir, kind, log) if os.path.isdir(runs_dir) else None
+            kept = os.path.join(numbers_dir, kind + ".json")
             if src:
-                load_numbers(src, kind)
-                chosen[kind] = src
-            elif not os.path.exists(os.path.join(numbers_dir, kind + ".json")):
+                date = load_numbers(src, kind)["provenance"]["date_utc"]
+                if os.path.exists(kept) and load_numbers(kept, kind)["provenance"]["date_utc"] > date:
+                    log("numbers:%s: %s is older than %s, keeping it" % (kind, rel(src), rel(kept)))
+                else:
+                    chosen[kind] = src
+            elif not os.path.exists(kept):
                 raise NumbersError("numbers:%s: no %s numbers.json under %s and no %s"
-                                   % (kind, kind, rel(runs_dir), rel(os.path.join(numbers_dir, kind + ".json"))))
+                                   % (kind, kind, rel(runs_dir), rel(kept)))
             else:
-                log("numbers:%s: none under %s, keeping %s" % (kind, rel(runs_dir),
-                                                              rel(os.path.join(numbers_dir, kind + ".json"))))
+                log("numbers:%s: none under %s, keeping %s" % (kind, rel(runs_dir), rel(kept)))
     os.makedirs(numbers_dir, exist_ok=True)
     for kind, src in sorted(chosen.items()):
         dst = os.path.join(numbers_dir, kind + ".json")

@@ -267,6 +267,13 @@ class Sources(Fixture):
         self.assertTrue(any("keeping" in m and "compare.json" in m for m in self.log), self.log)
         self.assertTrue(any("skipping" in m and "broken" in m for m in self.log), self.log)
 
+    def test_a_numbers_json_under_runs_older_than_doc_numbers_is_not_taken(self):
+        self.write(os.path.join(self.runs, "old", "numbers.json"), "run", dict(RUN_FIGURES, collisions=5),
+                   dict(PROV, date_utc="2026-12-01T00:00:00Z"))
+        self.update()
+        self.assertNotIn("collisions:       5", self.read_readme())
+        self.assertTrue(any("older than" in m and "run.json" in m for m in self.log), self.log)
+
     def test_from_takes_only_the_given_file(self):
         self.update()
         src = self.write(os.path.join(self.dir, "elsewhere", "numbers.json"), "compare", compare_figures(),
