@@ -21,6 +21,7 @@
   <arg name="controller" default="pd" doc="pd | open_loop | waypoints (a fixed route, no exploration)"/>
   <arg name="localization" default="pf" doc="pf | odometry | ground_truth"/>
   <arg name="route" default="$(arg world)" doc="route for controller:=waypoints (config/routes/NAME.yaml or a path)"/>
+  <arg name="route_controller" default="pd" doc="how controller:=waypoints drives the route: pd (steers by the pose) | open_loop (segment directions by timing alone)"/>
   <arg name="world_file" value="$(eval arg('world') if '/' in arg('world') else find('entropy_explorer') + '/config/worlds/' + arg('world') + '.yaml')"/>
   <arg name="faults" default="" doc="faults to inject: a name in config/faults/ or a path to a fault YAML; empty = none"/>
   <arg name="faults_file" value="$(eval '' if arg('faults') == '' else arg('faults') if '/' in arg('faults') else find('entropy_explorer') + '/config/faults/' + arg('faults') + '.yaml')"/>
@@ -84,6 +85,7 @@
         args="load entropy_explorer/RouteFollower manager --no-bond" required="true" output="screen">
     <rosparam file="$(arg route_file)" command="load"/>
     <param name="pose_source" value="pose"/>
+    <param name="controller" value="$(arg route_controller)"/>
     <param name="shutdown_when_done" value="true"/>
   </node>
   <include file="$(find entropy_explorer)/launch/include/metrics.launch.xml">
@@ -98,6 +100,7 @@
     <arg name="goal_selector" value="$(arg goal_selector)"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="controller" value="$(arg controller)"/>
+    <arg name="route_controller" value="$(eval arg('route_controller') if arg('controller') == 'waypoints' else '')"/>
     <arg name="localization" value="$(arg localization)"/>
     <arg name="localization_sensors" value="$(arg localization_sensors)"/>
   </include>

@@ -16,6 +16,7 @@
   <arg name="goal_selector" default=""/>
   <arg name="planner" default=""/>
   <arg name="controller" default=""/>
+  <arg name="route_controller" default="" doc="controller:=waypoints runs: the route follower's law"/>
   <arg name="localization" default=""/>
   <arg name="localization_sensors" default=""/>
   <node pkg="nodelet" type="nodelet" name="metrics" args="load entropy_explorer/Metrics $(arg manager) --no-bond"
@@ -38,6 +39,7 @@
     <param name="config/goal_selector" type="str" value="$(arg goal_selector)"/>
     <param name="config/planner" type="str" value="$(arg planner)"/>
     <param name="config/controller" type="str" value="$(arg controller)"/>
+    <param if="$(eval arg('route_controller') != '')" name="config/route_controller" type="str" value="$(arg route_controller)"/>
     <param name="config/localization" type="str" value="$(arg localization)"/>
     <param name="config/localization_sensors" type="str" value="$(arg localization_sensors)"/>
   </node>

@@ -1,5 +1,6 @@
-// Route follower nodelet: drives a fixed waypoint route with the PD controller, one command per
-// step of the lockstep ring (for the demo, tests and experiments).
+// Route follower nodelet: drives a fixed waypoint route with the PD or the open-loop law, one
+// command per step of the lockstep ring (for the demo, tests and experiments). The path is the
+// robot's first position followed by the route, published once as the latched `plan`.
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -11,7 +12,7 @@
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
 
-#include "entropy_explorer/core/control/pd_controller.h"
+#include "entropy_explorer/core/control/path_follower.h"
 #include "entropy_explorer/ros/controller_messages.h"
 #include "entropy_explorer/ros/conversions.h"
 #include "entropy_explorer/ros/planning_conversions.h"
@@ -27,12 +28,11 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     try {
       config_ = ros_params::LoadRouteFollowerConfig(getPrivateNodeHandle());
-      pd_ = std::make_unique<control::PdController>(config_.pd);
+      follower_ = std::make_unique<control::PathFollower>(config_.follower);
     } catch (const std::exception& e) {
       NODELET_FATAL("%s", e.what());
       throw;
     }
-    pd_->SetPath(config_.Route());
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", ros_topics::kPerStepQueue);
     cmd_stamped_pub_ =
         nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", ros_topics::kPerStepQueue);
@@ -42,10 +42,9 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
     } else {
       pose_sub_ = nh.subscribe(config_.pose_source, 10, &RouteFollowerNodelet::OnOdometry, this);
     }
-    path_pub_.publish(
-        ros_conv::ToPathMsg(config_.Route(), config_.map_frame, ros::Time(), ros::Time()));
-    NODELET_INFO("route follower: %zu waypoints x %d loops, pose from '%s'",
-                 config_.waypoints.size(), config_.loops, config_.pose_source.c_str());
+    NODELET_INFO("route follower: %zu waypoints x %d loops, %s, pose from '%s'",
+                 config_.waypoints.size(), config_.loops, config_.controller.c_str(),
+                 config_.pose_source.c_str());
   }
 
   void OnOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -63,16 +62,22 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
     }
     // A re-sent step (lockstep watchdog) gets the same answer again, not a new computation.
     if (!ring_.Admit(stamp)) return;
-    const Vec2 u = pd_->Compute(position, ring_.Answer(stamp));
+    const double dt_s = ring_.Answer(stamp, config_.first_step_dt_s);
+    if (follower_->path().empty()) {
+      follower_->UpdatePath(config_.PathFrom(position));
+      path_pub_.publish(
+          ros_conv::ToPathMsg(follower_->path(), config_.map_frame, stamp, stamp));
+    }
+    const Vec2 u = follower_->Compute(position, dt_s);
     ros_conv::PublishCommand(stamp, "base_link", u, cmd_stamped_pub_, cmd_pub_, &ring_);
-    if (pd_->Done() && config_.shutdown_when_done && ++done_steps_ > config_.done_hold_steps) {
+    if (follower_->Done() && config_.shutdown_when_done && ++done_steps_ > config_.done_hold_steps) {
       NODELET_INFO("route follower: route complete at t = %.1f s, shutting down", stamp.toSec());
       ros::requestShutdown();
     }
   }
 
   ros_params::RouteFollowerConfig config_;
-  std::unique_ptr<control::PdController> pd_;
+  std::unique_ptr<control::PathFollower> follower_;
   ros::Publisher cmd_pub_, cmd_stamped_pub_, path_pub_;
   ros::Subscriber pose_sub_;
   ros_ring::StepRing ring_;

@@ -51,13 +51,30 @@ std::vector<Vec2> ReadPointList(const ros::NodeHandle& nh, const std::string& na
   return points;
 }
 
+control::PathFollowerConfig RouteFollowerConfig::UnguardedFollower() {
+  control::PathFollowerConfig f;
+  f.safety.enabled = false;
+  return f;
+}
+
 ValidationErrors RouteFollowerConfig::Validate() const {
   ValidationErrors e;
-  for (const std::string& p : pd.Validate()) e.push_back("pd/" + p);
+  const auto type = control::ParseControllerType(controller);
+  if (!type) {
+    e.push_back("controller must be one of pd, open_loop; got '" + controller + "'");
+  } else {
+    control::PathFollowerConfig selected = follower;
+    selected.controller = *type;
+    const ValidationErrors inner = selected.Validate();
+    e.insert(e.end(), inner.begin(), inner.end());
+  }
   if (waypoints.empty()) e.push_back("waypoints must list at least one [x, y] point");
   if (loops < 1) e.push_back("loops must be >= 1, got " + std::to_string(loops));
   if (pose_source != "odom" && pose_source != "ground_truth" && pose_source != "pose") {
     e.push_back("pose_source must be one of odom, ground_truth, pose; got '" + pose_source + "'");
+  }
+  if (!std::isfinite(first_step_dt_s) || first_step_dt_s <= 0.0) {
+    e.push_back("first_step_dt_s must be finite and > 0, got " + std::to_string(first_step_dt_s));
   }
   if (done_hold_steps < 0) e.push_back("done_hold_steps must be >= 0");
   return e;
@@ -69,22 +86,37 @@ std::vector<Vec2> RouteFollowerConfig::Route() const {
   return route;
 }
 
+std::vector<Vec2> RouteFollowerConfig::PathFrom(const Vec2& start) const {
+  std::vector<Vec2> path{start};
+  const std::vector<Vec2> route = Route();
+  path.insert(path.end(), route.begin(), route.end());
+  return path;
+}
+
 RouteFollowerConfig LoadRouteFollowerConfig(const ros::NodeHandle& pnh) {
   RouteFollowerConfig c;
+  control::PathFollowerConfig& f = c.follower;
   ValidationErrors e;
   c.waypoints = ReadPointList(pnh, "waypoints", &e);
   Read(pnh, "loops", &c.loops, &e);
   Read(pnh, "pose_source", &c.pose_source, &e);
-  Read(pnh, "pd/kp", &c.pd.kp, &e);
-  Read(pnh, "pd/kd", &c.pd.kd, &e);
-  Read(pnh, "pd/max_speed_mps", &c.pd.max_speed_mps, &e);
-  Read(pnh, "pd/waypoint_tolerance_m", &c.pd.waypoint_tolerance_m, &e);
+  Read(pnh, "controller", &c.controller, &e);
+  Read(pnh, "pd/kp", &f.pd.kp, &e);
+  Read(pnh, "pd/kd", &f.pd.kd, &e);
+  Read(pnh, "pd/max_speed_mps", &f.pd.max_speed_mps, &e);
+  Read(pnh, "pd/waypoint_tolerance_m", &f.pd.waypoint_tolerance_m, &e);
+  Read(pnh, "open_loop/nominal_speed_mps", &f.open_loop.nominal_speed_mps, &e);
+  Read(pnh, "first_step_dt_s", &c.first_step_dt_s, &e);
   Read(pnh, "shutdown_when_done", &c.shutdown_when_done, &e);
   Read(pnh, "done_hold_steps", &c.done_hold_steps, &e);
   Read(pnh, "map_frame", &c.map_frame, &e);
-  const ValidationErrors v = c.Validate();
-  e.insert(e.end(), v.begin(), v.end());
+  for (const std::string& problem : c.Validate()) {
+    // "pd/kp must ..." -> "parameter '/route_follower/pd/kp': pd/kp must ...": the full name.
+    const std::string name = problem.substr(0, problem.find(' '));
+    e.push_back("parameter '" + pnh.resolveName(name) + "': " + problem);
+  }
   ThrowIfInvalid("route follower (" + pnh.getNamespace() + ")", e);
+  if (const auto type = control::ParseControllerType(c.controller)) f.controller = *type;
   return c;
 }
 
