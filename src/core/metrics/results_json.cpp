@@ -165,7 +165,8 @@ std::string ResultsJson(const RunSummary& s, const ResultsJsonOptions& options) 
   top.emplace_back("cross_track_error_m",
                    Inline({{"samples", Integer(s.cross_track_error_m.count)},
                            {"mean", JsonNumber(s.cross_track_error_m.mean)},
-                           {"median", JsonNumber(s.cross_track_error_m.median)}}));
+                           {"median", JsonNumber(s.cross_track_error_m.median)},
+                           {"p95", JsonNumber(s.cross_track_error_m.p95)}}));
   if (options.include_wall_clock) {
     top.emplace_back("planning_time_ms", Inline({{"count", Integer(s.planning_time_ms.count)},
                                                  {"mean", JsonNumber(s.planning_time_ms.mean)},

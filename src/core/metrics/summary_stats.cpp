@@ -34,6 +34,14 @@ SummaryStats Summarize(const std::vector<double>& values) {
     const double lower = *std::max_element(sorted.begin(), sorted.begin() + mid);
     s.median = 0.5 * (lower + upper);
   }
+  const double rank = 0.95 * (n - 1.0);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(rank));
+  std::nth_element(sorted.begin(), sorted.begin() + lo, sorted.end());
+  const double at_lo = sorted[lo];
+  // After nth_element every element past lo is >= sorted[lo]: the next rank is their minimum.
+  const double at_hi =
+      lo + 1 < sorted.size() ? *std::min_element(sorted.begin() + lo + 1, sorted.end()) : at_lo;
+  s.p95 = at_lo + (rank - static_cast<double>(lo)) * (at_hi - at_lo);
   return s;
 }
 

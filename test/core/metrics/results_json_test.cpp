@@ -47,6 +47,7 @@ RunSummary SmallSummary() {
   s.cross_track_error_m.count = 25;
   s.cross_track_error_m.mean = 0.0125;
   s.cross_track_error_m.median = 0.01;
+  s.cross_track_error_m.p95 = 0.03125;
   s.config = {{"planner", "astar"}, {"beacon_mapper", "kalman"}};
   return s;
 }
@@ -75,7 +76,7 @@ TEST(ResultsJson, GoldenSmallSummary) {
       "  \"beacons\": {\"true\": 9, \"mapped\": 2, \"mse_m2\": 0.01, \"missed\": 7, "
       "\"spurious\": 0},\n"
       "  \"collisions\": 0,\n"
-      "  \"cross_track_error_m\": {\"samples\": 25, \"mean\": 0.0125, \"median\": 0.01},\n"
+      "  \"cross_track_error_m\": {\"samples\": 25, \"mean\": 0.0125, \"median\": 0.01, \"p95\": 0.03125},\n"
       "  \"planning_time_ms\": {\"count\": 0, \"mean\": null, \"max\": null},\n"
       "  \"config\": {\"beacon_mapper\": \"kalman\", \"planner\": \"astar\"}\n"
       "}\n";

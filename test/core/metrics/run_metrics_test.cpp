@@ -126,6 +126,7 @@ TEST(RunMetrics, CrossTrackMeanAndMedianAgainstTheCurrentPlan) {
   EXPECT_EQ(s.cross_track_error_m.count, 5u);
   EXPECT_DOUBLE_EQ(s.cross_track_error_m.mean, 3.2);
   EXPECT_DOUBLE_EQ(s.cross_track_error_m.median, 2.0);
+  EXPECT_NEAR(s.cross_track_error_m.p95, 8.6, 1e-12);  // rank 3.8: 3 + 0.8 (10 - 3)
   // A new plan replaces the old one; an empty plan means none (no sample).
   StepRecord replan = At(6);
   replan.plan = std::vector<Vec2>{Vec2(5.0, 0.0), Vec2(5.0, 10.0)};

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace entropy_explorer::metrics {
 namespace {
@@ -15,6 +16,7 @@ TEST(SummaryStats, EmptySampleIsAllNaN) {
   EXPECT_TRUE(std::isnan(s.max));
   EXPECT_TRUE(std::isnan(s.stddev));
   EXPECT_TRUE(std::isnan(s.median));
+  EXPECT_TRUE(std::isnan(s.p95));
 }
 
 TEST(SummaryStats, KnownAnswersOddCount) {
@@ -27,6 +29,8 @@ TEST(SummaryStats, KnownAnswersOddCount) {
   EXPECT_DOUBLE_EQ(s.rmse, std::sqrt(26.0));
   EXPECT_DOUBLE_EQ(s.max, 10.0);
   EXPECT_DOUBLE_EQ(s.median, 3.0);
+  // Rank 0.95 * 4 = 3.8: 4 + 0.8 (10 - 4) = 8.8.
+  EXPECT_DOUBLE_EQ(s.p95, 8.8);
 }
 
 TEST(SummaryStats, EvenCountMedianIsMeanOfMiddleTwo) {
@@ -38,12 +42,24 @@ TEST(SummaryStats, EvenCountMedianIsMeanOfMiddleTwo) {
   EXPECT_DOUBLE_EQ(two.rmse, std::sqrt(12.5));
 }
 
+TEST(SummaryStats, P95InterpolatesBetweenTheClosestRanks) {
+  // 0, 1, ..., 20 shuffled: rank 0.95 * 20 = 19 exactly -> 19.
+  std::vector<double> v;
+  for (int i = 0; i <= 20; ++i) v.push_back(static_cast<double>((i * 8) % 21));
+  EXPECT_DOUBLE_EQ(Summarize(v).p95, 19.0);
+  // Two values: rank 0.95 -> 3 + 0.95 (4 - 3).
+  EXPECT_DOUBLE_EQ(Summarize({4.0, 3.0}).p95, 3.95);
+  // Ties at the top: 1, 5, 5, 5 -> rank 2.85 between two fives.
+  EXPECT_DOUBLE_EQ(Summarize({5.0, 1.0, 5.0, 5.0}).p95, 5.0);
+}
+
 TEST(SummaryStats, SingleValue) {
   const SummaryStats s = Summarize({2.5});
   EXPECT_DOUBLE_EQ(s.mean, 2.5);
   EXPECT_DOUBLE_EQ(s.stddev, 0.0);
   EXPECT_DOUBLE_EQ(s.median, 2.5);
   EXPECT_DOUBLE_EQ(s.max, 2.5);
+  EXPECT_DOUBLE_EQ(s.p95, 2.5);
 }
 
 TEST(SummaryStats, LargeCommonOffsetKeepsTheSpread) {

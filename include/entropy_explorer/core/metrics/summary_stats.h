@@ -18,12 +18,16 @@ struct SummaryStats {
   double stddev = std::numeric_limits<double>::quiet_NaN();
   /// Middle value; the mean of the two middle values for an even count.
   double median = std::numeric_limits<double>::quiet_NaN();
+  /// 95th percentile by linear interpolation between the closest ranks: with the values sorted
+  /// x_0 <= ... <= x_{n-1} and r = 0.95 (n - 1), x_floor(r) + (r - floor(r)) (x_floor(r)+1 -
+  /// x_floor(r)) (numpy's default percentile; the value itself for n = 1).
+  double p95 = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Statistics of `values` in one deterministic pass order (sums in index order, so the same
 /// values give bit-identical results). The values must be finite (RunMetrics never records a
 /// non-finite sample); with NaN or Inf the results are unspecified. O(n), including the median
-/// (nth_element on a copy).
+/// and the 95th percentile (nth_element on a copy).
 SummaryStats Summarize(const std::vector<double>& values);
 
 }  // namespace entropy_explorer::metrics
