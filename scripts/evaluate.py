@@ -7,7 +7,7 @@ results JSON, bag, saved map and launch log in its own subfolder.
   A. SLAM vs naive odometry on the round_trip loop        (report Figs. 4-5)
   B. beacon mapping, four mappers over several seeds      (report Fig. 7 and table)
   C. exploration, entropy vs frontier (vs a teleop bag)   (report Figs. 8-9)
-  D. PD vs open-loop control                              (report Figs. 10-13)
+  D. PD vs open-loop control on the same fixed routes     (report Figs. 10-13)
   E. A* vs RRT on the built maps                          (report appendix)
 
 usage: evaluate.py [--quick] [--out DIR] [--jobs N] [--teleop-bag BAG] [--only A,B,...] [--reuse]
@@ -44,12 +44,12 @@ def parse_args(argv):
     p.add_argument("--beacon-seeds", type=int, help="seeds per mapper in B (default 10, quick 1)")
     p.add_argument("--reuse", action="store_true",
                    help="keep the runs already in --out (results + bag) and only run the missing ones")
-    p.add_argument("--only", default=EXPERIMENTS, help="experiments to run, e.g. A,C (D needs C, E needs C)")
+    p.add_argument("--only", default=EXPERIMENTS, help="experiments to run, e.g. A,C (E needs C)")
     a = p.parse_args(argv)
     a.only = set(a.only.replace(",", "").upper())
     if not a.only <= set(EXPERIMENTS) or not a.only:
         p.error("--only takes letters of %s" % EXPERIMENTS)
-    if "D" in a.only or "E" in a.only:
+    if "E" in a.only:
         a.only.add("C")
     if a.beacon_seeds is not None and a.beacon_seeds < 1:
         p.error("--beacon-seeds must be >= 1")
@@ -164,7 +164,7 @@ def main(argv):
                 exploration.analyse({n: r for n, r in by_name.items() if n.startswith("c_")}, report, out,
                                     a.teleop_bag)
             elif letter == "D":
-                control.analyse({n: r for n, r in by_name.items() if n[0] in "cd"}, report, out)
+                control.analyse({n: r for n, r in by_name.items() if n.startswith("d_")}, report, out)
             elif letter == "E":
                 planners.analyse(by_name, report, out, a.quick)
         except Exception:  # one experiment's failure must not lose the others' report

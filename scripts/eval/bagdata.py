@@ -100,3 +100,34 @@ def read_pgm(path):
     if magic == b"P5":
         return np.frombuffer(data[i + 1:i + 1 + width * height], dtype=np.uint8).reshape(height, width)
     return np.array(data[i:].split(), dtype=np.uint8).reshape(height, width)
+
+
+def read_route(path):
+    """What a route run drove, from its bag: {"plan": [(x, y), ...] of the first `plan` message
+    (the route follower publishes its path once), "plans": number of `plan` messages,
+    "command_step": array of steps of `cmd_vel_stamped`, "speed": array of |u| (m/s) per step}.
+    A repeated step (the watchdog's re-send) keeps the last command."""
+    plan, plans, commands = None, 0, {}
+    bag, messages = _reader(path, ["plan", "cmd_vel_stamped"])
+    with bag:
+        for topic, msg, _ in messages:
+            if topic.lstrip("/") == "plan":
+                plans += 1
+                if plan is None:
+                    plan = [(p.pose.position.x, p.pose.position.y) for p in msg.poses]
+            else:
+                step = int(round((msg.header.stamp.to_sec() - 1.0) / DT_S))
+                commands[step] = math.hypot(msg.twist.linear.x, msg.twist.linear.y)
+    steps = sorted(commands)
+    return {"plan": plan or [], "plans": plans, "command_step": np.array(steps, dtype=np.int64),
+            "speed": np.array([commands[s] for s in steps])}
+
+
+def route_finish_time(route):
+    """Mission time of a route run, s: the end of the step of the follower's last non-zero
+    command ((step + 1) * DT_S, the step at which the finished follower first stands still),
+    when a zero command follows it; None when the run ended still moving (or never moved)."""
+    moving = np.nonzero(route["speed"] > 0.0)[0]
+    if moving.size == 0 or moving[-1] + 1 >= len(route["speed"]):
+        return None
+    return (int(route["command_step"][moving[-1]]) + 1) * DT_S

@@ -1,4 +1,4 @@
-"""E. A* vs RRT on the maps the exploration runs built (the report's appendix): planning time,
+"""E. A* vs RRT on the maps the exploration runs of C built (the report's appendix): planning time,
 path length and success rate, by the planner_compare tool (src/tools/planner_compare.cpp:
 the planner nodelet's planning grid, random reachable start/goal pairs of observed free cells)."""
 import csv
@@ -33,13 +33,13 @@ def compare(run, n_queries, seed, out_dir):
 
 def analyse(runs, report, out_dir, quick):
     report.h(2, "E. A* vs RRT on the built maps (report appendix)")
-    maps = [r for n, r in sorted(runs.items()) if r.save_map and n[0] in "cd" and r.results is not None
+    maps = [r for n, r in sorted(runs.items()) if r.save_map and n[0] == "c" and r.results is not None
             and os.path.exists(r.map_yaml)]
     n_q = queries(quick)
     rows = []
     for i, r in enumerate(maps):
         rows += compare(r, n_q, i + 1, out_dir)
-    report.p("`planner_compare` loads each map saved at the end of the runs of C and D (%d maps), "
+    report.p("`planner_compare` loads each map saved at the end of the exploration runs of C (%d maps), "
              "builds the planner nodelet's inflated planning grid (robot radius 0.1 m + margin "
              "0.2 m, unknown = free), samples %d start/goal pairs of observed free cells that are "
              "reachable from each other and at least 1 m apart, and plans each with A* and with "

@@ -1,6 +1,7 @@
 // Route follower nodelet: drives a fixed waypoint route with the PD or the open-loop law, one
 // command per step of the lockstep ring (for the demo, tests and experiments). The path is the
-// robot's first position followed by the route, published once as the latched `plan`.
+// robot's first position followed by the route, published as the latched `plan` on the first
+// pose, and replaced by an empty plan once the route is complete.
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -68,10 +69,24 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
       path_pub_.publish(
           ros_conv::ToPathMsg(follower_->path(), config_.map_frame, stamp, stamp));
     }
+    if (finished_ && !plan_cleared_) {
+      // An empty plan from the step after the robot stood at the route's end: the cross-track
+      // error (metrics) covers the mission and the final position, not the steps held still
+      // before the shutdown.
+      plan_cleared_ = true;
+      path_pub_.publish(ros_conv::ToPathMsg({}, config_.map_frame, stamp, stamp));
+    }
     const Vec2 u = follower_->Compute(position, dt_s);
+    // The route is complete at the first zero command of a finished follower (for PD the step
+    // that reached the last waypoint, for open loop the step after its last segment), when the
+    // robot is at its final position.
+    if (!finished_ && follower_->Done() && u == Vec2::Zero()) {
+      finished_ = true;
+      NODELET_INFO("route follower: route complete at t = %.1f s", stamp.toSec());
+    }
     ros_conv::PublishCommand(stamp, "base_link", u, cmd_stamped_pub_, cmd_pub_, &ring_);
-    if (follower_->Done() && config_.shutdown_when_done && ++done_steps_ > config_.done_hold_steps) {
-      NODELET_INFO("route follower: route complete at t = %.1f s, shutting down", stamp.toSec());
+    if (finished_ && config_.shutdown_when_done && ++done_steps_ > config_.done_hold_steps) {
+      NODELET_INFO("route follower: shutting down at t = %.1f s", stamp.toSec());
       ros::requestShutdown();
     }
   }
@@ -81,6 +96,8 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
   ros::Publisher cmd_pub_, cmd_stamped_pub_, path_pub_;
   ros::Subscriber pose_sub_;
   ros_ring::StepRing ring_;
+  bool finished_ = false;
+  bool plan_cleared_ = false;
   int done_steps_ = 0;
   unsigned rejected_ = 0;
 };
