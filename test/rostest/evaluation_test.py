@@ -187,6 +187,130 @@ class QuickEvaluation(unittest.TestCase):
                 connection_filter=lambda topic, *_: topic.lstrip("/") == "metrics")]
         self.assertEqual(sorted(set(steps)), list(range(self.results(run)["steps"])))
 
+    # --- D: PD vs open loop on the same fixed routes ---------------------------------------
+
+    def d_runs(self):
+        return {n: v for n, v in self.numbers["runs"].items() if n.startswith("d_")}
+
+    def bag_route(self, run):
+        """(plans, first poses, per-step CTE by step, command speeds by step) of a D run's bag."""
+        plans, poses, cte, speed = [], [], {}, {}
+        with rosbag.Bag(os.path.join(self.out, "runs", run, "run.bag")) as bag:
+            for topic, m, _ in bag.read_messages(connection_filter=lambda topic, *_: topic.lstrip("/") in (
+                    "plan", "pose", "metrics", "cmd_vel_stamped")):
+                name = topic.lstrip("/")
+                if name == "plan":
+                    plans.append([(p.pose.position.x, p.pose.position.y) for p in m.poses])
+                elif name == "pose":
+                    poses.append((m.pose.pose.position.x, m.pose.pose.position.y))
+                elif name == "metrics":
+                    cte[int(m.step)] = m.cross_track_error_m
+                else:
+                    step = int(round((m.header.stamp.to_sec() - 1.0) / 0.1))
+                    speed[step] = math.hypot(m.twist.linear.x, m.twist.linear.y)
+        return plans, poses, cte, speed
+
+    def test_d_both_laws_drive_the_same_route_with_the_same_noise(self):
+        import yaml
+        runs = self.d_runs()
+        pairs = {}
+        for name, info in runs.items():
+            args = info["args"]
+            self.assertEqual(args["controller"], "waypoints", name)
+            self.assertEqual(args["route"], args["world"], name)
+            results = self.results(name)
+            self.assertEqual(results["config"]["controller"], "waypoints", name)
+            self.assertEqual(results["config"]["route_controller"], args["route_controller"], name)
+            pairs.setdefault((args["route"], args["seed"]), {})[args["route_controller"]] = name
+        self.assertGreaterEqual(len(pairs), 2)  # quick: the default route, 2 seeds
+        share = rospkg.RosPack().get_path("entropy_explorer")
+        for (route, seed), by_law in pairs.items():
+            self.assertEqual(set(by_law), {"pd", "open_loop"}, (route, seed))
+            a, b = (self.numbers["runs"][by_law[law]]["args"] for law in ("pd", "open_loop"))
+            self.assertEqual({k: v for k, v in a.items() if k != "route_controller"},
+                             {k: v for k, v in b.items() if k != "route_controller"})
+            with open(os.path.join(share, "config", "routes", route + ".yaml")) as f:
+                spec = yaml.safe_load(f)
+            waypoints = [tuple(map(float, w)) for w in spec["waypoints"]] * int(spec.get("loops", 1))
+            driven = {}
+            for law, run in by_law.items():
+                plans, poses, _, _ = self.bag_route(run)
+                # The route, then an empty plan once the route is complete.
+                self.assertEqual(len(plans), 2, run)
+                self.assertEqual(plans[1], [], run)
+                # The robot's first estimated position, then the route file's waypoints.
+                self.assertEqual(plans[0][0], poses[0], run)
+                self.assertEqual(plans[0][1:], waypoints, run)
+                driven[law] = plans[0]
+            # Same seed: same start estimate (no command has acted yet), so the very same path.
+            self.assertEqual(driven["pd"], driven["open_loop"], (route, seed))
+
+    def test_d_cross_track_statistics_and_mission_times(self):
+        import numpy as np
+        per_run = {}
+        for name, info in sorted(self.d_runs().items()):
+            results = self.results(name)
+            _, _, cte, speed = self.bag_route(name)
+            cte_json = results["cross_track_error_m"]
+            steps = sorted(speed)
+            moving = [s for s in steps if speed[s] > 0.0]
+            self.assertTrue(moving, name)
+            self.assertGreater(steps[-1], moving[-1], name + " ended still moving")
+            mission = (moving[-1] + 1) * 0.1
+            # The plan is cleared from the step after the robot stood at the end: one sample per
+            # step of the mission plus the final position.
+            self.assertEqual(cte_json["samples"], moving[-1] + 2, name)
+            finite = [cte[s] for s in sorted(cte) if math.isfinite(cte[s])]
+            if len(finite) == cte_json["samples"]:  # the bag may miss a route run's last steps
+                self.assertAlmostEqual(cte_json["mean"], float(np.mean(finite)), places=9)
+                self.assertAlmostEqual(cte_json["median"], float(np.median(finite)), places=9)
+                self.assertAlmostEqual(cte_json["p95"], float(np.percentile(finite, 95)), places=9)
+            self.assertLessEqual(cte_json["median"], cte_json["p95"], name)
+            per_run[name] = {"args": info["args"], "mean": cte_json["mean"], "median": cte_json["median"],
+                             "p95": cte_json["p95"], "mission": mission}
+        with open(os.path.join(self.out, "d_table.csv")) as f:
+            table = {r["run"]: r for r in csv.DictReader(f)}
+        self.assertEqual(set(table), set(per_run))
+        for name, v in per_run.items():
+            self.assertAlmostEqual(float(table[name]["cross_track_error_m.p95"]), v["p95"], places=12)
+            self.assertAlmostEqual(float(table[name]["mission_time_s"]), v["mission"], places=9)
+
+        def mean_ci(values):
+            m = sum(values) / len(values)
+            s = math.sqrt(sum((x - m) ** 2 for x in values) / (len(values) - 1))
+            return m, T975[len(values) - 1] * s / math.sqrt(len(values))
+
+        with open(os.path.join(self.out, "d_summary.csv")) as f:
+            summary = list(csv.DictReader(f))
+        with open(os.path.join(self.out, "d_paired.csv")) as f:
+            paired = {r["route"]: r for r in csv.DictReader(f)}
+        routes = {v["args"]["route"] for v in per_run.values()}
+        self.assertEqual({(r["route"], r["controller"]) for r in summary},
+                         {(route, law) for route in routes for law in ("pd", "open_loop")})
+        keys = {"cross_track_error_m.mean": "mean", "cross_track_error_m.median": "median",
+                "cross_track_error_m.p95": "p95", "mission_time_s": "mission"}
+        for row in summary:
+            rs = [v for v in per_run.values() if v["args"]["route"] == row["route"]
+                  and v["args"]["route_controller"] == row["controller"]]
+            self.assertEqual(int(row["seeds"]), len(rs))
+            for column, key in keys.items():
+                m, half = mean_ci([v[key] for v in rs])
+                self.assertAlmostEqual(float(row[column + "_mean"]), m, places=9, msg=(row, column))
+                self.assertAlmostEqual(float(row[column + "_ci95"]), half, places=9, msg=(row, column))
+        for route in routes:
+            by = {(v["args"]["route_controller"], v["args"]["seed"]): v for v in per_run.values()
+                  if v["args"]["route"] == route}
+            seeds = sorted({seed for _, seed in by})
+            for column, key in keys.items():
+                m, half = mean_ci([by[("open_loop", s)][key] - by[("pd", s)][key] for s in seeds])
+                self.assertAlmostEqual(float(paired[route][column + "_diff_mean"]), m, places=9)
+                self.assertAlmostEqual(float(paired[route][column + "_diff_ci95"]), half, places=9)
+        for name in ("D-mean", "D-paired"):
+            self.assertIn(name, self.tables)
+        self.assertEqual(len(self.tables["D-mean"]) - 2, len(summary))
+        self.assertIn("](d_paths.png)", self.report)
+        self.assertGreater(os.path.getsize(os.path.join(self.out, "d_paths.png")), 10000)
+
 
 if __name__ == "__main__":
     import rosunit
