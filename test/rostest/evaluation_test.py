@@ -193,22 +193,20 @@ class QuickEvaluation(unittest.TestCase):
         return {n: v for n, v in self.numbers["runs"].items() if n.startswith("d_")}
 
     def bag_route(self, run):
-        """(plans, first poses, per-step CTE by step, command speeds by step) of a D run's bag."""
-        plans, poses, cte, speed = [], [], {}, {}
+        """(plans, per-step CTE by step, command speeds by step) of a D run's bag."""
+        plans, cte, speed = [], {}, {}
         with rosbag.Bag(os.path.join(self.out, "runs", run, "run.bag")) as bag:
             for topic, m, _ in bag.read_messages(connection_filter=lambda topic, *_: topic.lstrip("/") in (
-                    "plan", "pose", "metrics", "cmd_vel_stamped")):
+                    "plan", "metrics", "cmd_vel_stamped")):
                 name = topic.lstrip("/")
                 if name == "plan":
                     plans.append([(p.pose.position.x, p.pose.position.y) for p in m.poses])
-                elif name == "pose":
-                    poses.append((m.pose.pose.position.x, m.pose.pose.position.y))
                 elif name == "metrics":
                     cte[int(m.step)] = m.cross_track_error_m
                 else:
                     step = int(round((m.header.stamp.to_sec() - 1.0) / 0.1))
                     speed[step] = math.hypot(m.twist.linear.x, m.twist.linear.y)
-        return plans, poses, cte, speed
+        return plans, cte, speed
 
     def test_d_both_laws_drive_the_same_route_with_the_same_noise(self):
         import yaml
@@ -232,14 +230,18 @@ class QuickEvaluation(unittest.TestCase):
             with open(os.path.join(share, "config", "routes", route + ".yaml")) as f:
                 spec = yaml.safe_load(f)
             waypoints = [tuple(map(float, w)) for w in spec["waypoints"]] * int(spec.get("loops", 1))
+            with open(os.path.join(share, "config", "worlds", route + ".yaml")) as f:
+                start = tuple(map(float, yaml.safe_load(f)["start"]))
             driven = {}
             for law, run in by_law.items():
-                plans, poses, _, _ = self.bag_route(run)
+                plans, _, _ = self.bag_route(run)
                 # The route, then an empty plan once the route is complete.
                 self.assertEqual(len(plans), 2, run)
                 self.assertEqual(plans[1], [], run)
-                # The robot's first estimated position, then the route file's waypoints.
-                self.assertEqual(plans[0][0], poses[0], run)
+                # The robot's first estimated position (the particles start around the world's
+                # start with 0.05 m std; the bag may begin a few steps later), then the route
+                # file's waypoints.
+                self.assertLess(math.dist(plans[0][0], start), 0.1, run)
                 self.assertEqual(plans[0][1:], waypoints, run)
                 driven[law] = plans[0]
             # Same seed: same start estimate (no command has acted yet), so the very same path.
@@ -250,7 +252,7 @@ class QuickEvaluation(unittest.TestCase):
         per_run = {}
         for name, info in sorted(self.d_runs().items()):
             results = self.results(name)
-            _, _, cte, speed = self.bag_route(name)
+            _, cte, speed = self.bag_route(name)
             cte_json = results["cross_track_error_m"]
             steps = sorted(speed)
             moving = [s for s in steps if speed[s] > 0.0]
