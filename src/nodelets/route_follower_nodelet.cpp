@@ -66,8 +66,7 @@ class RouteFollowerNodelet : public nodelet::Nodelet {
     const double dt_s = ring_.Answer(stamp, config_.first_step_dt_s);
     if (follower_->path().empty()) {
       follower_->UpdatePath(config_.PathFrom(position));
-      path_pub_.publish(
-          ros_conv::ToPathMsg(follower_->path(), config_.map_frame, stamp, stamp));
+      path_pub_.publish(ros_conv::ToPathMsg(follower_->path(), config_.map_frame, stamp, stamp));
     }
     if (finished_ && !plan_cleared_) {
       // An empty plan from the step after the robot stood at the route's end: the cross-track

@@ -1,10 +1,10 @@
 // The route follower's configuration: the tracking law (~controller), its parameters, and the
 // path it drives from the robot's first position.
+#include "entropy_explorer/ros/route_params.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
-
-#include "entropy_explorer/ros/route_params.h"
 
 namespace entropy_explorer::ros_params {
 namespace {
