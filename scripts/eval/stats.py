@@ -38,18 +38,6 @@ def median(values):
     return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
 
 
-def percentile(values, q):
-    """The q-th percentile (0..100) by linear interpolation between the closest ranks (numpy's
-    default method); None for no values."""
-    v = sorted(finite(values))
-    if not v:
-        return None
-    pos = (len(v) - 1) * q / 100.0
-    lo = int(math.floor(pos))
-    hi = min(lo + 1, len(v) - 1)
-    return v[lo] + (v[hi] - v[lo]) * (pos - lo)
-
-
 def ci95(values):
     """Half-width of the 95 % confidence interval of the mean (Student t, sample std); None for
     fewer than two values."""
