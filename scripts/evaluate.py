@@ -115,7 +115,7 @@ def consistency(report, runs):
     report.h(2, "Bag vs results JSON")
     report.p("Each run's `metrics` messages in its bag against its results JSON: message count vs "
              "`steps`, and the per-step means the analysis uses vs the JSON's. A route run "
-             "(A, B) is ended by the route follower's shutdown; the metrics of its last one to three "
+             "(A, B, D) is ended by the route follower's shutdown; the metrics of its last one to three "
              "steps are published while the manager stops and may be missing from the bag.")
     report.table("consistency", ["run", "JSON steps", "bag msgs", "equal", "JSON loc. err", "bag",
                                  "equal", "JSON CTE", "bag", "equal"], rows)
