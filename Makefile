@@ -4,6 +4,7 @@
 #   make bench  build and run the Google Benchmark programs (JSON in bench-results/)
 #   make compare  goal selectors: time and path to 95 % coverage over worlds x seeds
 #   make evaluate [QUICK=1]  rerun the report's experiments into runs/eval-*/report.md
+#   make teleop-bag  a scripted keyboard teleop run (a key plan sent to teleop_keyboard), recorded
 #   make slam   graph SLAM of the real Intel log (slam_from_bag), scored with its relations
 SHELL := /bin/bash
 ROOT := $(CURDIR)
@@ -27,7 +28,7 @@ DEBS := build-essential cmake ros-core-dev catkin libnodeletlib-dev libnodeletli
   liboctomap-dev libopencv-dev libeigen3-dev libyaml-cpp-dev libbenchmark-dev libgtest-dev \
   python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-msgs python3-std-msgs \
   python3-visualization-msgs python3-numpy python3-matplotlib python3-pil python3-yaml imagemagick ffmpeg \
-  x11-utils ccache libceres-dev iproute2 util-linux parallel
+  x11-utils ccache libceres-dev iproute2 util-linux parallel tmux
 
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DCATKIN_ENABLE_TESTING=ON -DCMAKE_CXX_COMPILER_LAUNCHER=ccache
@@ -35,7 +36,7 @@ CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
 # relative to it, so another clone of the same sources builds from the cache.
 export CCACHE_BASEDIR ?= $(ROOT)
 
-.PHONY: deps workspace build test run bench teleop evaluate clean
+.PHONY: deps workspace build test run bench teleop teleop-bag evaluate clean
 
 deps:
 	@missing=""; for p in $(DEBS); do \
@@ -80,6 +81,13 @@ run: build
 
 teleop: build
 	@source $(WS)/devel/setup.bash && roslaunch entropy_explorer teleop.launch $(ARGS)
+
+# A scripted keyboard teleop (no person): the keys of PLAN (default config/teleop/<WORLD>_plan.txt)
+# sent to teleop_keyboard under tmux while teleop.launch records; TELEOP_BAG=OUT/teleop.bag for
+# make evaluate.
+teleop-bag: build
+	@source $(WS)/devel/setup.bash && /usr/bin/python3 $(ROOT)/scripts/make_teleop_bag.py \
+	  --world $(or $(WORLD),default) --seed $(or $(SEED),0) $(if $(PLAN),--plan $(PLAN)) $(if $(OUT),--out $(OUT))
 
 evaluate: build
 	@source $(WS)/devel/setup.bash && /usr/bin/python3 $(ROOT)/scripts/evaluate.py \
