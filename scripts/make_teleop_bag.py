@@ -7,7 +7,7 @@ plan file, so the run is a *scripted keyboard teleop*, reproducible from the pla
 so in its bag and in `make evaluate`'s experiment C (`--teleop-bag`).
 
 usage: make_teleop_bag.py [--world default] [--seed 0] [--plan FILE] [--out DIR]
-                          [--start-at-s 2.0] [--tail-s 3.0] [--repeat-s 0.1]
+                          [--start-at-s 2.0] [--tail-s 5.0] [--repeat-s 0.1]
 
 The plan (default config/teleop/<world>_plan.txt) has one key press per line, `KEY HOLD_S`:
 
@@ -19,7 +19,9 @@ KEY is one of w a s d q e z c (up = +y, right = +x, the diagonals), up down left
 arrow keys), space or x (stop), + or - (speed), or `wait` (no key). A held key is sent again every
 --repeat-s wall seconds, as a terminal's auto-repeat would (so holding + for 0.2 s is two taps);
 HOLD_S 0 is one press. Holds are sim seconds on /clock, each from its first press, the first at
---start-at-s; the run ends (max_sim_time) --tail-s after the plan. `#` starts a comment. A bad line stops the script before anything starts,
+--start-at-s; the run ends (max_sim_time) --tail-s after the plan's nominal end. Open loop, like
+driving blindfolded: the plant's noise and any stall of this script (a held key's robot runs on
+for the teleop's key_timeout_s, 0.6 s) move the robot off the plan's nominal route. `#` starts a comment. A bad line stops the script before anything starts,
 naming the file, the line and what is wrong.
 
 Writes DIR (default runs/teleop-<world>-<stamp>/): teleop.bag (the recorder's topics, plus
@@ -50,6 +52,8 @@ KEYS = {k: ["-l", k] for k in "wasdqezcx+-"}
 KEYS.update({"up": ["Up"], "down": ["Down"], "left": ["Left"], "right": ["Right"],
              "space": ["-l", " "]})
 WAIT = "wait"
+KEY_TIMEOUT_S = 0.6  # passed to teleop_keyboard (_key_timeout_s, its default): a held key's repeats
+                     # must come sooner
 
 
 class PlanError(ValueError):
@@ -122,7 +126,8 @@ def parse_args(argv):
     p.add_argument("--plan", help="key plan (default config/teleop/<world>_plan.txt)")
     p.add_argument("--out", help="output folder (default runs/teleop-<world>-<stamp>)")
     p.add_argument("--start-at-s", type=float, default=2.0, help="sim time of the first key (s)")
-    p.add_argument("--tail-s", type=float, default=3.0, help="sim s recorded after the plan")
+    p.add_argument("--tail-s", type=float, default=5.0,
+                   help="sim s recorded after the plan (it runs late by the stalls and taps)")
     p.add_argument("--repeat-s", type=float, default=0.1,
                    help="wall s between the repeats of a held key (< the teleop's key_timeout_s)")
     a = p.parse_args(argv)
@@ -134,15 +139,20 @@ def parse_args(argv):
         if not math.isfinite(v) or v < 0 or (name == "repeat_s" and v <= 0):
             p.error("--%s must be finite and %s 0, got %g" % (name.replace("_", "-"),
                                                               ">" if name == "repeat_s" else ">=", v))
+    if a.repeat_s >= KEY_TIMEOUT_S:
+        p.error("--repeat-s must be below the teleop's key timeout (%g s), got %g" % (KEY_TIMEOUT_S, a.repeat_s))
     return a
 
 
 class Tmux:
-    """A tmux server of our own (socket in the run folder) with one session running `command`."""
+    """A tmux server of our own (socket in the run folder) with one session, `teleop`. Keys go
+    through one control-mode client (tmux -C) kept open for the run: a send is a line on its
+    stdin, not a new tmux process, so a loaded machine delays the keys less."""
 
     def __init__(self, socket_path, env):
         self.base = ["tmux", "-S", socket_path]
         self.env = env
+        self.control = None
 
     def run(self, *args):
         return subprocess.run(self.base + list(args), env=self.env, stdout=subprocess.PIPE,
@@ -152,9 +162,13 @@ class Tmux:
         p = self.run("new-session", "-d", "-s", "teleop", "-x", "100", "-y", "20", command)
         if p.returncode != 0:
             raise RuntimeError("tmux new-session failed: %s" % p.stdout.decode(errors="replace"))
+        self.control = subprocess.Popen(self.base + ["-C", "attach-session", "-t", "teleop"], env=self.env,
+                                        stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                                        stderr=subprocess.DEVNULL, text=True)
 
     def send(self, key):
-        self.run("send-keys", "-t", "teleop", *KEYS[key])
+        self.control.stdin.write(send_keys_command(key) + "\n")
+        self.control.stdin.flush()
 
     def pane(self):
         return self.run("capture-pane", "-p", "-t", "teleop").stdout.decode(errors="replace")
@@ -162,7 +176,18 @@ class Tmux:
     def stop(self):
         self.run("send-keys", "-t", "teleop", "C-c")  # the teleop's quit key: a last zero command
         time.sleep(0.5)
+        if self.control is not None:
+            self.control.stdin.close()
+            self.control.wait(timeout=10)
         self.run("kill-server")
+
+
+def send_keys_command(key):
+    """The tmux command that types plan key `key`, e.g. send-keys -t teleop -l -- 'w'."""
+    args = KEYS[key]
+    if args[0] == "-l":
+        return "send-keys -t teleop -l -- '%s'" % args[1]
+    return "send-keys -t teleop %s" % args[0]
 
 
 class SimClock:
@@ -201,10 +226,12 @@ def teleop_connected(master):
 
 
 def play(presses, tmux, clock, start_s, repeat_s, launch, log):
-    """Sends the plan's keys from sim time start_s on, each hold ending at start_s + the holds
-    up to it; a tap takes repeat_s of wall time, which moves the rest of the plan on."""
-    begin = start_s
+    """Sends the plan's keys from sim time start_s on, each hold timed from its first press, so
+    a machine that stalls the script between two keys delays the rest of the plan instead of
+    cutting the next hold short. Returns the longest wall time between two sends."""
+    begin, last_send, longest = start_s, None, 0.0
     for p in presses:
+        begin = max(begin, clock.now_s)
         end = begin + p.hold_s
         log("t = %6.1f s  %-5s for %4.1f s (plan line %d)" % (clock.now_s, p.key or "wait", p.hold_s, p.line))
         while True:
@@ -212,13 +239,18 @@ def play(presses, tmux, clock, start_s, repeat_s, launch, log):
                 raise RuntimeError("teleop.launch ended (exit %d) at sim t = %.1f s, during plan line %d"
                                    % (launch.returncode, clock.now_s, p.line))
             if p.key is not None:
+                now = time.monotonic()
+                if last_send is not None:
+                    longest = max(longest, now - last_send)
+                last_send = now
                 tmux.send(p.key)
             # Until the next repeat, or the end of the hold if sooner (one wall s per sim s); a
             # tap waits one repeat, so that two taps reach the teleop as two keys.
             time.sleep(repeat_s if p.hold_s == 0 else max(0.0, min(repeat_s, end - clock.now_s)))
             if clock.now_s >= end - 1e-6:
                 break
-        begin = max(end, clock.now_s) if p.hold_s == 0 else end
+        begin = end
+    return longest
 
 
 def label_bag(bag_path, plan_path, presses):
@@ -254,7 +286,7 @@ def run(a, presses):
         % (DRIVER, a.world, a.seed, a.plan, len(presses), duration_s(presses), max_sim_time, out))
     tmux = Tmux(os.path.join(out, "tmux.sock"), env)
     # The teleop first: it waits for the master, so it is connected before the simulator starts.
-    tmux.start("rosrun entropy_explorer teleop_keyboard")
+    tmux.start("rosrun entropy_explorer teleop_keyboard _key_timeout_s:=%g" % KEY_TIMEOUT_S)
     cmd = ["roslaunch", "-p", str(port), "entropy_explorer", "teleop.launch", "teleop:=false",
            "rviz:=false", "world:=%s" % a.world, "seed:=%d" % a.seed, "record:=%s" % bag,
            "results:=%s" % results, "max_sim_time:=%d" % max_sim_time]
@@ -274,8 +306,10 @@ def run(a, presses):
             if late > a.tail_s:
                 raise RuntimeError("the simulator was at %.1f s when the teleop was ready, more than "
                                    "--tail-s after --start-at-s: the plan would not fit" % clock.now_s)
-            play(presses, tmux, clock, a.start_at_s, a.repeat_s, launch, log)
-            log("plan done at t = %.1f s; the run ends at %d s" % (clock.now_s, max_sim_time))
+            longest = play(presses, tmux, clock, a.start_at_s, a.repeat_s, launch, log)
+            log("plan done at t = %.1f s; the run ends at %d s; longest wall time between two key "
+                "sends %.2f s (teleop_keyboard stops %.1f s after the last key)"
+                % (clock.now_s, max_sim_time, longest, KEY_TIMEOUT_S))
             launch.wait(timeout=a.tail_s + 120)
         finally:
             with open(os.path.join(out, "teleop_pane.txt"), "w") as f:

@@ -109,6 +109,16 @@ class Main(unittest.TestCase):
             m.parse_args(["--repeat-s", "0"])
         self.assertEqual(e.exception.code, 2)
         self.assertIn("--repeat-s must be finite and > 0", err.getvalue())
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err), self.assertRaises(SystemExit):
+            m.parse_args(["--repeat-s", "0.7"])
+        self.assertIn("--repeat-s must be below the teleop's key timeout (0.6 s)", err.getvalue())
+
+    def test_tmux_commands_type_the_keys(self):
+        self.assertEqual(m.send_keys_command("w"), "send-keys -t teleop -l -- 'w'")
+        self.assertEqual(m.send_keys_command("-"), "send-keys -t teleop -l -- '-'")
+        self.assertEqual(m.send_keys_command("space"), "send-keys -t teleop -l -- ' '")
+        self.assertEqual(m.send_keys_command("left"), "send-keys -t teleop Left")
 
 
 if __name__ == "__main__":
