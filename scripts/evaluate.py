@@ -7,6 +7,8 @@ results JSON, bag, saved map and launch log in its own subfolder.
   A. SLAM vs naive odometry on the round_trip loop        (report Figs. 4-5)
   B. beacon mapping, four mappers over several seeds      (report Fig. 7 and table)
   C. exploration, entropy vs frontier (vs a teleop bag)   (report Figs. 8-9)
+     with --teleop-bag: also the teleop's entropy and coverage curves, final entropy and time
+     to 90 % coverage next to the autonomous runs' (make teleop-bag records a scripted one)
   D. PD vs open-loop control                              (report Figs. 10-13)
   E. A* vs RRT on the built maps                          (report appendix)
 
@@ -40,7 +42,8 @@ def parse_args(argv):
     p.add_argument("--quick", action="store_true", help="fewer seeds and shorter runs (<= 3 min)")
     p.add_argument("--out", help="output folder (default runs/eval-YYYYmmdd-HHMMSS)")
     p.add_argument("--jobs", type=int, default=2, help="runs in parallel (default 2)")
-    p.add_argument("--teleop-bag", help="a teleop run's bag to compare in C")
+    p.add_argument("--teleop-bag", help="a teleop run's bag to compare in C (make teleop-bag: a scripted "
+                   "keyboard teleop; or any bag with metrics or map messages)")
     p.add_argument("--beacon-seeds", type=int, help="seeds per mapper in B (default 10, quick 1)")
     p.add_argument("--reuse", action="store_true",
                    help="keep the runs already in --out (results + bag) and only run the missing ones")
@@ -55,8 +58,13 @@ def parse_args(argv):
         p.error("--beacon-seeds must be >= 1")
     if a.jobs < 1:
         p.error("--jobs must be >= 1")
-    if a.teleop_bag and not os.path.isfile(a.teleop_bag):
-        p.error("--teleop-bag: no such file: %s" % a.teleop_bag)
+    if a.teleop_bag and "C" not in a.only:
+        p.error("--teleop-bag is compared in experiment C, which --only %s leaves out" % "".join(sorted(a.only)))
+    if a.teleop_bag:
+        # Before any run: a bad bag would otherwise fail C only after all of them.
+        problem = bagdata.check_series_bag(a.teleop_bag)
+        if problem:
+            p.error("--teleop-bag: %s" % problem)
     return a
 
 

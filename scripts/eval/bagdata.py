@@ -80,6 +80,54 @@ def entropy_from_maps(path):
     return np.array(times), np.array(values)
 
 
+DRIVER_TOPIC = "teleop/driver"  # std_msgs/String, written by scripts/make_teleop_bag.py
+
+
+def check_series_bag(path):
+    """Why the bag at `path` cannot give an entropy curve (missing, not a bag, neither `metrics`
+    nor `map` messages), or None when it can."""
+    if not os.path.isfile(path):
+        return "no such file: %s" % path
+    try:
+        bag = rosbag.Bag(path)
+    except (rosbag.ROSBagException, OSError, ValueError) as e:
+        return "%s is not a readable bag: %s" % (path, e)
+    with bag:
+        counts = {t.lstrip("/"): i.message_count for t, i in bag.get_type_and_topic_info().topics.items()}
+    if not (counts.get("metrics") or counts.get("map")):
+        return "%s has no metrics and no map messages (topics: %s)" % (
+            path, ", ".join(sorted(counts)) or "none")
+    return None
+
+
+def driver(path):
+    """The bag's teleop/driver text (who drove it, and from which plan), or None."""
+    bag, messages = _reader(path, [DRIVER_TOPIC])
+    with bag:
+        for _, msg, _ in messages:
+            return msg.data
+    return None
+
+
+def time_to_level(t, values, level):
+    """The first time at which `values` reaches `level` (as the results JSON's
+    time_to_coverage_s), or None."""
+    for ti, v in zip(t, values):
+        if v >= level:
+            return float(ti)
+    return None
+
+
+def value_at(t, values, time_s):
+    """The last value at or before `time_s` (the final one of a series that ended sooner)."""
+    out = None
+    for ti, v in zip(t, values):
+        if ti > time_s + 1e-9:
+            break
+        out = float(v)
+    return out
+
+
 def read_pgm(path):
     """A binary (P5) or ASCII (P2) PGM as a uint8 array, row 0 = the image's top."""
     with open(path, "rb") as f:

@@ -1,5 +1,6 @@
 """C. Exploration: normalised entropy and coverage over time, entropy vs frontier selector (vs a
-teleop bag when given), time to 90 / 95 / 99 % coverage (the report's Figs. 8-9)."""
+teleop bag when given, e.g. scripts/make_teleop_bag.py's scripted keyboard teleop), time to
+90 / 95 / 99 % coverage (the report's Figs. 8-9)."""
 import os
 
 from . import bagdata, plotting, stats
@@ -35,16 +36,9 @@ def analyse(runs, report, out_dir, teleop_bag=None):
              "topic; times to coverage from the results JSON (first step at the level, '-' = not "
              "reached)." % (max(len(v) for v in by_sel.values()), limit))
     series = {n: bagdata.read_run(r.bag_path) for n, r in runs.items()}
-    teleop = None
-    if teleop_bag:
-        d = bagdata.read_run(teleop_bag)
-        if len(d["step"]):
-            teleop = (d["t"] - d["t"][0], d["normalized_entropy"], d["coverage"])
-        else:
-            t, h = bagdata.entropy_from_maps(teleop_bag)
-            teleop = (t, h, None)
-        report.p("Teleop bag: `%s` (%s)." % (teleop_bag, "metrics topic" if len(d["step"])
-                                                 else "entropy from its `map` messages; no coverage"))
+    teleop = read_teleop(teleop_bag) if teleop_bag else None
+    if teleop is not None:
+        report.p("Teleop bag: `%s`, driven by %s (%s)." % (teleop_bag, teleop["driver"], teleop["source"]))
 
     for field, name, label in (("normalized_entropy", "c_entropy.png", "normalised map entropy"),
                                ("coverage", "c_coverage.png", "coverage of the reachable free area")):
@@ -55,9 +49,8 @@ def analyse(runs, report, out_dir, teleop_bag=None):
                 d = series[r.name]
                 ax.plot(d["t"], d[field], color=plotting.COLORS[sel], alpha=1.0 if i == 0 else 0.45,
                         lw=1.4 if i == 0 else 0.9, label=sel if i == 0 else None)
-        if teleop is not None and (field == "normalized_entropy" or teleop[2] is not None):
-            ax.plot(teleop[0], teleop[1] if field == "normalized_entropy" else teleop[2],
-                    color=plotting.COLORS["teleop"], label="teleop")
+        if teleop is not None and teleop[field] is not None:
+            ax.plot(teleop["t"], teleop[field], color=plotting.COLORS["teleop"], label=teleop["label"])
         if field == "coverage":
             for level in LEVELS:
                 ax.axhline(float(level), color="k", lw=0.5, ls=":")
@@ -91,4 +84,55 @@ def analyse(runs, report, out_dir, teleop_bag=None):
     report.csv("c_table.csv", ["run", "selector"] + [k for k, _ in keys],
                [[r.name, sel] + [stats.get_path(r.results, k) if r.results else None for k, _ in keys]
                 for sel, rs in by_sel.items() for r in rs])
+    if teleop is not None:
+        teleop_table(by_sel, series, teleop, report)
     return os.path.exists(teleop_bag) if teleop_bag else None
+
+
+def read_teleop(path):
+    """A teleop run's curves from its bag: per step from its `metrics` topic, or (a bag of
+    another recorder) the entropy of its `map` messages, without coverage. The label is the
+    driver the bag names (scripts/make_teleop_bag.py: "scripted keyboard teleop"), else
+    "keyboard teleop"."""
+    problem = bagdata.check_series_bag(path)
+    if problem:
+        raise ValueError("teleop bag: " + problem)
+    driver = bagdata.driver(path)
+    out = {"driver": driver or "an unnamed driver (the bag has no %s)" % bagdata.DRIVER_TOPIC,
+           "label": driver.split(":", 1)[0] if driver else "keyboard teleop"}
+    d = bagdata.read_run(path)
+    if len(d["step"]):
+        out.update(t=d["t"], normalized_entropy=d["normalized_entropy"], coverage=d["coverage"],
+                   source="per step from its metrics topic")
+    else:
+        t, h = bagdata.entropy_from_maps(path)
+        out.update(t=t, normalized_entropy=h, coverage=None,
+                   source="entropy from its map messages; no coverage")
+    return out
+
+
+def teleop_table(by_sel, series, teleop, report):
+    """Teleop vs autonomous: final normalised entropy and time to 90 % coverage, the autonomous
+    runs' from their results JSON, the teleop's from its bag; and each at the teleop's last time."""
+    t_end = float(teleop["t"][-1])
+    final = float(teleop["normalized_entropy"][-1])
+    t90 = None if teleop["coverage"] is None else bagdata.time_to_level(teleop["t"], teleop["coverage"], 0.9)
+    at_end = "bag: entropy at %s s" % stats.fmt(t_end)
+    report.p("%s vs the autonomous runs above: normalised entropy at the end of each run and time to "
+             "90 %% coverage (autonomous: mean over the seeds ± 95 %% CI of the results JSON; %s: its "
+             "bag's `metrics`), and the entropy of every run at the teleop's last time (bags)."
+             % (teleop["label"][0].upper() + teleop["label"][1:], teleop["label"]))
+    rows = [[teleop["label"], "1 (bag)", stats.fmt(final), stats.fmt(t90), stats.fmt(t_end), stats.fmt(final)]]
+    csv_rows = [[teleop["label"], 1, final, t90, t_end, final]]
+    for sel, rs in by_sel.items():
+        values = [bagdata.value_at(series[r.name]["t"], series[r.name]["normalized_entropy"], t_end) for r in rs]
+        rows.append(["%s (autonomous)" % sel, len(rs), report.agg_cell("C-teleop", rs, "normalized_entropy.final"),
+                     report.agg_cell("C-teleop", rs, "time_to_coverage_s.[0.9]"),
+                     report.agg_cell("C-teleop", rs, "sim_time_s"), stats.fmt(stats.mean(values))])
+        csv_rows.append([sel, len(rs)] + [stats.mean([stats.get_path(r.results, k) if r.results else None
+                                                      for r in rs])
+                                          for k in ("normalized_entropy.final", "time_to_coverage_s.[0.9]",
+                                                    "sim_time_s")] + [stats.mean(values)])
+    report.table("C-teleop", ["driver", "runs", "final entropy", "90 % at (s)", "sim time (s)", at_end], rows)
+    report.csv("c_teleop.csv", ["driver", "runs", "final_normalized_entropy", "time_to_coverage_0.9_s",
+                                "sim_time_s", "normalized_entropy_at_teleop_end"], csv_rows)
