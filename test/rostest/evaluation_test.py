@@ -3,7 +3,9 @@
 table, the plots are real images, and the numbers in report.md and the CSV tables are the
 results JSON of the same runs (checked here independently of the evaluation's own code: key
 paths, formatting and the mean / 95 % CI are recomputed from each run's results.json), and each
-bag's metrics agree with its results JSON."""
+bag's metrics agree with its results JSON.
+Experiment C also gets a short scripted keyboard teleop bag (scripts/make_teleop_bag.py, tmux),
+labelled so, whose row in the teleop-vs-autonomous table is its bag and its own results JSON."""
 import csv
 import json
 import math
@@ -81,6 +83,33 @@ def report_tables(text):
     return tables
 
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+import ee_runs  # noqa: E402
+
+DT_S = ee_runs.package_config("simulator.yaml")["dt_s"]  # step k is at k dt_s in the results
+TELEOP_PLAN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "teleop_short_plan.txt")
+
+
+def make_teleop_bag(out):
+    """A short scripted keyboard teleop of the default world (scripts/make_teleop_bag.py, the
+    keys of test/data/teleop_short_plan.txt sent to teleop_keyboard under tmux), into out/teleop:
+    its bag path (kept when EE_EVALUATION_REUSE's folder already has it)."""
+    bag = os.path.join(out, "teleop", "teleop.bag")
+    if not os.path.exists(bag):
+        script = os.path.join(rospkg.RosPack().get_path("entropy_explorer"), "scripts", "make_teleop_bag.py")
+        p = subprocess.run(["/usr/bin/python3", script, "--plan", TELEOP_PLAN, "--out", os.path.dirname(bag)],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=300)
+        print(p.stdout.decode(errors="replace"))
+    return bag
+
+
+def metrics_of(bag_path):
+    """{step: Metrics} of a bag's metrics topic."""
+    with rosbag.Bag(bag_path) as bag:
+        return {m.step: m for _, m, _ in bag.read_messages(
+            connection_filter=lambda topic, *_: topic.lstrip("/") == "metrics")}
+
+
 class QuickEvaluation(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -91,6 +120,8 @@ class QuickEvaluation(unittest.TestCase):
         args = ["--reuse", "--out", reuse] if reuse else ["--out", cls.out]
         if reuse:
             cls.out = reuse
+        cls.teleop_bag = make_teleop_bag(cls.out)
+        args += ["--teleop-bag", cls.teleop_bag]
         p = subprocess.run(["/usr/bin/python3", script, "--quick"] + args, stdout=subprocess.PIPE,
                            stderr=subprocess.STDOUT, timeout=900)
         cls.code, cls.log = p.returncode, p.stdout.decode(errors="replace")
@@ -186,6 +217,52 @@ class QuickEvaluation(unittest.TestCase):
             steps = [m.step for _, m, _ in bag.read_messages(
                 connection_filter=lambda topic, *_: topic.lstrip("/") == "metrics")]
         self.assertEqual(sorted(set(steps)), list(range(self.results(run)["steps"])))
+
+    def test_teleop_is_the_scripted_keyboard_teleop(self):
+        # The bag says who drove it, and the report and the plot legend take that label.
+        with rosbag.Bag(self.teleop_bag) as bag:
+            drivers = [m.data for _, m, _ in bag.read_messages(topics=["/teleop/driver"])]
+        self.assertEqual(len(drivers), 1)
+        self.assertTrue(drivers[0].startswith("scripted keyboard teleop: plan "), drivers)
+        self.assertIn("driven by %s" % drivers[0], self.report)
+        self.assertEqual(self.tables["C-teleop"][2][0], "scripted keyboard teleop")
+
+    def test_teleop_row_is_the_bag_and_its_results_json(self):
+        # Recomputed here from the teleop bag's metrics, and checked against the results JSON
+        # the teleop run's metrics nodelet wrote: one metrics message per step, the same final
+        # entropy, the same first step at 90 % coverage.
+        self.assertIn("C-teleop", self.tables)
+        m = metrics_of(self.teleop_bag)
+        steps = sorted(m)
+        self.assertEqual(steps, list(range(len(steps))))
+        with open(os.path.join(os.path.dirname(self.teleop_bag), "results.json")) as f:
+            results = json.load(f)
+        self.assertEqual(results["steps"], len(steps))
+        self.assertEqual(results["stop_reason"], "max_sim_time")
+        self.assertEqual(results["config"]["controller"], "teleop_keyboard")
+        final = m[steps[-1]].normalized_entropy
+        self.assertEqual(final, results["normalized_entropy"]["final"])
+        t90 = next((s * DT_S for s in steps if m[s].coverage >= 0.9), None)
+        self.assertEqual(text_of(t90), text_of(results["time_to_coverage_s"]["0.9"]))
+        row = self.tables["C-teleop"][2]
+        self.assertEqual(row[1:5], ["1 (bag)", text_of(final), text_of(t90), text_of(steps[-1] * DT_S)])
+        with open(os.path.join(self.out, "c_teleop.csv")) as f:
+            csv_row = next(csv.DictReader(f))
+        self.assertEqual(float(csv_row["final_normalized_entropy"]), final)
+
+    def test_autonomous_entropy_at_the_teleop_end_is_their_bags(self):
+        t_end = max(metrics_of(self.teleop_bag)) * DT_S
+        header = self.tables["C-teleop"][0]
+        self.assertEqual(header[-1], "bag: entropy at %s s" % text_of(t_end))
+        for row in self.tables["C-teleop"][3:]:
+            selector = row[0].split(" ")[0]
+            runs = [n for n in self.numbers["runs"] if n.startswith("c_%s_s" % selector)]
+            self.assertTrue(runs, row)
+            values = []
+            for run in runs:
+                m = metrics_of(os.path.join(self.out, "runs", run, "run.bag"))
+                values.append(m[max(s for s in m if s * DT_S <= t_end + 1e-9)].normalized_entropy)
+            self.assertEqual(row[-1], text_of(sum(values) / len(values)), row)
 
 
 if __name__ == "__main__":
