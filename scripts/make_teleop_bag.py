@@ -258,8 +258,10 @@ def label_bag(bag_path, plan_path, presses):
     import rosbag
     import rospy
     from std_msgs.msg import String
-    text = "%s: plan %s (%d presses, %.1f s)" % (DRIVER, os.path.relpath(plan_path, ROOT), len(presses),
-                                                  duration_s(presses))
+    plan = os.path.abspath(plan_path)
+    if plan.startswith(os.path.abspath(ROOT) + os.sep):
+        plan = os.path.relpath(plan, ROOT)
+    text = "%s: plan %s (%d presses, %.1f s)" % (DRIVER, plan, len(presses), duration_s(presses))
     with rosbag.Bag(bag_path, "a") as bag:
         bag.write(DRIVER_TOPIC, String(data=text), rospy.Time.from_sec(bag.get_start_time()))
     return text
