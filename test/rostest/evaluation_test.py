@@ -250,6 +250,19 @@ class QuickEvaluation(unittest.TestCase):
             csv_row = next(csv.DictReader(f))
         self.assertEqual(float(csv_row["final_normalized_entropy"]), final)
 
+    def test_teleop_bag_has_an_autonomous_runs_topics(self):
+        # teleop.launch records what explore.launch records, but for the topics of the stages
+        # the keyboard replaces; and it adds who drove.
+        replaced = {"exploration/goal", "exploration/status", "plan", "planner/status", "cmd_vel_stamped"}
+
+        def topics(path):
+            with rosbag.Bag(path) as bag:
+                return {t.lstrip("/") for t, i in bag.get_type_and_topic_info().topics.items() if i.message_count}
+        run = next(n for n in sorted(self.numbers["runs"]) if n.startswith("c_"))
+        autonomous = topics(os.path.join(self.out, "runs", run, "run.bag"))
+        self.assertTrue(replaced <= autonomous, autonomous)
+        self.assertEqual(topics(self.teleop_bag), (autonomous - replaced) | {"teleop/driver"})
+
     def test_autonomous_entropy_at_the_teleop_end_is_their_bags(self):
         t_end = max(metrics_of(self.teleop_bag)) * DT_S
         header = self.tables["C-teleop"][0]
