@@ -6,7 +6,8 @@
 
 namespace entropy_explorer::ros_params {
 
-ValidationErrors ControllerNodeConfig::Validate() const {
+ValidationErrors ValidateControlLaw(const std::string& controller,
+                                    const control::PathFollowerConfig& follower) {
   ValidationErrors e;
   const auto type = control::ParseControllerType(controller);
   if (!type) {
@@ -17,6 +18,11 @@ ValidationErrors ControllerNodeConfig::Validate() const {
     const ValidationErrors inner = selected.Validate();
     e.insert(e.end(), inner.begin(), inner.end());
   }
+  return e;
+}
+
+ValidationErrors ControllerNodeConfig::Validate() const {
+  ValidationErrors e = ValidateControlLaw(controller, follower);
   if (!control::ParseWaypointAdvance(advance)) {
     e.push_back("pd/advance must be one of progress, tolerance; got '" + advance + "'");
   }

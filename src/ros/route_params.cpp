@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "entropy_explorer/ros/controller_params.h"
 #include "entropy_explorer/ros/params.h"
 
 namespace entropy_explorer::ros_params {
@@ -58,16 +59,7 @@ control::PathFollowerConfig RouteFollowerConfig::UnguardedFollower() {
 }
 
 ValidationErrors RouteFollowerConfig::Validate() const {
-  ValidationErrors e;
-  const auto type = control::ParseControllerType(controller);
-  if (!type) {
-    e.push_back("controller must be one of pd, open_loop; got '" + controller + "'");
-  } else {
-    control::PathFollowerConfig selected = follower;
-    selected.controller = *type;
-    const ValidationErrors inner = selected.Validate();
-    e.insert(e.end(), inner.begin(), inner.end());
-  }
+  ValidationErrors e = ValidateControlLaw(controller, follower);
   if (waypoints.empty()) e.push_back("waypoints must list at least one [x, y] point");
   if (loops < 1) e.push_back("loops must be >= 1, got " + std::to_string(loops));
   if (pose_source != "odom" && pose_source != "ground_truth" && pose_source != "pose") {

@@ -63,7 +63,7 @@ void SimulatorLoop::OnAck(const std::string& name, const ros::Time& stamp) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::int64_t step = stamps_.StepAtOrBefore(stamp);
   const std::size_t known = listeners_->size();
-  listeners_->OnAck(name, step);
+  listeners_->OnAck(name, step, ros::WallTime::now().toSec());
   if (listeners_->size() != known) {
     ROS_INFO("simulator: step listener '%s' joined (%zu listening)", name.c_str(),
              listeners_->size());
@@ -131,6 +131,7 @@ void SimulatorLoop::RunSteps() {
     last_command_ = u;
     if (config_.max_sim_time_s > 0.0 && sim_->time_s() >= config_.max_sim_time_s - 1e-9) {
       PublishStep();
+      DrainListeners(&lock);
       DrainRemoteSubscribers(&lock);
       ROS_INFO("simulator: reached max_sim_time_s %.1f at step %ld (%d collisions)",
                config_.max_sim_time_s, static_cast<long>(sim_->step()), sim_->collisions());
@@ -193,6 +194,18 @@ bool SimulatorLoop::HoldForRemoteSubscribers(std::unique_lock<std::mutex>* lock,
   counts_.remote_subscribers = static_cast<unsigned>(remote_links_.nodes());
   counts_.remote_messages_dropped = static_cast<std::uint64_t>(remote_->messages_dropped());
   return holds;
+}
+
+// At the end of a run: while a step listener still at work (one that acked within the last
+// second) has not taken in the step before the last (the metrics nodelet completes a step when
+// the next one begins, and the last one when the run ends), for at most step_listeners/timeout_s.
+// What it publishes for those steps then still reaches the recorders before the shutdown.
+void SimulatorLoop::DrainListeners(std::unique_lock<std::mutex>* lock) {
+  const double deadline_s = ros::WallTime::now().toSec() + config_.step_listeners.timeout_s;
+  while (running_ && ros::WallTime::now().toSec() < deadline_s &&
+         listeners_->Catching(sim_->step() - 1, ros::WallTime::now().toSec(), 1.0)) {
+    wake_.wait_for(*lock, std::chrono::milliseconds(5));
+  }
 }
 
 // At the end of a run: until every remote subscriber has read every message queued for it (or

@@ -24,6 +24,12 @@ struct ControllerNodeConfig {
   ValidationErrors Validate() const;
 };
 
+/// The checks of a `controller` name (pd | open_loop) and of the parameters of the law it
+/// selects in `follower`, for every nodelet that drives with a path follower (the controller,
+/// the route follower).
+ValidationErrors ValidateControlLaw(const std::string& controller,
+                                    const control::PathFollowerConfig& follower);
+
 /// Reads the controller's private parameters, sets follower.controller from `controller` and
 /// follower.pd.advance from `advance`;
 /// throws ConfigError listing every problem.

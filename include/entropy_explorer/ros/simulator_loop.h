@@ -58,6 +58,7 @@ class SimulatorLoop {
   bool HoldForListeners();
   bool HoldForRemoteSubscribers(std::unique_lock<std::mutex>* lock, std::int64_t max_lag);
   void DrainRemoteSubscribers(std::unique_lock<std::mutex>* lock);
+  void DrainListeners(std::unique_lock<std::mutex>* lock);
   int RemoteNodes();
   bool RemoteSubscribersSettled();
   void WaitForPipeline();

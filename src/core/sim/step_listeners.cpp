@@ -21,10 +21,18 @@ ValidationErrors StepListenerConfig::Validate() const {
 
 StepListeners::StepListeners(const StepListenerConfig& config) : config_(config) {}
 
-void StepListeners::OnAck(const std::string& name, std::int64_t step) {
+void StepListeners::OnAck(const std::string& name, std::int64_t step, double wall_s) {
   Listener& l = listeners_[name];
   if (step > l.acked || step < 0) l.holding = false;
   l.acked = std::max<std::int64_t>(step, -1);
+  l.acked_at_s = wall_s;
+}
+
+bool StepListeners::Catching(std::int64_t step, double wall_s, double quiet_s) const {
+  return std::any_of(listeners_.begin(), listeners_.end(), [&](const auto& entry) {
+    const Listener& l = entry.second;
+    return l.acked < step && wall_s - l.acked_at_s <= quiet_s;
+  });
 }
 
 bool StepListeners::Holds(std::int64_t next_step, double wall_s,

@@ -99,5 +99,18 @@ TEST(StepListenerConfig, RejectsANonPositiveLagOrTimeout) {
   EXPECT_EQ(Config(5, 0.0).Validate().size(), 1u);
 }
 
+TEST(StepListeners, AtTheEndOnlyAListenerStillAtWorkIsWaitedFor) {
+  StepListeners l(Config(20, 5.0));
+  EXPECT_FALSE(l.Catching(100, 0.0, 1.0)) << "no listener";
+  l.OnAck("metrics", 95, 10.0);
+  l.OnAck("done_checker", 40, 2.0);  // acked nothing since 2 s
+  EXPECT_TRUE(l.Catching(99, 10.5, 1.0)) << "metrics acked 0.5 s ago and is at 95 of 99";
+  l.OnAck("metrics", 99, 10.6);
+  EXPECT_FALSE(l.Catching(99, 10.7, 1.0)) << "metrics is there; the checker stopped long ago";
+  l.OnAck("metrics", 97, 10.8);  // a reset's re-join counts as at work again
+  EXPECT_TRUE(l.Catching(99, 11.0, 1.0));
+  EXPECT_FALSE(l.Catching(99, 12.0, 1.0)) << "quiet for more than 1 s: it holds nothing";
+}
+
 }  // namespace
 }  // namespace entropy_explorer::sim

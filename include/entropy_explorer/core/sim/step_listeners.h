@@ -28,7 +28,7 @@ class StepListeners {
 
   /// `name` has taken in every message of the steps up to `step` (-1: none yet, it is joining).
   /// A listener is known from its first ack on; a dropped listener that acks again rejoins.
-  void OnAck(const std::string& name, std::int64_t step);
+  void OnAck(const std::string& name, std::int64_t step, double wall_s = 0.0);
   /// Whether publishing `next_step` must wait for a listener more than `max_lag_steps` behind.
   /// A listener that has held the simulator for longer than `timeout_s` is dropped (it stopped
   /// or hung): its name is appended to `*dropped`, and it holds nothing any more.
@@ -36,6 +36,11 @@ class StepListeners {
   /// Forgets the listeners' acks after the simulator restarted from step 0 (a reset); they stay
   /// known and start again from "none yet".
   void Restart();
+  /// Whether a listener that has acked less than `step` acked something within the last
+  /// `quiet_s` wall seconds: at the end of a run, the simulator waits while this holds, so a
+  /// listener still at work (the metrics nodelet) takes in the last steps, and one that has
+  /// stopped (a checker that is done) holds nothing.
+  bool Catching(std::int64_t step, double wall_s, double quiet_s) const;
 
   std::size_t size() const { return listeners_.size(); }
   unsigned dropped_total() const { return dropped_total_; }
@@ -43,6 +48,7 @@ class StepListeners {
  private:
   struct Listener {
     std::int64_t acked = -1;
+    double acked_at_s = 0.0;
     bool holding = false;
     double holding_since_s = 0.0;
   };
