@@ -1,7 +1,7 @@
 # entropy_explorer — the user's commands. See README.md.
 #   make run    install what is missing, build, run the full system on the default world
 #   make test   install what is missing, build, run every unit test and rostest
-#   make bench  build and run the Google Benchmark programs (JSON in bench-results/)
+#   make bench  build and run the Google Benchmark programs (JSON and numbers.json in bench-results/)
 #   make compare  goal selectors: time and path to 95 % coverage over worlds x seeds
 #   make evaluate [QUICK=1]  rerun the report's experiments into runs/eval-*/report.md
 #   make teleop-bag  a scripted keyboard teleop run (a key plan sent to teleop_keyboard), recorded
@@ -96,13 +96,21 @@ evaluate: build
 
 # The Google Benchmark programs are bench/*_bench.cpp (movingai_bench, a tool with its own
 # usage, is not one of them).
+# bench-results/numbers.json (kind bench, for make readme-numbers): every benchmark of the programs
+# that ran, from their JSON, with the provenance taken before the build (scripts/bench_numbers.py).
+BR := $(ROOT)/bench-results
 bench: deps workspace
+	@mkdir -p $(BR) && rm -f $(BR)/*.json && \
+	  /usr/bin/python3 $(ROOT)/scripts/provenance.py --command "make bench" > $(BR)/provenance.json
 	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=ON -j$(JOBS)
-	@mkdir -p $(ROOT)/bench-results; status=0; \
+	@status=0; ran=""; failed=""; \
 	for src in $(ROOT)/bench/*_bench.cpp; do \
 	  name=$$(basename $$src .cpp); b=$(WS)/devel/lib/entropy_explorer/$$name; echo "== $$name"; \
-	  $$b --benchmark_out=$(ROOT)/bench-results/$$name.json --benchmark_out_format=json || status=1; \
+	  if $$b --benchmark_out=$(BR)/$$name.json --benchmark_out_format=json; then ran="$$ran $(BR)/$$name.json"; \
+	  else status=1; failed="$$failed $$name"; fi; \
 	done; \
+	/usr/bin/python3 $(ROOT)/scripts/bench_numbers.py --provenance $(BR)/provenance.json \
+	  --out $(BR)/numbers.json --failed $$failed -- $$ran || status=1; \
 	cd $(WS) && catkin_make $(CATKIN_ARGS) -DBUILD_BENCHMARKS=OFF > /dev/null; exit $$status
 
 # Exploration quality of the goal selectors: every WORLDS x SEEDS x SELECTORS run of

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Where and when a measurement was made, and the numbers.json every measuring command writes.
 
-A numbers.json (`make run`, `make compare`, `make evaluate`, `make soak`) is one JSON object:
+A numbers.json (`make run`, `make compare`, `make evaluate`, `make soak`, `make bench`) is one JSON
+object:
 
-    {"schema": 1, "kind": "run" | "compare" | "evaluate" | "soak",
+    {"schema": 1, "kind": "run" | "compare" | "evaluate" | "soak" | "bench",
      "provenance": {"commit": "45f89bb" or "45f89bb-dirty", "date_utc": "2026-12-21T05:40:12Z",
                     "machine": {"nproc": 2, "arch": "x86_64"}, "command": "..."},
      "figures": {...what the command measured...}}
@@ -27,7 +28,7 @@ import sys
 # realpath: the workspace reaches scripts/ through a link, and git must run in the checkout.
 ROOT = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
 SCHEMA = 1
-KINDS = ("run", "compare", "evaluate", "soak")
+KINDS = ("run", "compare", "evaluate", "soak", "bench")
 
 
 def _git(root, *args):

@@ -323,8 +323,8 @@ class BadInput(Fixture):
                           ":15:", "a second numbers:run section")
 
     def test_unknown_kind(self):
-        self.readme_error("<!-- numbers:bench begin -->\n<!-- numbers:bench end -->\n", ":1:",
-                          "unknown section kind 'bench'")
+        self.readme_error("<!-- numbers:nope begin -->\n<!-- numbers:nope end -->\n", ":1:",
+                          "unknown section kind 'nope'")
 
     def test_malformed_marker(self):
         self.readme_error("<!-- numbers:run begin\n", ":1:", "malformed marker")
@@ -351,7 +351,7 @@ class BadInput(Fixture):
     def test_wrong_schema_and_kind(self):
         self.json_error(dict(self.good(), schema=2), "schema is 2, expected 1")
         self.json_error(dict(self.good(), kind="compare"), "kind is 'compare', expected 'run'")
-        self.json_error(dict(self.good(), kind="bench"), "kind is 'bench', expected one of")
+        self.json_error(dict(self.good(), kind="nope"), "kind is 'nope', expected one of")
 
     def test_provenance_gaps(self):
         for keys in (("commit",), ("date_utc",), ("command",), ("machine", "nproc"), ("machine", "arch")):
@@ -499,7 +499,7 @@ class Provenance(unittest.TestCase):
             provenance.write_numbers(path, "soak", p, SOAK_FIGURES)
             self.assertEqual(readme_numbers.load_numbers(path, "soak")["figures"], SOAK_FIGURES)
             with self.assertRaises(ValueError):
-                provenance.write_numbers(path, "bench", p, {})
+                provenance.write_numbers(path, "nope", p, {})
 
     def test_paths_under_the_checkout_become_relative(self):
         text = ("generate_world --out %s/runs/s/worlds/a.yaml && roslaunch x faults:=/elsewhere/f.yaml"
