@@ -3,23 +3,25 @@
 sections from numbers.json files, so that every figure in them was measured, at a stated commit.
 
 A section is the lines between `<!-- numbers:KIND begin -->` and `<!-- numbers:KIND end -->`,
-KIND one of run, compare, evaluate, soak, each at most once. Its text is generated from
+KIND one of run, compare, evaluate, soak, bench, each at most once. Its text is generated from
 doc/numbers/KIND.json (committed, since runs/ is not): a line naming the commit, date, machine
-and command the numbers were measured with, then the command's own summary or table. Without
---from, each marked kind takes the newest numbers.json of that kind under runs/ (by its
-provenance date) and copies it to doc/numbers/KIND.json; a kind with none under runs/ keeps its
+and command the numbers were measured with, then the command's own summary or table (bench: one
+table of every benchmark, from `make bench`'s bench-results/numbers.json). Without --from, each
+marked kind takes the newest numbers.json of that kind under runs/ (bench: under bench-results/;
+by its provenance date) and copies it to doc/numbers/KIND.json; a kind with none under runs/ keeps its
 doc/numbers file, and so does one whose doc/numbers file is newer. With --from, only the given
 files are copied. Then README.md is regenerated
 from doc/numbers/. --check regenerates in memory and exits 1 when a section differs.
 
 usage: readme_numbers.py [--from FILE ...] [--check] [--readme README.md]
-                         [--numbers-dir doc/numbers] [--runs-dir runs]
+                         [--numbers-dir doc/numbers] [--runs-dir runs] [--bench-dir bench-results]
 Exit status: 0 done (or up to date), 1 --check found a difference, 2 bad input (the message
 names the file and what is wrong)."""
 import argparse
 import datetime
 import difflib
 import json
+import math
 import os
 import re
 import shutil
@@ -160,7 +162,98 @@ def render_evaluate(doc):
     return lines
 
 
-RENDERERS = {"run": render_run, "compare": render_compare, "evaluate": render_evaluate, "soak": render_soak}
+# The ratio column of the bench table: benchmark -> its baseline in the same program (the slower
+# reference implementation it is measured against); the cell is baseline CPU time / this CPU time.
+BENCH_BASELINES = {
+    "BM_AStar_Planner_8room/min_time:2.000": "BM_AStar_Reference_8room/min_time:2.000",
+    "BM_AStar_Planner_Random512/min_time:2.000": "BM_AStar_Reference_Random512/min_time:2.000",
+    "BM_PlanningGrid_PathLengths/0": "BM_PlanningGrid_PathLengths_TextbookBaseline/0",
+    "BM_PlanningGrid_PathLengths/1": "BM_PlanningGrid_PathLengths_TextbookBaseline/1",
+    "BM_PlanningGridFromMap": "BM_PlanningGridFromMap_DistanceTransformBaseline",
+    "BM_Lidar_IndexedScan": "BM_Lidar_BruteForceScan",
+    "BM_OccupancyGrid_IntegrateScan": "BM_OctoMap_InsertPointCloud",
+    "BM_Session_GridOnly": "BM_Session_OctoMapInsertPointCloud",
+    "BM_Session_GridPlusMirror": "BM_Session_OctoMapInsertPointCloud",
+    "BM_ParticleFilter_Update": "BM_ParticleFilter_UpdateNaiveAoS",
+    "BM_ParticleFilter_UpdateLidar": "BM_ParticleFilter_UpdateLidarNaive",
+    "BM_LikelihoodField_Update/incremental:1": "BM_LikelihoodField_Update/incremental:0",
+}
+BENCH_FIELDS = ("name", "cpu_time", "real_time", "time_unit", "iterations")
+TIME_UNITS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+
+
+def significant(value, digits=3):
+    """`value` with about `digits` significant figures and no exponent: 0.0123, 1.23, 123, 12345."""
+    if value == 0 or not math.isfinite(value):
+        return "%g" % value
+    decimals = max(0, digits - 1 - int(math.floor(math.log10(abs(value)))))
+    return "%.*f" % (decimals, value)
+
+
+def si(value):
+    """A counter with an SI prefix: 23400000 -> 23.4 M."""
+    for factor, prefix in ((1e12, " T"), (1e9, " G"), (1e6, " M"), (1e3, " k")):
+        if abs(value) >= factor:
+            return significant(value / factor) + prefix
+    return significant(value)
+
+
+def bench_programs(doc):
+    """figures.programs of a bench numbers.json, checked: ValueError names what is missing where."""
+    programs = doc["figures"].get("programs") if isinstance(doc["figures"], dict) else None
+    if not isinstance(programs, list) or not programs:
+        raise ValueError('figures lacks a non-empty "programs" list')
+    for i, prog in enumerate(programs):
+        where = "figures.programs[%d]" % i
+        if not isinstance(prog, dict) or not isinstance(prog.get("program"), str):
+            raise ValueError('%s lacks "program" (its name)' % where)
+        where += " (%s)" % prog["program"]
+        if not isinstance(prog.get("benchmarks"), list):
+            raise ValueError('%s lacks a "benchmarks" list' % where)
+        for j, b in enumerate(prog["benchmarks"]):
+            name = b.get("name") if isinstance(b, dict) else None
+            missing = [k for k in BENCH_FIELDS if not isinstance(b, dict) or k not in b]
+            if missing:
+                raise ValueError("%s.benchmarks[%d] (%s) lacks %s" % (where, j, name or "unnamed",
+                                                                      ", ".join(missing)))
+            if b["time_unit"] not in TIME_UNITS:
+                raise ValueError("%s.benchmarks[%d] (%s): time_unit %r is not one of %s"
+                                 % (where, j, name, b["time_unit"], ", ".join(TIME_UNITS)))
+    return programs
+
+
+def render_bench(doc):
+    """One table of every benchmark of every program: CPU and real time per iteration, the user
+    counters, and CPU-time ratios to the baselines named in BENCH_BASELINES."""
+    programs = bench_programs(doc)
+    failed = doc["figures"].get("failed_programs") or []
+    lines = ["%d benchmarks of %d programs (`bench/*_bench.cpp`, one Google Benchmark run each; time per "
+             "iteration; on a shared machine CPU time is the fairer column)%s. The last column is this "
+             "benchmark's speed against the baseline it names, in the same program (baseline CPU time / "
+             "this CPU time)." % (sum(len(p["benchmarks"]) for p in programs), len(programs),
+                                  "; **failed: %s**" % ", ".join(failed) if failed else ""),
+             "", "| program | benchmark | CPU time | real time | counters | vs baseline |",
+             "|---|---|---|---|---|---|"]
+    for prog in programs:
+        cpu_s = {b["name"]: b["cpu_time"] * TIME_UNITS[b["time_unit"]] for b in prog["benchmarks"]}
+        for b in prog["benchmarks"]:
+            unit = b["time_unit"]
+            counters = ", ".join("%s %s" % (k, si(v)) for k, v in sorted((b.get("counters") or {}).items()))
+            if b.get("error_message"):
+                counters = ("**error: %s** " % b["error_message"]) + counters
+            base = BENCH_BASELINES.get(b["name"])
+            ratio = ""
+            if base in cpu_s and cpu_s[b["name"]] > 0:
+                ratio = "%sx `%s`" % (significant(cpu_s[base] / cpu_s[b["name"]]), base)
+            counters = counters.replace("|", "\\|")
+            lines.append("| %s | `%s` | %s %s | %s %s | %s | %s |"
+                         % (prog["program"], b["name"], significant(b["cpu_time"]), unit,
+                            significant(b["real_time"]), unit, counters, ratio))
+    return lines
+
+
+RENDERERS = {"run": render_run, "compare": render_compare, "evaluate": render_evaluate, "soak": render_soak,
+             "bench": render_bench}
 
 
 def render_section(doc, path):
@@ -218,8 +311,16 @@ def newest(runs_dir, kind, warn):
     return best and best[1]
 
 
-def update(readme_path, numbers_dir, runs_dir, sources, log=print):
-    """Copy the chosen numbers.json files into numbers_dir, regenerate README.md; True if changed."""
+def source_dir(kind, runs_dir, bench_dir):
+    """Where the numbers.json files of `kind` are looked for: bench_dir for bench, else runs_dir."""
+    return bench_dir if kind == "bench" else runs_dir
+
+
+def update(readme_path, numbers_dir, runs_dir, sources, log=print, bench_dir=None):
+    """Copy the chosen numbers.json files into numbers_dir, regenerate README.md; True if changed.
+    bench's numbers.json is looked for under bench_dir (default: bench-results/ beside runs_dir)."""
+    if bench_dir is None:
+        bench_dir = os.path.join(os.path.dirname(os.path.abspath(runs_dir)), "bench-results")
     with open(readme_path) as f:
         text = f.read()
     kinds = parse_sections(text, readme_path)
@@ -235,7 +336,8 @@ def update(readme_path, numbers_dir, runs_dir, sources, log=print):
         chosen[doc["kind"]] = src
     if not sources:
         for kind in kinds:
-            src = newest(runs_dir, kind, log) if os.path.isdir(runs_dir) else None
+            where = source_dir(kind, runs_dir, bench_dir)
+            src = newest(where, kind, log) if os.path.isdir(where) else None
             kept = os.path.join(numbers_dir, kind + ".json")
             if src:
                 date = load_numbers(src, kind)["provenance"]["date_utc"]
@@ -245,9 +347,9 @@ def update(readme_path, numbers_dir, runs_dir, sources, log=print):
                     chosen[kind] = src
             elif not os.path.exists(kept):
                 raise NumbersError("numbers:%s: no %s numbers.json under %s and no %s"
-                                   % (kind, kind, rel(runs_dir), rel(kept)))
+                                   % (kind, kind, rel(where), rel(kept)))
             else:
-                log("numbers:%s: none under %s, keeping %s" % (kind, rel(runs_dir), rel(kept)))
+                log("numbers:%s: none under %s, keeping %s" % (kind, rel(where), rel(kept)))
     os.makedirs(numbers_dir, exist_ok=True)
     for kind, src in sorted(chosen.items()):
         dst = os.path.join(numbers_dir, kind + ".json")
@@ -271,6 +373,8 @@ def main(argv):
     p.add_argument("--readme", default=os.path.join(ROOT, "README.md"))
     p.add_argument("--numbers-dir", default=os.path.join(ROOT, "doc", "numbers"))
     p.add_argument("--runs-dir", default=os.path.join(ROOT, "runs"))
+    p.add_argument("--bench-dir", default=os.path.join(ROOT, "bench-results"),
+                   help="where make bench writes numbers.json (the bench kind's source)")
     a = p.parse_args(argv)
     if a.check and a.sources:
         p.error("--check takes no --from: it compares with --numbers-dir")
@@ -284,7 +388,7 @@ def main(argv):
                 return 1
             return 0
         update(a.readme, a.numbers_dir, a.runs_dir, a.sources,
-               log=lambda m: print("readme_numbers: " + m))
+               log=lambda m: print("readme_numbers: " + m), bench_dir=a.bench_dir)
     except NumbersError as e:
         print("readme_numbers: error: %s" % e, file=sys.stderr)
         return 2
