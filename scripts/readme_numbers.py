@@ -191,7 +191,9 @@ def significant(value, digits=3):
 
 
 def si(value):
-    """A counter with an SI prefix: 23400000 -> 23.4 M."""
+    """A counter with an SI prefix: 23400000 -> 23.4 M; a whole number under 1000 as one (30.0 -> 30)."""
+    if abs(value) < 1000 and float(value).is_integer():
+        return "%d" % value
     for factor, prefix in ((1e12, " T"), (1e9, " G"), (1e6, " M"), (1e3, " k")):
         if abs(value) >= factor:
             return significant(value / factor) + prefix

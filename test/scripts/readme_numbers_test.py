@@ -234,7 +234,7 @@ def bench_figures():
         {"program": "lidar_bench", "context": {},
          "benchmarks": [
              {"name": "BM_Simulator_Step", "real_time": 27612.3, "cpu_time": 27500.0, "time_unit": "ns",
-              "iterations": 25000, "counters": {"rays_per_s": 3.73e6, "beams": 120}}]}]}
+              "iterations": 25000, "counters": {"rays_per_s": 3.73e6, "beams": 120.0, "share": 0.0317}}]}]}
 
 
 BENCH_PROV = dict(PROV, command="make bench")
@@ -259,7 +259,7 @@ class BenchSection(Fixture):
             "| particle_filter_bench | `BM_ParticleFilter_UpdateLidar` | 244 us | 250 us | items_per_second 4.10 M "
             "| 287x `BM_ParticleFilter_UpdateLidarNaive` |\n"
             "| particle_filter_bench | `BM_ParticleFilter_UpdateLidarNaive` | 70.1 ms | 71.0 ms |  |  |\n"
-            "| lidar_bench | `BM_Simulator_Step` | 27500 ns | 27612 ns | beams 120, rays_per_s 3.73 M |  |\n"
+            "| lidar_bench | `BM_Simulator_Step` | 27500 ns | 27612 ns | beams 120, rays_per_s 3.73 M, share 0.0317 |  |\n"
             "\n<!-- numbers:bench end -->", text)
         self.assertNotIn("failed", text)
         self.assertEqual(self.check(), "")
