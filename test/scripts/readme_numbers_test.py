@@ -135,7 +135,8 @@ class ShippedReadme(unittest.TestCase):
         readme = os.path.join(ROOT, "README.md")
         with open(readme) as f:
             kinds = readme_numbers.parse_sections(f.read(), readme)
-        self.assertLessEqual({"run", "compare"}, set(kinds), "README.md lost its run or compare section")
+        self.assertLessEqual({"run", "compare", "bench"}, set(kinds),
+                             "README.md lost its run, compare or bench section")
         diff = readme_numbers.check(readme, os.path.join(ROOT, "doc", "numbers"))
         self.assertEqual(diff, "", "README.md differs from doc/numbers (run `make readme-numbers`):\n" + diff)
 
