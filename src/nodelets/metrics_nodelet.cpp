@@ -3,7 +3,6 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
-#include <std_msgs/Header.h>
 #include <std_srvs/Trigger.h>
 
 #include <memory>
@@ -17,6 +16,7 @@
 #include "entropy_explorer/ros/metrics_conversions.h"
 #include "entropy_explorer/ros/metrics_params.h"
 #include "entropy_explorer/ros/simulator_messages.h"
+#include "entropy_explorer/ros/step_ack.h"
 
 namespace entropy_explorer {
 
@@ -42,13 +42,9 @@ class MetricsNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     const int q = config_.queue_size;
     metrics_pub_ = nh.advertise<Metrics>("metrics", q);
-    // A step listener of the simulator (simulator/step_ack): off the ring, this nodelet falls
-    // behind on a loaded machine (173 steps once), and what it had not published when the
-    // simulator ended the run at max_sim_time never reached the bag. The simulator now stays at
-    // most step_listeners/max_lag_steps ahead of it, and waits for it at the end.
-    ack_pub_ = nh.advertise<std_msgs::Header>("simulator/step_ack", 10, /*latch=*/true);
-    ack_.frame_id = "metrics";
-    ack_pub_.publish(ack_);  // stamp 0: joining
+    // Off the ring, this nodelet fell up to 173 steps behind on a loaded machine, and the
+    // metrics it had not published when the run ended at max_sim_time never reached the bag.
+    ack_ = std::make_unique<ros_sim::StepAck>(nh, "metrics");
     subs_.push_back(SubscribeSample("ground_truth", &ros_conv::TruePositionPart));
     subs_.push_back(SubscribeSample("odom", &ros_conv::OdometryPart));
     subs_.push_back(SubscribeSample("pose", &ros_conv::EstimatePart));
@@ -111,11 +107,7 @@ class MetricsNodelet : public nodelet::Nodelet {
   // The rest of this class runs with mutex_ held.
   void Handle(const metrics::StepOutcome& out) {
     if (out.publish) metrics_pub_.publish(ros_conv::ToMetricsMsg(*out.publish, clock_));
-    if (session_->steps() > acked_steps_) {
-      acked_steps_ = session_->steps();
-      ack_.stamp = clock_.StampOf(acked_steps_ - 1);
-      ack_pub_.publish(ack_);
-    }
+    if (session_->steps() > 0) ack_->Ack(clock_.StampOf(session_->steps() - 1));
     if (!out.end) return;
     EndLocked(*out.end);
     if (*out.end == metrics::RunEnding::kStopped) ros::requestShutdown();
@@ -152,9 +144,7 @@ class MetricsNodelet : public nodelet::Nodelet {
   std::unique_ptr<metrics::RunSession> session_;
   ros_msgs::StepClock clock_;
   ros::Publisher metrics_pub_;
-  ros::Publisher ack_pub_;
-  std_msgs::Header ack_;
-  std::int64_t acked_steps_ = 0;
+  std::unique_ptr<ros_sim::StepAck> ack_;
   std::vector<ros::Subscriber> subs_;
   ros::ServiceServer write_srv_;
   std::mutex mutex_;

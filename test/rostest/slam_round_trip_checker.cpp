@@ -38,7 +38,7 @@
 #include "entropy_explorer/LocalizationStatus.h"
 #include "entropy_explorer/SimulatorStatus.h"
 #include "entropy_explorer/core/world/world_loader.h"
-#include "step_ack.h"
+#include "entropy_explorer/ros/step_ack.h"
 
 namespace {
 
@@ -95,7 +95,7 @@ TEST(SlamRoundTrip, ErrorStaysBoundedAndEndsWellBelowNaiveOdometry) {
   std::uint64_t end_stamp = 0;  // the 11th zero command in a row (as slam_eval's end of a run)
   // The newest stamp of each per-step topic: a step is taken in when all four have reached it.
   ros::Time last_truth, last_odom, last_pose, last_cmd;
-  entropy_explorer::test::StepAck step_ack(nh, "slam_round_trip_checker");
+  entropy_explorer::ros_sim::StepAck step_ack(nh, "slam_round_trip_checker");
   auto ack = [&] {
     step_ack.Ack(std::min(std::min(last_truth, last_odom), std::min(last_pose, last_cmd)));
   };
