@@ -1,5 +1,7 @@
 """B. Beacon mapping: MSE per cycle for the four mappers and the report's table (overall, first
 20 steps, after; mean and std) over several seeds with 95 % confidence intervals."""
+import warnings
+
 import numpy as np
 
 from . import bagdata, plotting, stats
@@ -60,7 +62,9 @@ def analyse(runs, report, out_dir):
         length = min(len(series[r.name]["step"]) for r in rs)
         stack = np.array([series[r.name]["beacon_mse_m2"][:length] for r in rs])
         t = series[rs[0].name]["t"][:length]
-        with np.errstate(all="ignore"):
+        # Before a run's first mapped beacon its MSE is NaN: an all-NaN column has no median.
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
             med = np.nanmedian(stack, axis=0)
             lo, hi = np.nanpercentile(stack, 25, axis=0), np.nanpercentile(stack, 75, axis=0)
         ax.plot(t, med, color=plotting.COLORS[mapper], label=mapper)
