@@ -151,6 +151,15 @@ def package_config(name):
         return yaml.safe_load(f)
 
 
+# The topics explore.launch publishes once per step: the simulator's (every step up to the last),
+# and the ring's, which for the last step may be cut off by the shutdown (recording.test, soak).
+SIMULATOR_PER_STEP = ["/clock", "/scan", "/beacons/observed", "/odom", "/ground_truth",
+                      "/simulator/status"]
+RING_PER_STEP = ["/pose", "/beacons/map", "/localization/status", "/mapping/step",
+                 "/exploration/goal", "/exploration/status", "/plan", "/planner/status",
+                 "/cmd_vel_stamped", "/metrics"]
+
+
 def step_clock_ns():
     """(start, dt) of the simulator's step clock in integer ns: step k is stamped start + k dt
     (start_time_s and dt_s of config/simulator.yaml)."""

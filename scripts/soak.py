@@ -20,7 +20,10 @@ counts, each with the runs and the one command that reproduces each:
 - hangs: the wall time limit was reached;
 - collisions while localization held (mean error <= 0.15 m and max <= 0.5 m);
 - diverged runs: mean localization error over 0.15 m;
-- early stops: `no_candidates` below 95 % coverage.
+- early stops: `no_candidates` below 95 % coverage;
+- incomplete bags: every 5th run (soak000, soak005, ...) is recorded (`record:=`), and its bag
+  must hold every step on every per-step topic: the simulator's up to its last status, the
+  ring's up to the step before, and `metrics` for every step of the results JSON.
 Exit status 1 when any count is not 0, 0 otherwise. DIR/soak.csv has one row per run.
 """
 import argparse
@@ -48,7 +51,9 @@ SELECTORS = ["entropy", "frontier", "entropy_gain"]
 PLANNERS = ["astar", "rrt"]
 SENSORS = ["both", "beacons", "lidar"]
 HELD_MEAN_M, HELD_MAX_M, COVERAGE = 0.15, 0.5, 0.95
-FAILURE_KINDS = ("crash", "hang", "collision_while_held", "diverged", "early_stop")
+FAILURE_KINDS = ("crash", "hang", "collision_while_held", "diverged", "early_stop",
+                 "incomplete_bag")
+RECORD_EVERY = 5  # by index, not drawn: recording changes no other draw of a seed
 
 
 def draw_faults(rng, horizon_s, start):
@@ -116,6 +121,8 @@ def draw_runs(n, seed, out):
             with open(path, "w") as f:
                 f.write(draw_faults(rng, max_sim, world_start(world_path)))
             args["faults"] = path
+        if i % RECORD_EVERY == 0:
+            args["record"] = os.path.abspath(os.path.join(out, name, "run.bag"))
         run = ee_runs.Run(name, args, os.path.join(out, name), timeout_s=max_sim / 2.0 + 300)
         run.label = label
         runs.append((run, world_cmd))
@@ -128,6 +135,36 @@ def reproduce(run, world_cmd):
     return (world_cmd + " && " if world_cmd else "") + launch
 
 
+def bag_gaps(path, results):
+    """What a recorded run's bag lacks: one "topic: N of M steps missing (first at step K)" per
+    per-step topic with a gap (empty: complete). The expected steps: the simulator's topics up to
+    the bag's last simulator/status, the ring's up to the step before (the shutdown may cut the
+    last one off), `metrics` for the results JSON's steps."""
+    import rosbag
+    start_ns, dt_ns = ee_runs.step_clock_ns()
+    steps = {}
+    try:
+        with rosbag.Bag(path) as bag:
+            for topic, msg, _ in bag.read_messages(
+                    topics=ee_runs.SIMULATOR_PER_STEP + ee_runs.RING_PER_STEP):
+                stamp = msg.clock if topic == "/clock" else msg.header.stamp
+                steps.setdefault(topic, set()).add(int(round((stamp.to_nsec() - start_ns) / dt_ns)))
+    except (OSError, rosbag.ROSBagException) as e:
+        return ["%s: unreadable (%s)" % (path, e)]
+    last = max(steps.get("/simulator/status", {-1}))
+    gaps = []
+    for topic in ee_runs.SIMULATOR_PER_STEP + ee_runs.RING_PER_STEP:
+        if topic == "/metrics":
+            expected = range(int(results.get("steps") or 0))
+        else:
+            expected = range(last + 1 if topic in ee_runs.SIMULATOR_PER_STEP else last)
+        missing = [k for k in expected if k not in steps.get(topic, set())]
+        if missing:
+            gaps.append("%s: %d of %d steps missing (first at step %d)"
+                        % (topic, len(missing), len(expected), missing[0]))
+    return gaps
+
+
 def classify(run):
     """The failure kinds of a finished run (empty: it passed)."""
     if run.returncode == -1 and run.results is None:
@@ -136,6 +173,10 @@ def classify(run):
     if d is None:
         return ["crash"]
     kinds = []
+    if "record" in run.args:
+        run.bag_gaps = bag_gaps(run.args["record"], d)
+        if run.bag_gaps:
+            kinds.append("incomplete_bag")
     err = d.get("localization_error_m") or {}
     mean, mx = err.get("mean"), err.get("max")
     held = mean is not None and mean <= HELD_MEAN_M and mx is not None and mx <= HELD_MAX_M
@@ -153,7 +194,8 @@ def summary_lines(figures):
     f = figures
     lines = ["==== soak summary (seed %d) ====" % f["seed"],
              "runs: %d in %.0f s wall (%d at a time)" % (f["n"], f["wall_s"], f["jobs"])]
-    lines += ["%-22s %d" % (k + ":", f["counts"][k]) for k in FAILURE_KINDS]
+    # Kinds a soak of an older version did not count are left out, not shown as 0.
+    lines += ["%-22s %d" % (k + ":", f["counts"][k]) for k in FAILURE_KINDS if k in f["counts"]]
     lines += ["%s %s: %s" % (x["kind"], x["run"], x["reproduce"]) for x in f["failures"]]
     return lines
 
@@ -186,7 +228,8 @@ def main(argv=None):
         w = csv.writer(f)
         w.writerow(["run", "world", "seed", "beacon_mapper", "goal_selector", "planner",
                     "localization_sensors", "faults", "returncode", "stop_reason", "coverage",
-                    "error_mean_m", "error_max_m", "collisions", "failures", "reproduce"])
+                    "error_mean_m", "error_max_m", "collisions", "failures", "reproduce",
+                    "bag_gaps"])
         for run, world_cmd in drawn:
             kinds = classify(run)
             for k in kinds:
@@ -197,7 +240,8 @@ def main(argv=None):
                         run.args["goal_selector"], run.args["planner"],
                         run.args["localization_sensors"], "faults" in run.args, run.returncode,
                         d.get("stop_reason"), d.get("coverage"), err.get("mean"), err.get("max"),
-                        d.get("collisions"), " ".join(kinds), reproduce(run, world_cmd)])
+                        d.get("collisions"), " ".join(kinds), reproduce(run, world_cmd),
+                        "; ".join(getattr(run, "bag_gaps", []))])
     figures = {"n": a.n, "seed": a.seed, "jobs": a.jobs, "wall_s": wall,
                "counts": {k: len(runs) for k, runs in counts.items()},
                "failures": [{"kind": k, "run": run.name,
@@ -206,6 +250,8 @@ def main(argv=None):
     print()
     for line in summary_lines(figures):
         print(line)
+    for run, _ in counts["incomplete_bag"]:
+        print("incomplete_bag %s: %s" % (run.name, "; ".join(run.bag_gaps)))
     print("csv: %s" % os.path.join(out, "soak.csv"))
     provenance.write_numbers(os.path.join(out, "numbers.json"), "soak", prov, figures)
     print("numbers: %s" % os.path.join(out, "numbers.json"))

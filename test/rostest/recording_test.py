@@ -38,11 +38,8 @@ PARTICLES_EVERY_N_STEPS = ee_runs.package_config("localization.yaml")["particles
 
 MAX_SIM_TIME_S = 20.0
 
-SIMULATOR_PER_STEP = ["/clock", "/scan", "/beacons/observed", "/odom", "/ground_truth",
-                      "/simulator/status"]
-RING_PER_STEP = ["/pose", "/beacons/map", "/localization/status", "/mapping/step",
-                 "/exploration/goal", "/exploration/status", "/plan", "/planner/status",
-                 "/cmd_vel_stamped", "/metrics"]
+SIMULATOR_PER_STEP = ee_runs.SIMULATOR_PER_STEP
+RING_PER_STEP = ee_runs.RING_PER_STEP
 # Published on some steps only (every N steps, or latched once).
 SOMETIMES = ["/particles", "/map", "/world/markers", "/tf", "/cmd_vel"]
 TF_EVERY_STEP = [("odom", "base_link"), ("map", "base_link_truth")]

@@ -626,7 +626,10 @@ class SweepsWriteNumbers(unittest.TestCase):
         self.assertEqual(doc["provenance"]["command"], "scripts/soak.py --n 3 --seed 5 --out " + self.out)
         f = doc["figures"]
         self.assertEqual((f["n"], f["seed"], f["counts"]["diverged"]), (3, 5, 1))
-        self.assertEqual([x["run"] for x in f["failures"]], ["soak000"])
+        # soak000 is recorded (every 5th run), and the stand-in run wrote no bag.
+        self.assertEqual(f["counts"]["incomplete_bag"], 1)
+        self.assertEqual([(x["kind"], x["run"]) for x in f["failures"]],
+                         [("diverged", "soak000"), ("incomplete_bag", "soak000")])
         for line in soak.summary_lines(f):
             self.assertIn(line + "\n", printed.getvalue())
 

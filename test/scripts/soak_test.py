@@ -56,6 +56,74 @@ class Draw(unittest.TestCase):
                         self.assertLess(e["from_s"], e["to_s"])
 
 
+def write_bag(path, last_step, skip=(), ring_last=None, metrics_steps=None):
+    """A bag with every per-step topic at steps 0..last_step (ring topics to ring_last, metrics
+    to metrics_steps - 1), but the (topic, step) pairs in `skip`."""
+    import rosbag
+    import rospy
+    from geometry_msgs.msg import PoseStamped
+    from rosgraph_msgs.msg import Clock
+    start_ns, dt_ns = ee_runs.step_clock_ns()
+    ring_last = last_step - 1 if ring_last is None else ring_last
+    with rosbag.Bag(path, "w") as bag:
+        for topic in ee_runs.SIMULATOR_PER_STEP + ee_runs.RING_PER_STEP:
+            if topic == "/metrics":
+                top = (last_step if metrics_steps is None else metrics_steps - 1)
+            else:
+                top = last_step if topic in ee_runs.SIMULATOR_PER_STEP else ring_last
+            for k in range(top + 1):
+                if (topic, k) in skip:
+                    continue
+                t = rospy.Time(nsecs=start_ns + k * dt_ns)
+                if topic == "/clock":
+                    msg = Clock(clock=t)
+                else:
+                    msg = PoseStamped()
+                    msg.header.stamp = t
+                bag.write(topic, msg, t)
+
+
+class Bags(unittest.TestCase):
+    def test_every_fifth_run_is_recorded_into_its_folder(self):
+        with tempfile.TemporaryDirectory() as d:
+            runs = soak.draw_runs(12, 5, d)
+            recorded = [r.name for r, _ in runs if "record" in r.args]
+            self.assertEqual(recorded, ["soak000", "soak005", "soak010"])
+            for r, _ in runs:
+                if "record" in r.args:
+                    self.assertEqual(r.args["record"], os.path.join(os.path.abspath(r.out_dir), "run.bag"))
+
+    def test_a_complete_bag_has_no_gap(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "run.bag")
+            write_bag(path, 9)
+            self.assertEqual(soak.bag_gaps(path, {"steps": 10}), [])
+
+    def test_a_missing_step_a_cut_tail_and_missing_metrics_are_named(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "run.bag")
+            write_bag(path, 9, skip={("/scan", 4)}, ring_last=6, metrics_steps=8)
+            gaps = soak.bag_gaps(path, {"steps": 10})
+            self.assertIn("/scan: 1 of 10 steps missing (first at step 4)", gaps)
+            self.assertIn("/pose: 2 of 9 steps missing (first at step 7)", gaps)
+            self.assertIn("/metrics: 2 of 10 steps missing (first at step 8)", gaps)
+            self.assertNotIn("/odom", " ".join(gaps))
+            run = finished(0, result())
+            run.args = {"record": path}
+            self.assertEqual(soak.classify(run), ["incomplete_bag"])
+
+    def test_an_unreadable_bag_is_incomplete_and_named(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "run.bag")
+            with open(path, "w") as f:
+                f.write("not a bag")
+            gaps = soak.bag_gaps(path, {"steps": 10})
+            self.assertEqual(len(gaps), 1)
+            self.assertTrue(gaps[0].startswith(path + ": unreadable"), gaps)
+            missing = os.path.join(d, "none.bag")
+            self.assertTrue(soak.bag_gaps(missing, {"steps": 1})[0].startswith(missing + ": unreadable"))
+
+
 class Classify(unittest.TestCase):
     def test_rules(self):
         self.assertEqual(soak.classify(finished(0, result())), [])
