@@ -21,6 +21,20 @@ ValidationErrors ValidateControlLaw(const std::string& controller,
   return e;
 }
 
+void ReadControlLaw(const ros::NodeHandle& pnh, std::string* controller,
+                    control::PathFollowerConfig* follower, ValidationErrors* errors) {
+  Read(pnh, "controller", controller, errors);
+  Read(pnh, "pd/kp", &follower->pd.kp, errors);
+  Read(pnh, "pd/kd", &follower->pd.kd, errors);
+  Read(pnh, "pd/max_speed_mps", &follower->pd.max_speed_mps, errors);
+  Read(pnh, "pd/waypoint_tolerance_m", &follower->pd.waypoint_tolerance_m, errors);
+  Read(pnh, "open_loop/nominal_speed_mps", &follower->open_loop.nominal_speed_mps, errors);
+}
+
+void SetControlLaw(const std::string& controller, control::PathFollowerConfig* follower) {
+  if (const auto type = control::ParseControllerType(controller)) follower->controller = *type;
+}
+
 ValidationErrors ControllerNodeConfig::Validate() const {
   ValidationErrors e = ValidateControlLaw(controller, follower);
   if (!control::ParseWaypointAdvance(advance)) {
@@ -41,12 +55,8 @@ ControllerNodeConfig LoadControllerNodeConfig(const ros::NodeHandle& pnh) {
   ControllerNodeConfig c;
   control::PathFollowerConfig& f = c.follower;
   ValidationErrors e;
-  Read(pnh, "controller", &c.controller, &e);
-  Read(pnh, "pd/kp", &f.pd.kp, &e);
-  Read(pnh, "pd/kd", &f.pd.kd, &e);
-  Read(pnh, "pd/max_speed_mps", &f.pd.max_speed_mps, &e);
+  ReadControlLaw(pnh, &c.controller, &f, &e);
   Read(pnh, "pd/advance", &c.advance, &e);
-  Read(pnh, "pd/waypoint_tolerance_m", &f.pd.waypoint_tolerance_m, &e);
   control::SafetyConfig& s = f.safety;
   Read(pnh, "safety/enabled", &s.enabled, &e);
   Read(pnh, "safety/robot_radius_m", &s.robot_radius_m, &e);
@@ -57,7 +67,6 @@ ControllerNodeConfig LoadControllerNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "safety/guard_margin_m", &s.guard_margin_m, &e);
   Read(pnh, "safety/guard_horizon_steps", &s.guard_horizon_steps, &e);
   Read(pnh, "safety/guard_halvings", &s.guard_halvings, &e);
-  Read(pnh, "open_loop/nominal_speed_mps", &f.open_loop.nominal_speed_mps, &e);
   Read(pnh, "first_step_dt_s", &c.first_step_dt_s, &e);
   Read(pnh, "map_frame", &c.map_frame, &e);
   Read(pnh, "base_frame", &c.base_frame, &e);
@@ -70,7 +79,7 @@ ControllerNodeConfig LoadControllerNodeConfig(const ros::NodeHandle& pnh) {
                              : problem);
   }
   ThrowIfInvalid("controller (" + pnh.getNamespace() + ")", e);
-  if (const auto type = control::ParseControllerType(c.controller)) f.controller = *type;
+  SetControlLaw(c.controller, &f);
   if (const auto advance = control::ParseWaypointAdvance(c.advance)) f.pd.advance = *advance;
   return c;
 }

@@ -23,9 +23,8 @@ bool IsArray(const XmlRpcValue& v, int min_size) {
   return v.getType() == XmlRpcValue::TypeArray && v.size() >= min_size;
 }
 
-std::int64_t IntOr(const XmlRpcValue& v, std::int64_t fallback) {
-  return v.getType() == XmlRpcValue::TypeInt ? static_cast<int>(const_cast<XmlRpcValue&>(v))
-                                             : fallback;
+std::int64_t IntOr(XmlRpcValue& v, std::int64_t fallback) {
+  return v.getType() == XmlRpcValue::TypeInt ? static_cast<int>(v) : fallback;
 }
 
 // One XML-RPC call on a thread of its own, waited for at most timeout_s: a node that was

@@ -87,17 +87,11 @@ std::vector<Vec2> RouteFollowerConfig::PathFrom(const Vec2& start) const {
 
 RouteFollowerConfig LoadRouteFollowerConfig(const ros::NodeHandle& pnh) {
   RouteFollowerConfig c;
-  control::PathFollowerConfig& f = c.follower;
   ValidationErrors e;
   c.waypoints = ReadPointList(pnh, "waypoints", &e);
   Read(pnh, "loops", &c.loops, &e);
   Read(pnh, "pose_source", &c.pose_source, &e);
-  Read(pnh, "controller", &c.controller, &e);
-  Read(pnh, "pd/kp", &f.pd.kp, &e);
-  Read(pnh, "pd/kd", &f.pd.kd, &e);
-  Read(pnh, "pd/max_speed_mps", &f.pd.max_speed_mps, &e);
-  Read(pnh, "pd/waypoint_tolerance_m", &f.pd.waypoint_tolerance_m, &e);
-  Read(pnh, "open_loop/nominal_speed_mps", &f.open_loop.nominal_speed_mps, &e);
+  ReadControlLaw(pnh, &c.controller, &c.follower, &e);
   Read(pnh, "first_step_dt_s", &c.first_step_dt_s, &e);
   Read(pnh, "shutdown_when_done", &c.shutdown_when_done, &e);
   Read(pnh, "done_hold_steps", &c.done_hold_steps, &e);
@@ -108,7 +102,7 @@ RouteFollowerConfig LoadRouteFollowerConfig(const ros::NodeHandle& pnh) {
     e.push_back("parameter '" + pnh.resolveName(name) + "': " + problem);
   }
   ThrowIfInvalid("route follower (" + pnh.getNamespace() + ")", e);
-  if (const auto type = control::ParseControllerType(c.controller)) f.controller = *type;
+  SetControlLaw(c.controller, &c.follower);
   return c;
 }
 

@@ -163,9 +163,13 @@ bool SimulatorLoop::HoldForListeners() {
 bool SimulatorLoop::HoldForRemoteSubscribers(std::unique_lock<std::mutex>* lock,
                                              std::int64_t max_lag) {
   if (!config_.remote_subscribers.pace) return false;
+  const double now_s = ros::WallTime::now().toSec();
+  // With no remote subscriber known, roscpp's links are scanned every 20 ms wall, not every step:
+  // a subscriber that joins meanwhile is a few steps behind at most, far within its queue.
+  if (remote_->size() == 0 && max_lag > 0 && now_s - remote_scan_s_ < 0.02) return false;
+  remote_scan_s_ = now_s;
   lock->unlock();
   remote_->OnSent(remote_links_.Sent());
-  const double now_s = ros::WallTime::now().toSec();
   const double answer_s = std::min(1.0, config_.remote_subscribers.timeout_s);
   for (const std::string& node : remote_->NodesToAsk(now_s, max_lag)) {
     std::vector<sim::RemoteLinkCount> received;

@@ -30,6 +30,13 @@ struct ControllerNodeConfig {
 ValidationErrors ValidateControlLaw(const std::string& controller,
                                     const control::PathFollowerConfig& follower);
 
+/// Reads ~controller, ~pd/kp, ~pd/kd, ~pd/max_speed_mps, ~pd/waypoint_tolerance_m and
+/// ~open_loop/nominal_speed_mps into `controller` and `follower`, adding read errors to `errors`.
+void ReadControlLaw(const ros::NodeHandle& pnh, std::string* controller,
+                    control::PathFollowerConfig* follower, ValidationErrors* errors);
+/// Sets follower->controller from a valid `controller` name (after validation).
+void SetControlLaw(const std::string& controller, control::PathFollowerConfig* follower);
+
 /// Reads the controller's private parameters, sets follower.controller from `controller` and
 /// follower.pd.advance from `advance`;
 /// throws ConfigError listing every problem.

@@ -73,6 +73,7 @@ class SimulatorLoop {
   std::unique_ptr<sim::RemoteSubscribers> remote_;
   RemoteLinks remote_links_;
   double pre_start_clock_s_ = 0.0;  // wall time /clock was last published before step 0
+  double remote_scan_s_ = 0.0;      // wall time roscpp's remote links were last scanned
   ros_msgs::StepClock stamps_;
   std::unique_ptr<ros_msgs::SimulatorOutputs> outputs_;
   std::unique_ptr<ros_msgs::SimulatorStepMessages> step_msgs_;
