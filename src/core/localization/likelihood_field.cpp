@@ -37,6 +37,8 @@ ValidationErrors LikelihoodFieldConfig::Validate() const {
     Bad(&e, "occupied_log_odds", occupied_log_odds, "must be >= known_log_odds");
   if (!(Finite(unknown_distance_m) && unknown_distance_m >= 0.0))
     Bad(&e, "unknown_distance_m", unknown_distance_m, "must be >= 0");
+  if (obstacle_hits < 0 || obstacle_hits > mapping::HitCounts::kMaxCount)
+    Bad(&e, "obstacle_hits", obstacle_hits, "must be in [0, 65535]");
   if (min_obstacle_cells < 0) Bad(&e, "min_obstacle_cells", min_obstacle_cells, "must be >= 0");
   if (beams < 1) Bad(&e, "beams", beams, "must be >= 1");
   if (!(Finite(beam_weight) && beam_weight > 0.0 && beam_weight <= 1.0))
@@ -76,10 +78,28 @@ double LikelihoodField::LogLikelihoodAt(double distance_m) const {
 }
 
 float LikelihoodField::TableValue(int index) const {
-  return known_[index] ? static_cast<float>(LogLikelihoodAt(distance_m_[index])) : unknown_value_;
+  if (known_[index]) return static_cast<float>(LogLikelihoodAt(distance_m_[index]));
+  if (!config_.unknown_by_distance) return unknown_value_;
+  return static_cast<float>(
+      LogLikelihoodAt(std::min<double>(distance_m_[index], config_.unknown_distance_m)));
 }
 
-void LikelihoodField::Rebuild(const mapping::OccupancyGrid& grid) {
+bool LikelihoodField::ObstacleAt(const std::vector<float>& log_odds,
+                                 const mapping::HitCounts* hits, int i) const {
+  if (config_.obstacle_hits == 0) return log_odds[i] >= occupied_threshold_;
+  // Both kinds of evidence must agree: a cell the rays have made known free is no obstacle
+  // for a few endpoints (those of a filter that lost track, which would otherwise redraw the
+  // map to fit its wrong pose within two steps).
+  return hits->counts()[static_cast<std::size_t>(i)] >= config_.obstacle_hits &&
+         log_odds[i] > -known_threshold_;
+}
+
+bool LikelihoodField::KnownAt(const std::vector<float>& log_odds, bool obstacle, int i) const {
+  return obstacle || log_odds[i] >= occupied_threshold_ || log_odds[i] <= -known_threshold_;
+}
+
+void LikelihoodField::Rebuild(const mapping::OccupancyGrid& grid,
+                              const mapping::HitCounts* hits) {
   info_ = grid.info();
   const int n = info_.NumCells();
   const std::vector<float>& l = grid.log_odds();
@@ -89,11 +109,12 @@ void LikelihoodField::Rebuild(const mapping::OccupancyGrid& grid) {
   table_.assign(n, unknown_value_);
   obstacle_cells_ = 0;
   for (int i = 0; i < n; ++i) {
-    if (l[i] >= occupied_threshold_) {
+    const bool obstacle = ObstacleAt(l, hits, i);
+    if (obstacle) {
       free_mask_[i] = 0;
       ++obstacle_cells_;
     }
-    known_[i] = free_mask_[i] == 0 || l[i] <= -known_threshold_;
+    known_[i] = KnownAt(l, obstacle, i);
   }
   if (n > 0) RecomputeWindow(0, 0, info_.width, info_.height);
   initialised_ = true;
@@ -120,17 +141,22 @@ void LikelihoodField::RecomputeWindow(int x0, int y0, int x1, int y1) {
 }
 
 void LikelihoodField::Update(const mapping::OccupancyGrid& grid,
-                             const std::vector<int>* touched_cells) {
+                             const std::vector<int>* touched_cells,
+                             const mapping::HitCounts* hits) {
+  if (config_.obstacle_hits > 0 && (hits == nullptr || !(hits->info() == grid.info()))) {
+    throw std::invalid_argument(
+        "LikelihoodField::Update: lidar.obstacle_hits > 0 needs the endpoint counts of the "
+        "grid (HitCounts on the same GridInfo)");
+  }
   if (!initialised_ || touched_cells == nullptr || !(grid.info() == info_)) {
-    Rebuild(grid);
+    Rebuild(grid, hits);
     return;
   }
   const std::vector<float>& l = grid.log_odds();
   int x0 = info_.width, y0 = info_.height, x1 = -1, y1 = -1;
   for (int index : *touched_cells) {
-    const float v = l[index];
-    const bool obstacle = v >= occupied_threshold_;
-    const bool known = obstacle || v <= -known_threshold_;
+    const bool obstacle = ObstacleAt(l, hits, index);
+    const bool known = KnownAt(l, obstacle, index);
     if (obstacle != (free_mask_[index] == 0)) {
       free_mask_[index] = obstacle ? 0 : 255;
       obstacle_cells_ += obstacle ? 1 : -1;
@@ -247,14 +273,20 @@ void LikelihoodField::LogLikelihoodsBruteForce(const double* x, const double* y,
     for (int j = 0; j < beams.size(); ++j) {
       const Vec2 e(x[i] + c * beams.x[j] - s * beams.y[j], y[i] + s * beams.x[j] + c * beams.y[j]);
       const Cell cell = info_.WorldToCell(e);
-      if (!initialised_ || !info_.Contains(cell) || !known_[info_.Index(cell)]) {
+      if (!initialised_ || !info_.Contains(cell)) {
+        sum += unknown_value_;
+        continue;
+      }
+      const bool known = known_[info_.Index(cell)];
+      if (!known && !config_.unknown_by_distance) {
         sum += unknown_value_;
         continue;
       }
       const Vec2 centre = info_.CellCenter(cell);
       double best = std::numeric_limits<double>::infinity();
       for (const Vec2& o : obstacles) best = std::min(best, (o - centre).squaredNorm());
-      sum += LogLikelihoodAt(std::sqrt(best));
+      const double d = std::sqrt(best);
+      sum += LogLikelihoodAt(known ? d : std::min(d, config_.unknown_distance_m));
     }
     out[i] = config_.beam_weight * sum;
   }

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 namespace entropy_explorer::localization {
@@ -44,10 +46,11 @@ TEST(LikelihoodFieldConfigTest, DefaultsValidateAndEveryBadValueIsNamed) {
   c.beam_weight = 1.5;
   c.occupied_log_odds = 0.5;  // below known_log_odds
   c.max_distance_m = -1.0;
+  c.obstacle_hits = -1;
   const ValidationErrors e = c.Validate();
-  ASSERT_EQ(e.size(), 6u);
+  ASSERT_EQ(e.size(), 7u);
   for (const char* field : {"sigma_hit_m", "z_rand", "beams", "beam_weight", "occupied_log_odds",
-                            "max_distance_m"}) {
+                            "max_distance_m", "obstacle_hits"}) {
     bool found = false;
     for (const std::string& m : e) found |= m.find(field) != std::string::npos;
     EXPECT_TRUE(found) << field;
@@ -216,6 +219,167 @@ TEST(LikelihoodFieldTest, KnownFreeAtAgreesWithKnownFreeCells) {
     }
   }
   EXPECT_FALSE(field.KnownFreeAt(info.origin - Vec2(1.0, 1.0), 0.0)) << "outside the grid";
+}
+
+// Endpoint counts on `grid`'s GridInfo, every count 0.
+mapping::HitCounts CountsAt(const mapping::OccupancyGrid& grid) {
+  mapping::HitCounts hits;
+  hits.Reset(grid.info());
+  return hits;
+}
+
+// One endpoint in `cell`, from a one-ray scan ending on the cell's centre.
+void AddHit(mapping::HitCounts* hits, const Cell& cell, std::vector<int>* touched) {
+  const float range = 0.5f;
+  mapping::ScanView v;
+  v.origin = hits->info().CellCenter(cell) - Vec2(0.5, 0.0);
+  v.ranges = &range;
+  v.count = 1;
+  v.range_min_m = 0.1;
+  v.range_max_m = 5.0;
+  ASSERT_EQ(hits->AddEndpoints(v, touched), 1);
+}
+
+TEST(LikelihoodFieldTest, WithObstacleHitsAnObstacleIsACountedCellTheRaysDoNotCallFree) {
+  mapping::OccupancyGrid grid = MakeGrid(30, 20);
+  mapping::HitCounts hits = CountsAt(grid);
+  std::vector<int> touched;
+  // (5, 5): 2 hits, unknown log-odds -> obstacle. (8, 5): 2 hits but known free -> none.
+  // (11, 5): 1 hit, log-odds above occupied_log_odds -> known, no obstacle. (14, 5): 3 hits,
+  // weakly free (above -known_log_odds) -> obstacle.
+  for (int k = 0; k < 2; ++k) {
+    AddHit(&hits, Cell(5, 5), &touched);
+    AddHit(&hits, Cell(8, 5), &touched);
+  }
+  AddHit(&hits, Cell(11, 5), &touched);
+  for (int k = 0; k < 3; ++k) AddHit(&hits, Cell(14, 5), &touched);
+  Set(&grid, Cell(8, 5), -3.0f, &touched);
+  Set(&grid, Cell(11, 5), 5.0f, &touched);
+  Set(&grid, Cell(14, 5), -0.5f, &touched);
+  LikelihoodFieldConfig config;
+  config.obstacle_hits = 2;
+  config.min_obstacle_cells = 0;
+  LikelihoodField field(config);
+  field.Update(grid, nullptr, &hits);
+  EXPECT_EQ(field.obstacle_cells(), 2);
+  EXPECT_EQ(field.Distance(Cell(5, 5)), 0.0f);
+  EXPECT_EQ(field.Distance(Cell(14, 5)), 0.0f);
+  EXPECT_GT(field.Distance(Cell(8, 5)), 0.0f);
+  EXPECT_GT(field.Distance(Cell(11, 5)), 0.0f);
+  EXPECT_TRUE(field.KnownAt(grid.info().CellCenter(Cell(11, 5))));
+  EXPECT_TRUE(field.KnownAt(grid.info().CellCenter(Cell(5, 5))));
+  // The log-odds rule on the same grid sees only (11, 5).
+  LikelihoodFieldConfig by_log_odds = config;
+  by_log_odds.obstacle_hits = 0;
+  LikelihoodField classic(by_log_odds);
+  classic.Update(grid, nullptr);
+  EXPECT_EQ(classic.obstacle_cells(), 1);
+  EXPECT_EQ(classic.Distance(Cell(11, 5)), 0.0f);
+}
+
+TEST(LikelihoodFieldTest, WithObstacleHitsUpdateRefusesMissingOrMisalignedCounts) {
+  mapping::OccupancyGrid grid = MakeGrid(30, 20);
+  LikelihoodFieldConfig config;
+  config.obstacle_hits = 2;
+  LikelihoodField field(config);
+  EXPECT_THROW(field.Update(grid, nullptr), std::invalid_argument);
+  mapping::HitCounts other;
+  other.Reset(MakeGrid(31, 20).info());
+  EXPECT_THROW(field.Update(grid, nullptr, &other), std::invalid_argument);
+  const mapping::HitCounts hits = CountsAt(grid);
+  EXPECT_NO_THROW(field.Update(grid, nullptr, &hits));
+  LikelihoodFieldConfig bad = config;
+  bad.obstacle_hits = -1;
+  EXPECT_THROW(LikelihoodField{bad}, std::invalid_argument);
+  bad.obstacle_hits = 70000;
+  EXPECT_THROW(LikelihoodField{bad}, std::invalid_argument);
+}
+
+TEST(LikelihoodFieldTest, WithObstacleHitsIncrementalUpdatesEqualAFullRebuild) {
+  mapping::OccupancyGrid grid = MakeGrid(50, 40);
+  mapping::HitCounts hits = CountsAt(grid);
+  LikelihoodFieldConfig config;
+  config.obstacle_hits = 2;
+  config.unknown_by_distance = true;
+  LikelihoodField incremental(config);
+  incremental.Update(grid, nullptr, &hits);
+  std::mt19937_64 rng(17);
+  for (int round = 0; round < 30; ++round) {
+    std::vector<int> touched;
+    const int cx = rng() % 50, cy = rng() % 40;
+    for (int k = 0; k < 12; ++k) {
+      const Cell c(std::clamp<int>(cx + static_cast<int>(rng() % 9) - 4, 0, 49),
+                   std::clamp<int>(cy + static_cast<int>(rng() % 9) - 4, 0, 39));
+      if (rng() % 2 == 0) {
+        AddHit(&hits, c, &touched);
+      } else {
+        const float values[] = {-3.0f, -0.5f, 0.0f, 2.5f};
+        Set(&grid, c, values[rng() % 4], &touched);
+      }
+    }
+    incremental.Update(grid, &touched, &hits);
+    LikelihoodField full(config);
+    full.Update(grid, nullptr, &hits);
+    ASSERT_EQ(incremental.obstacle_cells(), full.obstacle_cells()) << "round " << round;
+    for (int y = 0; y < 40; ++y) {
+      for (int x = 0; x < 50; ++x) {
+        const Vec2 p = grid.info().CellCenter(Cell(x, y));
+        ASSERT_EQ(incremental.LogLikelihoodAtPoint(p), full.LogLikelihoodAtPoint(p))
+            << "round " << round << " cell " << x << ", " << y;
+      }
+    }
+  }
+}
+
+// unknown_by_distance: an endpoint on an unknown cell scores as its distance to the nearest
+// obstacle, but no worse than unknown_distance_m; the batch scores still equal brute force.
+TEST(LikelihoodFieldTest, UnknownByDistanceScoresUnknownCellsByTheirDistanceUpToTheCap) {
+  mapping::OccupancyGrid grid = MakeGrid(80, 80);
+  std::vector<int> touched;
+  for (int i = 0; i < 80; ++i) Set(&grid, Cell(i, 40), 6.0f, &touched);
+  for (int i = 0; i < 80; ++i) Set(&grid, Cell(i, 39), -3.0f, &touched);  // free in front
+  LikelihoodFieldConfig config;
+  config.min_obstacle_cells = 0;
+  config.unknown_by_distance = true;
+  config.unknown_distance_m = 0.25;
+  LikelihoodField field(config);
+  field.Update(grid, nullptr);
+  const GridInfo& info = grid.info();
+  // Behind the wall (unknown): 0.1, 0.2 m score as such; 0.3 m and beyond as 0.25 m.
+  EXPECT_FALSE(field.KnownAt(info.CellCenter(Cell(20, 41))));
+  EXPECT_NEAR(field.LogLikelihoodAtPoint(info.CellCenter(Cell(20, 41))), field.LogLikelihoodAt(0.1),
+              1e-5);
+  EXPECT_NEAR(field.LogLikelihoodAtPoint(info.CellCenter(Cell(20, 42))), field.LogLikelihoodAt(0.2),
+              1e-5);
+  for (int y : {43, 50, 79}) {
+    EXPECT_NEAR(field.LogLikelihoodAtPoint(info.CellCenter(Cell(20, y))),
+                field.LogLikelihoodAt(0.25), 1e-5)
+        << y;
+  }
+  // Just behind the wall costs what just in front costs (the known free row 39 is 0.1 m off).
+  EXPECT_NEAR(field.LogLikelihoodAtPoint(info.CellCenter(Cell(20, 41))),
+              field.LogLikelihoodAtPoint(info.CellCenter(Cell(20, 39))), 1e-5);
+  // Off the grid: the unknown value.
+  EXPECT_NEAR(field.LogLikelihoodAtPoint(Vec2(100.0, 100.0)), field.unknown_value(), 1e-6);
+  BeamEndpoints beams;
+  for (int j = 0; j < 24; ++j) {
+    const double a = j * 2.0 * M_PI / 24.0;
+    beams.x.push_back((0.3 + 0.15 * j) * std::cos(a));
+    beams.y.push_back((0.3 + 0.15 * j) * std::sin(a));
+  }
+  std::vector<double> x, y;
+  for (int i = 0; i < 40; ++i) {
+    x.push_back(1.0123 + 0.137 * i);
+    y.push_back(0.9871 + 0.0731 * i);
+  }
+  std::vector<double> fast(x.size()), slow(x.size());
+  for (double yaw : {0.0, 1.1}) {
+    field.LogLikelihoods(x.data(), y.data(), static_cast<int>(x.size()), yaw, nullptr, beams,
+                         fast.data());
+    field.LogLikelihoodsBruteForce(x.data(), y.data(), static_cast<int>(x.size()), yaw, beams,
+                                   slow.data());
+    for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(fast[i], slow[i], 1e-4) << yaw;
+  }
 }
 
 TEST(SelectBeamsTest, EvenlySpacedAndSkipsBeamsWithoutAReturn) {

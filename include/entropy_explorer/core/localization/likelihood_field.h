@@ -5,6 +5,7 @@
 
 #include "entropy_explorer/core/common/grid_info.h"
 #include "entropy_explorer/core/common/types.h"
+#include "entropy_explorer/core/mapping/hit_counts.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
 
 namespace entropy_explorer::localization {
@@ -35,6 +36,18 @@ struct LikelihoodFieldConfig {
   /// the particles that see the wall where it is.)
   double known_log_odds = 1.0;
   double unknown_distance_m = 0.2;
+  /// false: every endpoint off the known cells scores as if unknown_distance_m from an
+  /// obstacle. true: as its own distance to the nearest obstacle, but no farther than
+  /// unknown_distance_m; so an endpoint just behind a wall (in its unseen inside) costs what
+  /// one just in front of it costs, instead of more, which drew every estimate towards the
+  /// walls it sees best (those behind it on the way, SPEC section 9).
+  bool unknown_by_distance = false;
+  /// 0: a cell is an obstacle when L >= occupied_log_odds. N > 0: when at least N scan
+  /// endpoints fell in it (Update's `hits`, mapping::HitCounts); the log-odds still tell the
+  /// known free cells. Rays crossing a wall at grazing incidence lower the log-odds of its
+  /// face and never of the cells behind it, so a log-odds wall drifts away from the robot as
+  /// it is seen more often; endpoint counts stay on the face.
+  int obstacle_hits = 0;
   /// The field is used only once the map holds at least this many obstacle cells.
   int min_obstacle_cells = 100;
   /// Beams scored per scan (evenly spaced over the scan), and the weight of each beam's
@@ -71,7 +84,11 @@ class LikelihoodField {
   /// Brings the field up to `grid`. `touched_cells` are the cells changed since the last
   /// call (OccupancyGrid::IntegrateScan's list); nullptr, a first call or a grid whose
   /// GridInfo changed (growth) rebuild everything.
-  void Update(const mapping::OccupancyGrid& grid, const std::vector<int>* touched_cells);
+  /// `hits` are the endpoint counts on grid.info() (required when obstacle_hits > 0, else
+  /// ignored); `touched_cells` must then also list the cells whose count changed. Throws
+  /// std::invalid_argument when obstacle_hits > 0 and `hits` is missing or on another grid.
+  void Update(const mapping::OccupancyGrid& grid, const std::vector<int>* touched_cells,
+              const mapping::HitCounts* hits = nullptr);
 
   /// True once the map holds min_obstacle_cells obstacle cells.
   bool Active() const { return obstacle_cells_ >= config_.min_obstacle_cells; }
@@ -116,9 +133,13 @@ class LikelihoodField {
  private:
   /// min(clearance_m, max_distance_m), the clearance KnownFreeCells and KnownFreeAt compare with.
   float ClampedClearance(double clearance_m) const;
+  /// Cell index i's obstacle and known states under the config's rules.
+  bool ObstacleAt(const std::vector<float>& log_odds, const mapping::HitCounts* hits,
+                  int i) const;
+  bool KnownAt(const std::vector<float>& log_odds, bool obstacle, int i) const;
   /// Cell index i is known, no obstacle and at least `clearance` from every obstacle.
   bool KnownFreeIndex(int i, float clearance) const;
-  void Rebuild(const mapping::OccupancyGrid& grid);
+  void Rebuild(const mapping::OccupancyGrid& grid, const mapping::HitCounts* hits);
   /// Recomputes distances and table in cells [x0, x1) x [y0, y1) from the obstacle mask.
   void RecomputeWindow(int x0, int y0, int x1, int y1);
   float TableValue(int index) const;
