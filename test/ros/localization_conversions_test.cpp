@@ -288,6 +288,7 @@ TEST(LocalizationNodeConfigTest, EveryInvalidNumberIsReportedTogether) {
   c.markers_every_n_steps = -3;
   c.markers_sigma_scale = 0.0;
   c.sync_queue_size = 0;
+  c.localizer.slam.lidar.obstacle_hits = -2;
   const ValidationErrors e = c.Validate();
   EXPECT_TRUE(HasMessageContaining(e, "num_particles = 0"));
   EXPECT_TRUE(HasMessageContaining(e, "process_noise_std_m = -0.01"));
@@ -298,7 +299,8 @@ TEST(LocalizationNodeConfigTest, EveryInvalidNumberIsReportedTogether) {
   EXPECT_TRUE(HasMessageContaining(e, "markers_every_n_steps"));
   EXPECT_TRUE(HasMessageContaining(e, "markers_sigma_scale"));
   EXPECT_TRUE(HasMessageContaining(e, "sync_queue_size"));
-  EXPECT_EQ(e.size(), 9u);
+  EXPECT_TRUE(HasMessageContaining(e, "obstacle_hits = -2"));
+  EXPECT_EQ(e.size(), 10u);
 }
 
 TEST(LocalizationNodeConfigTest, AnUnknownStartIsAnError) {

@@ -10,6 +10,14 @@
 
 namespace entropy_explorer::localization {
 
+LikelihoodFieldConfig OwnMapLikelihoodField() {
+  LikelihoodFieldConfig c;
+  c.obstacle_hits = 2;
+  c.unknown_by_distance = true;
+  c.unknown_distance_m = 0.1;
+  return c;
+}
+
 const char* ToString(Sensors sensors) {
   switch (sensors) {
     case Sensors::kBeacons:
@@ -249,12 +257,19 @@ void Slam::IntegrateScan(const mapping::ScanView& scan) {
         mapping::OccupancyGrid::GridForBounds(lo, hi, 5.0, config_.lidar_map_resolution_m);
     if (info.NumCells() == 0) return;
     lidar_map_ = std::make_unique<mapping::OccupancyGrid>(info, config_.lidar_map);
+    hits_.Reset(info);
   }
   if (!lidar_map_->GrowToContain(lo, hi, 5.0)) return;
   const GridInfo before = field_.info();
   const mapping::ScanIntegrationStats st = lidar_map_->IntegrateScan(at_mean, &touched_);
   if (st.status != mapping::ScanStatus::kOk) return;
-  field_.Update(*lidar_map_, before == lidar_map_->info() ? &touched_ : nullptr);
+  const bool count_hits = config_.lidar.obstacle_hits > 0;
+  if (count_hits) {
+    hits_.Follow(lidar_map_->info());
+    hits_.AddEndpoints(at_mean, &touched_);
+  }
+  field_.Update(*lidar_map_, before == lidar_map_->info() ? &touched_ : nullptr,
+                count_hits ? &hits_ : nullptr);
 }
 
 const ParticleFilter& Slam::filter() const { return fastslam_ ? fastslam_->particles() : *pf_; }

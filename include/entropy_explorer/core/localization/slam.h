@@ -26,6 +26,12 @@ const char* ToString(Sensors sensors);
 /// "beacons", "lidar" or "both"; nullopt for anything else.
 std::optional<Sensors> ParseSensors(const std::string& name);
 
+/// The LiDAR model on the filter's own map (config/localization.yaml's lidar block): obstacles
+/// are cells with obstacle_hits = 2 endpoints, and an endpoint off the known cells scores by its
+/// distance to them up to unknown_distance_m = 0.1 m. Chosen on replays of 14 recorded runs
+/// (README, "LiDAR against its own map").
+LikelihoodFieldConfig OwnMapLikelihoodField();
+
 struct SlamConfig {
   ParticleFilterConfig pf;
   /// mapper.type == kFastSlam runs FastSlam as the whole filter (with pf's particle settings);
@@ -34,7 +40,7 @@ struct SlamConfig {
   Sensors sensors = Sensors::kBoth;
   /// The LiDAR model and the filter's own log-odds map it is weighed against (built from the
   /// scans at the estimate, only while tracking), cell size in metres.
-  LikelihoodFieldConfig lidar;
+  LikelihoodFieldConfig lidar = OwnMapLikelihoodField();
   mapping::OccupancyGridConfig lidar_map;
   double lidar_map_resolution_m = 0.1;
   /// Divergence detection and particle injection (with the LiDAR only).
@@ -125,6 +131,8 @@ class Slam {
   LikelihoodField field_;
   AugmentedMcl mcl_;
   std::unique_ptr<mapping::OccupancyGrid> lidar_map_;
+  /// Endpoint counts on lidar_map_'s grid (only with lidar.obstacle_hits > 0).
+  mapping::HitCounts hits_;
   std::mt19937_64 recovery_rng_;
   int next_injection_step_ = 0;
   /// A far place recovery proposed and is confirming (RecoveryConfig::far_confirm_steps): its
