@@ -9,11 +9,13 @@
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
 #include "entropy_explorer/core/sim/simulator.h"
 #include "../sim/test_worlds.h"
+#include "lidar_view.h"
 
 namespace entropy_explorer::localization {
 namespace {
 
 using sim::testing::BoxWorld;
+using testing::LidarView;
 using sim::testing::Rect;
 
 // A 24 x 12 m hall with two 14 m shelves: three long aisles, no beacons.
@@ -23,19 +25,6 @@ world::World Hall() {
   w.obstacles.push_back(Rect(5.0, 4.0, 19.0, 4.6));  // a long shelf
   w.obstacles.push_back(Rect(5.0, 7.4, 19.0, 8.0));  // another
   return w;
-}
-
-mapping::ScanView View(const std::vector<float>& ranges, const sim::LidarConfig& lidar,
-                       const Vec2& origin) {
-  mapping::ScanView scan;
-  scan.origin = origin;
-  scan.ranges = ranges.data();
-  scan.count = static_cast<int>(ranges.size());
-  scan.angle_min_rad = lidar.angle_min_rad;
-  scan.angle_increment_rad = lidar.angle_increment_rad;
-  scan.range_min_m = lidar.min_range_m;
-  scan.range_max_m = lidar.max_range_m;
-  return scan;
 }
 
 // Mean error of a LiDAR-only Slam driving the hall's loop with `lidar`.
@@ -69,7 +58,7 @@ double SlamMeanError(const LikelihoodFieldConfig& lidar, std::uint64_t seed, dou
     const Vec2 displacement = odom - last_odom;
     last_odom = odom;
     simulator.Scan(&ranges);
-    const mapping::ScanView scan = View(ranges, simulator.lidar(), Vec2::Zero());
+    const mapping::ScanView scan = LidarView(ranges, simulator.lidar());
     slam.Step(displacement, {}, simulator.camera_covariance(), &scan);
     const double e = (slam.Mean() - simulator.true_position()).norm();
     sum += e;

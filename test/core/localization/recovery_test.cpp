@@ -9,11 +9,13 @@
 #include "entropy_explorer/core/localization/slam.h"
 #include "entropy_explorer/core/sim/simulator.h"
 #include "../sim/test_worlds.h"
+#include "lidar_view.h"
 
 namespace entropy_explorer::localization {
 namespace {
 
 using sim::testing::BoxWorld;
+using testing::LidarView;
 using sim::testing::Rect;
 
 TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
@@ -239,18 +241,6 @@ world::World Room() {
   w.obstacles.push_back(Rect(13.0, 6.5, 13.5, 9.5));
   w.beacons = {Vec2(1.0, 1.0), Vec2(19.0, 1.0), Vec2(10.0, 13.0), Vec2(4.0, 11.0)};
   return w;
-}
-
-// A view of `ranges` with the simulated LiDAR's geometry (its beam angles and range limits).
-mapping::ScanView LidarView(const std::vector<float>& ranges, const sim::LidarConfig& lidar) {
-  mapping::ScanView scan;
-  scan.ranges = ranges.data();
-  scan.count = static_cast<int>(ranges.size());
-  scan.angle_min_rad = lidar.angle_min_rad;
-  scan.angle_increment_rad = lidar.angle_increment_rad;
-  scan.range_min_m = lidar.min_range_m;
-  scan.range_max_m = lidar.max_range_m;
-  return scan;
 }
 
 // Drives a loop (3,3) -> (17,3) -> (17,11) -> (3,11) -> (3,3) at 1 m/s. At step `kidnap_step`
