@@ -55,8 +55,7 @@ lidar:
                               # wall's face away, so it drifts from the robot)
   occupied_log_odds: 2.0      # with obstacle_hits 0: obstacles are L >= 2 (P >= 0.88)
   known_log_odds: 1.0         # endpoints on cells neither obstacles nor free with L <= -1 ...
-  unknown_distance_m: 0.1     # ... as if this far from an obstacle, or ...
-  unknown_by_distance: true   # ... as far as they are, when nearer (false: all this far)
+  unknown_distance_m: 0.1     # ... as if this far from an obstacle (a free cell by a wall)
   min_obstacle_cells: 100     # the LiDAR weighs only once the map has this many obstacle cells
   map_resolution_m: 0.1       # cell size of the filter's own map
 recovery:                     # augmented MCL (Probabilistic Robotics 8.3.5), with the LiDAR only

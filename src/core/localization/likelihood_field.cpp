@@ -78,10 +78,7 @@ double LikelihoodField::LogLikelihoodAt(double distance_m) const {
 }
 
 float LikelihoodField::TableValue(int index) const {
-  if (known_[index]) return static_cast<float>(LogLikelihoodAt(distance_m_[index]));
-  if (!config_.unknown_by_distance) return unknown_value_;
-  return static_cast<float>(
-      LogLikelihoodAt(std::min<double>(distance_m_[index], config_.unknown_distance_m)));
+  return known_[index] ? static_cast<float>(LogLikelihoodAt(distance_m_[index])) : unknown_value_;
 }
 
 bool LikelihoodField::ObstacleAt(const std::vector<float>& log_odds,
@@ -273,20 +270,14 @@ void LikelihoodField::LogLikelihoodsBruteForce(const double* x, const double* y,
     for (int j = 0; j < beams.size(); ++j) {
       const Vec2 e(x[i] + c * beams.x[j] - s * beams.y[j], y[i] + s * beams.x[j] + c * beams.y[j]);
       const Cell cell = info_.WorldToCell(e);
-      if (!initialised_ || !info_.Contains(cell)) {
-        sum += unknown_value_;
-        continue;
-      }
-      const bool known = known_[info_.Index(cell)];
-      if (!known && !config_.unknown_by_distance) {
+      if (!initialised_ || !info_.Contains(cell) || !known_[info_.Index(cell)]) {
         sum += unknown_value_;
         continue;
       }
       const Vec2 centre = info_.CellCenter(cell);
       double best = std::numeric_limits<double>::infinity();
       for (const Vec2& o : obstacles) best = std::min(best, (o - centre).squaredNorm());
-      const double d = std::sqrt(best);
-      sum += LogLikelihoodAt(known ? d : std::min(d, config_.unknown_distance_m));
+      sum += LogLikelihoodAt(std::sqrt(best));
     }
     out[i] = config_.beam_weight * sum;
   }

@@ -13,7 +13,6 @@ namespace entropy_explorer::localization {
 LikelihoodFieldConfig OwnMapLikelihoodField() {
   LikelihoodFieldConfig c;
   c.obstacle_hits = 2;
-  c.unknown_by_distance = true;
   c.unknown_distance_m = 0.1;
   return c;
 }

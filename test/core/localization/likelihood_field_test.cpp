@@ -300,7 +300,6 @@ TEST(LikelihoodFieldTest, WithObstacleHitsIncrementalUpdatesEqualAFullRebuild) {
   mapping::HitCounts hits = CountsAt(grid);
   LikelihoodFieldConfig config;
   config.obstacle_hits = 2;
-  config.unknown_by_distance = true;
   LikelihoodField incremental(config);
   incremental.Update(grid, nullptr, &hits);
   std::mt19937_64 rng(17);
@@ -328,57 +327,6 @@ TEST(LikelihoodFieldTest, WithObstacleHitsIncrementalUpdatesEqualAFullRebuild) {
             << "round " << round << " cell " << x << ", " << y;
       }
     }
-  }
-}
-
-// unknown_by_distance: an endpoint on an unknown cell scores as its distance to the nearest
-// obstacle, but no worse than unknown_distance_m; the batch scores still equal brute force.
-TEST(LikelihoodFieldTest, UnknownByDistanceScoresUnknownCellsByTheirDistanceUpToTheCap) {
-  mapping::OccupancyGrid grid = MakeGrid(80, 80);
-  std::vector<int> touched;
-  for (int i = 0; i < 80; ++i) Set(&grid, Cell(i, 40), 6.0f, &touched);
-  for (int i = 0; i < 80; ++i) Set(&grid, Cell(i, 39), -3.0f, &touched);  // free in front
-  LikelihoodFieldConfig config;
-  config.min_obstacle_cells = 0;
-  config.unknown_by_distance = true;
-  config.unknown_distance_m = 0.25;
-  LikelihoodField field(config);
-  field.Update(grid, nullptr);
-  const GridInfo& info = grid.info();
-  // Behind the wall (unknown): 0.1, 0.2 m score as such; 0.3 m and beyond as 0.25 m.
-  EXPECT_FALSE(field.KnownAt(info.CellCenter(Cell(20, 41))));
-  EXPECT_NEAR(field.LogLikelihoodAtPoint(info.CellCenter(Cell(20, 41))), field.LogLikelihoodAt(0.1),
-              1e-5);
-  EXPECT_NEAR(field.LogLikelihoodAtPoint(info.CellCenter(Cell(20, 42))), field.LogLikelihoodAt(0.2),
-              1e-5);
-  for (int y : {43, 50, 79}) {
-    EXPECT_NEAR(field.LogLikelihoodAtPoint(info.CellCenter(Cell(20, y))),
-                field.LogLikelihoodAt(0.25), 1e-5)
-        << y;
-  }
-  // Just behind the wall costs what just in front costs (the known free row 39 is 0.1 m off).
-  EXPECT_NEAR(field.LogLikelihoodAtPoint(info.CellCenter(Cell(20, 41))),
-              field.LogLikelihoodAtPoint(info.CellCenter(Cell(20, 39))), 1e-5);
-  // Off the grid: the unknown value.
-  EXPECT_NEAR(field.LogLikelihoodAtPoint(Vec2(100.0, 100.0)), field.unknown_value(), 1e-6);
-  BeamEndpoints beams;
-  for (int j = 0; j < 24; ++j) {
-    const double a = j * 2.0 * M_PI / 24.0;
-    beams.x.push_back((0.3 + 0.15 * j) * std::cos(a));
-    beams.y.push_back((0.3 + 0.15 * j) * std::sin(a));
-  }
-  std::vector<double> x, y;
-  for (int i = 0; i < 40; ++i) {
-    x.push_back(1.0123 + 0.137 * i);
-    y.push_back(0.9871 + 0.0731 * i);
-  }
-  std::vector<double> fast(x.size()), slow(x.size());
-  for (double yaw : {0.0, 1.1}) {
-    field.LogLikelihoods(x.data(), y.data(), static_cast<int>(x.size()), yaw, nullptr, beams,
-                         fast.data());
-    field.LogLikelihoodsBruteForce(x.data(), y.data(), static_cast<int>(x.size()), yaw, beams,
-                                   slow.data());
-    for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(fast[i], slow[i], 1e-4) << yaw;
   }
 }
 

@@ -69,11 +69,11 @@ double SlamMeanError(const LikelihoodFieldConfig& lidar, std::uint64_t seed, dou
 }
 
 // Without beacons the filter has only its own map to hold on to. On a hall with two long
-// shelves, the model the filter uses (endpoint-count obstacles, unknown endpoints scored by
-// distance up to 0.1 m) keeps the estimate far closer than the log-odds model with a constant
-// unknown score, which the estimate drifted from along the aisles (0.31-0.47 m mean error).
+// shelves, the model the filter uses (endpoint-count obstacles, unknown endpoints scored as if
+// 0.1 m from an obstacle) keeps the estimate far closer than the log-odds model with unknown
+// endpoints at 0.2 m, with which the estimate drifted along the aisles (0.31-0.47 m mean error).
 TEST(OwnMapLikelihoodFieldTest, HoldsTheEstimateOnABeaconlessHallBetterThanTheLogOddsModel) {
-  const LikelihoodFieldConfig log_odds;  // obstacle_hits 0, constant unknown score
+  const LikelihoodFieldConfig log_odds;  // obstacle_hits 0, unknown_distance_m 0.2
   for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
     double max_before = 0.0, max_now = 0.0;
     const double before = SlamMeanError(log_odds, seed, &max_before);

@@ -36,12 +36,6 @@ struct LikelihoodFieldConfig {
   /// the particles that see the wall where it is.)
   double known_log_odds = 1.0;
   double unknown_distance_m = 0.2;
-  /// false: every endpoint off the known cells scores as if unknown_distance_m from an
-  /// obstacle. true: as its own distance to the nearest obstacle, but no farther than
-  /// unknown_distance_m; so an endpoint just behind a wall (in its unseen inside) costs what
-  /// one just in front of it costs, instead of more, which drew every estimate towards the
-  /// walls it sees best (those behind it on the way, SPEC section 9).
-  bool unknown_by_distance = false;
   /// 0: a cell is an obstacle when L >= occupied_log_odds. N > 0: when at least N scan
   /// endpoints fell in it (Update's `hits`, mapping::HitCounts); the log-odds still tell the
   /// known free cells. Rays crossing a wall at grazing incidence lower the log-odds of its

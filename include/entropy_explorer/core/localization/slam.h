@@ -27,9 +27,9 @@ const char* ToString(Sensors sensors);
 std::optional<Sensors> ParseSensors(const std::string& name);
 
 /// The LiDAR model on the filter's own map (config/localization.yaml's lidar block): obstacles
-/// are cells with obstacle_hits = 2 endpoints, and an endpoint off the known cells scores by its
-/// distance to them up to unknown_distance_m = 0.1 m. Chosen on replays of 14 recorded runs
-/// (README, "LiDAR against its own map").
+/// are cells with obstacle_hits = 2 endpoints (and not known free), and an endpoint off the
+/// known cells scores as if unknown_distance_m = 0.1 m from an obstacle, what a known free cell
+/// next to a wall scores (README, "Localization that holds").
 LikelihoodFieldConfig OwnMapLikelihoodField();
 
 struct SlamConfig {
