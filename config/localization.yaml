@@ -50,9 +50,9 @@ lidar:
   z_rand: 0.1                 # mixture: uniform random returns over [0, z_max_m]
   z_max_m: 5.0                # the LiDAR's range
   max_distance_m: 0.5         # distance transform clamp
-  obstacle_hits: 2            # obstacle cells: at least 2 scan endpoints fell in them (0 = by
-                              # log-odds, L >= occupied_log_odds; grazing rays wear a log-odds
-                              # wall's face away, so it drifts from the robot)
+  obstacle_hits: 2            # obstacle cells: at least 2 scan endpoints fell in them and
+                              # L > -known_log_odds (0 = by log-odds, L >= occupied_log_odds;
+                              # grazing rays wear a log-odds wall's face away)
   occupied_log_odds: 2.0      # with obstacle_hits 0: obstacles are L >= 2 (P >= 0.88)
   known_log_odds: 1.0         # endpoints on cells neither obstacles nor free with L <= -1 ...
   unknown_distance_m: 0.1     # ... as if this far from an obstacle (a free cell by a wall)

@@ -37,10 +37,11 @@ struct LikelihoodFieldConfig {
   double known_log_odds = 1.0;
   double unknown_distance_m = 0.2;
   /// 0: a cell is an obstacle when L >= occupied_log_odds. N > 0: when at least N scan
-  /// endpoints fell in it (Update's `hits`, mapping::HitCounts); the log-odds still tell the
-  /// known free cells. Rays crossing a wall at grazing incidence lower the log-odds of its
-  /// face and never of the cells behind it, so a log-odds wall drifts away from the robot as
-  /// it is seen more often; endpoint counts stay on the face.
+  /// endpoints fell in it (Update's `hits`, mapping::HitCounts) and L > -known_log_odds (the
+  /// rays have not made it known free: a filter that has just lost track must not redraw its
+  /// map in a few steps); the log-odds still tell the known free cells. Rays crossing a wall at
+  /// grazing incidence lower the log-odds of its face and never of the cells behind it, so a
+  /// log-odds wall is drawn behind its face; endpoint counts stay on the face.
   int obstacle_hits = 0;
   /// The field is used only once the map holds at least this many obstacle cells.
   int min_obstacle_cells = 100;
