@@ -56,6 +56,9 @@ lidar:
   occupied_log_odds: 2.0      # with obstacle_hits 0: obstacles are L >= 2 (P >= 0.88)
   known_log_odds: 1.0         # endpoints on cells neither obstacles nor free with L <= -1 ...
   unknown_distance_m: 0.1     # ... as if this far from an obstacle (a free cell by a wall)
+  frontier_radius_m: 0.15     # beams ending this near the map's frontier (untouched cells next
+                              # to known free ones) or off the known cells are not scored: at
+                              # the map's edge a lagging particle fits better (0 = score all)
   min_obstacle_cells: 100     # the LiDAR weighs only once the map has this many obstacle cells
   map_resolution_m: 0.1       # cell size of the filter's own map
 recovery:                     # augmented MCL (Probabilistic Robotics 8.3.5), with the LiDAR only

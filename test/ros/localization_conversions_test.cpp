@@ -289,6 +289,7 @@ TEST(LocalizationNodeConfigTest, EveryInvalidNumberIsReportedTogether) {
   c.markers_sigma_scale = 0.0;
   c.sync_queue_size = 0;
   c.localizer.slam.lidar.obstacle_hits = -2;
+  c.localizer.slam.lidar.frontier_radius_m = -0.5;
   const ValidationErrors e = c.Validate();
   EXPECT_TRUE(HasMessageContaining(e, "num_particles = 0"));
   EXPECT_TRUE(HasMessageContaining(e, "process_noise_std_m = -0.01"));
@@ -300,7 +301,8 @@ TEST(LocalizationNodeConfigTest, EveryInvalidNumberIsReportedTogether) {
   EXPECT_TRUE(HasMessageContaining(e, "markers_sigma_scale"));
   EXPECT_TRUE(HasMessageContaining(e, "sync_queue_size"));
   EXPECT_TRUE(HasMessageContaining(e, "obstacle_hits = -2"));
-  EXPECT_EQ(e.size(), 10u);
+  EXPECT_TRUE(HasMessageContaining(e, "frontier_radius_m = -0.5"));
+  EXPECT_EQ(e.size(), 11u);
 }
 
 TEST(LocalizationNodeConfigTest, AnUnknownStartIsAnError) {

@@ -37,6 +37,8 @@ ValidationErrors LikelihoodFieldConfig::Validate() const {
     Bad(&e, "occupied_log_odds", occupied_log_odds, "must be >= known_log_odds");
   if (!(Finite(unknown_distance_m) && unknown_distance_m >= 0.0))
     Bad(&e, "unknown_distance_m", unknown_distance_m, "must be >= 0");
+  if (!(Finite(frontier_radius_m) && frontier_radius_m >= 0.0 && frontier_radius_m <= 1.0))
+    Bad(&e, "frontier_radius_m", frontier_radius_m, "must be in [0, 1]");
   if (obstacle_hits < 0 || obstacle_hits > mapping::HitCounts::kMaxCount)
     Bad(&e, "obstacle_hits", obstacle_hits, "must be in [0, 65535]");
   if (min_obstacle_cells < 0) Bad(&e, "min_obstacle_cells", min_obstacle_cells, "must be >= 0");
@@ -95,6 +97,15 @@ bool LikelihoodField::KnownAt(const std::vector<float>& log_odds, bool obstacle,
   return obstacle || log_odds[i] >= occupied_threshold_ || log_odds[i] <= -known_threshold_;
 }
 
+std::uint8_t LikelihoodField::FrontierState(const std::vector<float>& log_odds,
+                                            const mapping::HitCounts* hits, bool obstacle,
+                                            int i) const {
+  const bool counted = hits != nullptr && hits->counts()[static_cast<std::size_t>(i)] > 0;
+  const bool touched = log_odds[i] != 0.0f || counted;
+  const bool known_free = !obstacle && log_odds[i] <= -known_threshold_;
+  return static_cast<std::uint8_t>((touched ? kTouched : 0) | (known_free ? kKnownFree : 0));
+}
+
 void LikelihoodField::Rebuild(const mapping::OccupancyGrid& grid,
                               const mapping::HitCounts* hits) {
   info_ = grid.info();
@@ -102,6 +113,7 @@ void LikelihoodField::Rebuild(const mapping::OccupancyGrid& grid,
   const std::vector<float>& l = grid.log_odds();
   free_mask_.assign(n, 255);
   known_.assign(n, 0);
+  frontier_state_.assign(n, 0);
   distance_m_.assign(n, static_cast<float>(config_.max_distance_m));
   table_.assign(n, unknown_value_);
   obstacle_cells_ = 0;
@@ -112,6 +124,7 @@ void LikelihoodField::Rebuild(const mapping::OccupancyGrid& grid,
       ++obstacle_cells_;
     }
     known_[i] = KnownAt(l, obstacle, i);
+    frontier_state_[i] = FrontierState(l, hits, obstacle, i);
   }
   if (n > 0) RecomputeWindow(0, 0, info_.width, info_.height);
   initialised_ = true;
@@ -154,6 +167,7 @@ void LikelihoodField::Update(const mapping::OccupancyGrid& grid,
   for (int index : *touched_cells) {
     const bool obstacle = ObstacleAt(l, hits, index);
     const bool known = KnownAt(l, obstacle, index);
+    frontier_state_[index] = FrontierState(l, hits, obstacle, index);
     if (obstacle != (free_mask_[index] == 0)) {
       free_mask_[index] = obstacle ? 0 : 255;
       obstacle_cells_ += obstacle ? 1 : -1;
@@ -178,6 +192,26 @@ bool LikelihoodField::KnownAt(const Vec2& p) const {
   if (!initialised_) return false;
   const Cell c = info_.WorldToCell(p);
   return info_.Contains(c) && known_[info_.Index(c)];
+}
+
+bool LikelihoodField::NearFrontier(const Vec2& p) const {
+  if (!initialised_ || config_.frontier_radius_m <= 0.0) return false;
+  const int r = static_cast<int>(std::ceil(config_.frontier_radius_m / info_.resolution_m - 1e-9));
+  const Cell c = info_.WorldToCell(p);
+  auto state = [this](int x, int y) -> std::uint8_t {
+    const Cell q(x, y);
+    return info_.Contains(q) ? frontier_state_[info_.Index(q)] : 0;
+  };
+  auto free_at = [&state](int x, int y) { return (state(x, y) & kKnownFree) != 0; };
+  for (int y = c.y() - r; y <= c.y() + r; ++y) {
+    for (int x = c.x() - r; x <= c.x() + r; ++x) {
+      if (state(x, y) & kTouched) continue;
+      if (free_at(x + 1, y) || free_at(x - 1, y) || free_at(x, y + 1) || free_at(x, y - 1)) {
+        return true;
+      }
+    }
+  }
+  return false;
 }
 
 double LikelihoodField::Distance(const Cell& c) const {

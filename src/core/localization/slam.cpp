@@ -14,6 +14,7 @@ LikelihoodFieldConfig OwnMapLikelihoodField() {
   LikelihoodFieldConfig c;
   c.obstacle_hits = 2;
   c.unknown_distance_m = 0.1;
+  c.frontier_radius_m = 0.15;
   return c;
 }
 
@@ -112,23 +113,27 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
   } else {
     const bool lidar = scan != nullptr && config_.sensors != Sensors::kBeacons;
     const BeamEndpoints beams = lidar ? SelectBeams(*scan, config_.lidar.beams) : BeamEndpoints();
-    const bool weigh_lidar = lidar && field_.Active() && beams.size() > 0;
     pf_->Predict(odom_displacement_m);
-    if (weigh_lidar) LidarWeights(beams);
+    // The scan is judged once the field is active; the beams scored are those whose endpoint
+    // at the estimate is known and off the map's edge (all, with frontier_radius_m 0).
+    const bool judge_lidar = lidar && field_.Active() && beams.size() > 0;
+    const BeamEndpoints scored = judge_lidar ? ScoredBeams(beams, pf_->Mean()) : BeamEndpoints();
+    const bool weigh_lidar = scored.size() > 0;
+    if (weigh_lidar) LidarWeights(scored);
     const BeaconSet beacons = mapper_->Beacons();
     const BeaconSet none;
     c = pf_->Correct(relative_observations, config_.sensors == Sensors::kLidar ? none : beacons,
                      camera_cov, weigh_lidar ? &lidar_ll_ : nullptr);
-    if (weigh_lidar) {
-      ++stats_.lidar_steps;
+    if (judge_lidar) {
+      stats_.lidar_steps += weigh_lidar;
       // The average likelihood per informative term: endpoints on unknown cells (judged at
       // the mean) add the same constant to every particle and say nothing about the fit.
       const Vec2 mean = pf_->Mean();
       int known = 0;
-      for (int j = 0; j < beams.size(); ++j) {
-        known += field_.KnownAt(mean + Vec2(beams.x[j], beams.y[j]));
+      for (int j = 0; j < scored.size(); ++j) {
+        known += field_.KnownAt(mean + Vec2(scored.x[j], scored.y[j]));
       }
-      const int unknown = beams.size() - known;
+      const int unknown = scored.size() - known;
       const int terms = known + (config_.sensors == Sensors::kLidar ? 0 : c.associated_observations);
       if (known >= 5 && std::isfinite(c.log_mean_likelihood)) {
         mcl_.Update((c.log_mean_likelihood -
@@ -158,6 +163,20 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
   stats_.resamples += c.resampled;
   stats_.last = c;
   return StepStatus::kOk;
+}
+
+BeamEndpoints Slam::ScoredBeams(const BeamEndpoints& beams, const Vec2& mean) const {
+  if (config_.lidar.frontier_radius_m <= 0.0) return beams;
+  BeamEndpoints out;
+  out.x.reserve(beams.x.size());
+  out.y.reserve(beams.y.size());
+  for (int j = 0; j < beams.size(); ++j) {
+    const Vec2 end = mean + Vec2(beams.x[j], beams.y[j]);
+    if (!field_.KnownAt(end) || field_.NearFrontier(end)) continue;
+    out.x.push_back(beams.x[j]);
+    out.y.push_back(beams.y[j]);
+  }
+  return out;
 }
 
 void Slam::LidarWeights(const BeamEndpoints& beams) {

@@ -47,10 +47,11 @@ TEST(LikelihoodFieldConfigTest, DefaultsValidateAndEveryBadValueIsNamed) {
   c.occupied_log_odds = 0.5;  // below known_log_odds
   c.max_distance_m = -1.0;
   c.obstacle_hits = -1;
+  c.frontier_radius_m = -0.1;
   const ValidationErrors e = c.Validate();
-  ASSERT_EQ(e.size(), 7u);
+  ASSERT_EQ(e.size(), 8u);
   for (const char* field : {"sigma_hit_m", "z_rand", "beams", "beam_weight", "occupied_log_odds",
-                            "max_distance_m", "obstacle_hits"}) {
+                            "max_distance_m", "obstacle_hits", "frontier_radius_m"}) {
     bool found = false;
     for (const std::string& m : e) found |= m.find(field) != std::string::npos;
     EXPECT_TRUE(found) << field;
@@ -300,6 +301,7 @@ TEST(LikelihoodFieldTest, WithObstacleHitsIncrementalUpdatesEqualAFullRebuild) {
   mapping::HitCounts hits = CountsAt(grid);
   LikelihoodFieldConfig config;
   config.obstacle_hits = 2;
+  config.frontier_radius_m = 0.15;
   LikelihoodField incremental(config);
   incremental.Update(grid, nullptr, &hits);
   std::mt19937_64 rng(17);
@@ -325,9 +327,67 @@ TEST(LikelihoodFieldTest, WithObstacleHitsIncrementalUpdatesEqualAFullRebuild) {
         const Vec2 p = grid.info().CellCenter(Cell(x, y));
         ASSERT_EQ(incremental.LogLikelihoodAtPoint(p), full.LogLikelihoodAtPoint(p))
             << "round " << round << " cell " << x << ", " << y;
+        ASSERT_EQ(incremental.NearFrontier(p), full.NearFrontier(p))
+            << "round " << round << " cell " << x << ", " << y;
       }
     }
   }
+}
+
+// A corridor mapped up to x = 19: known free cells in rows 1-3 of columns 1-19, walls of
+// counted cells in rows 0 and 4 and in column 0; nothing beyond. The frontier is the untouched
+// column 20 beside the free cells; the untouched rows behind the walls are none.
+TEST(LikelihoodFieldTest, NearFrontierFindsUntouchedCellsNextToKnownFreeOnesWithinTheRadius) {
+  mapping::OccupancyGrid grid = MakeGrid(40, 7);
+  mapping::HitCounts hits = CountsAt(grid);
+  std::vector<int> touched;
+  for (int x = 0; x < 20; ++x) {
+    for (int y = 0; y <= 4; ++y) {
+      if (x > 0 && y >= 1 && y <= 3) {
+        Set(&grid, Cell(x, y), -3.0f, &touched);
+      } else {
+        for (int k = 0; k < 2; ++k) AddHit(&hits, Cell(x, y), &touched);
+      }
+    }
+  }
+  LikelihoodFieldConfig config;
+  config.obstacle_hits = 2;
+  config.min_obstacle_cells = 0;
+  config.frontier_radius_m = 0.15;  // a window of 2 cells each way
+  LikelihoodField field(config);
+  field.Update(grid, nullptr, &hits);
+  const GridInfo& info = grid.info();
+  auto near = [&](const LikelihoodField& f, int x, int y) {
+    return f.NearFrontier(info.CellCenter(Cell(x, y)));
+  };
+  // On the walls, behind them (rows 5, 6: untouched cells next to counted ones) and in the
+  // corridor away from its open end: no frontier within reach.
+  for (int x = 0; x <= 17; ++x) {
+    for (int y = 0; y <= 6; ++y) EXPECT_FALSE(near(field, x, y)) << x << ", " << y;
+  }
+  // Within 2 cells of the frontier cells (20, 1..3).
+  for (int x = 18; x <= 22; ++x) {
+    for (int y = 0; y <= 5; ++y) EXPECT_TRUE(near(field, x, y)) << x << ", " << y;
+    EXPECT_FALSE(near(field, x, 6)) << x;
+  }
+  EXPECT_FALSE(near(field, 23, 2));
+  // An endpoint counted in a cell touches it even at log-odds 0: a scan ended there, as at a
+  // wall, and nothing is left to extend.
+  for (int y = 1; y <= 3; ++y) AddHit(&hits, Cell(20, y), &touched);
+  field.Update(grid, &touched, &hits);
+  for (int x = 0; x < 40; ++x) EXPECT_FALSE(near(field, x, 2)) << x;
+  // Without the counts the wall cells are untouched cells next to free ones: frontier, unless
+  // the radius is 0.
+  hits.Reset(grid.info());
+  field.Update(grid, nullptr, &hits);
+  EXPECT_TRUE(near(field, 5, 0));
+  config.frontier_radius_m = 0.0;
+  LikelihoodField off(config);
+  off.Update(grid, nullptr, &hits);
+  EXPECT_FALSE(near(off, 5, 0));
+  // A bad radius is named.
+  config.frontier_radius_m = 1.5;
+  EXPECT_THROW(LikelihoodField{config}, std::invalid_argument);
 }
 
 TEST(SelectBeamsTest, EvenlySpacedAndSkipsBeamsWithoutAReturn) {

@@ -84,5 +84,58 @@ TEST(OwnMapLikelihoodFieldTest, HoldsTheEstimateOnABeaconlessHallBetterThanTheLo
   }
 }
 
+// One pass along a featureless 40 x 3 m corridor, from x = 1.5 to 38.5, LiDAR only: the walls
+// hold y, nothing but odometry holds x. Returns the estimate's x error at the end of the pass
+// and, in *odometry_error, the odometry's.
+double CorridorLag(const LikelihoodFieldConfig& lidar, std::uint64_t seed,
+                   double* odometry_error) {
+  world::World w = BoxWorld(40.0, 3.0);
+  w.start = Vec2(1.5, 1.5);
+  sim::SimulatorConfig sc;
+  sc.seed = seed;
+  sim::Simulator simulator(w, sc);
+  SlamConfig config;
+  config.sensors = Sensors::kLidar;
+  config.lidar = lidar;
+  config.pf.seed = seed;
+  config.mapper.seed = seed;
+  Slam slam(config, simulator.true_position());
+  std::vector<float> ranges;
+  Vec2 last_odom = simulator.odom_position();
+  while (simulator.true_position().x() < 38.5) {
+    simulator.Step(Vec2(1.0, 1.5 - simulator.true_position().y()));
+    const Vec2 odom = simulator.odom_position();
+    const Vec2 displacement = odom - last_odom;
+    last_odom = odom;
+    simulator.Scan(&ranges);
+    const mapping::ScanView scan = LidarView(ranges, simulator.lidar());
+    slam.Step(displacement, {}, simulator.camera_covariance(), &scan);
+  }
+  *odometry_error = simulator.odom_position().x() - simulator.true_position().x();
+  return slam.Mean().x() - simulator.true_position().x();
+}
+
+// At the edge of the map a particle lagging behind the robot puts its endpoints on wall cells
+// drawn from several scans, one at the true pose on cells only begun: scoring those beams
+// drags the estimate back. Measured in this setting: scoring every beam, the estimate fell
+// 0.45-0.69 m behind (odometry: 0.06-0.11 m); without the beams near the frontier, 0.35-0.57 m.
+// The lag left comes from wall cells with one endpoint, which the frontier test does not see
+// (README, "Localization that holds").
+TEST(OwnMapLikelihoodFieldTest, BeamsAtTheMapsFrontierDragTheEstimateBehindTheRobotLess) {
+  LikelihoodFieldConfig all_beams = OwnMapLikelihoodField();
+  all_beams.frontier_radius_m = 0.0;
+  double sum_before = 0.0, sum_now = 0.0;
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    double odometry = 0.0;
+    const double before = CorridorLag(all_beams, seed, &odometry);
+    const double now = CorridorLag(OwnMapLikelihoodField(), seed, &odometry);
+    EXPECT_LT(before, 0.0) << "seed " << seed << ": the estimate lags";
+    EXPECT_LT(std::abs(now), 0.9 * std::abs(before)) << "seed " << seed;
+    sum_before += std::abs(before);
+    sum_now += std::abs(now);
+  }
+  EXPECT_LT(sum_now, 0.85 * sum_before);
+}
+
 }  // namespace
 }  // namespace entropy_explorer::localization

@@ -43,6 +43,14 @@ struct LikelihoodFieldConfig {
   /// grazing incidence lower the log-odds of its face and never of the cells behind it, so a
   /// log-odds wall is drawn behind its face; endpoint counts stay on the face.
   int obstacle_hits = 0;
+  /// Beams whose endpoint, at the estimate, lies within this of a frontier cell (a cell no ray
+  /// has touched, next to a known free cell: the edge of the mapped area) are not scored
+  /// (Slam's beam selection; the field only answers NearFrontier). Near that edge a particle
+  /// lagging behind the robot puts its endpoints on older, established cells, one at the true
+  /// pose on cells the scans have only begun to draw, so scoring them favours lag: along a
+  /// corridor the estimate fell 0.95 m behind in 37 m while odometry was 0.05 m off. The test
+  /// covers a square window of ceil(radius / cell) cells around the endpoint's cell; 0 = off.
+  double frontier_radius_m = 0.0;
   /// The field is used only once the map holds at least this many obstacle cells.
   int min_obstacle_cells = 100;
   /// Beams scored per scan (evenly spaced over the scan), and the weight of each beam's
@@ -109,6 +117,11 @@ class LikelihoodField {
   float unknown_value() const { return unknown_value_; }
   /// True when the point lies on a known cell of the field's grid.
   bool KnownAt(const Vec2& p) const;
+  /// True when a frontier cell (no ray has touched it: log-odds exactly 0 and no endpoint
+  /// counted; and a 4-neighbour is known free, L <= -known_log_odds and no obstacle) lies within
+  /// config().frontier_radius_m of the point's cell (see there). Cells outside the grid count as
+  /// untouched and never as known free. False when frontier_radius_m is 0 or before Update.
+  bool NearFrontier(const Vec2& p) const;
   /// Clamped distance from cell `c`'s centre to the nearest obstacle, metres
   /// (max_distance_m outside the grid or without obstacles in range).
   double Distance(const Cell& c) const;
@@ -132,6 +145,8 @@ class LikelihoodField {
   bool ObstacleAt(const std::vector<float>& log_odds, const mapping::HitCounts* hits,
                   int i) const;
   bool KnownAt(const std::vector<float>& log_odds, bool obstacle, int i) const;
+  std::uint8_t FrontierState(const std::vector<float>& log_odds, const mapping::HitCounts* hits,
+                             bool obstacle, int i) const;
   /// Cell index i is known, no obstacle and at least `clearance` from every obstacle.
   bool KnownFreeIndex(int i, float clearance) const;
   void Rebuild(const mapping::OccupancyGrid& grid, const mapping::HitCounts* hits);
@@ -148,6 +163,9 @@ class LikelihoodField {
   /// 0 where an obstacle is, 255 elsewhere (cv::distanceTransform's input convention).
   std::vector<std::uint8_t> free_mask_;
   std::vector<std::uint8_t> known_;
+  /// Per cell: kTouched (log-odds not 0 or an endpoint counted) | kKnownFree.
+  static constexpr std::uint8_t kTouched = 1, kKnownFree = 2;
+  std::vector<std::uint8_t> frontier_state_;
   std::vector<float> distance_m_;
   std::vector<float> table_;
   int obstacle_cells_ = 0;

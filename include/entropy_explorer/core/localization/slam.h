@@ -27,9 +27,10 @@ const char* ToString(Sensors sensors);
 std::optional<Sensors> ParseSensors(const std::string& name);
 
 /// The LiDAR model on the filter's own map (config/localization.yaml's lidar block): obstacles
-/// are cells with obstacle_hits = 2 endpoints (and not known free), and an endpoint off the
-/// known cells scores as if unknown_distance_m = 0.1 m from an obstacle, what a known free cell
-/// next to a wall scores (README, "Localization that holds").
+/// are cells with obstacle_hits = 2 endpoints (and not known free), an endpoint off the known
+/// cells scores as if unknown_distance_m = 0.1 m from an obstacle, what a known free cell next
+/// to a wall scores, and beams ending within frontier_radius_m = 0.15 m of the map's frontier
+/// are not scored (README, "Localization that holds").
 LikelihoodFieldConfig OwnMapLikelihoodField();
 
 struct SlamConfig {
@@ -115,6 +116,11 @@ class Slam {
   const LikelihoodField& likelihood_field() const { return field_; }
 
  private:
+  /// With lidar.frontier_radius_m > 0, the beams whose endpoint at `mean` lies on a known cell
+  /// and not near the map's frontier (LikelihoodField::NearFrontier): an endpoint off the
+  /// known cells at the estimate adds (nearly) the same constant to every particle, and one at
+  /// the frontier favours lag. With 0, every beam.
+  BeamEndpoints ScoredBeams(const BeamEndpoints& beams, const Vec2& mean) const;
   void LidarWeights(const BeamEndpoints& beams);
   void Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative_observations,
                const BeaconSet& beacons, const Mat2& camera_cov);
