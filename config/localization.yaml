@@ -43,9 +43,9 @@ sync_queue_size: 50           # ExactTime odom + beacons/observed (+ ground_trut
 # map, built from the scans at the estimate while tracking. beacons reproduces the report.
 sensors: both                 # beacons | lidar | both
 lidar:
-  beams: 30                   # beams scored per scan (evenly spaced over the 120)
+  beams: 60                   # beams scored per scan (evenly spaced over the 120)
   beam_weight: 0.3            # per-beam exponent (< 1: neighbouring beams are correlated)
-  sigma_hit_m: 0.1            # endpoint spread around the nearest obstacle
+  sigma_hit_m: 0.09           # endpoint spread around the nearest obstacle
   z_hit: 0.9                  # mixture: hit Gaussian
   z_rand: 0.1                 # mixture: uniform random returns over [0, z_max_m]
   z_max_m: 5.0                # the LiDAR's range
@@ -55,12 +55,14 @@ lidar:
                               # grazing rays wear a log-odds wall's face away)
   occupied_log_odds: 2.0      # with obstacle_hits 0: obstacles are L >= 2 (P >= 0.88)
   known_log_odds: 1.0         # endpoints on cells neither obstacles nor free with L <= -1 ...
-  unknown_distance_m: 0.1     # ... as if this far from an obstacle (a free cell by a wall)
+  unknown_distance_m: 0.09    # ... as if this far from an obstacle (a free cell by a wall)
   frontier_radius_m: 0.15     # beams ending this near the map's frontier (untouched cells next
                               # to known free ones) or off the known cells are not scored: at
                               # the map's edge a lagging particle fits better (0 = score all)
+  fill_ray_gaps: true         # an untouched cell between known free ones is known free (at
+                              # 0.05 m cells the rays leave gaps from 1 m out)
   min_obstacle_cells: 100     # the LiDAR weighs only once the map has this many obstacle cells
-  map_resolution_m: 0.1       # cell size of the filter's own map
+  map_resolution_m: 0.05      # cell size of the filter's own map
 recovery:                     # augmented MCL (Probabilistic Robotics 8.3.5), with the LiDAR only
   enabled: true
   alpha_slow: 0.001           # amcl recovery_alpha_slow

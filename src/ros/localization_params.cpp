@@ -159,6 +159,7 @@ LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "lidar/unknown_distance_m", &l.unknown_distance_m, &e);
   Read(pnh, "lidar/obstacle_hits", &l.obstacle_hits, &e);
   Read(pnh, "lidar/frontier_radius_m", &l.frontier_radius_m, &e);
+  Read(pnh, "lidar/fill_ray_gaps", &l.fill_ray_gaps, &e);
   Read(pnh, "lidar/min_obstacle_cells", &l.min_obstacle_cells, &e);
   Read(pnh, "lidar/beams", &l.beams, &e);
   Read(pnh, "lidar/beam_weight", &l.beam_weight, &e);

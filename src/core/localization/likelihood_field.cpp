@@ -126,6 +126,9 @@ void LikelihoodField::Rebuild(const mapping::OccupancyGrid& grid,
     known_[i] = KnownAt(l, obstacle, i);
     frontier_state_[i] = FrontierState(l, hits, obstacle, i);
   }
+  if (config_.fill_ray_gaps) {
+    for (int i = 0; i < n; ++i) known_[i] = known_[i] || RayGap(i);
+  }
   if (n > 0) RecomputeWindow(0, 0, info_.width, info_.height);
   initialised_ = true;
 }
@@ -166,7 +169,6 @@ void LikelihoodField::Update(const mapping::OccupancyGrid& grid,
   int x0 = info_.width, y0 = info_.height, x1 = -1, y1 = -1;
   for (int index : *touched_cells) {
     const bool obstacle = ObstacleAt(l, hits, index);
-    const bool known = KnownAt(l, obstacle, index);
     frontier_state_[index] = FrontierState(l, hits, obstacle, index);
     if (obstacle != (free_mask_[index] == 0)) {
       free_mask_[index] = obstacle ? 0 : 255;
@@ -177,9 +179,26 @@ void LikelihoodField::Update(const mapping::OccupancyGrid& grid,
       x1 = std::max(x1, x);
       y1 = std::max(y1, y);
     }
+  }
+  // Known states, after every frontier state is new: a ray gap depends on its 4-neighbours.
+  auto refresh_known = [&](int index) {
+    const bool known = KnownAt(l, free_mask_[index] == 0, index) ||
+                       (config_.fill_ray_gaps && RayGap(index));
     if (known != static_cast<bool>(known_[index])) {
       known_[index] = known;
       table_[index] = TableValue(index);
+    }
+  };
+  for (int index : *touched_cells) {
+    refresh_known(index);
+    if (!config_.fill_ray_gaps) continue;
+    const int x = index % info_.width, y = index / info_.width;
+    for (int qy = std::max(0, y - kRayGapCells); qy <= std::min(info_.height - 1, y + kRayGapCells);
+         ++qy) {
+      for (int qx = std::max(0, x - kRayGapCells);
+           qx <= std::min(info_.width - 1, x + kRayGapCells); ++qx) {
+        refresh_known(qy * info_.width + qx);
+      }
     }
   }
   if (x1 < 0) return;
@@ -194,21 +213,46 @@ bool LikelihoodField::KnownAt(const Vec2& p) const {
   return info_.Contains(c) && known_[info_.Index(c)];
 }
 
+int LikelihoodField::KnownFreeNeighbours(int x, int y) const {
+  auto free_at = [this](int qx, int qy) {
+    const Cell q(qx, qy);
+    return info_.Contains(q) && (frontier_state_[info_.Index(q)] & kKnownFree) != 0;
+  };
+  return free_at(x + 1, y) + free_at(x - 1, y) + free_at(x, y + 1) + free_at(x, y - 1);
+}
+
+bool LikelihoodField::RayGap(int index) const {
+  if (frontier_state_[index] & kTouched) return false;
+  const int x = index % info_.width, y = index / info_.width;
+  auto free_at = [this](int qx, int qy) {
+    const Cell q(qx, qy);
+    return info_.Contains(q) && (frontier_state_[info_.Index(q)] & kKnownFree) != 0;
+  };
+  // Known free on both sides along one of the four axes, within kRayGapCells each way.
+  static constexpr int kAxes[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+  for (const auto& a : kAxes) {
+    bool plus = false, minus = false;
+    for (int k = 1; k <= kRayGapCells && !(plus && minus); ++k) {
+      plus = plus || free_at(x + k * a[0], y + k * a[1]);
+      minus = minus || free_at(x - k * a[0], y - k * a[1]);
+    }
+    if (plus && minus) return true;
+  }
+  return false;
+}
+
 bool LikelihoodField::NearFrontier(const Vec2& p) const {
   if (!initialised_ || config_.frontier_radius_m <= 0.0) return false;
   const int r = static_cast<int>(std::ceil(config_.frontier_radius_m / info_.resolution_m - 1e-9));
   const Cell c = info_.WorldToCell(p);
-  auto state = [this](int x, int y) -> std::uint8_t {
-    const Cell q(x, y);
-    return info_.Contains(q) ? frontier_state_[info_.Index(q)] : 0;
-  };
-  auto free_at = [&state](int x, int y) { return (state(x, y) & kKnownFree) != 0; };
   for (int y = c.y() - r; y <= c.y() + r; ++y) {
     for (int x = c.x() - r; x <= c.x() + r; ++x) {
-      if (state(x, y) & kTouched) continue;
-      if (free_at(x + 1, y) || free_at(x - 1, y) || free_at(x, y + 1) || free_at(x, y - 1)) {
-        return true;
-      }
+      const Cell q(x, y);
+      if (info_.Contains(q) && (frontier_state_[info_.Index(q)] & kTouched)) continue;
+      // Exactly one known free 4-neighbour: an untouched cell between two known free ones is
+      // a gap between rays (at 1.6 m the rays of a 120-beam scan are 0.08 m apart), not the
+      // edge of the map.
+      if (KnownFreeNeighbours(x, y) == 1) return true;
     }
   }
   return false;

@@ -85,6 +85,14 @@ void AugmentedMcl::Unjudged() {
   }
 }
 
+double AugmentedMcl::StepProbability(double log_likelihood_per_term) const {
+  if (steps_ <= config_.warmup_steps || !(w_slow_ > 0.0) ||
+      !std::isfinite(log_likelihood_per_term)) {
+    return 0.0;
+  }
+  return std::max(0.0, 1.0 - std::exp(log_likelihood_per_term) / w_slow_);
+}
+
 double AugmentedMcl::InjectionProbability() const {
   if (steps_ <= config_.warmup_steps || !(w_slow_ > 0.0)) return 0.0;
   return std::max(0.0, 1.0 - w_fast_ / w_slow_);

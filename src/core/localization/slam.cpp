@@ -12,9 +12,12 @@ namespace entropy_explorer::localization {
 
 LikelihoodFieldConfig OwnMapLikelihoodField() {
   LikelihoodFieldConfig c;
+  c.beams = 60;
+  c.sigma_hit_m = 0.09;
   c.obstacle_hits = 2;
-  c.unknown_distance_m = 0.1;
+  c.unknown_distance_m = 0.09;
   c.frontier_radius_m = 0.15;
+  c.fill_ray_gaps = true;
   return c;
 }
 
@@ -117,6 +120,7 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
     // The scan is judged once the field is active; the beams scored are those whose endpoint
     // at the estimate is known and off the map's edge (all, with frontier_radius_m 0).
     const bool judge_lidar = lidar && field_.Active() && beams.size() > 0;
+    double step_p = 0.0;  // this step's own 1 - w / w_slow (AugmentedMcl::StepProbability)
     const BeamEndpoints scored = judge_lidar ? ScoredBeams(beams, pf_->Mean()) : BeamEndpoints();
     const bool weigh_lidar = scored.size() > 0;
     if (weigh_lidar) LidarWeights(scored);
@@ -136,9 +140,11 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
       const int unknown = scored.size() - known;
       const int terms = known + (config_.sensors == Sensors::kLidar ? 0 : c.associated_observations);
       if (known >= 5 && std::isfinite(c.log_mean_likelihood)) {
-        mcl_.Update((c.log_mean_likelihood -
-                     unknown * config_.lidar.beam_weight * field_.unknown_value()) /
-                    terms);
+        const double per_term =
+            (c.log_mean_likelihood - unknown * config_.lidar.beam_weight * field_.unknown_value()) /
+            terms;
+        step_p = mcl_.StepProbability(per_term);
+        mcl_.Update(per_term);
       } else {
         mcl_.Unjudged();
       }
@@ -150,8 +156,10 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
       stats_.uncertain_steps += mcl_.state() == TrackingState::kUncertain;
       stats_.recovering_steps += mcl_.state() == TrackingState::kRecovering;
     }
-    // The maps grow only from a pose the measurements agree with.
-    if (mcl_.state() == TrackingState::kTracking) {
+    // The maps grow only from a pose the measurements agree with: while tracking, and not from
+    // a step that fits as badly as an alarm (a lost filter's first scans, which would redraw
+    // the map to fit the wrong pose before the averages notice).
+    if (mcl_.state() == TrackingState::kTracking && step_p <= config_.recovery.uncertain_p) {
       mapper_->Update(relative_observations, *pf_, camera_cov);
       if (lidar) IntegrateScan(*scan);
     }

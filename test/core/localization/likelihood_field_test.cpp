@@ -302,6 +302,7 @@ TEST(LikelihoodFieldTest, WithObstacleHitsIncrementalUpdatesEqualAFullRebuild) {
   LikelihoodFieldConfig config;
   config.obstacle_hits = 2;
   config.frontier_radius_m = 0.15;
+  config.fill_ray_gaps = true;
   LikelihoodField incremental(config);
   incremental.Update(grid, nullptr, &hits);
   std::mt19937_64 rng(17);
@@ -388,6 +389,51 @@ TEST(LikelihoodFieldTest, NearFrontierFindsUntouchedCellsNextToKnownFreeOnesWith
   // A bad radius is named.
   config.frontier_radius_m = 1.5;
   EXPECT_THROW(LikelihoodField{config}, std::invalid_argument);
+}
+
+// Known free rows 2 and 5 of a 20 x 9 grid, untouched rows between: rows 3 and 4 have known
+// free cells within 2 cells on both sides along the column, so they are gaps between rays and,
+// with fill_ray_gaps, known free. Rows 0, 1 and 6-8 see free cells on one side only.
+TEST(LikelihoodFieldTest, FillRayGapsMakesUntouchedCellsBetweenKnownFreeOnesKnown) {
+  mapping::OccupancyGrid grid = MakeGrid(20, 9);
+  mapping::HitCounts hits = CountsAt(grid);
+  std::vector<int> touched;
+  for (int x = 0; x < 20; ++x) {
+    Set(&grid, Cell(x, 2), -3.0f, &touched);
+    Set(&grid, Cell(x, 5), -3.0f, &touched);
+  }
+  LikelihoodFieldConfig config;
+  config.obstacle_hits = 2;
+  config.min_obstacle_cells = 0;
+  LikelihoodField off(config);
+  off.Update(grid, nullptr, &hits);
+  config.fill_ray_gaps = true;
+  LikelihoodField on(config);
+  on.Update(grid, nullptr, &hits);
+  const GridInfo& info = grid.info();
+  auto known = [&info](const LikelihoodField& f, int x, int y) {
+    return f.KnownAt(info.CellCenter(Cell(x, y)));
+  };
+  for (int x = 0; x < 20; ++x) {
+    for (int y : {3, 4}) {
+      EXPECT_FALSE(known(off, x, y)) << x << ", " << y;
+      EXPECT_TRUE(known(on, x, y)) << x << ", " << y;
+    }
+    for (int y : {0, 1, 6, 7, 8}) EXPECT_FALSE(known(on, x, y)) << x << ", " << y;
+  }
+  // A gap scores as a known free cell, by its distance (here none is near), not the unknown
+  // value.
+  const Vec2 gap = info.CellCenter(Cell(9, 4));
+  EXPECT_EQ(on.LogLikelihoodAtPoint(gap),
+            static_cast<float>(on.LogLikelihoodAt(config.max_distance_m)));
+  EXPECT_EQ(off.LogLikelihoodAtPoint(gap), off.unknown_value());
+  // An endpoint in a gap cell ends its fill (incrementally too): it is judged by its own
+  // evidence, one hit, not yet an obstacle, so unknown.
+  touched.clear();
+  AddHit(&hits, Cell(5, 4), &touched);
+  on.Update(grid, &touched, &hits);
+  EXPECT_FALSE(known(on, 5, 4));
+  EXPECT_TRUE(known(on, 6, 4));
 }
 
 TEST(SelectBeamsTest, EvenlySpacedAndSkipsBeamsWithoutAReturn) {

@@ -63,6 +63,25 @@ TEST(AugmentedMclTest, AlarmOnlyWhenTheShortAverageFallsWellBelowTheLongOne) {
   EXPECT_GT(mcl.InjectionProbability(), config.recover_p);
 }
 
+// One step's own probability, which Slam compares with uncertain_p before it maps the step: 0
+// during warm-up and for NaN; a step that fits as well as the long average, about 0; one that
+// fits five times worse, 0.8, while the averaged p has barely moved.
+TEST(AugmentedMclTest, StepProbabilityJudgesOneStepAgainstTheLongAverage) {
+  RecoveryConfig config;
+  config.warmup_steps = 10;
+  AugmentedMcl mcl(config);
+  EXPECT_EQ(mcl.StepProbability(std::log(0.01)), 0.0);  // before any step
+  for (int k = 0; k < 10; ++k) mcl.Update(std::log(1.0));
+  EXPECT_EQ(mcl.StepProbability(std::log(0.01)), 0.0);  // still warming up
+  for (int k = 0; k < 100; ++k) mcl.Update(std::log(1.0));
+  EXPECT_NEAR(mcl.StepProbability(std::log(1.0)), 0.0, 1e-9);
+  EXPECT_EQ(mcl.StepProbability(std::log(2.0)), 0.0);  // better than usual: 0, not negative
+  EXPECT_NEAR(mcl.StepProbability(std::log(0.2)), 0.8, 1e-9);
+  EXPECT_EQ(mcl.StepProbability(std::nan("")), 0.0);
+  mcl.Update(std::log(0.2));
+  EXPECT_LT(mcl.InjectionProbability(), config.uncertain_p);
+}
+
 // An alarm is a verdict on judged fits: steps that cannot be judged (new ground, where an
 // uncertain filter does not extend its maps) end it after max_unjudged_steps in a row, and the
 // averages, which only judged steps move, bring it back if the fit is still poor.
@@ -368,6 +387,36 @@ std::vector<float> BoxScan(const sim::LidarConfig& lidar, double scale) {
                                                2.0 / std::max(std::abs(std::sin(a)), 1e-9)));
   }
   return r;
+}
+
+// The wiring in Slam: a stationary filter that mapped a 4 x 4 m room is fed the scan of a room
+// 0.7 times as large. Its own map must not take in the misfit scans (their endpoints lie on
+// cells the rays have crossed only a few times at 0.05 m, so two hits would make them walls):
+// the obstacle cells stay as they were until the alarm, and the alarm comes.
+TEST(SlamRecoveryTest, AScanThatFitsAsBadlyAsAnAlarmIsNotMapped) {
+  SlamConfig config;
+  config.sensors = Sensors::kLidar;
+  config.recovery.warmup_steps = 20;
+  Slam slam(config, Vec2::Zero());
+  const Mat2 camera = 0.01 * Mat2::Identity();
+  const sim::LidarConfig lidar;
+  auto step = [&slam, &camera, &lidar](const std::vector<float>& ranges) {
+    const mapping::ScanView scan = LidarView(ranges, lidar);
+    ASSERT_EQ(slam.Step(Vec2::Zero(), {}, camera, &scan), StepStatus::kOk);
+  };
+  const std::vector<float> room = BoxScan(lidar, 1.0), wrong = BoxScan(lidar, 0.7);
+  for (int k = 0; k < 200; ++k) step(room);
+  ASSERT_EQ(slam.tracking_state(), TrackingState::kTracking);
+  const int walls = slam.likelihood_field().obstacle_cells();
+  int steps = 0;
+  for (; steps < 50 && slam.tracking_state() == TrackingState::kTracking; ++steps) {
+    step(wrong);
+    if (slam.tracking_state() == TrackingState::kTracking) {
+      EXPECT_EQ(slam.likelihood_field().obstacle_cells(), walls) << "step " << steps;
+    }
+  }
+  EXPECT_NE(slam.tracking_state(), TrackingState::kTracking);
+  EXPECT_LE(steps, 15);
 }
 
 // The wiring in Slam: a filter alarmed by poorly fitting scans, whose next scans all end on

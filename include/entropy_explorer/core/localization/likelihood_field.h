@@ -44,13 +44,19 @@ struct LikelihoodFieldConfig {
   /// log-odds wall is drawn behind its face; endpoint counts stay on the face.
   int obstacle_hits = 0;
   /// Beams whose endpoint, at the estimate, lies within this of a frontier cell (a cell no ray
-  /// has touched, next to a known free cell: the edge of the mapped area) are not scored
+  /// has touched, next to one known free cell: the edge of the mapped area) are not scored
   /// (Slam's beam selection; the field only answers NearFrontier). Near that edge a particle
   /// lagging behind the robot puts its endpoints on older, established cells, one at the true
   /// pose on cells the scans have only begun to draw, so scoring them favours lag: along a
   /// corridor the estimate fell 0.95 m behind in 37 m while odometry was 0.05 m off. The test
   /// covers a square window of ceil(radius / cell) cells around the endpoint's cell; 0 = off.
   double frontier_radius_m = 0.0;
+  /// An untouched cell (see NearFrontier) with known free cells on both sides along a row, a
+  /// column or a diagonal, each within 2 cells, is a gap between rays, not unknown ground: with
+  /// this on it is known free. At 0.05 m cells the rays of a 120-beam scan leave such gaps from
+  /// 1 m out, where an endpoint would otherwise score the unknown value, nearly a hit, and a
+  /// filter fed scans that fit nowhere raised no alarm.
+  bool fill_ray_gaps = false;
   /// The field is used only once the map holds at least this many obstacle cells.
   int min_obstacle_cells = 100;
   /// Beams scored per scan (evenly spaced over the scan), and the weight of each beam's
@@ -118,7 +124,8 @@ class LikelihoodField {
   /// True when the point lies on a known cell of the field's grid.
   bool KnownAt(const Vec2& p) const;
   /// True when a frontier cell (no ray has touched it: log-odds exactly 0 and no endpoint
-  /// counted; and a 4-neighbour is known free, L <= -known_log_odds and no obstacle) lies within
+  /// counted; and exactly one of its 4-neighbours is known free, L <= -known_log_odds and no
+  /// obstacle: with two or more it is a gap between rays) lies within
   /// config().frontier_radius_m of the point's cell (see there). Cells outside the grid count as
   /// untouched and never as known free. False when frontier_radius_m is 0 or before Update.
   bool NearFrontier(const Vec2& p) const;
@@ -147,6 +154,10 @@ class LikelihoodField {
   bool KnownAt(const std::vector<float>& log_odds, bool obstacle, int i) const;
   std::uint8_t FrontierState(const std::vector<float>& log_odds, const mapping::HitCounts* hits,
                              bool obstacle, int i) const;
+  /// Known free 4-neighbours of cell (x, y) (cells outside the grid are none).
+  int KnownFreeNeighbours(int x, int y) const;
+  /// Cell index i is an untouched cell between known free ones (fill_ray_gaps).
+  bool RayGap(int index) const;
   /// Cell index i is known, no obstacle and at least `clearance` from every obstacle.
   bool KnownFreeIndex(int i, float clearance) const;
   void Rebuild(const mapping::OccupancyGrid& grid, const mapping::HitCounts* hits);
@@ -165,6 +176,8 @@ class LikelihoodField {
   std::vector<std::uint8_t> known_;
   /// Per cell: kTouched (log-odds not 0 or an endpoint counted) | kKnownFree.
   static constexpr std::uint8_t kTouched = 1, kKnownFree = 2;
+  /// How far a ray gap's known free sides may be, cells.
+  static constexpr int kRayGapCells = 2;
   std::vector<std::uint8_t> frontier_state_;
   std::vector<float> distance_m_;
   std::vector<float> table_;

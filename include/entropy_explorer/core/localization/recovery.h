@@ -84,6 +84,9 @@ class AugmentedMcl {
   void Unjudged();
   /// p = max(0, 1 - w_fast / w_slow), 0 during warm-up.
   double InjectionProbability() const;
+  /// The same for one step's fit alone: max(0, 1 - exp(log_likelihood_per_term) / w_slow), 0
+  /// during warm-up or for NaN. Slam maps no step whose value exceeds uncertain_p.
+  double StepProbability(double log_likelihood_per_term) const;
   TrackingState state() const { return state_; }
   double w_slow() const { return w_slow_; }
   double w_fast() const { return w_fast_; }

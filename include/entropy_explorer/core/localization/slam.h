@@ -26,11 +26,12 @@ const char* ToString(Sensors sensors);
 /// "beacons", "lidar" or "both"; nullopt for anything else.
 std::optional<Sensors> ParseSensors(const std::string& name);
 
-/// The LiDAR model on the filter's own map (config/localization.yaml's lidar block): obstacles
-/// are cells with obstacle_hits = 2 endpoints (and not known free), an endpoint off the known
-/// cells scores as if unknown_distance_m = 0.1 m from an obstacle, what a known free cell next
-/// to a wall scores, and beams ending within frontier_radius_m = 0.15 m of the map's frontier
-/// are not scored (README, "Localization that holds").
+/// The LiDAR model on the filter's own map (config/localization.yaml's lidar block; the map's
+/// cells are SlamConfig::lidar_map_resolution_m = 0.05 m): 60 beams with sigma_hit_m 0.09,
+/// obstacles are cells with obstacle_hits = 2 endpoints (and not known free), an endpoint off
+/// the known cells scores as if unknown_distance_m = 0.09 m from an obstacle (about what a known
+/// free cell by a wall scores), and beams ending within frontier_radius_m = 0.15 m of the map's
+/// frontier are not scored (README, "Localization that holds").
 LikelihoodFieldConfig OwnMapLikelihoodField();
 
 struct SlamConfig {
@@ -43,7 +44,7 @@ struct SlamConfig {
   /// scans at the estimate, only while tracking), cell size in metres.
   LikelihoodFieldConfig lidar = OwnMapLikelihoodField();
   mapping::OccupancyGridConfig lidar_map;
-  double lidar_map_resolution_m = 0.1;
+  double lidar_map_resolution_m = 0.05;
   /// Divergence detection and particle injection (with the LiDAR only).
   RecoveryConfig recovery;
   /// Gate of the candidate scoring during recovery (chi-square, 2 dof).
