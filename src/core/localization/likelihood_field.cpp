@@ -167,9 +167,14 @@ void LikelihoodField::Update(const mapping::OccupancyGrid& grid,
   }
   const std::vector<float>& l = grid.log_odds();
   int x0 = info_.width, y0 = info_.height, x1 = -1, y1 = -1;
+  state_changed_.clear();
   for (int index : *touched_cells) {
     const bool obstacle = ObstacleAt(l, hits, index);
-    frontier_state_[index] = FrontierState(l, hits, obstacle, index);
+    const std::uint8_t state = FrontierState(l, hits, obstacle, index);
+    if (state != frontier_state_[index]) {
+      frontier_state_[index] = state;
+      state_changed_.push_back(index);
+    }
     if (obstacle != (free_mask_[index] == 0)) {
       free_mask_[index] = obstacle ? 0 : 255;
       obstacle_cells_ += obstacle ? 1 : -1;
@@ -189,9 +194,10 @@ void LikelihoodField::Update(const mapping::OccupancyGrid& grid,
       table_[index] = TableValue(index);
     }
   };
-  for (int index : *touched_cells) {
-    refresh_known(index);
-    if (!config_.fill_ray_gaps) continue;
+  for (int index : *touched_cells) refresh_known(index);
+  // A ray gap depends on the frontier states within kRayGapCells: only where one changed.
+  if (!config_.fill_ray_gaps) state_changed_.clear();
+  for (int index : state_changed_) {
     const int x = index % info_.width, y = index / info_.width;
     for (int qy = std::max(0, y - kRayGapCells); qy <= std::min(info_.height - 1, y + kRayGapCells);
          ++qy) {

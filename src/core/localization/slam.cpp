@@ -132,16 +132,29 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
       stats_.lidar_steps += weigh_lidar;
       // The average likelihood per informative term: endpoints on unknown cells (judged at
       // the mean) add the same constant to every particle and say nothing about the fit.
+      // The beams not scored for being near the frontier still tell how well the estimate
+      // fits (a kidnapped filter's misfit beams often end there): they count here, judged at
+      // the mean.
       const Vec2 mean = pf_->Mean();
       int known = 0;
       for (int j = 0; j < scored.size(); ++j) {
         known += field_.KnownAt(mean + Vec2(scored.x[j], scored.y[j]));
       }
       const int unknown = scored.size() - known;
+      double frontier_ll = 0.0;
+      if (config_.lidar.frontier_radius_m > 0.0) {
+        for (int j = 0; j < beams.size(); ++j) {
+          const Vec2 end = mean + Vec2(beams.x[j], beams.y[j]);
+          if (!field_.KnownAt(end) || !field_.NearFrontier(end)) continue;
+          frontier_ll += config_.lidar.beam_weight * field_.LogLikelihoodAtPoint(end);
+          ++known;
+        }
+      }
       const int terms = known + (config_.sensors == Sensors::kLidar ? 0 : c.associated_observations);
       if (known >= 5 && std::isfinite(c.log_mean_likelihood)) {
         const double per_term =
-            (c.log_mean_likelihood - unknown * config_.lidar.beam_weight * field_.unknown_value()) /
+            (c.log_mean_likelihood + frontier_ll -
+             unknown * config_.lidar.beam_weight * field_.unknown_value()) /
             terms;
         step_p = mcl_.StepProbability(per_term);
         mcl_.Update(per_term);

@@ -183,6 +183,8 @@ class LikelihoodField {
   std::vector<float> table_;
   int obstacle_cells_ = 0;
   /// Scratch of LogLikelihoods: the rotated endpoints in cells (no allocation per call).
+  /// Scratch of Update: the touched cells whose frontier state changed.
+  std::vector<int> state_changed_;
   mutable std::vector<double> beam_x_;
   mutable std::vector<double> beam_y_;
 };
