@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "entropy_explorer/core/localization/likelihood_field.h"
@@ -27,17 +28,38 @@ world::World Hall() {
   return w;
 }
 
-// Mean error of a LiDAR-only Slam driving the hall's loop with `lidar`.
-double SlamMeanError(const LikelihoodFieldConfig& lidar, std::uint64_t seed, double* max_error) {
-  sim::SimulatorConfig sc;
-  sc.seed = seed;
-  sim::Simulator simulator(Hall(), sc);
+// The configuration of a LiDAR-only Slam with the model `lidar`, seeded with `seed`.
+SlamConfig LidarOnly(const LikelihoodFieldConfig& lidar, std::uint64_t seed) {
   SlamConfig config;
   config.sensors = Sensors::kLidar;
   config.lidar = lidar;
   config.pf.seed = seed;
   config.mapper.seed = seed;
-  Slam slam(config, simulator.true_position());
+  return config;
+}
+
+sim::Simulator SeededSimulator(world::World w, std::uint64_t seed) {
+  sim::SimulatorConfig sc;
+  sc.seed = seed;
+  return sim::Simulator(std::move(w), sc);
+}
+
+// After simulator.Step: the odometry increment since *last_odom and this step's scan go to
+// `slam` (no beacons).
+void FeedStep(sim::Simulator& simulator, Vec2* last_odom, std::vector<float>* ranges,
+              Slam* slam) {
+  const Vec2 odom = simulator.odom_position();
+  const Vec2 displacement = odom - *last_odom;
+  *last_odom = odom;
+  simulator.Scan(ranges);
+  const mapping::ScanView scan = LidarView(*ranges, simulator.lidar());
+  slam->Step(displacement, {}, simulator.camera_covariance(), &scan);
+}
+
+// Mean error of a LiDAR-only Slam driving the hall's loop with `lidar`.
+double SlamMeanError(const LikelihoodFieldConfig& lidar, std::uint64_t seed, double* max_error) {
+  sim::Simulator simulator = SeededSimulator(Hall(), seed);
+  Slam slam(LidarOnly(lidar, seed), simulator.true_position());
   const std::vector<Vec2> corners = {Vec2(22, 2), Vec2(22, 6), Vec2(2, 6), Vec2(2, 10),
                                      Vec2(22, 10), Vec2(22, 2), Vec2(2, 2)};
   std::vector<float> ranges;
@@ -54,12 +76,7 @@ double SlamMeanError(const LikelihoodFieldConfig& lidar, std::uint64_t seed, dou
       continue;
     }
     simulator.Step(to.norm() > 1.0 ? Vec2(to.normalized()) : to);
-    const Vec2 odom = simulator.odom_position();
-    const Vec2 displacement = odom - last_odom;
-    last_odom = odom;
-    simulator.Scan(&ranges);
-    const mapping::ScanView scan = LidarView(ranges, simulator.lidar());
-    slam.Step(displacement, {}, simulator.camera_covariance(), &scan);
+    FeedStep(simulator, &last_odom, &ranges, &slam);
     const double e = (slam.Mean() - simulator.true_position()).norm();
     sum += e;
     ++n;
@@ -91,25 +108,13 @@ double CorridorLag(const LikelihoodFieldConfig& lidar, std::uint64_t seed,
                    double* odometry_error) {
   world::World w = BoxWorld(40.0, 3.0);
   w.start = Vec2(1.5, 1.5);
-  sim::SimulatorConfig sc;
-  sc.seed = seed;
-  sim::Simulator simulator(w, sc);
-  SlamConfig config;
-  config.sensors = Sensors::kLidar;
-  config.lidar = lidar;
-  config.pf.seed = seed;
-  config.mapper.seed = seed;
-  Slam slam(config, simulator.true_position());
+  sim::Simulator simulator = SeededSimulator(w, seed);
+  Slam slam(LidarOnly(lidar, seed), simulator.true_position());
   std::vector<float> ranges;
   Vec2 last_odom = simulator.odom_position();
   while (simulator.true_position().x() < 38.5) {
     simulator.Step(Vec2(1.0, 1.5 - simulator.true_position().y()));
-    const Vec2 odom = simulator.odom_position();
-    const Vec2 displacement = odom - last_odom;
-    last_odom = odom;
-    simulator.Scan(&ranges);
-    const mapping::ScanView scan = LidarView(ranges, simulator.lidar());
-    slam.Step(displacement, {}, simulator.camera_covariance(), &scan);
+    FeedStep(simulator, &last_odom, &ranges, &slam);
   }
   *odometry_error = simulator.odom_position().x() - simulator.true_position().x();
   return slam.Mean().x() - simulator.true_position().x();

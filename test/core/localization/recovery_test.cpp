@@ -389,28 +389,40 @@ std::vector<float> BoxScan(const sim::LidarConfig& lidar, double scale) {
   return r;
 }
 
+// A LiDAR-only Slam at the origin that never moves, fed whole scans with the simulated LiDAR's
+// geometry (the stationary room tests below).
+struct StationarySlam {
+  explicit StationarySlam(int max_unjudged_steps = RecoveryConfig().max_unjudged_steps)
+      : slam(Config(max_unjudged_steps), Vec2::Zero()) {}
+  static SlamConfig Config(int max_unjudged_steps) {
+    SlamConfig config;
+    config.sensors = Sensors::kLidar;
+    config.recovery.warmup_steps = 20;
+    config.recovery.max_unjudged_steps = max_unjudged_steps;
+    return config;
+  }
+  void Step(const std::vector<float>& ranges) {
+    const mapping::ScanView scan = LidarView(ranges, lidar);
+    ASSERT_EQ(slam.Step(Vec2::Zero(), {}, 0.01 * Mat2::Identity(), &scan), StepStatus::kOk);
+  }
+  Slam slam;
+  const sim::LidarConfig lidar;
+};
+
 // The wiring in Slam: a stationary filter that mapped a 4 x 4 m room is fed the scan of a room
 // 0.7 times as large. Its own map must not take in the misfit scans (their endpoints lie on
 // cells the rays have crossed only a few times at 0.05 m, so two hits would make them walls):
 // the obstacle cells stay as they were until the alarm, and the alarm comes.
 TEST(SlamRecoveryTest, AScanThatFitsAsBadlyAsAnAlarmIsNotMapped) {
-  SlamConfig config;
-  config.sensors = Sensors::kLidar;
-  config.recovery.warmup_steps = 20;
-  Slam slam(config, Vec2::Zero());
-  const Mat2 camera = 0.01 * Mat2::Identity();
-  const sim::LidarConfig lidar;
-  auto step = [&slam, &camera, &lidar](const std::vector<float>& ranges) {
-    const mapping::ScanView scan = LidarView(ranges, lidar);
-    ASSERT_EQ(slam.Step(Vec2::Zero(), {}, camera, &scan), StepStatus::kOk);
-  };
-  const std::vector<float> room = BoxScan(lidar, 1.0), wrong = BoxScan(lidar, 0.7);
-  for (int k = 0; k < 200; ++k) step(room);
+  StationarySlam s;
+  const Slam& slam = s.slam;
+  const std::vector<float> room = BoxScan(s.lidar, 1.0), wrong = BoxScan(s.lidar, 0.7);
+  for (int k = 0; k < 200; ++k) s.Step(room);
   ASSERT_EQ(slam.tracking_state(), TrackingState::kTracking);
   const int walls = slam.likelihood_field().obstacle_cells();
   int steps = 0;
   for (; steps < 50 && slam.tracking_state() == TrackingState::kTracking; ++steps) {
-    step(wrong);
+    s.Step(wrong);
     if (slam.tracking_state() == TrackingState::kTracking) {
       EXPECT_EQ(slam.likelihood_field().obstacle_cells(), walls) << "step " << steps;
     }
@@ -424,17 +436,10 @@ TEST(SlamRecoveryTest, AScanThatFitsAsBadlyAsAnAlarmIsNotMapped) {
 // it stays alarmed however long the new ground lasts.
 TEST(SlamRecoveryTest, AnAlarmEndsOnNewGroundWhereNothingCanBeJudged) {
   for (int limit : {0, 10}) {
-    SlamConfig config;
-    config.sensors = Sensors::kLidar;
-    config.recovery.warmup_steps = 20;
-    config.recovery.max_unjudged_steps = limit;
-    Slam slam(config, Vec2::Zero());
-    const Mat2 camera = 0.01 * Mat2::Identity();
-    const sim::LidarConfig lidar;
-    auto step = [&slam, &camera, &lidar](const std::vector<float>& ranges) {
-      const mapping::ScanView scan = LidarView(ranges, lidar);
-      ASSERT_EQ(slam.Step(Vec2::Zero(), {}, camera, &scan), StepStatus::kOk);
-    };
+    StationarySlam s(limit);
+    const Slam& slam = s.slam;
+    const sim::LidarConfig& lidar = s.lidar;
+    auto step = [&s](const std::vector<float>& ranges) { s.Step(ranges); };
     const std::vector<float> room = BoxScan(lidar, 1.0), wrong = BoxScan(lidar, 0.8);
     for (int k = 0; k < 200; ++k) step(room);  // the room is mapped and fits
     ASSERT_TRUE(slam.likelihood_field().Active());
