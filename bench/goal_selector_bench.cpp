@@ -9,6 +9,7 @@
 // and robot position.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -408,10 +409,13 @@ void BM_ExplorationState_SelectionCycle(benchmark::State& state) {
   int cycles = 0;
   int goals = 0;
   int i = 0;
+  int floods = 0;
   for (auto _ : state) {
     explorer.ReportUnreachable();
     t += 10.0;  // past any retry period
+    const int floods_before = explorer.selection_cache().floods();
     const exploration::ExplorationStep step = explorer.Step(t, f.Map(i), f.Robot(i), f.beacons);
+    floods += explorer.selection_cache().floods() - floods_before;
     ++i;
     cycles += step.selection_ran ? 1 : 0;
     goals += step.goal_changed ? 1 : 0;
@@ -419,6 +423,7 @@ void BM_ExplorationState_SelectionCycle(benchmark::State& state) {
   }
   if (cycles != state.iterations()) state.SkipWithError("a step ran no selection cycle");
   state.counters["goal_share"] = static_cast<double>(goals) / static_cast<double>(cycles);
+  state.counters["floods_per_cycle"] = static_cast<double>(floods) / std::max(1, cycles);
 }
 BENCHMARK(BM_ExplorationState_SelectionCycle)->Unit(benchmark::kMicrosecond);
 
@@ -528,37 +533,67 @@ void BM_TruthfulStop_NearestFrontierFallback_1000x1000(benchmark::State& state) 
 BENCHMARK(BM_TruthfulStop_NearestFrontierFallback_1000x1000)->Unit(benchmark::kMillisecond);
 
 // The exploration nodelet's whole selection cycle (ExplorationState::Step, default config: the
-// planning grid, the reachable-frontier count, the entropy selector) on the 1000 x 1000 floor,
-// alternating with a copy in which 2.5 m more of it (x in [62.5, 65) m) has been observed, as
-// successive cycles see the map grow.
-void BM_ExplorationState_SelectionCycle_1000x1000(benchmark::State& state) {
+// planning grid, the reachable-frontier count, the entropy selector and, its window being empty
+// so far from the frontier, the nearest-frontier fallback) on the 1000 x 1000 floor,
+// alternating with a copy in which 2.5 m more of it (x in [62.5, 65) m, rows [y0, y1)) has been
+// observed, with wall stubs in it, as successive cycles see the map grow. `floods_per_cycle`
+// counts the fills of the robot's component (SelectionCache: shared by the count, the selector
+// and the fallback; 1 here, as the planning grid changes between cycles).
+void SelectionCycle1000(benchmark::State& state, int y0, int y1, const Vec2& robot) {
   const BuildingFixture& f = GetBuilding();
-  static const mapping::OccupancyGrid next = [&f] {
-    mapping::OccupancyGrid m = f.map;
-    for (int y = 1; y < 999; ++y) {
-      for (int x = 625; x < 650; ++x) {
-        if (m.LogOdds(Cell(x, y)) == 0.0f) m.SetLogOdds(Cell(x, y), -3.0f);
-      }
+  mapping::OccupancyGrid next = f.map;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = 625; x < 650; ++x) {
+      if (next.LogOdds(Cell(x, y)) != 0.0f) continue;
+      // Free, but for a 0.5 x 0.2 m obstacle in each room it crosses: the planning grid
+      // changes too, so that every cycle floods the robot's component again.
+      next.SetLogOdds(Cell(x, y), x >= 645 && y % 50 >= 24 && y % 50 < 26 ? 5.0f : -3.0f);
     }
-    return m;
-  }();
+  }
   exploration::ExplorationState explorer(std::make_unique<exploration::EntropyGoalSelector>(),
                                          exploration::ExplorationConfig());
   double t = 0.0;
   int cycles = 0;
   int i = 0;
+  int floods = 0;
   for (auto _ : state) {
     explorer.ReportUnreachable();
     t += 10.0;
+    const int floods_before = explorer.selection_cache().floods();
     const exploration::ExplorationStep step =
-        explorer.Step(t, i % 2 == 0 ? f.map : next, f.robot, {});
+        explorer.Step(t, i % 2 == 0 ? f.map : next, robot, {});
+    floods += explorer.selection_cache().floods() - floods_before;
     ++i;
     cycles += step.selection_ran ? 1 : 0;
     benchmark::DoNotOptimize(step.goal);
   }
   if (cycles != state.iterations()) state.SkipWithError("a step ran no selection cycle");
+  state.counters["floods_per_cycle"] = static_cast<double>(floods) / std::max(1, cycles);
+}
+
+// The robot 60 m from the frontier, at (2.5, 2.5) m, and every row of the map changing between
+// cycles (the strip runs the floor's whole height): the incremental layers and grids redo every
+// row, the entropy selector's windows are empty, and the fallback plans 60 m or more.
+void BM_ExplorationState_SelectionCycle_1000x1000(benchmark::State& state) {
+  SelectionCycle1000(state, 1, 999, GetBuilding().robot);
 }
 BENCHMARK(BM_ExplorationState_SelectionCycle_1000x1000)->Unit(benchmark::kMillisecond);
+
+// The same robot; a 20 m stretch of the frontier changes (rows [400, 600)): what a 10 m LiDAR
+// adds over the few scans between two selection cycles.
+void BM_ExplorationState_SelectionCycle_1000x1000_Patch(benchmark::State& state) {
+  SelectionCycle1000(state, 400, 600, GetBuilding().robot);
+}
+BENCHMARK(BM_ExplorationState_SelectionCycle_1000x1000_Patch)->Unit(benchmark::kMillisecond);
+
+// The cycle as exploration meets it: the robot 5 m from the frontier (the middle of the room at
+// (57.5, 52.5) m) where the 20 m stretch changes; the entropy selector's own window has the
+// goals.
+void BM_ExplorationState_SelectionCycle_1000x1000_NearFrontier(benchmark::State& state) {
+  SelectionCycle1000(state, 400, 600, Vec2(57.5, 52.5));
+}
+BENCHMARK(BM_ExplorationState_SelectionCycle_1000x1000_NearFrontier)
+    ->Unit(benchmark::kMillisecond);
 
 // The planner's work per map message on the 1000 x 1000 floor (Replanner::SetMap): without the
 // narrow-passage fallback (0) and with it (1, narrow_margin_m 0.15 as config/inflation.yaml):

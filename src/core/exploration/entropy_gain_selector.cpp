@@ -73,7 +73,7 @@ SelectionResult EntropyGainSelector::Select(const mapping::OccupancyGrid& map,
   const double full_gain = std::log(2.0) * (2 * r + 1) * (2 * r + 1);
 
   // Frontier cells in clusters of at least min_cluster_size.
-  FrontierMask(map, &frontier_);
+  frontier_ = cache().Frontier(map);
   cv::Mat mask(info.height, info.width, CV_8UC1, frontier_.data());
   cv::Mat labels;
   cv::Mat stats;

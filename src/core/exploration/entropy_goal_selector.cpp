@@ -133,7 +133,7 @@ EntropyRanking EntropyGoalSelector::Rank(const mapping::OccupancyGrid& map,
       ResolveStart(planning_grid, robot, config_.search.start_search_radius_m, &ranking.start);
   if (ranking.status != SelectionStatus::kOk) return ranking;
   if (config_.search.reachability_prefilter) {
-    ReachableCells(planning_grid, ranking.start, &reachable_);
+    reachable_ = &cache().Reachable(planning_grid, ranking.start);
   }
   blacklisted_.assign(static_cast<size_t>(info.NumCells()), 0);
   blacklist().Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
@@ -226,7 +226,7 @@ void EntropyGoalSelector::MarkPassingCells(const mapping::OccupancyGrid& map, co
     const float* g = layers_.gradient.ptr<float>(y) + box.x0;
     const float* l = log_odds.data() + row;
     const std::uint8_t* out = blacklisted_.data() + row;
-    const std::uint8_t* in = prefilter ? reachable_.data() + row : all_reachable_.data() + box.x0;
+    const std::uint8_t* in = prefilter ? reachable_->data() + row : all_reachable_.data() + box.x0;
     std::uint8_t* pass = pass_.data() + static_cast<size_t>(y - box.y0) * box_width;
     for (int x = xa; x <= xb; ++x) {
       const int passes =

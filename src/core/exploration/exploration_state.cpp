@@ -88,6 +88,9 @@ ExplorationState::ExplorationState(std::unique_ptr<GoalSelector> selector,
   ThrowIfErrors(errors, "ExplorationState: invalid arguments:");
   fallback_ = std::make_unique<FrontierSelector>(config_.fallback);
   narrow_fallback_ = std::make_unique<FrontierSelector>(config_.narrow_fallback);
+  selector_->UseCache(cache_.get());
+  fallback_->UseCache(cache_.get());
+  narrow_fallback_->UseCache(cache_.get());
 }
 
 void ExplorationState::ReportUnreachable() {
@@ -152,8 +155,7 @@ int ExplorationState::ReachableFrontierCells(const mapping::OccupancyGrid& map,
                         (status == SelectionStatus::kOk &&
                          !(start == planning_grid.info.WorldToCell(robot)).all());
   if (status != SelectionStatus::kOk) return 0;
-  return CountReachableFrontierCells(map, planning_grid, start, std::numeric_limits<int>::max(),
-                                     &reachable_);
+  return cache_->CountReachableFrontier(map, planning_grid, start);
 }
 
 planning::InflationConfig ExplorationState::GoalInflation() const {
@@ -201,9 +203,8 @@ ExplorationState::GoalCheck ExplorationState::MoveGoalOutOfObstacles(
   if (ResolveStart(grid, robot, kFrontierStartSearchRadiusM, &start) != SelectionStatus::kOk) {
     return GoalCheck::kUnreachable;
   }
-  ReachableCells(grid, start, &reachable_);
   const std::optional<Cell> moved = NearestReachableCell(
-      info, reachable_, goal_cell,
+      info, cache_->Reachable(grid, start), goal_cell,
       static_cast<int>(std::floor(config_.goal_move_radius_m / info.resolution_m)));
   if (!moved) return GoalCheck::kUnreachable;
   goal_ = info.CellCenter(*moved);

@@ -1,16 +1,25 @@
 #include "entropy_explorer/core/exploration/frontier_cells.h"
 
+#include <algorithm>
+
 #include "entropy_explorer/core/exploration/searching_goal_selector.h"
 #include "entropy_explorer/core/planning/reachability.h"
 
 namespace entropy_explorer::exploration {
 
 void FrontierMask(const mapping::OccupancyGrid& map, std::vector<std::uint8_t>* mask) {
+  mask->resize(static_cast<size_t>(map.info().NumCells()));
+  FrontierMaskRows(map, 0, map.info().height - 1, mask);
+}
+
+void FrontierMaskRows(const mapping::OccupancyGrid& map, int y0, int y1,
+                      std::vector<std::uint8_t>* mask) {
   const GridInfo& info = map.info();
   const int w = info.width;
   const int h = info.height;
-  mask->resize(static_cast<size_t>(info.NumCells()));
-  if (w <= 0 || h <= 0) return;
+  y0 = std::max(0, y0);
+  y1 = std::min(h - 1, y1);
+  if (w <= 0 || y0 > y1) return;
   const float* l = map.log_odds().data();
   // near[r][x] = 1 when row r has an unknown cell (L == 0) in columns x-1..x+1; three rows
   // are kept, each padded so that columns -1 and w (outside the grid) read as known.
@@ -24,8 +33,9 @@ void FrontierMask(const mapping::OccupancyGrid& map, std::vector<std::uint8_t>* 
     for (int x = 0; x < w; ++x) out[x] = u[x - 1] | u[x] | u[x + 1];
   };
   auto near_row = [&](int row) -> std::uint8_t* { return near.data() + (row % 3) * w; };
-  fill_near(0, near_row(0));
-  for (int y = 0; y < h; ++y) {
+  if (y0 > 0) fill_near(y0 - 1, near_row(y0 - 1));
+  fill_near(y0, near_row(y0));
+  for (int y = y0; y <= y1; ++y) {
     if (y + 1 < h) fill_near(y + 1, near_row(y + 1));
     const std::uint8_t* above = y + 1 < h ? near_row(y + 1) : none.data();
     const std::uint8_t* below = y > 0 ? near_row(y - 1) : none.data();

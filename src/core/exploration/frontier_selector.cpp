@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -134,29 +135,45 @@ SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
   BeginCycle(map, planning_grid);
   const GridInfo& info = map.info();
   clusters_.clear();
-  FrontierMask(map, &frontier_);
+  const std::vector<std::uint8_t>& frontier = cache().Frontier(map);
+  frontier_ = &frontier;
 
   SelectionResult result;
   Cell start = Cell::Zero();
   result.status = ResolveStart(planning_grid, robot, config_.search.start_search_radius_m, &start);
   if (result.status != SelectionStatus::kOk) return result;
   const bool prefilter = config_.search.reachability_prefilter;
-  if (prefilter) ReachableCells(planning_grid, start, &reachable_);
+  const std::vector<std::uint8_t>* reachable =
+      prefilter ? &cache().Reachable(planning_grid, start) : nullptr;
   blacklisted_.assign(static_cast<size_t>(info.NumCells()), 0);
   blacklist().Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
   const double min_d2 = config_.min_distance_m * config_.min_distance_m;
 
-  // 8-connected components of the frontier mask, seeded in index order.
-  visited_.assign(static_cast<size_t>(info.NumCells()), 0);
+  // 8-connected components of the frontier mask, seeded in index order. The mask is read
+  // eight cells at a time (frontier cells are few); visited_ is all zero between cycles: the
+  // cells marked in it are cleared again below.
+  const int n = info.NumCells();
+  visited_.resize(static_cast<size_t>(n), 0);
   std::vector<int> stack;
   std::vector<int> members;
-  for (int seed = 0; seed < info.NumCells(); ++seed) {
-    if (!frontier_[seed] || visited_[seed]) continue;
-    GrowComponent(seed, info, frontier_, &visited_, &stack, &members);
-    if (static_cast<int>(members.size()) < config_.min_cluster_size) continue;
-    clusters_.push_back(
-        ClusterOf(members, info, robot, min_d2, blacklisted_, prefilter ? &reachable_ : nullptr));
+  visited_cells_.clear();
+  const std::uint8_t* f = frontier.data();
+  for (int block = 0; block < n; block += 8) {
+    const int end = std::min(n, block + 8);
+    if (end - block == 8) {
+      std::uint64_t word;
+      std::memcpy(&word, f + block, sizeof(word));
+      if (word == 0) continue;
+    }
+    for (int seed = block; seed < end; ++seed) {
+      if (!f[seed] || visited_[seed]) continue;
+      GrowComponent(seed, info, frontier, &visited_, &stack, &members);
+      visited_cells_.insert(visited_cells_.end(), members.begin(), members.end());
+      if (static_cast<int>(members.size()) < config_.min_cluster_size) continue;
+      clusters_.push_back(ClusterOf(members, info, robot, min_d2, blacklisted_, reachable));
+    }
   }
+  for (int i : visited_cells_) visited_[static_cast<size_t>(i)] = 0;
 
   const std::vector<Option> options = GoalsByBound(clusters_, info, start);
   result.candidates = static_cast<int>(options.size());

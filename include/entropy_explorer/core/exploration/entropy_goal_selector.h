@@ -128,7 +128,7 @@ class EntropyGoalSelector : public SearchingGoalSelector {
   cv::Mat visits_;
   cv::Mat scores_;
   double max_score_ = 0.0;
-  std::vector<std::uint8_t> reachable_;
+  const std::vector<std::uint8_t>* reachable_ = nullptr;  ///< this cycle's, from cache()
   std::vector<std::uint8_t> blacklisted_;
   std::vector<std::uint8_t> all_reachable_;  ///< a row of ones when the prefilter is off
   struct Eligible {

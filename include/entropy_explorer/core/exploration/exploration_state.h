@@ -9,6 +9,7 @@
 #include "entropy_explorer/core/exploration/frontier_selector.h"
 #include "entropy_explorer/core/exploration/goal_selector.h"
 #include "entropy_explorer/core/exploration/planning_grid_cache.h"
+#include "entropy_explorer/core/exploration/selection_cache.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
 #include "entropy_explorer/core/planning/planning_grid.h"
 
@@ -153,6 +154,8 @@ class ExplorationState {
   int goals_moved() const { return goals_moved_; }
   /// As ExplorationStep::reachable_frontier_cells.
   int reachable_frontier_cells() const { return reachable_frontier_cells_; }
+  /// The cache the selector and the fallbacks share (its flood count, for tests and benchmarks).
+  const SelectionCache& selection_cache() const { return *cache_; }
   bool robot_in_inflation() const { return robot_in_inflation_; }
   const GoalSelector& selector() const { return *selector_; }
   GoalSelector& selector() { return *selector_; }
@@ -181,7 +184,9 @@ class ExplorationState {
                                      const planning::PlanningGrid& planning_grid,
                                      const Vec2& robot, const std::vector<Vec2>& beacons);
   static constexpr double kFrontierStartSearchRadiusM = 0.5;
-  std::vector<std::uint8_t> reachable_;
+  /// The frontier mask and the robot's component, shared with the selector and the fallbacks
+  /// (GoalSelector::UseCache); on the heap so that its address survives a move.
+  std::unique_ptr<SelectionCache> cache_ = std::make_unique<SelectionCache>();
   PlanningGridCache planning_grid_;  ///< rebuilt where the map changed, once per cycle
   PlanningGridCache narrow_grid_;    ///< the narrow-passage grid, only when it is needed
   ExplorationStep Snapshot() const;

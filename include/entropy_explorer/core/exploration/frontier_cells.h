@@ -13,6 +13,11 @@ namespace entropy_explorer::exploration {
 /// unknown, never observed, 8-neighbour inside the grid) in `mask` (NumCells() entries).
 void FrontierMask(const mapping::OccupancyGrid& map, std::vector<std::uint8_t>* mask);
 
+/// Rows [y0, y1] (clipped to the grid) of FrontierMask(map) into `mask`, which has NumCells()
+/// entries already; the other rows are left as they are.
+void FrontierMaskRows(const mapping::OccupancyGrid& map, int y0, int y1,
+                      std::vector<std::uint8_t>* mask);
+
 /// The number of frontier cells (FrontierMask's definition) connected to `start` in
 /// `planning_grid` by A*'s moves, counted up to `limit` (returns min(count, limit)). The fill
 /// stops at the limit, so the cost is the area searched until `limit` frontier cells are found

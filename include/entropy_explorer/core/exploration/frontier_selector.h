@@ -49,17 +49,20 @@ class FrontierSelector : public SearchingGoalSelector {
   const char* name() const override { return "frontier"; }
 
   const FrontierSelectorConfig& config() const { return config_; }
-  /// Frontier cells of the last cycle (1 = frontier), row-major over the map's GridInfo.
-  const std::vector<std::uint8_t>& frontier_mask() const { return frontier_; }
+  /// Frontier cells of the last cycle (1 = frontier), row-major over the map's GridInfo; the
+  /// cache's (GoalSelector::UseCache), valid until its next frontier mask. Empty before the
+  /// first cycle.
+  const std::vector<std::uint8_t>& frontier_mask() const { return *frontier_; }
   /// Clusters of the last cycle of at least min_cluster_size cells, in order of their first
   /// cell's index.
   const std::vector<FrontierCluster>& clusters() const { return clusters_; }
 
  private:
   FrontierSelectorConfig config_;
-  std::vector<std::uint8_t> frontier_;
-  std::vector<std::uint8_t> visited_;
-  std::vector<std::uint8_t> reachable_;
+  const std::vector<std::uint8_t> no_frontier_;
+  const std::vector<std::uint8_t>* frontier_ = &no_frontier_;
+  std::vector<std::uint8_t> visited_;       ///< all zero between cycles
+  std::vector<int> visited_cells_;          ///< the cells this cycle marked in visited_
   std::vector<std::uint8_t> blacklisted_;
   std::vector<FrontierCluster> clusters_;
 };

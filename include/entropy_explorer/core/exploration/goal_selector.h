@@ -11,6 +11,8 @@
 
 namespace entropy_explorer::exploration {
 
+class SelectionCache;
+
 /// Why exploration ended (SPEC section 6, step 7); the strings go into results JSON and the
 /// ExplorationStatus message.
 enum class StopReason { kNone, kNoCandidates, kCoverageReached, kTimeLimit, kStoppedByUser };
@@ -120,6 +122,13 @@ class GoalSelector {
   /// Keeps goals near `goal` out for the configured number of cycles, counted from the current
   /// one (e.g. the planner stage could not reach it).
   virtual void Blacklist(const Vec2& goal) = 0;
+
+  /// Computes the frontier mask and the robot's reachable cells through `cache` from now on,
+  /// shared with whoever else uses it (ExplorationState: its truthful stop and fallbacks), so a
+  /// cycle floods the robot's component once. `cache` must outlive this selector's use of it;
+  /// nullptr = a cache of the selector's own (the default). The results are the same either
+  /// way (SelectionCache's answers are exact); a selector that computes neither ignores it.
+  virtual void UseCache(SelectionCache* cache) { (void)cache; }
 
   /// Selection cycles run so far.
   virtual int cycle() const = 0;

@@ -5,6 +5,7 @@
 #include "entropy_explorer/core/common/types.h"
 #include "entropy_explorer/core/exploration/goal_blacklist.h"
 #include "entropy_explorer/core/exploration/goal_selector.h"
+#include "entropy_explorer/core/exploration/selection_cache.h"
 #include "entropy_explorer/core/mapping/occupancy_grid.h"
 #include "entropy_explorer/core/planning/astar_planner.h"
 #include "entropy_explorer/core/planning/plan_result.h"
@@ -18,6 +19,7 @@ namespace entropy_explorer::exploration {
 class SearchingGoalSelector : public GoalSelector {
  public:
   void Blacklist(const Vec2& goal) override;
+  void UseCache(SelectionCache* cache) override { shared_cache_ = cache; }
   int cycle() const override { return cycle_; }
 
  protected:
@@ -39,11 +41,15 @@ class SearchingGoalSelector : public GoalSelector {
                                                    SelectionResult* result);
   const GoalBlacklist& blacklist() const { return blacklist_; }
   planning::AStarPlanner& planner() { return planner_; }
+  /// The shared cache (UseCache) or the selector's own.
+  SelectionCache& cache() { return shared_cache_ != nullptr ? *shared_cache_ : own_cache_; }
 
  private:
   GoalSearchConfig search_;
   planning::AStarPlanner planner_;
   GoalBlacklist blacklist_;
+  SelectionCache own_cache_;
+  SelectionCache* shared_cache_ = nullptr;
   int cycle_ = 0;
 };
 
