@@ -67,7 +67,10 @@ class Harness {
     });
     status_sub_ = nh_.subscribe<LocalizationStatus>(
         "localization/status", 100,
-        [this](const LocalizationStatus::ConstPtr& m) { last_status_ = m; });
+        [this](const LocalizationStatus::ConstPtr& m) {
+          last_status_ = m;
+          ++statuses_[m->header.stamp.toNSec()];
+        });
   }
 
   bool WaitConnected() {
@@ -91,7 +94,9 @@ class Harness {
   }
   static double TrueX(int k) { return kStartX + kVx * kDt * k; }
 
-  // Sends step k and waits up to `wait_s` for `expected_poses` poses with its stamp.
+  // Sends step k and waits up to `wait_s` for `expected_poses` poses and as many statuses with
+  // its stamp (a re-sent step's status may come after its pose: waiting for the pose alone
+  // read the status of the first answer).
   bool SendStep(int k, Bad bad, std::size_t expected_poses = 1, double wait_s = 5.0) {
     const ros::Time stamp = Stamp(k);
     nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
@@ -126,8 +131,8 @@ class Harness {
     const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(wait_s);
     while (ros::ok() && ros::WallTime::now() < give_up) {
       ros::spinOnce();
-      if (poses_[stamp.toNSec()].size() >= expected_poses && last_status_ &&
-          last_status_->header.stamp == stamp) {
+      if (poses_[stamp.toNSec()].size() >= expected_poses &&
+          statuses_[stamp.toNSec()] >= expected_poses) {
         return true;
       }
       ros::WallDuration(0.001).sleep();
@@ -146,6 +151,7 @@ class Harness {
   ros::Publisher odom_pub_, obs_pub_, scan_pub_;
   ros::Subscriber pose_sub_, status_sub_;
   std::map<std::uint64_t, std::vector<PoseMsg::ConstPtr>> poses_;
+  std::map<std::uint64_t, std::size_t> statuses_;  // per stamp
   LocalizationStatus::ConstPtr last_status_;
   int pose_count_ = 0;
 };
