@@ -196,14 +196,15 @@ void LikelihoodField::Update(const mapping::OccupancyGrid& grid,
   };
   for (int index : *touched_cells) refresh_known(index);
   // A ray gap depends on the frontier states within kRayGapCells: only where one changed.
-  if (!config_.fill_ray_gaps) state_changed_.clear();
-  for (int index : state_changed_) {
-    const int x = index % info_.width, y = index / info_.width;
-    for (int qy = std::max(0, y - kRayGapCells); qy <= std::min(info_.height - 1, y + kRayGapCells);
-         ++qy) {
-      for (int qx = std::max(0, x - kRayGapCells);
-           qx <= std::min(info_.width - 1, x + kRayGapCells); ++qx) {
-        refresh_known(qy * info_.width + qx);
+  if (config_.fill_ray_gaps) {
+    for (int index : state_changed_) {
+      const int x = index % info_.width, y = index / info_.width;
+      for (int qy = std::max(0, y - kRayGapCells);
+           qy <= std::min(info_.height - 1, y + kRayGapCells); ++qy) {
+        for (int qx = std::max(0, x - kRayGapCells);
+             qx <= std::min(info_.width - 1, x + kRayGapCells); ++qx) {
+          refresh_known(qy * info_.width + qx);
+        }
       }
     }
   }
@@ -219,28 +220,26 @@ bool LikelihoodField::KnownAt(const Vec2& p) const {
   return info_.Contains(c) && known_[info_.Index(c)];
 }
 
+bool LikelihoodField::KnownFreeCell(int x, int y) const {
+  const Cell q(x, y);
+  return info_.Contains(q) && (frontier_state_[info_.Index(q)] & kKnownFree) != 0;
+}
+
 int LikelihoodField::KnownFreeNeighbours(int x, int y) const {
-  auto free_at = [this](int qx, int qy) {
-    const Cell q(qx, qy);
-    return info_.Contains(q) && (frontier_state_[info_.Index(q)] & kKnownFree) != 0;
-  };
-  return free_at(x + 1, y) + free_at(x - 1, y) + free_at(x, y + 1) + free_at(x, y - 1);
+  return KnownFreeCell(x + 1, y) + KnownFreeCell(x - 1, y) + KnownFreeCell(x, y + 1) +
+         KnownFreeCell(x, y - 1);
 }
 
 bool LikelihoodField::RayGap(int index) const {
   if (frontier_state_[index] & kTouched) return false;
   const int x = index % info_.width, y = index / info_.width;
-  auto free_at = [this](int qx, int qy) {
-    const Cell q(qx, qy);
-    return info_.Contains(q) && (frontier_state_[info_.Index(q)] & kKnownFree) != 0;
-  };
   // Known free on both sides along one of the four axes, within kRayGapCells each way.
   static constexpr int kAxes[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
   for (const auto& a : kAxes) {
     bool plus = false, minus = false;
     for (int k = 1; k <= kRayGapCells && !(plus && minus); ++k) {
-      plus = plus || free_at(x + k * a[0], y + k * a[1]);
-      minus = minus || free_at(x - k * a[0], y - k * a[1]);
+      plus = plus || KnownFreeCell(x + k * a[0], y + k * a[1]);
+      minus = minus || KnownFreeCell(x - k * a[0], y - k * a[1]);
     }
     if (plus && minus) return true;
   }

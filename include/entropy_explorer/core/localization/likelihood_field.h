@@ -154,6 +154,8 @@ class LikelihoodField {
   bool KnownAt(const std::vector<float>& log_odds, bool obstacle, int i) const;
   std::uint8_t FrontierState(const std::vector<float>& log_odds, const mapping::HitCounts* hits,
                              bool obstacle, int i) const;
+  /// Cell (x, y) is in the grid and known free (kKnownFree).
+  bool KnownFreeCell(int x, int y) const;
   /// Known free 4-neighbours of cell (x, y) (cells outside the grid are none).
   int KnownFreeNeighbours(int x, int y) const;
   /// Cell index i is an untouched cell between known free ones (fill_ray_gaps).
@@ -182,9 +184,9 @@ class LikelihoodField {
   std::vector<float> distance_m_;
   std::vector<float> table_;
   int obstacle_cells_ = 0;
-  /// Scratch of LogLikelihoods: the rotated endpoints in cells (no allocation per call).
   /// Scratch of Update: the touched cells whose frontier state changed.
   std::vector<int> state_changed_;
+  /// Scratch of LogLikelihoods: the rotated endpoints in cells (no allocation per call).
   mutable std::vector<double> beam_x_;
   mutable std::vector<double> beam_y_;
 };
