@@ -14,6 +14,10 @@ pd:
   # on office and maze, seeds 0-5, 0.05 m took 1.2-1.4x the time to 95 % coverage of 0.2 m.
   advance: progress
   waypoint_tolerance_m: 0.05  # m
+  # Without a path (before the first, after the last waypoint): true = hold the position where
+  # the robot became idle (u = kp e towards it); false = command zero (the report's rule). The
+  # plant's control noise moves a robot at zero command too (a random walk of about 0.1 m in 10 s).
+  hold_position: true
 # Speed limit by clearance and the last guard of PD commands, against the latest `map` (the
 # mapped obstacles only). clearance = distance from the estimated position to the nearest
 # mapped obstacle cell's face (distance transform of the map's occupied cells).

@@ -28,6 +28,7 @@ void ReadControlLaw(const ros::NodeHandle& pnh, std::string* controller,
   Read(pnh, "pd/kd", &follower->pd.kd, errors);
   Read(pnh, "pd/max_speed_mps", &follower->pd.max_speed_mps, errors);
   Read(pnh, "pd/waypoint_tolerance_m", &follower->pd.waypoint_tolerance_m, errors);
+  Read(pnh, "pd/hold_position", &follower->pd.hold_position, errors);
   Read(pnh, "open_loop/nominal_speed_mps", &follower->open_loop.nominal_speed_mps, errors);
 }
 

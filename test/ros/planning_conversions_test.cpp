@@ -165,6 +165,7 @@ TEST(ControllerParamsTest, ShippedYamlStatesTheDefaults) {
   EXPECT_EQ(y["pd"]["advance"].as<std::string>(), d.advance);
   EXPECT_EQ(y["pd"]["advance"].as<std::string>(), control::ToString(pd.advance));
   EXPECT_EQ(y["pd"]["waypoint_tolerance_m"].as<double>(), pd.waypoint_tolerance_m);
+  EXPECT_EQ(y["pd"]["hold_position"].as<bool>(), pd.hold_position);
   EXPECT_EQ(y["safety"]["enabled"].as<bool>(), s.enabled);
   EXPECT_EQ(y["safety"]["robot_radius_m"].as<double>(), s.robot_radius_m);
   EXPECT_EQ(y["safety"]["occupied_threshold"].as<double>(), s.occupied_threshold);

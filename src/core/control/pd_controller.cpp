@@ -58,14 +58,28 @@ void PdController::SetPath(const std::vector<Vec2>& waypoints) {
   waypoints_ = waypoints;
   index_ = 0;
   has_previous_error_ = false;
+  holding_ = false;
+}
+
+Vec2 PdController::Hold(const Vec2& position) {
+  if (!config_.hold_position) return Vec2::Zero();
+  if (!holding_) {
+    holding_ = true;
+    hold_ = position;
+  }
+  Vec2 u = config_.kp * (hold_ - position);
+  const double speed = u.norm();
+  if (speed > config_.max_speed_mps) u *= config_.max_speed_mps / speed;
+  return u;
 }
 
 Vec2 PdController::Compute(const Vec2& position, double dt_s) {
-  if (Done() || !position.allFinite()) return Vec2::Zero();
+  if (!position.allFinite()) return Vec2::Zero();
+  if (Done()) return Hold(position);
   while (Reached(position)) {
     ++index_;
     has_previous_error_ = false;
-    if (Done()) return Vec2::Zero();
+    if (Done()) return Hold(position);
   }
   const Vec2 error = waypoints_[index_] - position;
   Vec2 u = config_.kp * error;

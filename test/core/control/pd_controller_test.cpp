@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -117,7 +118,16 @@ TEST(PdControllerTest, AdvancesThroughWaypointsAndStopsAtTheEnd) {
   EXPECT_EQ(controller.waypoint_index(), path.size());
   EXPECT_LT((p - path.back()).norm(), 0.2);
   EXPECT_EQ(controller.Compute(p, 0.05), Vec2::Zero());
-  EXPECT_EQ(controller.Compute(Vec2(10.0, 10.0), 0.05), Vec2::Zero());
+  // Pushed away, it heads back to where it stopped (hold_position); the report's rule: zero.
+  const Vec2 back = controller.Compute(Vec2(10.0, 10.0), 0.05);
+  EXPECT_NEAR(back.normalized().dot((p - Vec2(10.0, 10.0)).normalized()), 1.0, 1e-12);
+  PdControllerConfig report;
+  report.hold_position = false;
+  PdController zero(report);
+  zero.SetPath(path);
+  for (const Vec2& w : path) zero.Compute(w, 0.05);  // standing on each waypoint in turn
+  ASSERT_TRUE(zero.Done());
+  EXPECT_EQ(zero.Compute(Vec2(10.0, 10.0), 0.05), Vec2::Zero());
 }
 
 TEST(PdControllerTest, StartingOnAWaypointSkipsItInTheSameCall) {
@@ -215,6 +225,64 @@ TEST(PdControllerTest, EmptyPathAndBadInputsGiveZero) {
   const Vec2 u = controller.Compute(Vec2(0.5, 0.0), nan);
   EXPECT_NEAR(u.x(), 0.5, 1e-12);
   EXPECT_THROW(controller.SetPath({Vec2(nan, 0.0)}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace entropy_explorer::control
+
+namespace entropy_explorer::control {
+namespace {
+
+// Idle with hold_position: the first idle call sets the hold point (zero command there), later
+// calls drive back to it with kp e; a new path ends the hold, and its end starts a new one.
+TEST(PdControllerTest, IdleHoldsThePositionWhereItBecameIdle) {
+  PdControllerConfig config;
+  ASSERT_TRUE(config.hold_position);  // the default
+  PdController controller(config);
+  EXPECT_EQ(controller.Compute(Vec2(1.0, 2.0), 0.1), Vec2::Zero());
+  const Vec2 u = controller.Compute(Vec2(1.05, 1.98), 0.1);
+  EXPECT_NEAR(u.x(), -0.05 * config.kp, 1e-12);
+  EXPECT_NEAR(u.y(), 0.02 * config.kp, 1e-12);
+  // Far off: clamped to max_speed_mps along e.
+  const Vec2 far = controller.Compute(Vec2(11.0, 2.0), 0.1);
+  EXPECT_NEAR(far.norm(), config.max_speed_mps, 1e-12);
+  EXPECT_LT(far.x(), 0.0);
+  // A path: driven as usual; at its end the robot holds where it stopped.
+  controller.SetPath({Vec2(3.0, 2.0)});
+  EXPECT_GT(controller.Compute(Vec2(1.0, 2.0), 0.1).x(), 0.0);
+  EXPECT_EQ(controller.Compute(Vec2(2.99, 2.0), 0.1), Vec2::Zero());  // reached: hold here
+  EXPECT_TRUE(controller.Done());
+  const Vec2 back = controller.Compute(Vec2(2.99, 2.1), 0.1);
+  EXPECT_NEAR(back.x(), 0.0, 1e-12);
+  EXPECT_NEAR(back.y(), -0.1 * config.kp, 1e-12);
+}
+
+// Under the plant's control noise (p += (u + w) dt, w ~ N(0, 0.1^2) m/s per axis, the
+// simulator's sigma_u), a robot commanded zero random-walks away (about 0.1 m after 1000 steps
+// of 0.1 s: sqrt(1000) * 0.01 m = 0.32 m rms); holding keeps it within a few centimetres.
+TEST(PdControllerTest, HoldingCancelsTheDriftOfControlNoise) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  PdControllerConfig hold;
+  PdControllerConfig zero;
+  zero.hold_position = false;
+  double worst_hold = 0.0;
+  double worst_zero = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    PdController holding(hold);
+    PdController idle(zero);
+    Vec2 p(0.0, 0.0);
+    Vec2 q(0.0, 0.0);
+    for (int k = 0; k < 1000; ++k) {
+      const Vec2 w(noise(rng), noise(rng));
+      p += (holding.Compute(p, 0.1) + w) * 0.1;
+      q += (idle.Compute(q, 0.1) + w) * 0.1;
+      worst_hold = std::max(worst_hold, p.norm());
+      worst_zero = std::max(worst_zero, q.norm());
+    }
+  }
+  EXPECT_LT(worst_hold, 0.12);
+  EXPECT_GT(worst_zero, 0.5);
 }
 
 }  // namespace

@@ -30,13 +30,21 @@ struct PdControllerConfig {
   double max_speed_mps = 1.0;         ///< |u| is clamped to this, m/s
   WaypointAdvance advance = WaypointAdvance::kProgress;
   double waypoint_tolerance_m = 0.05; ///< also advance when |e| < this, m
+  /// Without a path (none yet, an empty one, or the last waypoint reached): true = hold the
+  /// position where the robot became idle (u = kp e towards it, clamped); false = command zero
+  /// (the report's rule). The simulated plant's control noise acts on a zero command too, so a
+  /// robot left at zero random-walks, about 0.1 m in 10 s: into a wall when it waits next to
+  /// one for a goal (intel_lab, entropy_gain, seed 2: 4 collisions in 19 s without a goal).
+  bool hold_position = true;
 
   ValidationErrors Validate() const;
 };
 
 /// PD waypoint follower for a holonomic point robot (SPEC section 6 "PD controller"):
 /// target = current waypoint, e = target - p, advance by the rule of `advance`,
-/// u = kp e + kd de/dt, |u| clamped to max_speed_mps, zero once the last waypoint is reached.
+/// u = kp e + kd de/dt, |u| clamped to max_speed_mps. Once the last waypoint is reached (and
+/// before any path), hold_position keeps the robot where it became idle: u = kp (h - p), h the
+/// estimated position of the first idle call, clamped likewise; zero with hold_position false.
 ///
 /// Progress: the segment of waypoint i > 0 runs from waypoint i - 1 to i; once
 /// (p - w_i) . (w_i - w_{i-1}) >= 0 the robot has passed the end of it. The first waypoint
@@ -63,8 +71,9 @@ class PdController {
   void SetPath(const std::vector<Vec2>& waypoints);
 
   /// Velocity command, m/s, map frame, for the estimated `position` after `dt_s` seconds since
-  /// the previous call. Returns zero when Done() or when `position` is not finite; a dt_s that is
-  /// not finite or not positive drops the derivative term for this call.
+  /// the previous call. When Done(): the hold command (zero on the first idle call, or always
+  /// with hold_position false). Zero when `position` is not finite; a dt_s that is not finite
+  /// or not positive drops the derivative term for this call.
   Vec2 Compute(const Vec2& position, double dt_s);
 
   bool Done() const { return index_ >= waypoints_.size(); }
@@ -78,9 +87,13 @@ class PdController {
   std::size_t index_ = 0;
   Vec2 previous_error_ = Vec2::Zero();
   bool has_previous_error_ = false;
+  bool holding_ = false;        ///< hold_ is set (idle since then)
+  Vec2 hold_ = Vec2::Zero();    ///< where the robot became idle
 
   /// True when the robot at `position` is done with waypoint index_ under config_.advance.
   bool Reached(const Vec2& position) const;
+  /// The idle command (hold_position), setting the hold point on the first idle call.
+  Vec2 Hold(const Vec2& position);
 };
 
 }  // namespace entropy_explorer::control
