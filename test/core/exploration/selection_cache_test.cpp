@@ -57,6 +57,19 @@ mapping::OccupancyGrid RandomMap(std::uint64_t seed, int width, int height) {
   return map;
 }
 
+// A width x height hall of free cells, walled on the left, top and bottom, observed for
+// x < observed cells; unknown beyond.
+mapping::OccupancyGrid Hall(int width, int height, int observed) {
+  mapping::OccupancyGrid map = UnknownMap(width, height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < observed; ++x) {
+      const bool border = x == 0 || y == 0 || y == height - 1;
+      map.SetLogOdds(Cell(x, y), border ? kOccupied : kFree);
+    }
+  }
+  return map;
+}
+
 planning::InflationConfig NoInflation() {
   planning::InflationConfig inflation;
   inflation.robot_radius_m = 0.0;
@@ -194,13 +207,7 @@ TEST(SelectionCacheTest, CountWithAMismatchedPlanningGridIsAnError) {
 TEST(SelectionCacheTest, ACycleFloodsTheRobotsComponentOnce) {
   // A free 50 x 10 m hall observed for x < 40 m: its frontier, 38 m from (2, 2), is beyond the
   // entropy selector's wider window (36 m), so the fallback picks the goal.
-  mapping::OccupancyGrid map = UnknownMap(500, 100);
-  for (int y = 0; y < 100; ++y) {
-    for (int x = 0; x < 400; ++x) {
-      const bool border = x == 0 || y == 0 || y == 99;
-      map.SetLogOdds(Cell(x, y), border ? kOccupied : kFree);
-    }
-  }
+  const mapping::OccupancyGrid map = Hall(500, 100, 400);
   ExplorationState explorer(std::make_unique<EntropyGoalSelector>(), ExplorationConfig());
   const ExplorationStep step = explorer.Step(0.0, map, Vec2(2.0, 2.0), {});
   ASSERT_TRUE(step.selection_ran);
@@ -236,13 +243,7 @@ TEST(SelectionCacheTest, ExplorationStateGivesItsCacheToTheSelector) {
 // Each selector computes through the cache it is given: one flood, and the frontier mask where
 // it needs one.
 TEST(SelectionCacheTest, SelectorsUseTheCacheTheyAreGiven) {
-  mapping::OccupancyGrid map = UnknownMap(120, 60);
-  for (int y = 0; y < 60; ++y) {
-    for (int x = 0; x < 80; ++x) {
-      const bool border = x == 0 || y == 0 || y == 59;
-      map.SetLogOdds(Cell(x, y), border ? kOccupied : kFree);
-    }
-  }
+  const mapping::OccupancyGrid map = Hall(120, 60, 80);
   const planning::PlanningGrid grid = PlanningGridFromMap(map, planning::InflationConfig());
   std::vector<std::unique_ptr<GoalSelector>> selectors;
   selectors.push_back(std::make_unique<EntropyGoalSelector>());
