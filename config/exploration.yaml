@@ -35,7 +35,8 @@ fallback:                     # nearest reachable frontier cluster when a select
   min_cluster_size: 1         # cells (1: every reachable frontier cell, as the stop rule counts)
   min_distance_m: 0.5
 reached_tolerance_m: 0.3      # goal reached when this close
-goal_timeout_s: 30.0          # sim seconds before an unreached goal is blacklisted
+goal_timeout_s: 30.0          # sim seconds before an unreached goal is blacklisted ...
+goal_timeout_speed_mps: 0.3   # ... or A* path length at selection / this, if longer (m/s; .inf = off)
 goal_known_radius_m: 0.2
 time_limit_s: 0.0             # 0 = none (the simulator's max_sim_time still ends the run)
 empty_cycles_to_stop: 3       # selection cycles without candidates before stopping

@@ -76,6 +76,7 @@ ExplorationNodeConfig LoadExplorationNodeConfig(const ros::NodeHandle& pnh) {
   auto& ex = c.exploration;
   Read(pnh, "reached_tolerance_m", &ex.reached_tolerance_m, &e);
   Read(pnh, "goal_timeout_s", &ex.goal_timeout_s, &e);
+  Read(pnh, "goal_timeout_speed_mps", &ex.goal_timeout_speed_mps, &e);
   Read(pnh, "goal_known_radius_m", &ex.goal_known_radius_m, &e);
   Read(pnh, "time_limit_s", &ex.time_limit_s, &e);
   Read(pnh, "empty_cycles_to_stop", &ex.empty_cycles_to_stop, &e);

@@ -1,5 +1,6 @@
 #include "entropy_explorer/core/exploration/exploration_state.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -20,6 +21,9 @@ ValidationErrors ExplorationConfig::Validate() const {
   }
   if (!std::isfinite(goal_timeout_s) || goal_timeout_s <= 0.0) {
     errors.push_back(Describe("goal_timeout_s", goal_timeout_s, "finite and > 0"));
+  }
+  if (!(goal_timeout_speed_mps > 0.0)) {
+    errors.push_back(Describe("goal_timeout_speed_mps", goal_timeout_speed_mps, "> 0 (+inf = off)"));
   }
   if (!std::isfinite(goal_known_radius_m) || goal_known_radius_m < 0.0) {
     errors.push_back(Describe("goal_known_radius_m", goal_known_radius_m, "finite and >= 0"));
@@ -295,7 +299,7 @@ ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGr
     reason = ReselectReason::kReached;
   } else if (goal_had_unknown_ && UnknownCellsNearGoal(map) == 0) {
     reason = ReselectReason::kGoalKnown;
-  } else if (time_s - goal_time_s_ >= config_.goal_timeout_s) {
+  } else if (time_s - goal_time_s_ >= goal_timeout_for_goal_s_) {
     reason = ReselectReason::kTimeout;
   }
   unreachable_reported_ = false;
@@ -328,6 +332,10 @@ ExplorationStep ExplorationState::Step(double time_s, const mapping::OccupancyGr
     terms_ = selection.terms;
     source_ = selection.source;
     goal_time_s_ = time_s;
+    const double path_m =
+        selection.plan.ok() ? selection.plan.raw_length_m : (selection.goal - robot).norm();
+    goal_timeout_for_goal_s_ =
+        std::max(config_.goal_timeout_s, path_m / config_.goal_timeout_speed_mps);
     goal_had_unknown_ = UnknownCellsNearGoal(map) > 0;
     empty_cycles_ = 0;
     ++goals_selected_;

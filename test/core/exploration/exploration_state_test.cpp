@@ -131,6 +131,32 @@ TEST_F(ExplorationStateTest, TimeoutBlacklistsTheGoal) {
   EXPECT_EQ(s.goal, Vec2(1.0, 3.0));
 }
 
+// A far goal's timeout comes from its plan: max(goal_timeout_s, raw length / speed).
+TEST_F(ExplorationStateTest, FarGoalsGetATimeoutFromTheirPathLength) {
+  ExplorationConfig config;
+  config.goal_timeout_s = 10.0;
+  config.goal_timeout_speed_mps = 0.5;
+  SelectionResult planned = Goal(3.0, 2.0);
+  planned.plan.status = planning::PlanStatus::kOk;
+  planned.plan.raw_length_m = 30.0;  // 60 s at 0.5 m/s
+  ExplorationState state = Make({planned, Goal(1.0, 3.0), Goal(2.0, 2.0)}, config);
+  state.Step(1.0, map_, far_, {});
+  EXPECT_FALSE(state.Step(60.75, map_, far_, {}).selection_ran);
+  ExplorationStep s = state.Step(61.0, map_, far_, {});
+  EXPECT_EQ(s.reason, ReselectReason::kTimeout);
+  EXPECT_EQ(s.goal, Vec2(1.0, 3.0));
+  // No plan: the straight line, here 2.55 m (5.1 s), so goal_timeout_s (10 s) rules.
+  EXPECT_FALSE(state.Step(70.75, map_, far_, {}).selection_ran);
+  s = state.Step(71.0, map_, far_, {});
+  EXPECT_EQ(s.reason, ReselectReason::kTimeout);
+  // +inf: every goal gets goal_timeout_s.
+  config.goal_timeout_speed_mps = std::numeric_limits<double>::infinity();
+  log_ = {};
+  ExplorationState fixed = Make({planned, Goal(1.0, 3.0)}, config);
+  fixed.Step(1.0, map_, far_, {});
+  EXPECT_EQ(fixed.Step(11.0, map_, far_, {}).reason, ReselectReason::kTimeout);
+}
+
 TEST_F(ExplorationStateTest, ReportedUnreachableGoalIsReplaced) {
   ExplorationState state = Make({Goal(3.0, 2.0), Goal(1.0, 3.0)});
   state.ReportUnreachable();  // no goal yet: ignored
@@ -323,6 +349,7 @@ TEST(ExplorationStateConfigTest, BadConfigsAndNullSelectorAreNamed) {
   EXPECT_TRUE(config.Validate().empty());
   config.reached_tolerance_m = 0.0;
   config.goal_timeout_s = -1.0;
+  config.goal_timeout_speed_mps = 0.0;
   config.goal_known_radius_m = std::numeric_limits<double>::quiet_NaN();
   config.coverage_target = 1.5;
   config.time_limit_s = -2.0;
@@ -333,7 +360,8 @@ TEST(ExplorationStateConfigTest, BadConfigsAndNullSelectorAreNamed) {
   config.inflation.robot_radius_m = -1.0;
   const ValidationErrors errors = config.Validate();
   const std::vector<std::string> fields = {
-      "reached_tolerance_m", "goal_timeout_s", "goal_known_radius_m", "coverage_target",
+      "reached_tolerance_m", "goal_timeout_s", "goal_timeout_speed_mps", "goal_known_radius_m",
+      "coverage_target",
       "time_limit_s", "empty_cycles_to_stop", "retry_period_s", "goal_move_radius_m = -0.5",
       "fallback.min_cluster_size = 0", "inflation: "};
   ASSERT_EQ(errors.size(), fields.size());

@@ -35,6 +35,12 @@ inline FrontierSelectorConfig DefaultNarrowFallbackConfig() {
 struct ExplorationConfig {
   double reached_tolerance_m = 0.3;  ///< goal reached when the robot is this close; > 0
   double goal_timeout_s = 30.0;      ///< a goal not reached by then is blacklisted; > 0
+  /// A far goal gets longer: its timeout is max(goal_timeout_s, path length at selection /
+  /// goal_timeout_speed_mps), the path being the selector's A* plan (the straight line when
+  /// it has none). 30 s alone is shorter than the drive to a goal 30 m away: on intel_lab two
+  /// small pockets 24 m apart timed out in turn for 750 s, neither ever reached. m/s; > 0;
+  /// +inf = goal_timeout_s for every goal.
+  double goal_timeout_speed_mps = 0.3;
   /// The goal "became known" when no never-observed cell is left within this radius of it
   /// (checked only for goals that had one when chosen); >= 0.
   double goal_known_radius_m = 0.2;
@@ -204,6 +210,7 @@ class ExplorationState {
   Vec2 goal_ = Vec2::Zero();
   GoalScore terms_;
   double goal_time_s_ = 0.0;
+  double goal_timeout_for_goal_s_ = 0.0;  ///< the current goal's timeout
   bool goal_had_unknown_ = false;
   bool unreachable_reported_ = false;
   double next_try_time_s_ = -std::numeric_limits<double>::infinity();
