@@ -55,6 +55,9 @@ std::vector<Vec2> ReadPointList(const ros::NodeHandle& nh, const std::string& na
 control::PathFollowerConfig RouteFollowerConfig::UnguardedFollower() {
   control::PathFollowerConfig f;
   f.safety.enabled = false;
+  // A route's end is the end of its mission: zero from then on (the report's rule), which is
+  // how slam_eval, experiment D and the round-trip test tell that the route is done.
+  f.pd.hold_position = false;
   return f;
 }
 

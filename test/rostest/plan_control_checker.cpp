@@ -195,7 +195,9 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
   ROS_INFO("plan_control: goal reached at t = %.1f s (bound %.1f s, plan %.2f m, %zu plans)",
            ring.truth->header.stamp.toSec(), bound_s, length_m, ring.plans.size());
 
-  // Phase 2: a goal inside an obstacle. Every command from the switch on must be zero.
+  // Phase 2: a goal inside an obstacle. From the switch on the controller has no plan: every
+  // command only holds the robot where it stood (pd/hold_position), u = kp e with e the few
+  // centimetres the control noise moves it between commands.
   ASSERT_TRUE(ring.planner_status);
   const std::uint32_t failures_before = ring.planner_status->failures;
   const std::uint64_t switch_ns = ring.last_ns + 1;  // the first step answered with the new goal
@@ -212,13 +214,13 @@ TEST(PlanControl, ReachesAGoalInAnotherRoomAndRefusesAGoalInsideAnObstacle) {
   ros::WallDuration(0.2).sleep();
   ros::spinOnce();
   for (auto it = ring.commands.lower_bound(switch_ns); it != ring.commands.end(); ++it) {
-    EXPECT_EQ(it->second, Vec2::Zero()) << "command at t = " << it->first * 1e-9;
+    EXPECT_LT(it->second.norm(), 0.1) << "command at t = " << it->first * 1e-9;
   }
   EXPECT_GT(ring.planner_status->failures, failures_before);
   EXPECT_EQ(ring.planner_status->last_status, "goal blocked");
   EXPECT_EQ(ring.planner_status->path_poses, 0u);
-  // With zero commands only the control noise moves the robot: a random walk of
-  // sigma_u dt = 0.01 m per step, so about 0.01 * sqrt(30) = 0.055 m; 5 sigma = 0.27 m.
+  // Held, the robot stays closer than a random walk under zero commands would (sigma_u dt =
+  // 0.01 m per step, about 0.01 * sqrt(30) = 0.055 m; 5 sigma = 0.27 m, the bound kept here).
   EXPECT_LT((ring.Position() - parked).norm(),
             5 * params.step_noise_m * std::sqrt(kBlockedGoalSteps + 5.0));
 

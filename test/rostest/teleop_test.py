@@ -60,9 +60,11 @@ class TeleopStack(unittest.TestCase):
         cls.truth = Latest("/ground_truth", Odometry)
         cmd = rospy.Publisher("/cmd_vel", Twist, queue_size=10)
         limit = time.monotonic() + WALL_TIMEOUT_S  # wall: guards a start that never comes
-        while not (cls.pose.last() and cls.truth.last() and cls.metrics.last() and cmd.get_num_connections()):
+        # The metrics' entropy is NaN until the first map has been measured: wait for it too.
+        while not (cls.pose.last() and cls.truth.last() and cls.metrics.last() and
+                   math.isfinite(cls.metrics.last().normalized_entropy) and cmd.get_num_connections()):
             if time.monotonic() > limit or rospy.is_shutdown():
-                raise AssertionError("no pose / ground_truth / metrics / cmd_vel subscriber after %.0f s wall"
+                raise AssertionError("no pose / ground_truth / metrics with an entropy / cmd_vel subscriber after %.0f s wall"
                                      % WALL_TIMEOUT_S)
             time.sleep(0.05)
         cls.truth_start = position(cls.truth.last())
