@@ -67,7 +67,10 @@ Vec2 PdController::Hold(const Vec2& position) {
     holding_ = true;
     hold_ = position;
   }
-  Vec2 u = config_.kp * (hold_ - position);
+  return Clamped(config_.kp * (hold_ - position));
+}
+
+Vec2 PdController::Clamped(Vec2 u) const {
   const double speed = u.norm();
   if (speed > config_.max_speed_mps) u *= config_.max_speed_mps / speed;
   return u;
@@ -88,9 +91,7 @@ Vec2 PdController::Compute(const Vec2& position, double dt_s) {
   }
   previous_error_ = error;
   has_previous_error_ = true;
-  const double speed = u.norm();
-  if (speed > config_.max_speed_mps) u *= config_.max_speed_mps / speed;
-  return u;
+  return Clamped(u);
 }
 
 bool PdController::Reached(const Vec2& position) const {

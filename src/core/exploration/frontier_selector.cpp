@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "entropy_explorer/core/common/byte_scan.h"
 #include "entropy_explorer/core/common/validation.h"
 #include "entropy_explorer/core/planning/reachability.h"
 
@@ -149,7 +149,7 @@ SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
   blacklist().Rasterize(info, config_.search.blacklist_radius_m, &blacklisted_);
   const double min_d2 = config_.min_distance_m * config_.min_distance_m;
 
-  // 8-connected components of the frontier mask, seeded in index order. The mask is read
+  // 8-connected components of the frontier mask, seeded in index order. The mask is scanned
   // eight cells at a time (frontier cells are few); visited_ is all zero between cycles: the
   // cells marked in it are cleared again below.
   const int n = info.NumCells();
@@ -158,20 +158,12 @@ SelectionResult FrontierSelector::Select(const mapping::OccupancyGrid& map,
   std::vector<int> members;
   visited_cells_.clear();
   const std::uint8_t* f = frontier.data();
-  for (int block = 0; block < n; block += 8) {
-    const int end = std::min(n, block + 8);
-    if (end - block == 8) {
-      std::uint64_t word;
-      std::memcpy(&word, f + block, sizeof(word));
-      if (word == 0) continue;
-    }
-    for (int seed = block; seed < end; ++seed) {
-      if (!f[seed] || visited_[seed]) continue;
-      GrowComponent(seed, info, frontier, &visited_, &stack, &members);
-      visited_cells_.insert(visited_cells_.end(), members.begin(), members.end());
-      if (static_cast<int>(members.size()) < config_.min_cluster_size) continue;
-      clusters_.push_back(ClusterOf(members, info, robot, min_d2, blacklisted_, reachable));
-    }
+  for (int seed = FirstNonZero(f, 0, n); seed < n; seed = FirstNonZero(f, seed + 1, n)) {
+    if (visited_[seed]) continue;
+    GrowComponent(seed, info, frontier, &visited_, &stack, &members);
+    visited_cells_.insert(visited_cells_.end(), members.begin(), members.end());
+    if (static_cast<int>(members.size()) < config_.min_cluster_size) continue;
+    clusters_.push_back(ClusterOf(members, info, robot, min_d2, blacklisted_, reachable));
   }
   for (int i : visited_cells_) visited_[static_cast<size_t>(i)] = 0;
 

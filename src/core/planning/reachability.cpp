@@ -4,44 +4,11 @@
 #include <cstring>
 #include <utility>
 
+#include "entropy_explorer/core/common/byte_scan.h"
+
 namespace entropy_explorer::planning {
 
 namespace {
-
-constexpr std::uint64_t kOnes = 0x0101010101010101ULL;
-constexpr std::uint64_t kHighs = 0x8080808080808080ULL;
-
-std::uint64_t Load8(const std::uint8_t* p) {
-  std::uint64_t v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
-}
-
-static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
-              "FirstZero/FirstNonZero read the byte at the lowest address as the lowest");
-
-// The first column in [x, w) of `row` whose byte is zero (FirstZero) or not zero
-// (FirstNonZero); w when none is. Eight bytes at a time: the lowest set bit of
-// (v - kOnes) & ~v & kHighs marks v's first zero byte (a borrow only spreads upward from a
-// zero byte, so bits above it may be false, that one is not).
-int FirstZero(const std::uint8_t* row, int x, int w) {
-  for (; x + 8 <= w; x += 8) {
-    const std::uint64_t v = Load8(row + x);
-    const std::uint64_t zeros = (v - kOnes) & ~v & kHighs;
-    if (zeros != 0) return x + (__builtin_ctzll(zeros) >> 3);
-  }
-  while (x < w && row[x] != 0) ++x;
-  return x;
-}
-
-int FirstNonZero(const std::uint8_t* row, int x, int w) {
-  for (; x + 8 <= w; x += 8) {
-    const std::uint64_t v = Load8(row + x);
-    if (v != 0) return x + (__builtin_ctzll(v) >> 3);
-  }
-  while (x < w && row[x] == 0) ++x;
-  return x;
-}
 
 struct Run {
   int x0;

@@ -94,6 +94,8 @@ class PdController {
   bool Reached(const Vec2& position) const;
   /// The idle command (hold_position), setting the hold point on the first idle call.
   Vec2 Hold(const Vec2& position);
+  /// `u` shortened to max_speed_mps when longer.
+  Vec2 Clamped(Vec2 u) const;
 };
 
 }  // namespace entropy_explorer::control
