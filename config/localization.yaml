@@ -85,4 +85,7 @@ recovery:                     # augmented MCL (Probabilistic Robotics 8.3.5), wi
   max_unjudged_steps: 10      # back to tracking after this many steps in a row with too few
                               # beams on known cells to judge the fit (new ground, where the
                               # maps would otherwise stay frozen; 0 = wait for a judged step)
+  see_through_margin_m: 0.3   # the alarm counts a beam ending on unknown ground as a miss when
+                              # its ray crossed a mapped obstacle more than this before its end
+                              # (seen through a wall; 0 = off)
   gate_chi2: 9.21             # beacon term of a candidate capped at -0.5 * this

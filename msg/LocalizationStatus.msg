@@ -39,6 +39,9 @@ uint32 lidar_steps
 uint32 uncertain_steps
 uint32 recovering_steps
 uint64 injected_particles
+# Beams the alarm counted as misses because, from the estimate, they would have seen through a
+# mapped wall to end where they did (~recovery/see_through_margin_m), since the start.
+uint64 see_through_beams
 # Particles in the filter after this step.
 uint32 particles
 # Scans refused (wrong frame, bad geometry); such a step runs without the LiDAR.

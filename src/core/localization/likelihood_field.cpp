@@ -292,6 +292,24 @@ bool LikelihoodField::KnownFreeAt(const Vec2& p, double clearance_m) const {
   return info_.Contains(cell) && KnownFreeIndex(info_.Index(cell), ClampedClearance(clearance_m));
 }
 
+bool LikelihoodField::RayCrossesObstacle(const Vec2& from, const Vec2& to,
+                                         double end_margin_m) const {
+  if (!initialised_) return false;
+  const Vec2 d = to - from;
+  const double length = d.norm();
+  const double reach = length - end_margin_m;
+  if (!(reach > 0.0)) return false;
+  const double step = 0.5 * info_.resolution_m;
+  const int samples = static_cast<int>(std::ceil(reach / step));
+  for (int k = 0; k <= samples; ++k) {
+    const double s = std::min(k * step, reach);
+    const Cell c = info_.WorldToCell(from + d * (s / length));
+    if (!info_.Contains(c)) continue;
+    if (free_mask_[info_.Index(c)] == 0) return true;
+  }
+  return false;
+}
+
 double LikelihoodField::LogLikelihoodAtPoint(const Vec2& p) const {
   if (!initialised_) return unknown_value_;
   const Cell c = info_.WorldToCell(p);

@@ -54,6 +54,8 @@ ValidationErrors RecoveryConfig::Validate() const {
   if (!(std::isfinite(far_gain) && far_gain >= 0.0)) bad("far_gain", far_gain, "must be >= 0");
   if (far_confirm_steps < 0) bad("far_confirm_steps", far_confirm_steps, "must be >= 0");
   if (max_unjudged_steps < 0) bad("max_unjudged_steps", max_unjudged_steps, "must be >= 0");
+  if (!(std::isfinite(see_through_margin_m) && see_through_margin_m >= 0.0))
+    bad("see_through_margin_m", see_through_margin_m, "must be >= 0");
   return e;
 }
 

@@ -142,6 +142,7 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
       }
       const int unknown = scored.size() - known;
       double frontier_ll = 0.0;
+      int through = 0;  // beams seen through a mapped wall (below)
       if (config_.lidar.frontier_radius_m > 0.0) {
         for (int j = 0; j < beams.size(); ++j) {
           const Vec2 end = mean + Vec2(beams.x[j], beams.y[j]);
@@ -150,10 +151,33 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
           ++known;
         }
       }
+      // A beam that ends on unknown ground only by passing through a mapped wall says the
+      // estimate is wrong: it scores as a miss (far from every obstacle) at full weight, not
+      // beam_weight's (seeing through a wall is no matter of endpoint noise). The likelihood
+      // field alone never sees this: a kidnapped filter's beams that ran out of its map through
+      // the boundary wall were left unjudged, and it kept tracking 7 m off.
+      if (config_.recovery.see_through_margin_m > 0.0) {
+        const double miss = field_.LogLikelihoodAt(config_.lidar.max_distance_m);
+        for (int j = 0; j < beams.size(); ++j) {
+          const Vec2 end = mean + Vec2(beams.x[j], beams.y[j]);
+          if (field_.KnownAt(end)) continue;
+          if (!field_.RayCrossesObstacle(mean, end, config_.recovery.see_through_margin_m)) {
+            continue;
+          }
+          frontier_ll += miss;
+          ++known;
+          ++through;
+        }
+        stats_.see_through_beams += through;
+      }
       const int terms = known + (config_.sensors == Sensors::kLidar ? 0 : c.associated_observations);
-      if (known >= 5 && std::isfinite(c.log_mean_likelihood)) {
+      // Nothing weighed (NaN: no beam scored, no beacon associated) is judged only on beams
+      // that saw through walls: every return beyond the map through its walls is no new ground.
+      const double weighed_ll =
+          std::isnan(c.log_mean_likelihood) && through > 0 ? 0.0 : c.log_mean_likelihood;
+      if (known >= 5 && std::isfinite(weighed_ll)) {
         const double per_term =
-            (c.log_mean_likelihood + frontier_ll -
+            (weighed_ll + frontier_ll -
              unknown * config_.lidar.beam_weight * field_.unknown_value()) /
             terms;
         step_p = mcl_.StepProbability(per_term);

@@ -193,6 +193,31 @@ TEST(LikelihoodFieldTest, ActiveOnlyOnceTheMapHasEnoughObstacleCells) {
   EXPECT_TRUE(field.Active());
 }
 
+// RayCrossesObstacle: a wall across the grid at x = 1.0 m (cells 20, 0.1 m cells from x = -1).
+// A ray through it crosses; one that stops before it, or ends within the margin behind its
+// near face, does not; nothing crosses before the first Update.
+TEST(LikelihoodFieldTest, RayCrossesObstacleOnlyThroughAWallBeforeTheMargin) {
+  mapping::OccupancyGrid grid = MakeGrid(40, 40);
+  LikelihoodFieldConfig config;
+  config.min_obstacle_cells = 1;
+  LikelihoodField field(config);
+  EXPECT_FALSE(field.RayCrossesObstacle(Vec2(0.0, 0.0), Vec2(2.0, 0.0), 0.3));
+  std::vector<int> touched;
+  for (int y = 0; y < 40; ++y) Set(&grid, Cell(20, y), 5.0f, &touched);  // x in [1.0, 1.1)
+  field.Update(grid, nullptr);
+  EXPECT_TRUE(field.RayCrossesObstacle(Vec2(0.0, 0.0), Vec2(2.0, 0.0), 0.3));
+  EXPECT_TRUE(field.RayCrossesObstacle(Vec2(0.0, 0.0), Vec2(2.0, 1.0), 0.3));  // slanted
+  EXPECT_TRUE(field.RayCrossesObstacle(Vec2(2.0, 0.0), Vec2(0.0, 0.0), 0.3));  // either way
+  EXPECT_FALSE(field.RayCrossesObstacle(Vec2(0.0, 0.0), Vec2(0.9, 0.0), 0.3));  // stops before
+  EXPECT_FALSE(field.RayCrossesObstacle(Vec2(0.0, 0.0), Vec2(1.25, 0.0), 0.3));  // within margin
+  EXPECT_TRUE(field.RayCrossesObstacle(Vec2(0.0, 0.0), Vec2(1.25, 0.0), 0.1));
+  EXPECT_FALSE(field.RayCrossesObstacle(Vec2(0.0, 0.0), Vec2(0.0, 1.5), 0.0));  // parallel
+  EXPECT_FALSE(field.RayCrossesObstacle(Vec2(0.0, 0.0), Vec2(0.0, 0.0), 0.0));  // no length
+  // Off the grid the ray crosses nothing, and it still finds the wall where it is on the grid.
+  EXPECT_FALSE(field.RayCrossesObstacle(Vec2(-5.0, -5.0), Vec2(-5.0, 5.0), 0.0));
+  EXPECT_TRUE(field.RayCrossesObstacle(Vec2(-3.0, 0.0), Vec2(5.0, 0.0), 0.3));
+}
+
 // KnownFreeAt (the recovery's near candidates) and KnownFreeCells (its map-wide ones) must be
 // the same predicate: every cell centre agrees, at clearances below and beyond max_distance_m.
 TEST(LikelihoodFieldTest, KnownFreeAtAgreesWithKnownFreeCells) {

@@ -30,8 +30,9 @@ TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
   c.far_gain = std::nan("");
   c.far_confirm_steps = -1;
   c.max_unjudged_steps = -1;
+  c.see_through_margin_m = -0.1;
   const ValidationErrors e = c.Validate();
-  ASSERT_EQ(e.size(), 9u);
+  ASSERT_EQ(e.size(), 10u);
   EXPECT_NE(e[0].find("alpha_slow"), std::string::npos);
   EXPECT_NE(e[1].find("alpha_fast"), std::string::npos);
   EXPECT_NE(e[2].find("recover_p"), std::string::npos);
@@ -41,6 +42,7 @@ TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
   EXPECT_NE(e[6].find("far_gain"), std::string::npos);
   EXPECT_NE(e[7].find("far_confirm_steps"), std::string::npos);
   EXPECT_NE(e[8].find("max_unjudged_steps"), std::string::npos);
+  EXPECT_NE(e[9].find("see_through_margin_m"), std::string::npos);
   EXPECT_THROW(AugmentedMcl{c}, std::invalid_argument);
 }
 
@@ -392,13 +394,15 @@ std::vector<float> BoxScan(const sim::LidarConfig& lidar, double scale) {
 // A LiDAR-only Slam at the origin that never moves, fed whole scans with the simulated LiDAR's
 // geometry (the stationary room tests below).
 struct StationarySlam {
-  explicit StationarySlam(int max_unjudged_steps = RecoveryConfig().max_unjudged_steps)
-      : slam(Config(max_unjudged_steps), Vec2::Zero()) {}
-  static SlamConfig Config(int max_unjudged_steps) {
+  explicit StationarySlam(int max_unjudged_steps = RecoveryConfig().max_unjudged_steps,
+                          double see_through_margin_m = RecoveryConfig().see_through_margin_m)
+      : slam(Config(max_unjudged_steps, see_through_margin_m), Vec2::Zero()) {}
+  static SlamConfig Config(int max_unjudged_steps, double see_through_margin_m) {
     SlamConfig config;
     config.sensors = Sensors::kLidar;
     config.recovery.warmup_steps = 20;
     config.recovery.max_unjudged_steps = max_unjudged_steps;
+    config.recovery.see_through_margin_m = see_through_margin_m;
     return config;
   }
   void Step(const std::vector<float>& ranges) {
@@ -433,10 +437,11 @@ TEST(SlamRecoveryTest, AScanThatFitsAsBadlyAsAnAlarmIsNotMapped) {
 
 // The wiring in Slam: a filter alarmed by poorly fitting scans, whose next scans all end on
 // unmapped cells (new ground), is back to tracking after max_unjudged_steps; with the rule off
-// it stays alarmed however long the new ground lasts.
+// it stays alarmed however long the new ground lasts. (The new ground here lies beyond the
+// mapped walls, so the see-through rule, tested below, is off.)
 TEST(SlamRecoveryTest, AnAlarmEndsOnNewGroundWhereNothingCanBeJudged) {
   for (int limit : {0, 10}) {
-    StationarySlam s(limit);
+    StationarySlam s(limit, 0.0);
     const Slam& slam = s.slam;
     const sim::LidarConfig& lidar = s.lidar;
     auto step = [&s](const std::vector<float>& ranges) { s.Step(ranges); };
@@ -455,6 +460,51 @@ TEST(SlamRecoveryTest, AnAlarmEndsOnNewGroundWhereNothingCanBeJudged) {
       EXPECT_EQ(slam.tracking_state(), TrackingState::kTracking);
     }
   }
+}
+
+// The wiring in Slam: a filter that mapped a 4 x 4 m room is fed scans whose returns all end
+// 4.5 m out, on unmapped cells beyond the room's walls. The likelihood field cannot judge such
+// endpoints; but every ray passes through a mapped wall to get there, so with the see-through
+// rule each beam is a miss and the alarm comes. With the rule off the steps are unjudged and the
+// filter keeps tracking (a kidnapped filter whose beams ran out of its map through the boundary
+// wall tracked 7 m off for good).
+TEST(SlamRecoveryTest, BeamsThatWouldSeeThroughAMappedWallRaiseTheAlarm) {
+  for (double margin : {0.0, 0.3}) {
+    StationarySlam s(RecoveryConfig().max_unjudged_steps, margin);
+    const Slam& slam = s.slam;
+    const std::vector<float> room = BoxScan(s.lidar, 1.0);
+    for (int k = 0; k < 200; ++k) s.Step(room);
+    ASSERT_TRUE(slam.likelihood_field().Active());
+    ASSERT_EQ(slam.tracking_state(), TrackingState::kTracking);
+    EXPECT_EQ(slam.stats().see_through_beams, 0) << "the room's own scans end at its walls";
+    const std::vector<float> through(room.size(), 4.5f);
+    int steps = 0;
+    for (; steps < 40 && slam.tracking_state() == TrackingState::kTracking; ++steps) {
+      s.Step(through);
+    }
+    if (margin == 0.0) {
+      EXPECT_EQ(slam.tracking_state(), TrackingState::kTracking);
+      EXPECT_EQ(slam.stats().see_through_beams, 0);
+    } else {
+      EXPECT_NE(slam.tracking_state(), TrackingState::kTracking);
+      EXPECT_LE(steps, 10);
+      EXPECT_GT(slam.stats().see_through_beams, 0);
+    }
+  }
+}
+
+// A beam that ends just behind the wall it hit (noise, the wall's thickness) is no see-through:
+// scans 0.2 m longer than the room's (the margin is 0.3 m) raise no alarm of that kind.
+TEST(SlamRecoveryTest, AnEndpointWithinTheMarginBehindAWallIsNoSeeThrough) {
+  StationarySlam s;
+  const Slam& slam = s.slam;
+  const std::vector<float> room = BoxScan(s.lidar, 1.0);
+  for (int k = 0; k < 200; ++k) s.Step(room);
+  ASSERT_TRUE(slam.likelihood_field().Active());
+  std::vector<float> behind = room;
+  for (float& r : behind) r += 0.2f;
+  for (int k = 0; k < 20; ++k) s.Step(behind);
+  EXPECT_EQ(slam.stats().see_through_beams, 0);
 }
 
 TEST(SensorsTest, NamesRoundTripAndUnknownNamesAreRefused) {

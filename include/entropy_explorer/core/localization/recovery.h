@@ -67,6 +67,11 @@ struct RecoveryConfig {
   /// hold for good (a building run stayed uncertain for 838 s at 0.04 m error, drifting on
   /// odometry into unmapped rooms). 0 = the state waits for a judged step.
   int max_unjudged_steps = 10;
+  /// The alarm also judges the beams whose endpoint, at the estimate, lies on unknown ground:
+  /// one whose ray from the estimate passes through a mapped obstacle more than this before its
+  /// endpoint (it would have seen through a wall) counts as a miss. The margin spares the wall
+  /// a beam really ended in (noise, the wall's thickness), metres; 0 = off.
+  double see_through_margin_m = 0.3;
   ValidationErrors Validate() const;
 };
 

@@ -76,6 +76,8 @@ struct SlamStats {
   int uncertain_steps = 0;
   int recovering_steps = 0;
   int64_t injected_particles = 0;
+  /// Beams the alarm counted as seen through a mapped wall (RecoveryConfig::see_through_margin_m).
+  int64_t see_through_beams = 0;
   /// The correction of the last accepted step.
   CorrectionStats last;
 };
