@@ -16,3 +16,4 @@ rrt:
   step_m: 0.5
   max_iterations: 5000
   smooth: true
+  astar_fallback: true        # RRT ends at max_iterations without a path: plan with A* instead (false: fail)

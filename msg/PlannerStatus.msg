@@ -20,3 +20,5 @@ uint32 rejected_messages       # map / pose / goal messages refused (NaN, wrong 
 # plans.
 bool path_narrow
 uint32 narrow_plans
+# planner rrt: plans A* made because RRT ended at its iteration limit (~rrt/astar_fallback).
+uint32 astar_fallbacks

@@ -44,6 +44,7 @@ PlannerNodeConfig LoadPlannerNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "rrt/max_iterations", &max_iterations, &e);
   r.rrt.max_iterations = max_iterations;
   Read(pnh, "rrt/smooth", &r.rrt.smooth, &e);
+  Read(pnh, "rrt/astar_fallback", &r.rrt_astar_fallback, &e);
   Read(pnh, "seed", &r.rrt.seed, &e);
   Read(pnh, "map_frame", &c.map_frame, &e);
   Read(pnh, "sync_queue_size", &c.sync_queue_size, &e);

@@ -106,6 +106,7 @@ PlannerStatusPtr MakePlannerStatus(const ros::Time& stamp, const std::string& fr
   status->rejected_messages = rejected_messages;
   status->path_narrow = replanner.path_narrow();
   status->narrow_plans = static_cast<std::uint32_t>(replanner.narrow_plans());
+  status->astar_fallbacks = static_cast<std::uint32_t>(replanner.astar_fallbacks());
   return status;
 }
 

@@ -181,6 +181,14 @@ PlanResult Replanner::PlanOn(const PlanningGrid& grid, const Vec2& position, con
   }
   PlanResult result = config_.planner == PlannerType::kAStar ? astar_.PlanWorld(grid, from, goal)
                                                              : rrt_.PlanWorld(grid, from, goal);
+  // RRT's iteration limit is no proof that the goal is out of reach (its own flood said it is
+  // reachable): in a 30 x 30 m maze a robot stood 337 s while every frontier goal, 10-18 m away,
+  // was refused this way and blacklisted in turn.
+  if (result.status == PlanStatus::kIterationLimit && config_.planner == PlannerType::kRrt &&
+      config_.rrt_astar_fallback) {
+    result = astar_.PlanWorld(grid, from, goal);
+    if (result.ok()) ++astar_fallbacks_;
+  }
   if (!result.ok()) return result;
 
   // Join the exact endpoints: replace the planner's first / last point where the shortcut is

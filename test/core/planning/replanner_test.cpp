@@ -269,6 +269,42 @@ TEST(ReplannerTest, RrtPlansAFreePathAndIsReproducible) {
   EXPECT_GT(MaxY(a.path()), 1.45);
 }
 
+// RRT with 3 samples cannot get through the room's opening: it ends at its iteration limit. With
+// the fallback (the default) A* plans the query instead, through the opening, and it is counted;
+// without it the query fails with RRT's status.
+TEST(ReplannerTest, AnRrtIterationLimitFallsBackToAStar) {
+  for (bool fallback : {true, false}) {
+    ReplannerConfig config = TestConfig(PlannerType::kRrt);
+    config.rrt.max_iterations = 3;
+    config.rrt_astar_fallback = fallback;
+    Replanner r(config);
+    r.SetMap(RoomInfo(), TopOpening(), {});
+    const ReplanOutcome outcome = r.Step(kStart, kGoal);
+    if (fallback) {
+      ASSERT_TRUE(outcome.result.ok()) << ToString(outcome.result.status);
+      EXPECT_EQ(r.astar_fallbacks(), 1);
+      EXPECT_EQ(r.path().front(), kStart);
+      EXPECT_EQ(r.path().back(), kGoal);
+      EXPECT_GT(MaxY(r.path()), 1.25);
+      EXPECT_EQ(r.failures(), 0);
+    } else {
+      EXPECT_EQ(outcome.result.status, PlanStatus::kIterationLimit);
+      EXPECT_EQ(r.astar_fallbacks(), 0);
+      EXPECT_TRUE(r.path().empty());
+      EXPECT_EQ(r.failures(), 1);
+    }
+  }
+  // A* itself never falls back, and RRT that finds its path is not counted.
+  Replanner astar(TestConfig(PlannerType::kAStar));
+  astar.SetMap(RoomInfo(), TopOpening(), {});
+  ASSERT_TRUE(astar.Step(kStart, kGoal).result.ok());
+  EXPECT_EQ(astar.astar_fallbacks(), 0);
+  Replanner rrt(TestConfig(PlannerType::kRrt));
+  rrt.SetMap(RoomInfo(), TopOpening(), {});
+  ASSERT_TRUE(rrt.Step(kStart, kGoal).result.ok());
+  EXPECT_EQ(rrt.astar_fallbacks(), 0);
+}
+
 // A 0.6 m door (y in [0.7, 1.3)): the usual 0.3 m inflation closes it; with narrow_margin_m the
 // planner squeezes through on the narrow grid, says so, and keeps the narrow path when a new
 // map arrives (it is checked on its own grid), and goes back to the usual grid once it suffices.

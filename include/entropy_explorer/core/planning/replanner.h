@@ -36,6 +36,10 @@ struct ReplannerConfig {
   /// from the nearest free cell centre within this distance, metres, and prepend the robot's
   /// position; 0 = fail with kStartBlocked.
   double start_escape_radius_m = 0.5;
+  /// With planner kRrt: a query that RRT ends at its iteration limit (it found no path in
+  /// max_iterations samples, though the goal is reachable on the grid) is planned again with A*
+  /// on the same grid, and counted (astar_fallbacks()). false = RRT's failure is the answer.
+  bool rrt_astar_fallback = true;
 
   /// Every problem found; fields of the nested configs are named as parameter paths
   /// ("rrt/step_m = 0 must be ...", "inflation/...", "astar/...").
@@ -100,6 +104,8 @@ class Replanner {
   bool path_narrow() const { return path_narrow_; }
   /// Successful plans that needed the narrow-passage grid.
   long narrow_plans() const { return narrow_plans_; }
+  /// Successful A* plans after RRT ended at its iteration limit (rrt_astar_fallback).
+  long astar_fallbacks() const { return astar_fallbacks_; }
   /// Status of the last planning query (kNoPath before any).
   PlanStatus last_status() const { return last_status_; }
   long plans() const { return plans_; }
@@ -135,6 +141,7 @@ class Replanner {
   bool last_plan_narrow_ = false;
   bool path_narrow_ = false;
   long narrow_plans_ = 0;
+  long astar_fallbacks_ = 0;
   bool has_map_ = false;
   bool map_changed_ = false;
   std::optional<Vec2> goal_;
