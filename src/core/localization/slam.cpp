@@ -142,34 +142,33 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
       }
       const int unknown = scored.size() - known;
       double frontier_ll = 0.0;
-      int through = 0;  // beams seen through a mapped wall (below)
-      if (config_.lidar.frontier_radius_m > 0.0) {
+      int through = 0;
+      // One pass over the beams at the mean, for two kinds of term the scored set leaves out:
+      // - a beam ending on a known cell near the frontier (not scored) still tells the fit;
+      // - a beam that ends on unknown ground only by passing through a mapped wall says the
+      //   estimate is wrong: it scores as a miss (far from every obstacle) at full weight, not
+      //   beam_weight's (seeing through a wall is no matter of endpoint noise). The likelihood
+      //   field alone never sees this: a kidnapped filter's beams that ran out of its map
+      //   through the boundary wall were left unjudged, and it kept tracking 7 m off.
+      const bool frontier_terms = config_.lidar.frontier_radius_m > 0.0;
+      const double margin = config_.recovery.see_through_margin_m;
+      if (frontier_terms || margin > 0.0) {
         for (int j = 0; j < beams.size(); ++j) {
           const Vec2 end = mean + Vec2(beams.x[j], beams.y[j]);
-          if (!field_.KnownAt(end) || !field_.NearFrontier(end)) continue;
-          frontier_ll += config_.lidar.beam_weight * field_.LogLikelihoodAtPoint(end);
-          ++known;
-        }
-      }
-      // A beam that ends on unknown ground only by passing through a mapped wall says the
-      // estimate is wrong: it scores as a miss (far from every obstacle) at full weight, not
-      // beam_weight's (seeing through a wall is no matter of endpoint noise). The likelihood
-      // field alone never sees this: a kidnapped filter's beams that ran out of its map through
-      // the boundary wall were left unjudged, and it kept tracking 7 m off.
-      if (config_.recovery.see_through_margin_m > 0.0) {
-        const double miss = field_.LogLikelihoodAt(config_.lidar.max_distance_m);
-        for (int j = 0; j < beams.size(); ++j) {
-          const Vec2 end = mean + Vec2(beams.x[j], beams.y[j]);
-          if (field_.KnownAt(end)) continue;
-          if (!field_.RayCrossesObstacle(mean, end, config_.recovery.see_through_margin_m)) {
-            continue;
+          if (field_.KnownAt(end)) {
+            if (!frontier_terms || !field_.NearFrontier(end)) continue;
+            frontier_ll += config_.lidar.beam_weight * field_.LogLikelihoodAtPoint(end);
+            ++known;
+          } else if (margin > 0.0 && field_.RayCrossesObstacle(mean, end, margin)) {
+            ++through;
           }
-          frontier_ll += miss;
-          ++known;
-          ++through;
         }
-        stats_.see_through_beams += through;
       }
+      // The misses are added after the frontier terms, in beam order (the sums stay the same).
+      const double miss = field_.LogLikelihoodAt(config_.lidar.max_distance_m);
+      for (int k = 0; k < through; ++k) frontier_ll += miss;
+      known += through;
+      stats_.see_through_beams += through;
       const int terms = known + (config_.sensors == Sensors::kLidar ? 0 : c.associated_observations);
       // Nothing weighed (NaN: no beam scored, no beacon associated) is judged only on beams
       // that saw through walls: every return beyond the map through its walls is no new ground.
