@@ -129,10 +129,11 @@ class LikelihoodField {
   /// config().frontier_radius_m of the point's cell (see there). Cells outside the grid count as
   /// untouched and never as known free. False when frontier_radius_m is 0 or before Update.
   bool NearFrontier(const Vec2& p) const;
-  /// True when the segment from `from` to `to` passes through an obstacle cell of the field
-  /// whose centre lies more than `end_margin_m` before `to` (along the segment): a beam that
-  /// would have to see through a mapped wall to end where it does. Sampled every half cell.
-  /// False before Update.
+  /// True when a point of the segment from `from` to `to` that lies more than `end_margin_m`
+  /// before `to` falls in an obstacle cell of the field: a beam that would have to see through a
+  /// mapped wall to end where it does. Sampled every half cell, up to that point; cells outside
+  /// the grid block nothing. False before Update or when the segment is not longer than the
+  /// margin.
   bool RayCrossesObstacle(const Vec2& from, const Vec2& to, double end_margin_m) const;
   /// Clamped distance from cell `c`'s centre to the nearest obstacle, metres
   /// (max_distance_m outside the grid or without obstacles in range).
