@@ -42,6 +42,10 @@ uint64 injected_particles
 # Beams the alarm counted as misses because, from the estimate, they would have seen through a
 # mapped wall to end where they did (~recovery/see_through_margin_m), since the start.
 uint64 see_through_beams
+# Beacon sightings the alarm counted as missing since the start: per step, the confirmed beacons
+# within ~recovery/expected_beacon_range_m of the estimate, in clear view on the filter's map,
+# that no observation matched.
+uint64 unseen_beacons
 # Particles in the filter after this step.
 uint32 particles
 # Scans refused (wrong frame, bad geometry); such a step runs without the LiDAR.

@@ -241,6 +241,7 @@ LocalizationStatusPtr MakeLocalizationStatus(const ros::Time& stamp, const Local
   s->recovering_steps = static_cast<std::uint32_t>(st.recovering_steps);
   s->injected_particles = static_cast<std::uint64_t>(st.injected_particles);
   s->see_through_beams = static_cast<std::uint64_t>(st.see_through_beams);
+  s->unseen_beacons = static_cast<std::uint64_t>(st.unseen_beacons);
   s->particles = static_cast<std::uint32_t>(localizer.NumParticles());
   s->rejected_scans = counts.rejected_scans;
   return s;

@@ -184,6 +184,9 @@ LocalizationNodeConfig LoadLocalizationNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "recovery/far_confirm_steps", &r.far_confirm_steps, &e);
   Read(pnh, "recovery/max_unjudged_steps", &r.max_unjudged_steps, &e);
   Read(pnh, "recovery/see_through_margin_m", &r.see_through_margin_m, &e);
+  Read(pnh, "recovery/expected_beacon_range_m", &r.expected_beacon_range_m, &e);
+  Read(pnh, "recovery/expected_beacon_radius_m", &r.expected_beacon_radius_m, &e);
+  Read(pnh, "recovery/expected_beacon_misses", &r.expected_beacon_misses, &e);
   Read(pnh, "recovery/gate_chi2", &s.recovery_gate_chi2, &e);
   Read(pnh, "world_file", &c.world_file, &e);
   c.has_start = ReadStart(pnh, &c.start, &e);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "entropy_explorer/core/common/validation.h"
+#include "entropy_explorer/core/mapping/bresenham.h"
 
 namespace entropy_explorer::localization {
 namespace {
@@ -308,6 +309,19 @@ bool LikelihoodField::RayCrossesObstacle(const Vec2& from, const Vec2& to,
     if (free_mask_[info_.Index(c)] == 0) return true;
   }
   return false;
+}
+
+bool LikelihoodField::LineOfSightKnownFree(const Vec2& from, const Vec2& to,
+                                           double end_margin_m) const {
+  if (!initialised_) return false;
+  const Vec2 d = to - from;
+  const double length = d.norm();
+  if (!(length > end_margin_m)) return true;
+  const Cell a = info_.WorldToCell(from);
+  const Cell b = info_.WorldToCell(from + d * ((length - end_margin_m) / length));
+  return mapping::TraceLine(a, b, [this](const Cell& c) {
+    return info_.Contains(c) && KnownFreeIndex(info_.Index(c), 0.0f);
+  });
 }
 
 double LikelihoodField::LogLikelihoodAtPoint(const Vec2& p) const {

@@ -56,6 +56,12 @@ ValidationErrors RecoveryConfig::Validate() const {
   if (max_unjudged_steps < 0) bad("max_unjudged_steps", max_unjudged_steps, "must be >= 0");
   if (!(std::isfinite(see_through_margin_m) && see_through_margin_m >= 0.0))
     bad("see_through_margin_m", see_through_margin_m, "must be >= 0");
+  if (!(std::isfinite(expected_beacon_range_m) && expected_beacon_range_m >= 0.0))
+    bad("expected_beacon_range_m", expected_beacon_range_m, "must be >= 0");
+  if (!(std::isfinite(expected_beacon_radius_m) && expected_beacon_radius_m > 0.0))
+    bad("expected_beacon_radius_m", expected_beacon_radius_m, "must be > 0");
+  if (expected_beacon_misses < 0)
+    bad("expected_beacon_misses", expected_beacon_misses, "must be >= 0");
   return e;
 }
 
@@ -98,6 +104,29 @@ double AugmentedMcl::StepProbability(double log_likelihood_per_term) const {
 double AugmentedMcl::InjectionProbability() const {
   if (steps_ <= config_.warmup_steps || !(w_slow_ > 0.0)) return 0.0;
   return std::max(0.0, 1.0 - w_fast_ / w_slow_);
+}
+
+int UnseenBeacons(const RecoveryConfig& config, const LikelihoodField& field,
+                  const BeaconSet& beacons, const std::vector<Vec2>& relative_observations,
+                  const Vec2& position) {
+  const double range = config.expected_beacon_range_m;
+  const double radius = config.expected_beacon_radius_m;
+  if (range <= 0.0 || config.expected_beacon_misses <= 0 || relative_observations.empty()) {
+    return 0;
+  }
+  int unseen = 0;
+  for (const BeaconEstimate& b : beacons) {
+    if (!b.confirmed || (b.position - position).squaredNorm() > range * range) continue;
+    bool seen = false;
+    for (const Vec2& z : relative_observations) {
+      if ((position + z - b.position).squaredNorm() <= radius * radius) {
+        seen = true;
+        break;
+      }
+    }
+    if (!seen && field.LineOfSightKnownFree(position, b.position, radius)) ++unseen;
+  }
+  return unseen;
 }
 
 std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const LikelihoodField& field,
@@ -162,6 +191,14 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
         explained[i] += best < gate_chi2;
         ll[i] += -0.5 * best;
       }
+    }
+  }
+  // Beacons a candidate should see but the camera did not: each as expected_beacon_misses capped misses.
+  if (config.expected_beacon_range_m > 0.0 && config.expected_beacon_misses > 0 &&
+      !confirmed.empty() && !relative_observations.empty() && field.Active()) {
+    const double miss = -0.5 * gate_chi2 * config.expected_beacon_misses;
+    for (int i = 0; i < n; ++i) {
+      ll[i] += miss * UnseenBeacons(config, field, confirmed, relative_observations, positions[i]);
     }
   }
   *current_log_likelihood = ll[0];

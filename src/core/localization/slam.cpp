@@ -169,11 +169,24 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
       for (int k = 0; k < through; ++k) frontier_ll += miss;
       known += through;
       stats_.see_through_beams += through;
+      // Confirmed beacons the camera should see from the mean but did not: each is as many
+      // misses as RecoveryConfig::expected_beacon_misses says (the beacons are not weighed
+      // with sensors lidar).
+      const int unseen = config_.sensors == Sensors::kLidar
+                             ? 0
+                             : UnseenBeacons(config_.recovery, field_, beacons,
+                                             relative_observations, mean);
+      const int unseen_misses = unseen * config_.recovery.expected_beacon_misses;
+      frontier_ll += unseen_misses * miss;
+      known += unseen_misses;
+      stats_.unseen_beacons += unseen;
       const int terms = known + (config_.sensors == Sensors::kLidar ? 0 : c.associated_observations);
       // Nothing weighed (NaN: no beam scored, no beacon associated) is judged only on beams
-      // that saw through walls: every return beyond the map through its walls is no new ground.
+      // that saw through walls and beacons unseen: every return beyond the map through its
+      // walls is no new ground, and a beacon in clear view is no new beacon.
       const double weighed_ll =
-          std::isnan(c.log_mean_likelihood) && through > 0 ? 0.0 : c.log_mean_likelihood;
+          std::isnan(c.log_mean_likelihood) && through + unseen_misses > 0 ? 0.0
+                                                                           : c.log_mean_likelihood;
       if (known >= 5 && std::isfinite(weighed_ll)) {
         const double per_term =
             (weighed_ll + frontier_ll -

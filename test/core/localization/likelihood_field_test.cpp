@@ -218,6 +218,35 @@ TEST(LikelihoodFieldTest, RayCrossesObstacleOnlyThroughAWallBeforeTheMargin) {
   EXPECT_TRUE(field.RayCrossesObstacle(Vec2(-3.0, 0.0), Vec2(5.0, 0.0), 0.3));
 }
 
+// LineOfSightKnownFree: a grid of 0.1 m cells from (-1, -2), known free (L = -2) in
+// x in [-1, 2), y in [-2, 1), with a wall at x in [1.0, 1.1); everything else untouched.
+TEST(LikelihoodFieldTest, LineOfSightKnownFreeOnlyOverKnownFreeCells) {
+  mapping::OccupancyGrid grid = MakeGrid(40, 40);
+  LikelihoodFieldConfig config;
+  config.min_obstacle_cells = 1;
+  config.fill_ray_gaps = false;
+  LikelihoodField field(config);
+  EXPECT_FALSE(field.LineOfSightKnownFree(Vec2(0.0, 0.0), Vec2(0.5, 0.0), 0.0)) << "no Update";
+  std::vector<int> touched;
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 30; ++x) Set(&grid, Cell(x, y), x == 20 ? 5.0f : -2.0f, &touched);
+  }
+  field.Update(grid, nullptr);
+  EXPECT_TRUE(field.LineOfSightKnownFree(Vec2(0.0, 0.0), Vec2(0.8, 0.0), 0.0));
+  EXPECT_TRUE(field.LineOfSightKnownFree(Vec2(0.8, 0.5), Vec2(-0.8, -1.5), 0.0));  // slanted
+  EXPECT_FALSE(field.LineOfSightKnownFree(Vec2(0.0, 0.0), Vec2(1.5, 0.0), 0.0)) << "the wall";
+  EXPECT_FALSE(field.LineOfSightKnownFree(Vec2(1.5, 0.0), Vec2(0.0, 0.0), 0.0)) << "either way";
+  // The margin ends the line before the wall; a longer line still reaches it.
+  EXPECT_TRUE(field.LineOfSightKnownFree(Vec2(0.0, 0.0), Vec2(1.5, 0.0), 0.6));
+  EXPECT_FALSE(field.LineOfSightKnownFree(Vec2(0.0, 0.0), Vec2(1.5, 0.0), 0.3));
+  // Untouched cells (y >= 1) and cells off the grid are not known free.
+  EXPECT_FALSE(field.LineOfSightKnownFree(Vec2(0.0, 0.0), Vec2(0.0, 1.5), 0.0));
+  EXPECT_FALSE(field.LineOfSightKnownFree(Vec2(-0.5, 0.0), Vec2(-1.5, 0.0), 0.0));
+  // Not longer than the margin: nothing left to be blocked.
+  EXPECT_TRUE(field.LineOfSightKnownFree(Vec2(0.0, 0.0), Vec2(0.0, 1.5), 2.0));
+  EXPECT_TRUE(field.LineOfSightKnownFree(Vec2(0.0, 0.0), Vec2(0.0, 0.0), 0.0));
+}
+
 // KnownFreeAt (the recovery's near candidates) and KnownFreeCells (its map-wide ones) must be
 // the same predicate: every cell centre agrees, at clearances below and beyond max_distance_m.
 TEST(LikelihoodFieldTest, KnownFreeAtAgreesWithKnownFreeCells) {

@@ -31,8 +31,11 @@ TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
   c.far_confirm_steps = -1;
   c.max_unjudged_steps = -1;
   c.see_through_margin_m = -0.1;
+  c.expected_beacon_range_m = -1.0;
+  c.expected_beacon_radius_m = 0.0;
+  c.expected_beacon_misses = -1;
   const ValidationErrors e = c.Validate();
-  ASSERT_EQ(e.size(), 10u);
+  ASSERT_EQ(e.size(), 13u);
   EXPECT_NE(e[0].find("alpha_slow"), std::string::npos);
   EXPECT_NE(e[1].find("alpha_fast"), std::string::npos);
   EXPECT_NE(e[2].find("recover_p"), std::string::npos);
@@ -43,6 +46,9 @@ TEST(RecoveryConfigTest, DefaultsValidateAndBadValuesAreNamed) {
   EXPECT_NE(e[7].find("far_confirm_steps"), std::string::npos);
   EXPECT_NE(e[8].find("max_unjudged_steps"), std::string::npos);
   EXPECT_NE(e[9].find("see_through_margin_m"), std::string::npos);
+  EXPECT_NE(e[10].find("expected_beacon_range_m"), std::string::npos);
+  EXPECT_NE(e[11].find("expected_beacon_radius_m"), std::string::npos);
+  EXPECT_NE(e[12].find("expected_beacon_misses"), std::string::npos);
   EXPECT_THROW(AugmentedMcl{c}, std::invalid_argument);
 }
 
@@ -253,6 +259,71 @@ TEST(ProposePosesTest, ABeaconTheEstimateExplainsKeepsTheFilterOutOfTheTwinRoom)
   EXPECT_GE(twin_unanchored, 5);  // without the observation the twin room wins
 }
 
+// A confirmed beacon in the first of the twin rooms, at (3.5, 3.5).
+BeaconEstimate RoomBeacon(bool confirmed = true) {
+  BeaconEstimate b;
+  b.position = Vec2(3.5, 3.5);
+  b.covariance = 0.01 * Mat2::Identity();
+  b.confirmed = confirmed;
+  return b;
+}
+
+TEST(UnseenBeaconsTest, ABeaconInClearViewThatNoObservationMatchesIsUnseen) {
+  const TwinRooms rooms;
+  const RecoveryConfig config;
+  const Vec2 at(1.5, 1.5);
+  const BeaconSet beacons = {RoomBeacon()};
+  const std::vector<Vec2> other = {Vec2(-1.0, 0.0)};  // some other beacon, 1 m to the left
+  EXPECT_EQ(UnseenBeacons(config, rooms.field, beacons, other, at), 1);
+  // Seen: an observation within expected_beacon_radius_m of it (0.5 m off here).
+  EXPECT_EQ(UnseenBeacons(config, rooms.field, beacons, {Vec2(1.5, 2.5)}, at), 0);
+  EXPECT_EQ(UnseenBeacons(config, rooms.field, beacons, {other[0], Vec2(2.0, 2.0)}, at), 0);
+  // No observation at all: the camera may be blind, nothing is judged.
+  EXPECT_EQ(UnseenBeacons(config, rooms.field, beacons, {}, at), 0);
+  // Tentative beacons, beacons out of range and the rule switched off count nothing.
+  EXPECT_EQ(UnseenBeacons(config, rooms.field, {RoomBeacon(false)}, other, at), 0);
+  RecoveryConfig near = config;
+  near.expected_beacon_range_m = 2.5;  // the beacon is 2.83 m away
+  EXPECT_EQ(UnseenBeacons(near, rooms.field, beacons, other, at), 0);
+  RecoveryConfig no_misses = config, no_range = config;
+  no_misses.expected_beacon_misses = 0;
+  no_range.expected_beacon_range_m = 0.0;
+  EXPECT_EQ(UnseenBeacons(no_misses, rooms.field, beacons, other, at), 0);
+  EXPECT_EQ(UnseenBeacons(no_range, rooms.field, beacons, other, at), 0);
+  // From the twin room the beacon lies behind two walls and unknown ground: not in view.
+  RecoveryConfig far = config;
+  far.expected_beacon_range_m = 20.0;
+  EXPECT_EQ(UnseenBeacons(far, rooms.field, beacons, other, Vec2(11.5, 1.5)), 0);
+  // Nor from the unknown ground between the rooms.
+  EXPECT_EQ(UnseenBeacons(far, rooms.field, beacons, other, Vec2(6.0, 2.0)), 0);
+}
+
+// Kidnapped from the first of the twin rooms into the second: the scan fits both, and the near
+// candidates (around the estimate, in the first room) win. The camera sees a beacon the filter
+// has not mapped, and not the one it mapped in the first room, which a pose there would see:
+// with the rule the twin room wins, at every seed; without it the first room does.
+TEST(ProposePosesTest, ABeaconThatShouldBeSeenButIsNotMovesTheFilterToTheTwinRoom) {
+  const TwinRooms rooms;
+  const Vec2 truth(12.6, 1.9), current(2.6, 1.9);
+  const BeamEndpoints scan = rooms.Scan(truth);
+  const std::vector<Vec2> sees = {Vec2(13.5, 0.5) - truth};
+  for (bool rule : {true, false}) {
+    RecoveryConfig config;
+    if (!rule) config.expected_beacon_misses = 0;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      std::mt19937_64 rng(seed);
+      double current_ll = 0.0;
+      const std::vector<Candidate> out =
+          ProposePoses(config, rooms.field, scan, sees, BeaconSet{RoomBeacon()},
+                       0.01 * Mat2::Identity(), 9.21, current, &current_ll, rng);
+      ASSERT_FALSE(out.empty());
+      const bool twin = (out.front().position - truth).norm() < 0.5;
+      EXPECT_EQ(twin, rule) << "seed " << seed << (rule ? " rule on" : " rule off");
+      if (rule) EXPECT_GT(out.front().log_likelihood, current_ll + config.min_gain);
+    }
+  }
+}
+
 // A 20 x 14 m room with furniture and four beacons.
 world::World Room() {
   world::World w = BoxWorld(20.0, 14.0);
@@ -395,19 +466,25 @@ std::vector<float> BoxScan(const sim::LidarConfig& lidar, double scale) {
 // geometry (the stationary room tests below).
 struct StationarySlam {
   explicit StationarySlam(int max_unjudged_steps = RecoveryConfig().max_unjudged_steps,
-                          double see_through_margin_m = RecoveryConfig().see_through_margin_m)
-      : slam(Config(max_unjudged_steps, see_through_margin_m), Vec2::Zero()) {}
-  static SlamConfig Config(int max_unjudged_steps, double see_through_margin_m) {
+                          double see_through_margin_m = RecoveryConfig().see_through_margin_m,
+                          Sensors sensors = Sensors::kLidar,
+                          int expected_beacon_misses = RecoveryConfig().expected_beacon_misses)
+      : slam(Config(max_unjudged_steps, see_through_margin_m, sensors, expected_beacon_misses),
+             Vec2::Zero()) {}
+  static SlamConfig Config(int max_unjudged_steps, double see_through_margin_m, Sensors sensors,
+                           int expected_beacon_misses) {
     SlamConfig config;
-    config.sensors = Sensors::kLidar;
+    config.sensors = sensors;
     config.recovery.warmup_steps = 20;
     config.recovery.max_unjudged_steps = max_unjudged_steps;
     config.recovery.see_through_margin_m = see_through_margin_m;
+    config.recovery.expected_beacon_misses = expected_beacon_misses;
     return config;
   }
-  void Step(const std::vector<float>& ranges) {
+  void Step(const std::vector<float>& ranges, const std::vector<Vec2>& observations = {}) {
     const mapping::ScanView scan = LidarView(ranges, lidar);
-    ASSERT_EQ(slam.Step(Vec2::Zero(), {}, 0.01 * Mat2::Identity(), &scan), StepStatus::kOk);
+    ASSERT_EQ(slam.Step(Vec2::Zero(), observations, 0.01 * Mat2::Identity(), &scan),
+              StepStatus::kOk);
   }
   Slam slam;
   const sim::LidarConfig lidar;
@@ -505,6 +582,42 @@ TEST(SlamRecoveryTest, AnEndpointWithinTheMarginBehindAWallIsNoSeeThrough) {
   for (float& r : behind) r += 0.2f;
   for (int k = 0; k < 20; ++k) s.Step(behind);
   EXPECT_EQ(slam.stats().see_through_beams, 0);
+}
+
+// The wiring in Slam: a stationary filter in a 4 x 4 m room has mapped and confirmed two beacons.
+// When the camera then sees only a third one, the two, in clear view, are unseen at every step
+// and the alarm comes, although every scan still fits; with the rule off the filter keeps
+// tracking. A camera that sees nothing raises no such alarm. (One unseen beacon, 5 misses
+// against 60 beams that fit this box exactly, leaves the filter tracking.)
+TEST(SlamRecoveryTest, BeaconsInClearViewThatAreNotSeenRaiseTheAlarm) {
+  const std::vector<Vec2> mapped = {Vec2(1.5, 1.5), Vec2(-1.5, 1.5)};
+  const Vec2 other(0.0, -1.5);
+  for (int misses : {0, RecoveryConfig().expected_beacon_misses}) {
+    for (bool blind : {false, true}) {
+      StationarySlam s(RecoveryConfig().max_unjudged_steps, RecoveryConfig().see_through_margin_m,
+                       Sensors::kBoth, misses);
+      const Slam& slam = s.slam;
+      const std::vector<float> room = BoxScan(s.lidar, 1.0);
+      for (int k = 0; k < 200; ++k) s.Step(room, mapped);
+      ASSERT_EQ(slam.tracking_state(), TrackingState::kTracking);
+      ASSERT_EQ(slam.Beacons().size(), 2u);
+      ASSERT_TRUE(slam.Beacons()[0].confirmed && slam.Beacons()[1].confirmed);
+      EXPECT_EQ(slam.stats().unseen_beacons, 0) << "the beacons were seen at every step";
+      int steps = 0;
+      for (; steps < 40 && slam.tracking_state() == TrackingState::kTracking; ++steps) {
+        s.Step(room, blind ? std::vector<Vec2>{} : std::vector<Vec2>{other});
+      }
+      const std::string what = "misses " + std::to_string(misses) + (blind ? ", blind" : "");
+      if (misses == 0 || blind) {
+        EXPECT_EQ(slam.tracking_state(), TrackingState::kTracking) << what;
+        EXPECT_EQ(slam.stats().unseen_beacons, 0) << what;
+      } else {
+        EXPECT_NE(slam.tracking_state(), TrackingState::kTracking) << what;
+        EXPECT_LE(steps, 15) << what;
+        EXPECT_GE(slam.stats().unseen_beacons, 2 * steps - 2) << what;
+      }
+    }
+  }
 }
 
 TEST(SensorsTest, NamesRoundTripAndUnknownNamesAreRefused) {

@@ -135,6 +135,11 @@ class LikelihoodField {
   /// the grid block nothing. False before Update or when the segment is not longer than the
   /// margin.
   bool RayCrossesObstacle(const Vec2& from, const Vec2& to, double end_margin_m) const;
+  /// True when every cell mapping::TraceLine visits from the cell of `from` to the cell of the
+  /// point `end_margin_m` before `to` is a known free cell of the field (known, no obstacle): a
+  /// line of sight the map has seen clear. Cells outside the grid are not known free. True when
+  /// the segment is not longer than the margin; false before Update.
+  bool LineOfSightKnownFree(const Vec2& from, const Vec2& to, double end_margin_m) const;
   /// Clamped distance from cell `c`'s centre to the nearest obstacle, metres
   /// (max_distance_m outside the grid or without obstacles in range).
   double Distance(const Cell& c) const;

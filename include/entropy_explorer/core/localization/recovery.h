@@ -72,8 +72,28 @@ struct RecoveryConfig {
   /// endpoint (it would have seen through a wall) counts as a miss. The margin spares the wall
   /// a beam really ended in (noise, the wall's thickness), metres; 0 = off.
   double see_through_margin_m = 0.3;
+  /// An expected beacon that is not seen says the estimate is wrong: a confirmed beacon within
+  /// expected_beacon_range_m of a pose, whose line of sight from the pose up to
+  /// expected_beacon_radius_m before it crosses only known free cells of the LiDAR map, while no
+  /// observation of the step lies within expected_beacon_radius_m of it, is unseen. Each counts
+  /// as expected_beacon_misses misses in the alarm (as a beam seen through a wall), and as that
+  /// many capped beacon misses (-0.5 gate_chi2) in a recovery candidate's score. Steps without
+  /// any observation are not judged so (the camera may be blind). Keep the range below the
+  /// camera's (the simulator's camera/range_m, 10 m); a kidnapped filter that jumped along a
+  /// corridor to a place whose walls fit as well is told apart by the beacons it should see
+  /// there. 0 (range or misses) = off.
+  double expected_beacon_range_m = 9.5;
+  double expected_beacon_radius_m = 1.0;
+  int expected_beacon_misses = 5;
   ValidationErrors Validate() const;
 };
+
+/// Confirmed beacons of `beacons` that a camera at `position` should see but did not
+/// (RecoveryConfig::expected_beacon_range_m, see there); 0 when `relative_observations` is empty
+/// or the rule is off.
+int UnseenBeacons(const RecoveryConfig& config, const LikelihoodField& field,
+                  const BeaconSet& beacons, const std::vector<Vec2>& relative_observations,
+                  const Vec2& position);
 
 /// The short- and long-term averages of the per-term measurement likelihood and the state they
 /// imply. Not thread-safe.

@@ -78,6 +78,9 @@ struct SlamStats {
   int64_t injected_particles = 0;
   /// Beams the alarm counted as seen through a mapped wall (RecoveryConfig::see_through_margin_m).
   int64_t see_through_beams = 0;
+  /// Beacon sightings the alarm counted as missing (RecoveryConfig::expected_beacon_range_m):
+  /// per step, the confirmed beacons in view of the mean that no observation matched.
+  int64_t unseen_beacons = 0;
   /// The correction of the last accepted step.
   CorrectionStats last;
 };
