@@ -89,9 +89,9 @@ recovery:                     # augmented MCL (Probabilistic Robotics 8.3.5), wi
                               # its ray crossed a mapped obstacle more than this before its end
                               # (seen through a wall; 0 = off)
   expected_beacon_range_m: 9.5   # a confirmed beacon this near the estimate, in clear view on the
-  expected_beacon_radius_m: 1.0  # filter's map (known free up to this before it), and no
+  expected_beacon_radius_m: 1.0  # filter's map (known free cells all the way), and no
   expected_beacon_misses: 5      # observation this near it: counts as this many misses in the
-                              # alarm and as many capped beacon misses in a recovery candidate's
+                              # alarm and as one capped beacon miss in a recovery candidate's
                               # score; keep the range under the camera's (10 m). Steps with no
                               # observation at all are not judged so. 0 = off
   gate_chi2: 9.21             # beacon term of a candidate capped at -0.5 * this

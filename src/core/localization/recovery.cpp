@@ -124,7 +124,7 @@ int UnseenBeacons(const RecoveryConfig& config, const LikelihoodField& field,
         break;
       }
     }
-    if (!seen && field.LineOfSightKnownFree(position, b.position, radius)) ++unseen;
+    if (!seen && field.LineOfSightKnownFree(position, b.position, 0.0)) ++unseen;
   }
   return unseen;
 }
@@ -193,10 +193,13 @@ std::vector<Candidate> ProposePoses(const RecoveryConfig& config, const Likeliho
       }
     }
   }
-  // Beacons a candidate should see but the camera did not: each as expected_beacon_misses capped misses.
+  // A beacon a candidate should see but the camera did not costs what an observation no beacon
+  // explains costs (one capped miss): more would favour places with no mapped beacon in view
+  // (a building run jumped 45 m to such a place when two beacons near the estimate seemed
+  // unseen).
   if (config.expected_beacon_range_m > 0.0 && config.expected_beacon_misses > 0 &&
       !confirmed.empty() && !relative_observations.empty() && field.Active()) {
-    const double miss = -0.5 * gate_chi2 * config.expected_beacon_misses;
+    const double miss = -0.5 * gate_chi2;
     for (int i = 0; i < n; ++i) {
       ll[i] += miss * UnseenBeacons(config, field, confirmed, relative_observations, positions[i]);
     }

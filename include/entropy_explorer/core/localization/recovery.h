@@ -73,15 +73,15 @@ struct RecoveryConfig {
   /// a beam really ended in (noise, the wall's thickness), metres; 0 = off.
   double see_through_margin_m = 0.3;
   /// An expected beacon that is not seen says the estimate is wrong: a confirmed beacon within
-  /// expected_beacon_range_m of a pose, whose line of sight from the pose up to
-  /// expected_beacon_radius_m before it crosses only known free cells of the LiDAR map, while no
-  /// observation of the step lies within expected_beacon_radius_m of it, is unseen. Each counts
-  /// as expected_beacon_misses misses in the alarm (as a beam seen through a wall), and as that
-  /// many capped beacon misses (-0.5 gate_chi2) in a recovery candidate's score. Steps without
-  /// any observation are not judged so (the camera may be blind). Keep the range below the
-  /// camera's (the simulator's camera/range_m, 10 m); a kidnapped filter that jumped along a
-  /// corridor to a place whose walls fit as well is told apart by the beacons it should see
-  /// there. 0 (range or misses) = off.
+  /// expected_beacon_range_m of a pose, whose line of sight from the pose to it crosses only
+  /// known free cells of the LiDAR map, while no observation of the step lies within
+  /// expected_beacon_radius_m of it, is unseen. Each counts as expected_beacon_misses misses in
+  /// the alarm (as many beams seen through a wall), and as one capped beacon miss
+  /// (-0.5 gate_chi2, what an observation no beacon explains costs) in a recovery candidate's
+  /// score. Steps without any observation are not judged so (the camera may be blind). Keep
+  /// the range below the camera's (the simulator's camera/range_m, 10 m). A kidnapped filter
+  /// that jumped along a corridor to a place whose walls fit as well is told apart by the
+  /// beacons it should see there. 0 (range or misses) = off.
   double expected_beacon_range_m = 9.5;
   double expected_beacon_radius_m = 1.0;
   int expected_beacon_misses = 5;
