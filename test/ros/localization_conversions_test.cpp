@@ -290,6 +290,8 @@ TEST(LocalizationNodeConfigTest, EveryInvalidNumberIsReportedTogether) {
   c.sync_queue_size = 0;
   c.localizer.slam.lidar.obstacle_hits = -2;
   c.localizer.slam.lidar.frontier_radius_m = -0.5;
+  c.localizer.slam.recovery.expected_beacon_range_m = -9.5;
+  c.localizer.slam.recovery.expected_beacon_misses = -5;
   const ValidationErrors e = c.Validate();
   EXPECT_TRUE(HasMessageContaining(e, "num_particles = 0"));
   EXPECT_TRUE(HasMessageContaining(e, "process_noise_std_m = -0.01"));
@@ -302,7 +304,9 @@ TEST(LocalizationNodeConfigTest, EveryInvalidNumberIsReportedTogether) {
   EXPECT_TRUE(HasMessageContaining(e, "sync_queue_size"));
   EXPECT_TRUE(HasMessageContaining(e, "obstacle_hits = -2"));
   EXPECT_TRUE(HasMessageContaining(e, "frontier_radius_m = -0.5"));
-  EXPECT_EQ(e.size(), 11u);
+  EXPECT_TRUE(HasMessageContaining(e, "recovery.expected_beacon_range_m = -9.5"));
+  EXPECT_TRUE(HasMessageContaining(e, "recovery.expected_beacon_misses = -5"));
+  EXPECT_EQ(e.size(), 13u);
 }
 
 TEST(LocalizationNodeConfigTest, AnUnknownStartIsAnError) {
