@@ -10,6 +10,7 @@
 #include "entropy_explorer/core/localization/fast_slam.h"
 #include "entropy_explorer/core/localization/likelihood_field.h"
 #include "entropy_explorer/core/localization/particle_filter.h"
+#include "entropy_explorer/core/localization/recovery.h"
 #include "entropy_explorer/core/localization/slam.h"
 
 namespace entropy_explorer::localization {
@@ -298,6 +299,40 @@ void BM_ParticleFilter_UpdateLidarNaive(benchmark::State& state) {
   ParticleFilterUpdateLidar<true>(state);
 }
 BENCHMARK(BM_ParticleFilter_UpdateLidarNaive)->Unit(benchmark::kMicrosecond);
+
+/// One recovering step's candidate scoring (ProposePoses, the default 2000 random + 200 near
+/// cells and every beacon - observation pair) in the 20 x 14 m room with 10 confirmed beacons,
+/// 3 of them observed from (10, 7); expected_beacons:1 adds the unseen-beacon check (a line of
+/// sight traced for every candidate and every unmatched beacon in range), :0 is the rule off,
+/// the baseline.
+void BM_ProposePoses(benchmark::State& state) {
+  static const LidarScene lidar;
+  RecoveryConfig config;
+  if (state.range(0) == 0) config.expected_beacon_misses = 0;
+  BeaconSet beacons;
+  for (int k = 0; k < 10; ++k) {
+    BeaconEstimate b;
+    b.position = Vec2(1.5 + 1.9 * k, k % 2 == 0 ? 1.5 : 12.5);
+    b.covariance = 0.01 * Mat2::Identity();
+    b.confirmed = true;
+    beacons.push_back(b);
+  }
+  const Vec2 at(10.0, 7.0);
+  const std::vector<Vec2> seen = {beacons[0].position - at, beacons[3].position - at,
+                                  beacons[6].position - at};
+  std::mt19937_64 rng(7);
+  std::size_t candidates = 0;
+  for (auto _ : state) {
+    double current = 0.0;
+    const std::vector<Candidate> out = ProposePoses(config, lidar.field, lidar.beams, seen, beacons,
+                                                    kCameraCov, 9.21, at, &current, rng);
+    candidates = out.size();
+    benchmark::DoNotOptimize(current);
+  }
+  state.counters["candidates_kept"] = static_cast<double>(candidates);
+}
+BENCHMARK(BM_ProposePoses)->Arg(1)->Arg(0)->ArgNames({"expected_beacons"})
+    ->Unit(benchmark::kMicrosecond);
 
 /// One incremental likelihood field update after a scan-sized burst of obstacle edits, against
 /// the full rebuild it replaces (same grid).

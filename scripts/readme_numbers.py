@@ -177,6 +177,7 @@ BENCH_BASELINES = {
     "BM_ParticleFilter_Update": "BM_ParticleFilter_UpdateNaiveAoS",
     "BM_ParticleFilter_UpdateLidar": "BM_ParticleFilter_UpdateLidarNaive",
     "BM_LikelihoodField_Update/incremental:1": "BM_LikelihoodField_Update/incremental:0",
+    "BM_ProposePoses/expected_beacons:1": "BM_ProposePoses/expected_beacons:0",
 }
 BENCH_FIELDS = ("name", "cpu_time", "real_time", "time_unit", "iterations")
 TIME_UNITS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
