@@ -98,8 +98,7 @@ ValidationErrors LocalizationNodeConfig::Validate() const {
 bool LocalizationNodeConfig::UsesScan() const {
   const localization::SlamConfig& s = localizer.slam;
   return localizer.mode == localization::LocalizationMode::kParticleFilter &&
-         s.sensors != localization::Sensors::kBeacons &&
-         s.mapper.type != localization::BeaconMapperType::kFastSlam;
+         s.sensors != localization::Sensors::kBeacons;
 }
 
 std::string LocalizationNodeConfig::MapperName() const {

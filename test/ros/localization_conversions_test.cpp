@@ -267,7 +267,10 @@ TEST(LocalizationNodeConfigTest, EveryMapperNameIsValidAndNamesTheMapper) {
     EXPECT_TRUE(c.Validate().empty()) << name;
     c.localizer.slam.mapper.type = *localization::ParseBeaconMapperType(name);
     EXPECT_EQ(c.MapperName(), name);
-    EXPECT_EQ(c.UsesScan(), name != std::string("fastslam")) << name;
+    EXPECT_TRUE(c.UsesScan()) << name;  // FastSLAM weighs with the LiDAR too
+    c.localizer.slam.sensors = localization::Sensors::kBeacons;
+    EXPECT_FALSE(c.UsesScan()) << name;
+    c.localizer.slam.sensors = localization::Sensors::kBoth;
     c.localizer.mode = localization::LocalizationMode::kOdometry;
     EXPECT_EQ(c.MapperName(), "kalman") << name;
     EXPECT_FALSE(c.UsesScan()) << name;

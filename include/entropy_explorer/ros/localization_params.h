@@ -47,7 +47,7 @@ struct LocalizationNodeConfig {
   int sync_queue_size = 50;
 
   ValidationErrors Validate() const;
-  /// Whether the particle filter weighs with the LiDAR (not with FastSLAM or beacons only).
+  /// Whether the particle filter (or FastSLAM's) weighs with the LiDAR (not with beacons only).
   bool UsesScan() const;
   /// The beacon mapper's name, or "kalman" when no particle filter runs (odometry, truth).
   std::string MapperName() const;

@@ -247,10 +247,13 @@ void FastSlam::FollowResampling(const ParticleFilter& pf) {
 }
 
 CorrectionStats FastSlam::Correct(const std::vector<Vec2>& relative_observations,
-                                  const Mat2& camera_cov) {
+                                  const Mat2& camera_cov,
+                                  const std::vector<double>* extra_log_likelihoods,
+                                  bool weigh_observations) {
   CorrectionStats stats;
   const int n = pf_.NumParticles();
-  if (relative_observations.empty()) {
+  const bool observed = !relative_observations.empty();
+  if (!observed && extra_log_likelihoods == nullptr) {
     double sum_w2 = 0.0;
     for (double lw : pf_.log_weights()) sum_w2 += std::exp(2.0 * lw);
     stats.n_eff = 1.0 / sum_w2;
@@ -261,12 +264,18 @@ CorrectionStats FastSlam::Correct(const std::vector<Vec2>& relative_observations
   double best_log_weight = -std::numeric_limits<double>::infinity();
   int best_associated = 0;
   int best_created = 0;
-  PruneCandidates(pf_, relative_observations, camera_cov);
+  if (observed) PruneCandidates(pf_, relative_observations, camera_cov);
   for (int i = 0; i < n; ++i) {
     int associated = 0;
     int created = 0;
-    log_likelihoods_[i] = UpdateMapPruned(pf_.Particle(i), relative_observations, camera_cov,
-                                          &maps_[i], &associated, &created, &candidates_);
+    double ll = 0.0;
+    if (observed) {
+      ll = UpdateMapPruned(pf_.Particle(i), relative_observations, camera_cov, &maps_[i],
+                           &associated, &created, &candidates_);
+      if (!weigh_observations) ll = 0.0;
+    }
+    if (extra_log_likelihoods != nullptr) ll += (*extra_log_likelihoods)[i];
+    log_likelihoods_[i] = ll;
     const double lw = pf_.log_weights()[i] + log_likelihoods_[i];
     if (lw > best_log_weight) {
       best_log_weight = lw;

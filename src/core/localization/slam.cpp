@@ -111,8 +111,23 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
 
   CorrectionStats c;
   if (fastslam_) {
+    // FastSLAM weighs its particles with the LiDAR against the filter's own map as well (the
+    // same likelihood field; the map is shared, drawn at the estimate, while each particle keeps
+    // its own landmarks). No divergence alarm or injection: an injected particle would need a
+    // landmark map of its own.
+    const bool lidar = scan != nullptr && config_.sensors != Sensors::kBeacons;
+    const BeamEndpoints beams = lidar ? SelectBeams(*scan, config_.lidar.beams) : BeamEndpoints();
     fastslam_->Predict(odom_displacement_m);
-    c = fastslam_->Correct(relative_observations, camera_cov);
+    const ParticleFilter& particles = fastslam_->particles();
+    const BeamEndpoints scored = lidar && field_.Active() && beams.size() > 0
+                                     ? ScoredBeams(beams, particles.Mean())
+                                     : BeamEndpoints();
+    const bool weigh_lidar = scored.size() > 0;
+    if (weigh_lidar) LidarWeights(particles, scored);
+    c = fastslam_->Correct(relative_observations, camera_cov, weigh_lidar ? &lidar_ll_ : nullptr,
+                           config_.sensors != Sensors::kLidar);
+    stats_.lidar_steps += weigh_lidar;
+    if (lidar) IntegrateScan(*scan);
   } else {
     const bool lidar = scan != nullptr && config_.sensors != Sensors::kBeacons;
     const BeamEndpoints beams = lidar ? SelectBeams(*scan, config_.lidar.beams) : BeamEndpoints();
@@ -123,7 +138,7 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
     double step_p = 0.0;  // this step's own 1 - w / w_slow (AugmentedMcl::StepProbability)
     const BeamEndpoints scored = judge_lidar ? ScoredBeams(beams, pf_->Mean()) : BeamEndpoints();
     const bool weigh_lidar = scored.size() > 0;
-    if (weigh_lidar) LidarWeights(scored);
+    if (weigh_lidar) LidarWeights(*pf_, scored);
     const BeaconSet beacons = mapper_->Beacons();
     const BeaconSet none;
     c = pf_->Correct(relative_observations, config_.sensors == Sensors::kLidar ? none : beacons,
@@ -236,10 +251,10 @@ BeamEndpoints Slam::ScoredBeams(const BeamEndpoints& beams, const Vec2& mean) co
   return out;
 }
 
-void Slam::LidarWeights(const BeamEndpoints& beams) {
-  const int n = pf_->NumParticles();
+void Slam::LidarWeights(const ParticleFilter& particles, const BeamEndpoints& beams) {
+  const int n = particles.NumParticles();
   lidar_ll_.resize(n);
-  field_.LogLikelihoods(pf_->x().data(), pf_->y().data(), n, 0.0, nullptr, beams,
+  field_.LogLikelihoods(particles.x().data(), particles.y().data(), n, 0.0, nullptr, beams,
                         lidar_ll_.data());
 }
 
@@ -324,7 +339,7 @@ void Slam::ConfirmFar(const Vec2& mean, std::vector<Candidate>* candidates) {
 
 void Slam::IntegrateScan(const mapping::ScanView& scan) {
   mapping::ScanView at_mean = scan;
-  at_mean.origin = pf_->Mean();
+  at_mean.origin = Mean();
   const double reach = scan.range_max_m + 1.0;
   const Vec2 lo = at_mean.origin - Vec2(reach, reach), hi = at_mean.origin + Vec2(reach, reach);
   if (!lidar_map_) {

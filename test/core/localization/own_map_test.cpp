@@ -56,10 +56,10 @@ void FeedStep(sim::Simulator& simulator, Vec2* last_odom, std::vector<float>* ra
   slam->Step(displacement, {}, simulator.camera_covariance(), &scan);
 }
 
-// Mean error of a LiDAR-only Slam driving the hall's loop with `lidar`.
-double SlamMeanError(const LikelihoodFieldConfig& lidar, std::uint64_t seed, double* max_error) {
+// Mean error of a Slam with `config` driving the hall's loop.
+double SlamMeanError(const SlamConfig& config, std::uint64_t seed, double* max_error) {
   sim::Simulator simulator = SeededSimulator(Hall(), seed);
-  Slam slam(LidarOnly(lidar, seed), simulator.true_position());
+  Slam slam(config, simulator.true_position());
   const std::vector<Vec2> corners = {Vec2(22, 2), Vec2(22, 6), Vec2(2, 6), Vec2(2, 10),
                                      Vec2(22, 10), Vec2(22, 2), Vec2(2, 2)};
   std::vector<float> ranges;
@@ -85,6 +85,11 @@ double SlamMeanError(const LikelihoodFieldConfig& lidar, std::uint64_t seed, dou
   return sum / n;
 }
 
+// Mean error of a LiDAR-only Slam driving the hall's loop with `lidar`.
+double SlamMeanError(const LikelihoodFieldConfig& lidar, std::uint64_t seed, double* max_error) {
+  return SlamMeanError(LidarOnly(lidar, seed), seed, max_error);
+}
+
 // Without beacons the filter has only its own map to hold on to. On a hall with two long
 // shelves, the model the filter uses (endpoint-count obstacles, unknown endpoints scored as if
 // 0.1 m from an obstacle) keeps the estimate far closer than the log-odds model with unknown
@@ -98,6 +103,32 @@ TEST(OwnMapLikelihoodFieldTest, HoldsTheEstimateOnABeaconlessHallBetterThanTheLo
     EXPECT_LT(now, 0.7 * before) << "seed " << seed;
     EXPECT_LT(now, 0.25) << "seed " << seed;
     EXPECT_LT(max_now, max_before) << "seed " << seed;
+  }
+}
+
+// FastSLAM weighs its particles with the LiDAR as the particle filter does (it once weighed
+// with its landmarks only, whatever `sensors` said): on the beaconless hall, with the LiDAR
+// alone or with both sensors, it holds the estimate; with beacons alone it is dead reckoning.
+TEST(OwnMapLikelihoodFieldTest, FastSlamWeighsWithTheLidarToo) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    SlamConfig lidar = LidarOnly(OwnMapLikelihoodField(), seed);
+    lidar.mapper.type = BeaconMapperType::kFastSlam;
+    SlamConfig both = lidar;
+    both.sensors = Sensors::kBoth;
+    SlamConfig beacons = lidar;
+    beacons.sensors = Sensors::kBeacons;
+    double max_lidar = 0.0, max_both = 0.0, max_beacons = 0.0, max_pf = 0.0;
+    const double e_lidar = SlamMeanError(lidar, seed, &max_lidar);
+    const double e_both = SlamMeanError(both, seed, &max_both);
+    const double e_beacons = SlamMeanError(beacons, seed, &max_beacons);
+    const double e_pf = SlamMeanError(OwnMapLikelihoodField(), seed, &max_pf);
+    // seeds 1-3: 0.071 / 0.112 / 0.038 m with the LiDAR (the particle filter's 0.072 / 0.110 /
+    // 0.037 m), 0.194 / 0.162 / 0.147 m with beacons alone (dead reckoning here)
+    EXPECT_LT(e_lidar, 0.75 * e_beacons) << "seed " << seed;
+    EXPECT_LT(e_both, 0.75 * e_beacons) << "seed " << seed;
+    EXPECT_LT(e_lidar, 1.25 * e_pf + 0.01) << "seed " << seed;
+    EXPECT_LT(e_lidar, 0.25) << "seed " << seed;
+    EXPECT_LT(max_lidar, max_beacons) << "seed " << seed;
   }
 }
 

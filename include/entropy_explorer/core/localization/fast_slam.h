@@ -53,7 +53,12 @@ class FastSlam : public BeaconMapper {
   /// Weights every particle by its maps' innovation likelihoods, updates the maps, resamples per
   /// the particle filter config. Stats count the observations associated / new in the
   /// highest-weight particle. Inputs must be finite.
-  CorrectionStats Correct(const std::vector<Vec2>& relative_observations, const Mat2& camera_cov);
+  /// `extra_log_likelihoods` (optional, one per particle, e.g. the LiDAR's) are added to each
+  /// particle's log-likelihood; with `weigh_observations` false the observations still update
+  /// every particle's map but add nothing to its weight (the LiDAR alone weighs).
+  CorrectionStats Correct(const std::vector<Vec2>& relative_observations, const Mat2& camera_cov,
+                          const std::vector<double>* extra_log_likelihoods = nullptr,
+                          bool weigh_observations = true);
 
   void Update(const std::vector<Vec2>& relative_observations, const ParticleFilter& pf,
               const Mat2& camera_cov) override;

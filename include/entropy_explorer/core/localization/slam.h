@@ -37,7 +37,7 @@ LikelihoodFieldConfig OwnMapLikelihoodField();
 struct SlamConfig {
   ParticleFilterConfig pf;
   /// mapper.type == kFastSlam runs FastSlam as the whole filter (with pf's particle settings);
-  /// FastSLAM weighs with its beacons only.
+  /// FastSLAM weighs with its beacons and the LiDAR as `sensors` says, without recovery.
   BeaconMapperConfig mapper;
   Sensors sensors = Sensors::kBoth;
   /// The LiDAR model and the filter's own log-odds map it is weighed against (built from the
@@ -100,7 +100,7 @@ class Slam {
   /// covariance is refused with a status and changes nothing.
   /// `scan` (optional; its origin is ignored, the estimate is used) is the LiDAR scan of this
   /// step in the sensor frame, which is map-aligned here (yaw 0); used unless sensors is
-  /// kBeacons or FastSLAM runs.
+  /// kBeacons.
   StepStatus Step(const Vec2& odom_displacement_m, const std::vector<Vec2>& relative_observations,
                   const Mat2& camera_cov, const mapping::ScanView* scan = nullptr);
 
@@ -127,7 +127,8 @@ class Slam {
   /// known cells at the estimate adds (nearly) the same constant to every particle, and one at
   /// the frontier favours lag. With 0, every beam.
   BeamEndpoints ScoredBeams(const BeamEndpoints& beams, const Vec2& mean) const;
-  void LidarWeights(const BeamEndpoints& beams);
+  /// The LiDAR log-likelihood of every particle of `particles` into lidar_ll_.
+  void LidarWeights(const ParticleFilter& particles, const BeamEndpoints& beams);
   void Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative_observations,
                const BeaconSet& beacons, const Mat2& camera_cov);
   /// Drops the far candidates (farther than near_radius_m from `mean`) until a far place has
