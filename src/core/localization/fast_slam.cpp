@@ -53,7 +53,8 @@ double FastSlam::UpdateMap(const Vec2& x, const std::vector<Vec2>& relative_obse
 
 double FastSlam::UpdateMapPruned(const Vec2& x, const std::vector<Vec2>& relative_observations,
                                  const Mat2& camera_cov, std::shared_ptr<LandmarkMap>* map,
-                                 int* associated, int* created, const Candidates* pruned) const {
+                                 int* associated, int* created, const Candidates* pruned,
+                                 bool write) const {
   const double gate = config_.fastslam_gate_chi2;
   const double new_gate = config_.fastslam_new_landmark_chi2;
   const double log_p0 = -0.5 * gate - 0.5 * std::log((2.0 * camera_cov).determinant()) - kLog2Pi;
@@ -119,6 +120,13 @@ double FastSlam::UpdateMapPruned(const Vec2& x, const std::vector<Vec2>& relativ
       log_likelihood += log_p0;
       continue;
     }
+    if (!write) {
+      const bool confirmed = j >= 0 && landmarks[j].observation_count >= config_.confirm_observations;
+      log_likelihood += confirmed ? -cost_[o] - kLog2Pi : log_p0;
+      if (j < 0 && created) ++*created;
+      if (j >= 0 && associated) ++*associated;
+      continue;
+    }
     MakeOwned(map);
     LandmarkMap& owned = **map;
     const Vec2 q = x + relative_observations[o];
@@ -146,7 +154,7 @@ double FastSlam::UpdateMapPruned(const Vec2& x, const std::vector<Vec2>& relativ
     if (associated) ++*associated;
     updated_.push_back(j);
   }
-  MergeDuplicates(map);
+  if (write) MergeDuplicates(map);
   return log_likelihood;
 }
 
@@ -249,7 +257,7 @@ void FastSlam::FollowResampling(const ParticleFilter& pf) {
 CorrectionStats FastSlam::Correct(const std::vector<Vec2>& relative_observations,
                                   const Mat2& camera_cov,
                                   const std::vector<double>* extra_log_likelihoods,
-                                  bool weigh_observations) {
+                                  bool weigh_observations, bool update_maps) {
   CorrectionStats stats;
   const int n = pf_.NumParticles();
   const bool observed = !relative_observations.empty();
@@ -271,7 +279,7 @@ CorrectionStats FastSlam::Correct(const std::vector<Vec2>& relative_observations
     double ll = 0.0;
     if (observed) {
       ll = UpdateMapPruned(pf_.Particle(i), relative_observations, camera_cov, &maps_[i],
-                           &associated, &created, &candidates_);
+                           &associated, &created, &candidates_, update_maps);
       if (!weigh_observations) ll = 0.0;
     }
     if (extra_log_likelihoods != nullptr) ll += (*extra_log_likelihoods)[i];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -110,39 +111,54 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
   }
 
   CorrectionStats c;
-  if (fastslam_) {
-    // FastSLAM weighs its particles with the LiDAR against the filter's own map as well (the
-    // same likelihood field; the map is shared, drawn at the estimate, while each particle keeps
-    // its own landmarks). No divergence alarm or injection: an injected particle would need a
-    // landmark map of its own.
+  {
+    // FastSLAM (the whole filter, its particles carrying their own landmarks) and the particle
+    // filter with a beacon mapper share the LiDAR, the alarm and the recovery: the likelihood
+    // field on the filter's own map, shared by every particle and drawn at the estimate.
+    ParticleFilter& pf = fastslam_ ? fastslam_->mutable_particles() : *pf_;
     const bool lidar = scan != nullptr && config_.sensors != Sensors::kBeacons;
     const BeamEndpoints beams = lidar ? SelectBeams(*scan, config_.lidar.beams) : BeamEndpoints();
-    fastslam_->Predict(odom_displacement_m);
-    const ParticleFilter& particles = fastslam_->particles();
-    const BeamEndpoints scored = lidar && field_.Active() && beams.size() > 0
-                                     ? ScoredBeams(beams, particles.Mean())
-                                     : BeamEndpoints();
-    const bool weigh_lidar = scored.size() > 0;
-    if (weigh_lidar) LidarWeights(particles, scored);
-    c = fastslam_->Correct(relative_observations, camera_cov, weigh_lidar ? &lidar_ll_ : nullptr,
-                           config_.sensors != Sensors::kLidar);
-    stats_.lidar_steps += weigh_lidar;
-    if (lidar) IntegrateScan(*scan);
-  } else {
-    const bool lidar = scan != nullptr && config_.sensors != Sensors::kBeacons;
-    const BeamEndpoints beams = lidar ? SelectBeams(*scan, config_.lidar.beams) : BeamEndpoints();
-    pf_->Predict(odom_displacement_m);
+    if (fastslam_) {
+      fastslam_->Predict(odom_displacement_m);
+    } else {
+      pf_->Predict(odom_displacement_m);
+    }
     // The scan is judged once the field is active; the beams scored are those whose endpoint
     // at the estimate is known and off the map's edge (all, with frontier_radius_m 0).
     const bool judge_lidar = lidar && field_.Active() && beams.size() > 0;
     double step_p = 0.0;  // this step's own 1 - w / w_slow (AugmentedMcl::StepProbability)
-    const BeamEndpoints scored = judge_lidar ? ScoredBeams(beams, pf_->Mean()) : BeamEndpoints();
+    const BeamEndpoints scored = judge_lidar ? ScoredBeams(beams, pf.Mean()) : BeamEndpoints();
     const bool weigh_lidar = scored.size() > 0;
-    if (weigh_lidar) LidarWeights(*pf_, scored);
-    const BeaconSet beacons = mapper_->Beacons();
+    if (weigh_lidar) LidarWeights(pf, scored);
+    const BeaconSet beacons = Beacons();
     const BeaconSet none;
-    c = pf_->Correct(relative_observations, config_.sensors == Sensors::kLidar ? none : beacons,
-                     camera_cov, weigh_lidar ? &lidar_ll_ : nullptr);
+    // What the alarm judges: the particle filter's whole measurement likelihood (the LiDAR and
+    // the confirmed beacons that weighed), with the observations that weighed.
+    double judged_ll = std::numeric_limits<double>::quiet_NaN();
+    int judged_observations = 0;
+    if (fastslam_) {
+      // FastSLAM's landmark likelihoods score every new or tentative landmark at the gate's
+      // edge, a drop the averages would take for a lost filter each time new beacons come into
+      // view: its alarm judges the LiDAR alone.
+      if (weigh_lidar) {
+        judge_terms_.resize(lidar_ll_.size());
+        for (size_t i = 0; i < lidar_ll_.size(); ++i) {
+          judge_terms_[i] = pf.log_weights()[i] + lidar_ll_[i];
+        }
+        judged_ll = LogSumExp(judge_terms_);
+      }
+      // With sensors lidar the observations still map every particle's landmarks, unweighed.
+      // The landmarks are written only while the last step was judged to fit (as the mapper
+      // below: FastSLAM weighs and maps in one pass, so it follows the verdict a step late).
+      c = fastslam_->Correct(relative_observations, camera_cov,
+                             weigh_lidar ? &lidar_ll_ : nullptr,
+                             config_.sensors != Sensors::kLidar, maps_open_);
+    } else {
+      c = pf_->Correct(relative_observations, config_.sensors == Sensors::kLidar ? none : beacons,
+                       camera_cov, weigh_lidar ? &lidar_ll_ : nullptr);
+      judged_ll = c.log_mean_likelihood;
+      judged_observations = config_.sensors == Sensors::kLidar ? 0 : c.associated_observations;
+    }
     if (judge_lidar) {
       stats_.lidar_steps += weigh_lidar;
       // The average likelihood per informative term: endpoints on unknown cells (judged at
@@ -150,7 +166,7 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
       // The beams not scored for being near the frontier still tell how well the estimate
       // fits (a kidnapped filter's misfit beams often end there): they count here, judged at
       // the mean.
-      const Vec2 mean = pf_->Mean();
+      const Vec2 mean = pf.Mean();
       int known = 0;
       for (int j = 0; j < scored.size(); ++j) {
         known += field_.KnownAt(mean + Vec2(scored.x[j], scored.y[j]));
@@ -195,13 +211,12 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
       frontier_ll += unseen_misses * miss;
       known += unseen_misses;
       stats_.unseen_beacons += unseen;
-      const int terms = known + (config_.sensors == Sensors::kLidar ? 0 : c.associated_observations);
+      const int terms = known + judged_observations;
       // Nothing weighed (NaN: no beam scored, no beacon associated) is judged only on beams
       // that saw through walls and beacons unseen: every return beyond the map through its
       // walls is no new ground, and a beacon in clear view is no new beacon.
       const double weighed_ll =
-          std::isnan(c.log_mean_likelihood) && through + unseen_misses > 0 ? 0.0
-                                                                           : c.log_mean_likelihood;
+          std::isnan(judged_ll) && through + unseen_misses > 0 ? 0.0 : judged_ll;
       if (known >= 5 && std::isfinite(weighed_ll)) {
         const double per_term =
             (weighed_ll + frontier_ll -
@@ -213,7 +228,7 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
         mcl_.Unjudged();
       }
       if (mcl_.state() == TrackingState::kRecovering) {
-        Recover(beams, relative_observations, beacons, camera_cov);
+        Recover(&pf, beams, relative_observations, beacons, camera_cov);
       } else {
         far_hypothesis_.reset();
       }
@@ -223,8 +238,9 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
     // The maps grow only from a pose the measurements agree with: while tracking, and not from
     // a step that fits as badly as an alarm (a lost filter's first scans, which would redraw
     // the map to fit the wrong pose before the averages notice).
-    if (mcl_.state() == TrackingState::kTracking && step_p <= config_.recovery.uncertain_p) {
-      mapper_->Update(relative_observations, *pf_, camera_cov);
+    maps_open_ = mcl_.state() == TrackingState::kTracking && step_p <= config_.recovery.uncertain_p;
+    if (maps_open_) {
+      if (!fastslam_) mapper_->Update(relative_observations, *pf_, camera_cov);
       if (lidar) IntegrateScan(*scan);
     }
   }
@@ -258,17 +274,18 @@ void Slam::LidarWeights(const ParticleFilter& particles, const BeamEndpoints& be
                         lidar_ll_.data());
 }
 
-void Slam::Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative_observations,
-                   const BeaconSet& beacons, const Mat2& camera_cov) {
+void Slam::Recover(ParticleFilter* pf, const BeamEndpoints& beams,
+                   const std::vector<Vec2>& relative_observations, const BeaconSet& beacons,
+                   const Mat2& camera_cov) {
   // p of the particles move to proposed poses; a filter that KLD-sampling shrank below
   // num_particles first grows back by the difference (a lost filter needs the numbers).
-  const int n = pf_->NumParticles();
+  const int n = pf->NumParticles();
   const double p = mcl_.InjectionProbability();
   const int k = static_cast<int>(std::lround(p * std::max(n, config_.pf.num_particles)));
   const int replace = std::min(k, static_cast<int>(std::lround(p * n)));
   if (k <= 0 || stats_.steps < next_injection_step_) return;
   double current = 0.0;
-  const Vec2 mean = pf_->Mean();
+  const Vec2 mean = pf->Mean();
   std::vector<Vec2> hypothesis;
   if (far_hypothesis_) hypothesis.push_back(mean + far_hypothesis_->offset);
   std::vector<Candidate> candidates =
@@ -288,7 +305,7 @@ void Slam::Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative
   // The k particles of lowest weight (ties: lowest index) move to the best candidates.
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  const std::vector<double>& lw = pf_->log_weights();
+  const std::vector<double>& lw = pf->log_weights();
   std::stable_sort(order.begin(), order.end(), [&lw](int a, int b) { return lw[a] < lw[b]; });
   order.resize(replace);
   const int keep = std::min<int>(config_.recovery.keep_candidates, candidates.size());
@@ -301,8 +318,8 @@ void Slam::Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative
     positions[i] = candidates[i % keep].position +
                    Vec2(r * std::cos(2.0 * M_PI * u2), r * std::sin(2.0 * M_PI * u2));
   }
-  pf_->ReplaceParticles(order, std::vector<Vec2>(positions.begin(), positions.begin() + replace));
-  pf_->AppendParticles(std::vector<Vec2>(positions.begin() + replace, positions.end()));
+  pf->ReplaceParticles(order, std::vector<Vec2>(positions.begin(), positions.begin() + replace));
+  pf->AppendParticles(std::vector<Vec2>(positions.begin() + replace, positions.end()));
   stats_.injected_particles += k;
 }
 

@@ -364,7 +364,8 @@ struct RunLog {
 };
 
 RunLog Drive(Sensors sensors, int steps, int kidnap_step, const Vec2& jump, std::uint64_t seed,
-             const RecoveryConfig& recovery = RecoveryConfig()) {
+             const RecoveryConfig& recovery = RecoveryConfig(),
+             BeaconMapperType mapper = BeaconMapperType::kKalman) {
   sim::SimulatorConfig sc;
   sc.seed = seed;
   sim::Simulator simulator(Room(), sc);
@@ -373,6 +374,7 @@ RunLog Drive(Sensors sensors, int steps, int kidnap_step, const Vec2& jump, std:
   config.sensors = sensors;
   config.pf.seed = seed;
   config.mapper.seed = seed;
+  config.mapper.type = mapper;
   Slam slam(config, simulator.true_position());
   const std::vector<Vec2> corners = {Vec2(17, 3), Vec2(17, 11), Vec2(3, 11), Vec2(3, 3)};
   int target = 0;
@@ -401,22 +403,32 @@ RunLog Drive(Sensors sensors, int steps, int kidnap_step, const Vec2& jump, std:
   return log;
 }
 
+// The particle filter with its Kalman mapper, and FastSLAM (whose particles carry their own
+// landmarks) share the LiDAR, the alarm and the injection.
+const BeaconMapperType kRecoveringMappers[] = {BeaconMapperType::kKalman,
+                                               BeaconMapperType::kFastSlam};
+
 TEST(SlamRecoveryTest, NormalTrackingNeverInjects) {
-  for (std::uint64_t seed : {1u, 2u}) {
-    const RunLog log = Drive(Sensors::kBoth, 1200, -1, Vec2::Zero(), seed);
-    EXPECT_GT(log.stats.lidar_steps, 1000);
-    EXPECT_EQ(log.stats.recovering_steps, 0) << "seed " << seed;
-    EXPECT_EQ(log.stats.injected_particles, 0) << "seed " << seed;
-    double max_error = 0.0;
-    for (double e : log.error) max_error = std::max(max_error, e);
-    EXPECT_LT(max_error, 0.3) << "seed " << seed;
+  for (BeaconMapperType mapper : kRecoveringMappers) {
+    for (std::uint64_t seed : {1u, 2u}) {
+      SCOPED_TRACE(ToString(mapper));
+      const RunLog log = Drive(Sensors::kBoth, 1200, -1, Vec2::Zero(), seed, RecoveryConfig(), mapper);
+      EXPECT_GT(log.stats.lidar_steps, 1000);
+      EXPECT_EQ(log.stats.recovering_steps, 0) << "seed " << seed;
+      EXPECT_EQ(log.stats.injected_particles, 0) << "seed " << seed;
+      double max_error = 0.0;
+      for (double e : log.error) max_error = std::max(max_error, e);
+      EXPECT_LT(max_error, 0.3) << "seed " << seed;
+    }
   }
 }
 
 TEST(SlamRecoveryTest, AKidnapIsDetectedAndRecoveredFrom) {
-  for (std::uint64_t seed : {1u, 2u}) {
+  for (BeaconMapperType mapper : kRecoveringMappers) for (std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE(ToString(mapper));
     const int kidnap = 700;  // on the way back along y = 11, the room mapped
-    const RunLog log = Drive(Sensors::kBoth, 1100, kidnap, Vec2(3.0, -4.0), seed);
+    const RunLog log =
+        Drive(Sensors::kBoth, 1100, kidnap, Vec2(3.0, -4.0), seed, RecoveryConfig(), mapper);
     EXPECT_GT(log.error[kidnap], 2.0);
     int first_alarm = -1, recovered = -1;
     for (int k = kidnap; k < static_cast<int>(log.error.size()); ++k) {

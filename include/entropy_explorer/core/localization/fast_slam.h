@@ -55,10 +55,12 @@ class FastSlam : public BeaconMapper {
   /// highest-weight particle. Inputs must be finite.
   /// `extra_log_likelihoods` (optional, one per particle, e.g. the LiDAR's) are added to each
   /// particle's log-likelihood; with `weigh_observations` false the observations still update
-  /// every particle's map but add nothing to its weight (the LiDAR alone weighs).
+  /// every particle's map but add nothing to its weight (the LiDAR alone weighs). With
+  /// `update_maps` false the observations weigh (as they would) but no map changes (a filter
+  /// that may be lost must not map beacons where it thinks it is).
   CorrectionStats Correct(const std::vector<Vec2>& relative_observations, const Mat2& camera_cov,
                           const std::vector<double>* extra_log_likelihoods = nullptr,
-                          bool weigh_observations = true);
+                          bool weigh_observations = true, bool update_maps = true);
 
   void Update(const std::vector<Vec2>& relative_observations, const ParticleFilter& pf,
               const Mat2& camera_cov) override;
@@ -68,6 +70,9 @@ class FastSlam : public BeaconMapper {
   Mat2 Covariance() const { return pf_.Covariance(); }
   /// The particle positions and weights of the full filter.
   const ParticleFilter& particles() const { return pf_; }
+  /// The same, for the recovery's injection (ReplaceParticles keeps every particle's map; the
+  /// count must not change, so no AppendParticles).
+  ParticleFilter& mutable_particles() { return pf_; }
   /// Particle i's map.
   const LandmarkMap& MapOf(int i) const { return *maps_[i]; }
 
@@ -93,9 +98,11 @@ class FastSlam : public BeaconMapper {
   // UpdateMap looking, per observation, only at `pruned`'s indices (all landmarks when `pruned`
   // is null or lists more than kMaxListed): the same result as the full scan, since every
   // observation is associated against the map as it was before the step.
+  // With `write` false the map is left as it is and only the log-likelihood (the same) is
+  // returned.
   double UpdateMapPruned(const Vec2& x, const std::vector<Vec2>& relative_observations,
                          const Mat2& camera_cov, std::shared_ptr<LandmarkMap>* map, int* associated,
-                         int* created, const Candidates* pruned) const;
+                         int* created, const Candidates* pruned, bool write = true) const;
 
   // Merges the duplicates FindMerges finds among the landmarks of updated_.
   void MergeDuplicates(std::shared_ptr<LandmarkMap>* map) const;

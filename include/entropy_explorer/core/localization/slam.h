@@ -37,7 +37,7 @@ LikelihoodFieldConfig OwnMapLikelihoodField();
 struct SlamConfig {
   ParticleFilterConfig pf;
   /// mapper.type == kFastSlam runs FastSlam as the whole filter (with pf's particle settings);
-  /// FastSLAM weighs with its beacons and the LiDAR as `sensors` says, without recovery.
+  /// FastSLAM weighs with its beacons and the LiDAR as `sensors` says, with the same recovery.
   BeaconMapperConfig mapper;
   Sensors sensors = Sensors::kBoth;
   /// The LiDAR model and the filter's own log-odds map it is weighed against (built from the
@@ -129,8 +129,11 @@ class Slam {
   BeamEndpoints ScoredBeams(const BeamEndpoints& beams, const Vec2& mean) const;
   /// The LiDAR log-likelihood of every particle of `particles` into lidar_ll_.
   void LidarWeights(const ParticleFilter& particles, const BeamEndpoints& beams);
-  void Recover(const BeamEndpoints& beams, const std::vector<Vec2>& relative_observations,
-               const BeaconSet& beacons, const Mat2& camera_cov);
+  /// Injects particles into `pf` (the particle filter's or FastSLAM's; FastSLAM's keep their
+  /// landmark maps: the particle count does not change there).
+  void Recover(ParticleFilter* pf, const BeamEndpoints& beams,
+               const std::vector<Vec2>& relative_observations, const BeaconSet& beacons,
+               const Mat2& camera_cov);
   /// Drops the far candidates (farther than near_radius_m from `mean`) until a far place has
   /// kept beating the near ones for far_confirm_steps.
   void ConfirmFar(const Vec2& mean, std::vector<Candidate>* candidates);
@@ -147,6 +150,11 @@ class Slam {
   /// Endpoint counts on lidar_map_'s grid (only with lidar.obstacle_hits > 0).
   mapping::HitCounts hits_;
   std::mt19937_64 recovery_rng_;
+  /// Whether the last step fitted well enough for the maps to grow (tracking, step p at most
+  /// uncertain_p); FastSLAM's landmarks follow it a step late.
+  bool maps_open_ = true;
+  /// Scratch: log weight + LiDAR log-likelihood per FastSLAM particle.
+  std::vector<double> judge_terms_;
   int next_injection_step_ = 0;
   /// A far place recovery proposed and is confirming (RecoveryConfig::far_confirm_steps): its
   /// offset from the estimate and the step it was first proposed.
