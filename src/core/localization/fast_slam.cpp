@@ -120,13 +120,14 @@ double FastSlam::UpdateMapPruned(const Vec2& x, const std::vector<Vec2>& relativ
       log_likelihood += log_p0;
       continue;
     }
-    if (!write) {
-      const bool confirmed = j >= 0 && landmarks[j].observation_count >= config_.confirm_observations;
-      log_likelihood += confirmed ? -cost_[o] - kLog2Pi : log_p0;
-      if (j < 0 && created) ++*created;
-      if (j >= 0 && associated) ++*associated;
-      continue;
-    }
+    // The weight and the counts, from the map as it was before this step (every landmark
+    // takes at most one observation). A tentative landmark does not weight the particle: it
+    // scores like a fresh one.
+    const bool confirmed = j >= 0 && landmarks[j].observation_count >= config_.confirm_observations;
+    log_likelihood += confirmed ? -cost_[o] - kLog2Pi : log_p0;
+    if (j < 0 && created) ++*created;
+    if (j >= 0 && associated) ++*associated;
+    if (!write) continue;
     MakeOwned(map);
     LandmarkMap& owned = **map;
     const Vec2 q = x + relative_observations[o];
@@ -136,22 +137,16 @@ double FastSlam::UpdateMapPruned(const Vec2& x, const std::vector<Vec2>& relativ
       l.covariance = camera_cov;
       l.observation_count = 1;
       owned.push_back(l);
-      log_likelihood += log_p0;
-      if (created) ++*created;
       updated_.push_back(static_cast<int>(owned.size()) - 1);
       continue;
     }
     Landmark& l = owned[j];
-    // A tentative landmark does not weight the particle: it scores like a fresh one.
-    const bool confirmed = l.observation_count >= config_.confirm_observations;
     const Mat2 s = l.covariance + camera_cov;
     const Mat2 gain = l.covariance * s.inverse();
     l.mean += gain * (q - l.mean);
     Mat2 cov = (Mat2::Identity() - gain) * l.covariance;
     l.covariance = 0.5 * (cov + cov.transpose());
     ++l.observation_count;
-    log_likelihood += confirmed ? -cost_[o] - kLog2Pi : log_p0;
-    if (associated) ++*associated;
     updated_.push_back(j);
   }
   if (write) MergeDuplicates(map);

@@ -406,6 +406,21 @@ CorrectionStats ParticleFilter::Correct(const std::vector<Vec2>& relative_observ
   return WithReweight(stats, obs_ll_);
 }
 
+double ParticleFilter::LogMeanLikelihood(const std::vector<double>& log_likelihoods) const {
+  // LogSumExp of log_w + ll, term for term the same arithmetic.
+  const int n = NumParticles();
+  double m = kNegInf;
+  for (int i = 0; i < n; ++i) {
+    const double e = log_w_[i] + log_likelihoods[i];
+    if (std::isnan(e)) return std::numeric_limits<double>::quiet_NaN();
+    m = std::max(m, e);
+  }
+  if (!std::isfinite(m)) return m;
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += std::exp(log_w_[i] + log_likelihoods[i] - m);
+  return m + std::log(sum);
+}
+
 CorrectionStats ParticleFilter::Reweight(const std::vector<double>& log_likelihoods) {
   CorrectionStats stats;
   const int n = NumParticles();

@@ -118,11 +118,7 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
     ParticleFilter& pf = fastslam_ ? fastslam_->mutable_particles() : *pf_;
     const bool lidar = scan != nullptr && config_.sensors != Sensors::kBeacons;
     const BeamEndpoints beams = lidar ? SelectBeams(*scan, config_.lidar.beams) : BeamEndpoints();
-    if (fastslam_) {
-      fastslam_->Predict(odom_displacement_m);
-    } else {
-      pf_->Predict(odom_displacement_m);
-    }
+    pf.Predict(odom_displacement_m);
     // The scan is judged once the field is active; the beams scored are those whose endpoint
     // at the estimate is known and off the map's edge (all, with frontier_radius_m 0).
     const bool judge_lidar = lidar && field_.Active() && beams.size() > 0;
@@ -140,13 +136,7 @@ StepStatus Slam::Step(const Vec2& odom_displacement_m,
       // FastSLAM's landmark likelihoods score every new or tentative landmark at the gate's
       // edge, a drop the averages would take for a lost filter each time new beacons come into
       // view: its alarm judges the LiDAR alone.
-      if (weigh_lidar) {
-        judge_terms_.resize(lidar_ll_.size());
-        for (size_t i = 0; i < lidar_ll_.size(); ++i) {
-          judge_terms_[i] = pf.log_weights()[i] + lidar_ll_[i];
-        }
-        judged_ll = LogSumExp(judge_terms_);
-      }
+      if (weigh_lidar) judged_ll = pf.LogMeanLikelihood(lidar_ll_);
       // With sensors lidar the observations still map every particle's landmarks, unweighed.
       // The landmarks are written only while the last step was judged to fit (as the mapper
       // below: FastSLAM weighs and maps in one pass, so it follows the verdict a step late).

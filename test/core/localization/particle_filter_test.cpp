@@ -61,6 +61,29 @@ std::vector<double> RandomWeights(int n, std::uint64_t seed) {
   return w;
 }
 
+// LogMeanLikelihood is what Reweight reports as log_mean_likelihood, without changing the
+// filter; uneven weights first (a Reweight that does not resample), then a NaN term.
+TEST(ParticleFilterTest, LogMeanLikelihoodIsReweightsWithoutChangingAnything) {
+  ParticleFilterConfig config;
+  config.num_particles = 50;
+  config.kld.enabled = false;
+  config.resample_threshold = 1e-6;  // no resampling here: the weights stay uneven
+  ParticleFilter pf(config);
+  pf.Initialize(Vec2(1.0, 2.0));
+  std::vector<double> first(50), second(50);
+  for (int i = 0; i < 50; ++i) {
+    first[i] = -0.1 * i;
+    second[i] = -0.5 * std::abs(pf.x()[i] - 1.0) * 100.0 - 3.0;
+  }
+  pf.Reweight(first);
+  const std::vector<double> weights = pf.log_weights();
+  const double predicted = pf.LogMeanLikelihood(second);
+  EXPECT_EQ(pf.log_weights(), weights);
+  EXPECT_DOUBLE_EQ(pf.Reweight(second).log_mean_likelihood, predicted);
+  second[7] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(pf.LogMeanLikelihood(second)));
+}
+
 TEST(SystematicResampleTest, EveryParticleIsAtMostOneCopyOffItsExpectation) {
   const int n = 1000;
   const std::vector<double> w = RandomWeights(n, 11);

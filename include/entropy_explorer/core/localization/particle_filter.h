@@ -134,6 +134,9 @@ class ParticleFilter {
   /// Adds log_likelihoods[i] to particle i's log-weight, normalises, and resamples per the config.
   /// The shared back end of Correct() and of FastSlam. Size must equal NumParticles().
   CorrectionStats Reweight(const std::vector<double>& log_likelihoods);
+  /// log sum_i w_i exp(log_likelihoods[i]) over the current (normalised) weights: what Reweight
+  /// reports as log_mean_likelihood, without changing anything. NaN if any term is NaN.
+  double LogMeanLikelihood(const std::vector<double>& log_likelihoods) const;
 
   /// Moves particles `indices[k]` to `positions[k]` (recovery's injection), gives each the
   /// weight 1 / N before renormalising, and makes them their own ancestors. Sizes must match,

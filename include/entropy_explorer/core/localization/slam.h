@@ -153,8 +153,6 @@ class Slam {
   /// Whether the last step fitted well enough for the maps to grow (tracking, step p at most
   /// uncertain_p); FastSLAM's landmarks follow it a step late.
   bool maps_open_ = true;
-  /// Scratch: log weight + LiDAR log-likelihood per FastSLAM particle.
-  std::vector<double> judge_terms_;
   int next_injection_step_ = 0;
   /// A far place recovery proposed and is confirming (RecoveryConfig::far_confirm_steps): its
   /// offset from the estimate and the step it was first proposed.
