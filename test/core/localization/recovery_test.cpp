@@ -412,7 +412,8 @@ TEST(SlamRecoveryTest, NormalTrackingNeverInjects) {
   for (BeaconMapperType mapper : kRecoveringMappers) {
     for (std::uint64_t seed : {1u, 2u}) {
       SCOPED_TRACE(ToString(mapper));
-      const RunLog log = Drive(Sensors::kBoth, 1200, -1, Vec2::Zero(), seed, RecoveryConfig(), mapper);
+      const RunLog log =
+          Drive(Sensors::kBoth, 1200, -1, Vec2::Zero(), seed, RecoveryConfig(), mapper);
       EXPECT_GT(log.stats.lidar_steps, 1000);
       EXPECT_EQ(log.stats.recovering_steps, 0) << "seed " << seed;
       EXPECT_EQ(log.stats.injected_particles, 0) << "seed " << seed;
@@ -424,27 +425,29 @@ TEST(SlamRecoveryTest, NormalTrackingNeverInjects) {
 }
 
 TEST(SlamRecoveryTest, AKidnapIsDetectedAndRecoveredFrom) {
-  for (BeaconMapperType mapper : kRecoveringMappers) for (std::uint64_t seed : {1u, 2u}) {
-    SCOPED_TRACE(ToString(mapper));
-    const int kidnap = 700;  // on the way back along y = 11, the room mapped
-    const RunLog log =
-        Drive(Sensors::kBoth, 1100, kidnap, Vec2(3.0, -4.0), seed, RecoveryConfig(), mapper);
-    EXPECT_GT(log.error[kidnap], 2.0);
-    int first_alarm = -1, recovered = -1;
-    for (int k = kidnap; k < static_cast<int>(log.error.size()); ++k) {
-      if (first_alarm < 0 && log.state[k] == TrackingState::kRecovering) first_alarm = k;
-      if (recovered < 0 && log.error[k] < 0.2) recovered = k;
+  for (BeaconMapperType mapper : kRecoveringMappers) {
+    for (std::uint64_t seed : {1u, 2u}) {
+      SCOPED_TRACE(ToString(mapper));
+      const int kidnap = 700;  // on the way back along y = 11, the room mapped
+      const RunLog log =
+          Drive(Sensors::kBoth, 1100, kidnap, Vec2(3.0, -4.0), seed, RecoveryConfig(), mapper);
+      EXPECT_GT(log.error[kidnap], 2.0);
+      int first_alarm = -1, recovered = -1;
+      for (int k = kidnap; k < static_cast<int>(log.error.size()); ++k) {
+        if (first_alarm < 0 && log.state[k] == TrackingState::kRecovering) first_alarm = k;
+        if (recovered < 0 && log.error[k] < 0.2) recovered = k;
+      }
+      ASSERT_GE(first_alarm, 0) << "seed " << seed;
+      EXPECT_LE(first_alarm - kidnap, 30) << "seed " << seed;
+      ASSERT_GE(recovered, 0) << "seed " << seed;
+      EXPECT_LE(recovered - kidnap, 150) << "seed " << seed;  // 15 s
+      EXPECT_GT(log.stats.injected_particles, 0);
+      double after = 0.0;
+      for (int k = recovered + 50; k < static_cast<int>(log.error.size()); ++k) {
+        after = std::max(after, log.error[k]);
+      }
+      EXPECT_LT(after, 0.3) << "seed " << seed;
     }
-    ASSERT_GE(first_alarm, 0) << "seed " << seed;
-    EXPECT_LE(first_alarm - kidnap, 30) << "seed " << seed;
-    ASSERT_GE(recovered, 0) << "seed " << seed;
-    EXPECT_LE(recovered - kidnap, 150) << "seed " << seed;  // 15 s
-    EXPECT_GT(log.stats.injected_particles, 0);
-    double after = 0.0;
-    for (int k = recovered + 50; k < static_cast<int>(log.error.size()); ++k) {
-      after = std::max(after, log.error[k]);
-    }
-    EXPECT_LT(after, 0.3) << "seed " << seed;
   }
 }
 
