@@ -33,7 +33,15 @@ safety:
   guard_halvings: 3           # tries 1/2, 1/4, 1/8 of the command, then slides, then stops
 open_loop:
   nominal_speed_mps: 1.0      # speed along the path, by timing alone
+# Hold still while localization/status says `recovering` (the estimate is wrong, and so is every
+# command steered by it). Off by default: on the kidnap seeds 0-29 it cut FastSLAM's collisions
+# from 85 to 25, but the Kalman mapper then recovered within 15 s on 27 seeds instead of 30
+# (standing still, the filter sees one view only). README, "Localization that holds". Enabled,
+# the controller syncs localization/status with pose and plan by exact stamp.
+recovery_hold:
+  enabled: false
+  max_hold_s: 15.0            # s of sim time per loss of track (recovering after tracking); 0 = no limit
 first_step_dt_s: 0.1          # dt of the first command (the simulator's dt_s)
-sync_queue_size: 10           # ExactTime queue of pose + plan
+sync_queue_size: 10           # ExactTime queue of pose + plan (+ localization/status)
 map_frame: map
 base_frame: base_link         # frame_id of cmd_vel_stamped

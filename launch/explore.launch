@@ -7,6 +7,7 @@
   <arg name="seed" default="0" doc="master seed of every random stream"/>
   <arg name="rviz" default="false" doc="start RViz (needs a display)"/>
   <arg name="record" default="" doc="bag path to record to; empty = no recording"/>
+  <arg name="record_topics" default="" doc="YAML list of the topics to record, e.g. &quot;[odom, controller/status]&quot;; empty = the default set (README, Recording)"/>
   <arg name="wait_for_subscribers" default="0" doc="nodes outside the manager (rosbag record -a, rostopic echo) to wait for before step 0, so they get every step"/>
   <arg name="pace_subscribers" default="true" doc="stay at most remote_subscribers/max_lag_messages (config/simulator.yaml) ahead of what each subscriber outside the manager has read; false = the old unpaced ring, which loses their messages under load"/>
   <arg name="results" default="" doc="path of the results JSON; empty = none"/>
@@ -17,6 +18,7 @@
   <arg name="localization_params" default="" doc="YAML of localization parameters loaded over config/localization.yaml (e.g. lidar: {beams: 60}, or config/association_report.yaml: the report's beacon association); empty = none"/>
   <arg name="goal_selector" default="entropy" doc="entropy | frontier | entropy_gain"/>
   <arg name="exploration_params" default="" doc="YAML of exploration parameters loaded over config/exploration.yaml (e.g. entropy_gain: {path_cost_per_m: 0.25}); empty = none"/>
+  <arg name="hold_while_recovering" default="" doc="true | false: the controller commands zero while localization/status says recovering (at most recovery_hold/max_hold_s, 15 s, per loss of track); empty = config/controller.yaml (false)"/>
   <arg name="controller_params" default="" doc="YAML of controller parameters loaded over config/controller.yaml (e.g. safety: {enabled: false}); empty = none"/>
   <arg name="inflation_params" default="" doc="YAML of inflation parameters loaded over config/inflation.yaml for both the planner and the exploration (e.g. inflation: {soft_margin_m: 0.0}); empty = none"/>
   <arg name="planner" default="astar" doc="astar | rrt"/>
@@ -83,6 +85,7 @@
       <arg name="manager" value="manager"/>
       <arg name="controller" value="$(arg controller)"/>
       <arg name="controller_params" value="$(arg controller_params)"/>
+      <arg name="hold_while_recovering" value="$(arg hold_while_recovering)"/>
     </include>
   </group>
   <node unless="$(arg explore)" pkg="nodelet" type="nodelet" name="route_follower"
@@ -112,5 +115,6 @@
   <include if="$(eval arg('record') != '')" file="$(find entropy_explorer)/launch/include/recorder.launch.xml">
     <arg name="manager" value="manager"/>
     <arg name="bag" value="$(arg record)"/>
+    <arg name="topics" value="$(arg record_topics)"/>
   </include>
 </launch>

@@ -19,3 +19,9 @@ uint32 guard_stopped
 uint32 guard_backed_off
 uint32 speed_limited             # commands shortened by the clearance speed limit
 uint32 rejected_messages         # pose / plan / map messages refused
+# The hold while the localization recovers (~recovery_hold/*): this step's command is zero
+# because localization/status of the step said `recovering`; steps held so far; losses of track
+# (`recovering` after `tracking`) seen so far. All false / 0 with recovery_hold/enabled false.
+bool held_for_recovery
+uint32 recovery_hold_steps
+uint32 recovery_hold_episodes

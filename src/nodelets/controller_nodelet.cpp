@@ -1,7 +1,9 @@
-// Controller nodelet: the last stage of the step ring. ExactTime-syncs `pose` + `plan` per step,
-// hands the plan to the PD or open-loop controller when its content changes
-// (control::PathFollower), guards PD commands against the latest `map` and answers the simulator
-// with `cmd_vel_stamped` (stamp t_k) + `cmd_vel` + `controller/status`; zero without a plan.
+// Controller nodelet: the last stage of the step ring. ExactTime-syncs `pose` + `plan` (+
+// `localization/status` with ~recovery_hold/enabled) per step, hands the plan to the PD or
+// open-loop controller when its content changes (control::PathFollower), guards PD commands
+// against the latest `map` and answers the simulator with `cmd_vel_stamped` (stamp t_k) +
+// `cmd_vel` + `controller/status`; zero without a plan and while the localization recovers
+// (control::RecoveryHold).
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -15,7 +17,9 @@
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "entropy_explorer/LocalizationStatus.h"
 #include "entropy_explorer/core/control/path_follower.h"
+#include "entropy_explorer/core/control/recovery_hold.h"
 #include "entropy_explorer/ros/controller_messages.h"
 #include "entropy_explorer/ros/controller_params.h"
 #include "entropy_explorer/ros/conversions.h"
@@ -28,6 +32,7 @@ namespace entropy_explorer {
 class ControllerNodelet : public nodelet::Nodelet {
   using Pose = geometry_msgs::PoseWithCovarianceStamped;
   using Plan = nav_msgs::Path;
+  using Status = entropy_explorer::LocalizationStatus;
 
  public:
   ~ControllerNodelet() override {
@@ -54,6 +59,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     try {
       config_ = ros_params::LoadControllerNodeConfig(getPrivateNodeHandle());
       follower_ = std::make_unique<control::PathFollower>(config_.follower);
+      hold_ = std::make_unique<control::RecoveryHold>(config_.recovery_hold);
     } catch (const std::exception& e) {
       NODELET_FATAL("%s", e.what());
       throw;
@@ -65,14 +71,24 @@ class ControllerNodelet : public nodelet::Nodelet {
     map_sub_ = nh.subscribe("map", 1, &ControllerNodelet::OnMap, this);
     pose_sub_.subscribe(nh, "pose", config_.sync_queue_size);
     plan_sub_.subscribe(nh, "plan", config_.sync_queue_size);
-    sync_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan>>(
-        pose_sub_, plan_sub_, config_.sync_queue_size);
-    sync_->registerCallback(&ControllerNodelet::OnStep, this);
+    if (config_.recovery_hold.enabled) {
+      status_sub_.subscribe(nh, "localization/status", config_.sync_queue_size);
+      sync_with_status_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan, Status>>(
+          pose_sub_, plan_sub_, status_sub_, config_.sync_queue_size);
+      sync_with_status_->registerCallback(&ControllerNodelet::OnStepWithStatus, this);
+    } else {
+      sync_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan>>(
+          pose_sub_, plan_sub_, config_.sync_queue_size);
+      sync_->registerCallback(&ControllerNodelet::OnStepWithoutStatus, this);
+    }
     const control::SafetyConfig& s = config_.follower.safety;
-    NODELET_INFO("controller: %s, advance %s, safety %s (clearance %.2f-%.2f m, guard %d steps)",
-                 config_.controller.c_str(), control::ToString(config_.follower.pd.advance),
-                 s.enabled ? "on" : "off", s.slow_clearance_m, s.full_speed_clearance_m,
-                 s.guard_horizon_steps);
+    NODELET_INFO(
+        "controller: %s, advance %s, safety %s (clearance %.2f-%.2f m, guard %d steps), "
+        "hold while recovering %s (at most %.1f s)",
+        config_.controller.c_str(), control::ToString(config_.follower.pd.advance),
+        s.enabled ? "on" : "off", s.slow_clearance_m, s.full_speed_clearance_m,
+        s.guard_horizon_steps, config_.recovery_hold.enabled ? "on" : "off",
+        config_.recovery_hold.max_hold_s);
   }
 
   void OnMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
@@ -85,7 +101,17 @@ class ControllerNodelet : public nodelet::Nodelet {
     if (!follower_->SetMap(info_, probability_, known_)) Reject("map refused: sizes differ");
   }
 
-  void OnStep(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan) {
+  void OnStepWithStatus(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan,
+                        const Status::ConstPtr& status) {
+    OnStep(pose, plan, status.get());
+  }
+
+  void OnStepWithoutStatus(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan) {
+    OnStep(pose, plan, nullptr);
+  }
+
+  // `status`: the step's localization/status (null without the recovery hold).
+  void OnStep(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan, const Status* status) {
     const ros::Time stamp = pose->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again; an older one is dropped.
     if (!ring_.Admit(stamp)) return;
@@ -104,13 +130,33 @@ class ControllerNodelet : public nodelet::Nodelet {
     if (pose->header.frame_id != config_.map_frame || !position.allFinite()) {
       Reject("pose refused (frame '" + pose->header.frame_id + "', must be finite in '" +
              config_.map_frame + "'); commanding zero");
-    } else {
+    } else if (!Held(status, dt)) {
       u = follower_->Compute(position, dt);
     }
     ros_conv::PublishCommand(stamp, config_.base_frame, u, cmd_stamped_pub_, cmd_pub_, &ring_);
-    status_pub_.publish(
-        ros_conv::MakeControllerStatus(stamp, config_.map_frame, *follower_, rejected_));
+    status_pub_.publish(ros_conv::MakeControllerStatus(stamp, config_.map_frame, *follower_,
+                                                       rejected_, status ? hold_.get() : nullptr));
     if (++steps_ % kGuardLogEverySteps == 0) LogGuardStats();
+  }
+
+  // True when this step's command must be zero: the localization recovers (RecoveryHold). The
+  // first step that drives again after a hold restarts the follower's derivative and idle point.
+  bool Held(const Status* status, double dt) {
+    if (!status) return false;
+    const bool was_holding = hold_->holding();
+    const bool held = hold_->Step(status->tracking_state == "recovering",
+                                  status->tracking_state == "tracking", dt);
+    if (held && !was_holding) {
+      NODELET_INFO("controller: localization recovering at t = %.1f s: holding still",
+                   status->header.stamp.toSec());
+    }
+    if (!held && was_holding) {
+      follower_->Resume();
+      NODELET_INFO("controller: driving again at t = %.1f s (%s, %.1f s held)",
+                   status->header.stamp.toSec(), status->tracking_state.c_str(),
+                   hold_->episode_held_s());
+    }
+    return held;
   }
 
   void Reject(const std::string& why) {
@@ -120,6 +166,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   ros_params::ControllerNodeConfig config_;
   std::unique_ptr<control::PathFollower> follower_;
+  std::unique_ptr<control::RecoveryHold> hold_;
   ros::Publisher cmd_pub_, cmd_stamped_pub_, status_pub_;
   ros::Subscriber map_sub_;
   GridInfo info_;
@@ -127,7 +174,9 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::vector<std::uint8_t> known_;
   message_filters::Subscriber<Pose> pose_sub_;
   message_filters::Subscriber<Plan> plan_sub_;
+  message_filters::Subscriber<Status> status_sub_;
   std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan>> sync_;
+  std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan, Status>> sync_with_status_;
   ros_ring::StepRing ring_;
   unsigned rejected_ = 0;
   std::uint64_t steps_ = 0;

@@ -16,6 +16,7 @@
 
 #include "entropy_explorer/BeaconMap.h"
 #include "entropy_explorer/BeaconObservations.h"
+#include "entropy_explorer/ControllerStatus.h"
 #include "entropy_explorer/ExplorationStatus.h"
 #include "entropy_explorer/LocalizationStatus.h"
 #include "entropy_explorer/MapStep.h"
@@ -70,6 +71,7 @@ const std::map<std::string, BagRecorder::SubscribeFn>& BagRecorder::SubscribersB
       {"entropy_explorer/MapStep", &BagRecorder::SubscribeAs<MapStep>},
       {"entropy_explorer/ExplorationStatus", &BagRecorder::SubscribeAs<ExplorationStatus>},
       {"entropy_explorer/PlannerStatus", &BagRecorder::SubscribeAs<PlannerStatus>},
+      {"entropy_explorer/ControllerStatus", &BagRecorder::SubscribeAs<ControllerStatus>},
       {"entropy_explorer/Metrics", &BagRecorder::SubscribeAs<Metrics>},
   };
   return kByType;

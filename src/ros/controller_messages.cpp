@@ -24,7 +24,8 @@ void PublishCommand(const ros::Time& stamp, const std::string& frame, const Vec2
 
 ControllerStatusPtr MakeControllerStatus(const ros::Time& stamp, const std::string& frame,
                                          const control::PathFollower& follower,
-                                         std::uint32_t rejected_messages) {
+                                         std::uint32_t rejected_messages,
+                                         const control::RecoveryHold* hold) {
   ControllerStatusPtr status(new ControllerStatus);
   status->header.stamp = stamp;
   status->header.frame_id = frame;
@@ -46,6 +47,11 @@ ControllerStatusPtr MakeControllerStatus(const ros::Time& stamp, const std::stri
   status->guard_backed_off = static_cast<std::uint32_t>(g.backed_off);
   status->speed_limited = static_cast<std::uint32_t>(g.speed_limited);
   status->rejected_messages = rejected_messages;
+  if (hold) {
+    status->held_for_recovery = hold->holding();
+    status->recovery_hold_steps = static_cast<std::uint32_t>(hold->held_steps());
+    status->recovery_hold_episodes = static_cast<std::uint32_t>(hold->episodes());
+  }
   return status;
 }
 

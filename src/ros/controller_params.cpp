@@ -49,6 +49,8 @@ ValidationErrors ControllerNodeConfig::Validate() const {
   if (sync_queue_size < 1) {
     e.push_back("sync_queue_size must be >= 1, got " + std::to_string(sync_queue_size));
   }
+  const ValidationErrors hold = recovery_hold.Validate();
+  e.insert(e.end(), hold.begin(), hold.end());
   return e;
 }
 
@@ -72,6 +74,8 @@ ControllerNodeConfig LoadControllerNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "map_frame", &c.map_frame, &e);
   Read(pnh, "base_frame", &c.base_frame, &e);
   Read(pnh, "sync_queue_size", &c.sync_queue_size, &e);
+  Read(pnh, "recovery_hold/enabled", &c.recovery_hold.enabled, &e);
+  Read(pnh, "recovery_hold/max_hold_s", &c.recovery_hold.max_hold_s, &e);
   for (const std::string& problem : c.Validate()) {
     const bool names_choice =
         problem.rfind("controller must", 0) == 0 || problem.rfind("pd/advance must", 0) == 0;

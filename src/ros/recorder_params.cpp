@@ -42,6 +42,7 @@ const std::vector<RecordableTopic>& RecordableTopics() {
       {"planner/status", "entropy_explorer/PlannerStatus", true},
       {"cmd_vel_stamped", "geometry_msgs/TwistStamped", true},
       {"cmd_vel", "geometry_msgs/Twist", true},
+      {"controller/status", "entropy_explorer/ControllerStatus", false},
       {"metrics", "entropy_explorer/Metrics", true},
       {"map_entropy", "nav_msgs/OccupancyGrid", false},
       {"beacons/markers", "visualization_msgs/MarkerArray", false},

@@ -152,6 +152,15 @@ TEST(ControllerParamsTest, UnknownAdvanceRuleAndBadSafetyValuesAreNamed) {
   EXPECT_EQ(errors[2], "pd/advance must be one of progress, tolerance; got 'distance'");
 }
 
+TEST(ControllerParamsTest, BadRecoveryHoldBudgetIsNamed) {
+  ros_params::ControllerNodeConfig config;
+  config.recovery_hold.max_hold_s = -2.0;
+  const ValidationErrors errors = config.Validate();
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].rfind("recovery_hold/max_hold_s = -2 must be finite and >= 0", 0), 0u)
+      << errors[0];
+}
+
 TEST(ControllerParamsTest, ShippedYamlStatesTheDefaults) {
   // config/controller.yaml documents the defaults; it must not drift from the structs.
   const YAML::Node y = YAML::LoadFile(std::string(EE_SOURCE_DIR) + "/config/controller.yaml");
@@ -179,6 +188,8 @@ TEST(ControllerParamsTest, ShippedYamlStatesTheDefaults) {
             d.follower.open_loop.nominal_speed_mps);
   EXPECT_EQ(y["first_step_dt_s"].as<double>(), d.first_step_dt_s);
   EXPECT_EQ(y["sync_queue_size"].as<int>(), d.sync_queue_size);
+  EXPECT_EQ(y["recovery_hold"]["enabled"].as<bool>(), d.recovery_hold.enabled);
+  EXPECT_EQ(y["recovery_hold"]["max_hold_s"].as<double>(), d.recovery_hold.max_hold_s);
   EXPECT_EQ(y["map_frame"].as<std::string>(), d.map_frame);
   EXPECT_EQ(y["base_frame"].as<std::string>(), d.base_frame);
 }

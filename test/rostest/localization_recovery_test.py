@@ -14,8 +14,12 @@ it goes) on its own master, judged from the results JSON against ground truth:
   it is not met: seed 0 ends at 0.147 m (seeds 0-9 at 06b3590: 0.075-0.230 m, 0.136 m over the
   runs); dead reckoning on the same run is 0.34 m, and 0.49 m over those seeds, so the bound
   still tells a working LiDAR model from none.
+- the hold while recovering (`hold_while_recovering:=true`, FastSLAM, the kidnap, recorded): the
+  controller commands zero on exactly the steps whose localization/status says `recovering`,
+  says so in controller/status, and drives again once the filter tracks.
 """
 import json
+import math
 import os
 import sys
 import tempfile
@@ -58,6 +62,38 @@ class LocalizationRecovery(unittest.TestCase):
         self.assertLess(faults[0]["max_error_m"], 0.2, faults[0])
         self.assertLess(r["localization_error_m"]["max"], 0.35)
         self.assertEqual(r["collisions"], 0)
+
+    def test_the_controller_holds_still_while_the_filter_recovers(self):
+        bag = os.path.join(tempfile.mkdtemp(prefix="ee_loc_hold_bag_"), "run.bag")
+        r = run("hold", ["faults:=kidnap_default", "beacon_mapper:=fastslam",
+                         "hold_while_recovering:=true", "record:=" + bag,
+                         "record_topics:=[localization/status, controller/status, cmd_vel_stamped]"],
+                max_sim_time=100)
+        self.assertIsNotNone(r["faults"][0]["recovered_after_s"], r["faults"])
+        import rosbag
+        state, held, cmd = {}, {}, {}
+        last = None
+        with rosbag.Bag(bag) as b:
+            for topic, m, _ in b.read_messages():
+                k = m.header.stamp.to_nsec()
+                if topic.endswith("localization/status"):
+                    state[k] = m.tracking_state
+                elif topic.endswith("controller/status"):
+                    held[k] = m.held_for_recovery
+                    last = m
+                else:
+                    cmd[k] = math.hypot(m.twist.linear.x, m.twist.linear.y)
+        steps = sorted(set(state) & set(held) & set(cmd))
+        self.assertGreater(len(steps), 900, "steps missing from the bag")
+        recovering = [k for k in steps if state[k] == "recovering"]
+        self.assertGreaterEqual(len(recovering), 5, "the kidnap raised no recovery")
+        # Within the 15 s budget (this recovery takes a few seconds): held exactly then.
+        self.assertEqual([k for k in steps if held[k]], recovering)
+        self.assertEqual([k for k in recovering if cmd[k] != 0.0], [])
+        self.assertGreater(sum(1 for k in steps if k > recovering[-1] and cmd[k] > 0.0), 0,
+                           "never drove again")
+        self.assertEqual(last.recovery_hold_steps, len(recovering))
+        self.assertGreaterEqual(last.recovery_hold_episodes, 1)
 
     def test_no_beacons_is_explored_on_the_lidar_alone(self):
         r = run("no_beacons", [], world="no_beacons", max_sim_time=600)

@@ -9,6 +9,7 @@
 #include "entropy_explorer/ControllerStatus.h"
 #include "entropy_explorer/core/common/types.h"
 #include "entropy_explorer/core/control/path_follower.h"
+#include "entropy_explorer/core/control/recovery_hold.h"
 #include "entropy_explorer/ros/step_ring.h"
 
 namespace entropy_explorer::ros_conv {
@@ -23,10 +24,11 @@ void PublishCommand(const ros::Time& stamp, const std::string& frame, const Vec2
                     const ros::Publisher& stamped_pub, const ros::Publisher& plain_pub,
                     ros_ring::StepRing* ring);
 
-/// controller/status: the follower's path, its last safety decision and guard counts, and the
-/// number of messages the node refused.
+/// controller/status: the follower's path, its last safety decision and guard counts, the
+/// number of messages the node refused, and the recovery hold's state (`hold` null: none).
 ControllerStatusPtr MakeControllerStatus(const ros::Time& stamp, const std::string& frame,
                                          const control::PathFollower& follower,
-                                         std::uint32_t rejected_messages);
+                                         std::uint32_t rejected_messages,
+                                         const control::RecoveryHold* hold = nullptr);
 
 }  // namespace entropy_explorer::ros_conv

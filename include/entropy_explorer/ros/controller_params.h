@@ -5,6 +5,7 @@
 #include <string>
 
 #include "entropy_explorer/core/control/path_follower.h"
+#include "entropy_explorer/core/control/recovery_hold.h"
 
 namespace entropy_explorer::ros_params {
 
@@ -18,7 +19,11 @@ struct ControllerNodeConfig {
   double first_step_dt_s = 0.1;          // dt of the first command (no previous stamp), s
   std::string map_frame = "map";         // frame of pose and plan
   std::string base_frame = "base_link";  // frame_id of cmd_vel_stamped
-  int sync_queue_size = 10;              // ExactTime synchroniser queue (pose + plan)
+  int sync_queue_size = 10;              // ExactTime synchroniser queue (pose + plan [+ status])
+  // ~recovery_hold/enabled, ~recovery_hold/max_hold_s: zero commands while localization/status
+  // says `recovering` (enabled, the controller syncs localization/status with pose and plan, so
+  // it needs the localization nodelet's status).
+  control::RecoveryHoldConfig recovery_hold;
 
   /// Every problem; an unknown controller names the parameter and the allowed values.
   ValidationErrors Validate() const;

@@ -109,6 +109,10 @@ Vec2 PathFollower::Compute(const Vec2& position, double dt_s) {
   return last_safety_.command;
 }
 
+void PathFollower::Resume() {
+  if (pd_) pd_->Resume();
+}
+
 bool PathFollower::Done() const { return pd_ ? pd_->Done() : open_loop_->Done(); }
 
 std::size_t PathFollower::waypoint_index() const {

@@ -76,6 +76,11 @@ Vec2 PdController::Clamped(Vec2 u) const {
   return u;
 }
 
+void PdController::Resume() {
+  has_previous_error_ = false;
+  holding_ = false;
+}
+
 Vec2 PdController::Compute(const Vec2& position, double dt_s) {
   if (!position.allFinite()) return Vec2::Zero();
   if (Done()) return Hold(position);

@@ -235,6 +235,30 @@ namespace {
 
 // Idle with hold_position: the first idle call sets the hold point (zero command there), later
 // calls drive back to it with kp e; a new path ends the hold, and its end starts a new one.
+TEST(PdControllerTest, ResumeDropsTheDerivativeAndTheIdlePointButKeepsThePath) {
+  PdControllerConfig config;
+  config.kp = 2.0;
+  config.kd = 0.5;
+  config.max_speed_mps = 100.0;
+  PdController controller(config);
+  controller.SetPath({Vec2(5.0, 0.0), Vec2(5.0, 5.0)});
+  controller.Compute(Vec2(4.0, 0.0), 0.1);  // e = 1
+  // The estimate jumps by 2 m while commands are withheld: without Resume() the derivative of
+  // that jump kicks the command (e 1 -> 3: u = 2 * 3 + 0.5 * 20 = 16).
+  PdController kicked = controller;
+  EXPECT_NEAR(kicked.Compute(Vec2(2.0, 0.0), 0.1).x(), 16.0, 1e-12);
+  controller.Resume();
+  EXPECT_NEAR(controller.Compute(Vec2(2.0, 0.0), 0.1).x(), 6.0, 1e-12);  // kp * 3 only
+  EXPECT_EQ(controller.waypoint_index(), 0u);                             // same waypoint
+  // Idle: the hold point is where the robot is at the first idle call after Resume().
+  PdController idle(config);
+  idle.Compute(Vec2(1.0, 1.0), 0.1);  // holds (1, 1)
+  EXPECT_NEAR(idle.Compute(Vec2(3.0, 1.0), 0.1).x(), -4.0, 1e-12);
+  idle.Resume();
+  EXPECT_EQ(idle.Compute(Vec2(3.0, 1.0), 0.1), Vec2::Zero());  // holds (3, 1) now
+  EXPECT_NEAR(idle.Compute(Vec2(3.0, 1.5), 0.1).y(), -1.0, 1e-12);
+}
+
 TEST(PdControllerTest, IdleHoldsThePositionWhereItBecameIdle) {
   PdControllerConfig config;
   ASSERT_TRUE(config.hold_position);  // the default

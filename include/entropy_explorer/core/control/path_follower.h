@@ -72,6 +72,11 @@ class PathFollower {
   /// Done(). `dt_s` as the selected controller takes it, and the guard's step.
   Vec2 Compute(const Vec2& position, double dt_s);
 
+  /// After steps without Compute() (commands withheld while the localization recovered): the
+  /// PD controller forgets its derivative and idle point (PdController::Resume). The open-loop
+  /// controller's clock simply did not run meanwhile.
+  void Resume();
+
   bool Done() const;
   const std::vector<Vec2>& path() const { return path_; }
   const PathFollowerConfig& config() const { return config_; }

@@ -76,6 +76,11 @@ class PdController {
   /// or not positive drops the derivative term for this call.
   Vec2 Compute(const Vec2& position, double dt_s);
 
+  /// After commands were withheld (a hold while the localization recovered): the estimate may
+  /// have jumped meanwhile, so the next Compute() takes no derivative and an idle robot holds
+  /// where it is then, not where it became idle. The path and its waypoint stay.
+  void Resume();
+
   bool Done() const { return index_ >= waypoints_.size(); }
   /// Index of the waypoint being driven to; equals the path size when Done().
   std::size_t waypoint_index() const { return index_; }
