@@ -18,7 +18,15 @@ uint32 guard_slid
 uint32 guard_stopped
 uint32 guard_backed_off
 uint32 speed_limited             # commands shortened by the clearance speed limit
-uint32 rejected_messages         # pose / plan / map messages refused
+uint32 rejected_messages         # pose / plan / map / scan messages refused
+# The scan guard (~scan_guard/*, after the map's): a scan guarded this step, the clearance to its
+# nearest return, what it did ("none", "slowed", "slid", "stopped"), and its counts so far.
+bool has_scan
+float64 scan_clearance_m
+string scan_guard_action
+uint32 scan_guarded_commands
+uint32 scan_guard_interventions
+uint32 scan_guard_stopped
 # The hold while the localization recovers (~recovery_hold/*): this step's command is zero
 # because localization/status of the step said `recovering`; steps held so far; losses of track
 # (`recovering` after `tracking`) seen so far. All false / 0 with recovery_hold/enabled false.

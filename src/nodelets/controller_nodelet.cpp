@@ -1,7 +1,7 @@
 // Controller nodelet: the last stage of the step ring. ExactTime-syncs `pose` + `plan` (+
-// `localization/status` with ~recovery_hold/enabled) per step, hands the plan to the PD or
+// `localization/status` with ~recovery_hold/enabled, + `scan` for the scan guard) per step, hands the plan to the PD or
 // open-loop controller when its content changes (control::PathFollower), guards PD commands
-// against the latest `map` and answers the simulator with `cmd_vel_stamped` (stamp t_k) +
+// against the latest `map` and the step's `scan` and answers the simulator with `cmd_vel_stamped` (stamp t_k) +
 // `cmd_vel` + `controller/status`; zero without a plan and while the localization recovers
 // (control::RecoveryHold).
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
@@ -12,6 +12,7 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
+#include <sensor_msgs/LaserScan.h>
 #include <ros/ros.h>
 
 #include <memory>
@@ -23,6 +24,7 @@
 #include "entropy_explorer/ros/controller_messages.h"
 #include "entropy_explorer/ros/controller_params.h"
 #include "entropy_explorer/ros/conversions.h"
+#include "entropy_explorer/ros/localization_conversions.h"
 #include "entropy_explorer/ros/planning_conversions.h"
 #include "entropy_explorer/ros/step_ring.h"
 #include "entropy_explorer/ros/topics.h"
@@ -33,6 +35,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   using Pose = geometry_msgs::PoseWithCovarianceStamped;
   using Plan = nav_msgs::Path;
   using Status = entropy_explorer::LocalizationStatus;
+  using Scan = sensor_msgs::LaserScan;
 
  public:
   ~ControllerNodelet() override {
@@ -47,11 +50,14 @@ class ControllerNodelet : public nodelet::Nodelet {
     const control::GuardStats& g = follower_->guard_stats();
     NODELET_INFO(
         "controller: t = %.1f s, guard changed %lu of %lu commands (%lu slowed, %lu "
-        "slid, %lu stopped, %lu backed off); %lu speed-limited by clearance",
+        "slid, %lu stopped, %lu backed off); %lu speed-limited by clearance; scan guard changed "
+        "%lu of %lu (%lu stopped)",
         ring_.last().toSec(), static_cast<unsigned long>(g.interventions),
         static_cast<unsigned long>(g.commands), static_cast<unsigned long>(g.slowed),
         static_cast<unsigned long>(g.slid), static_cast<unsigned long>(g.stopped),
-        static_cast<unsigned long>(g.backed_off), static_cast<unsigned long>(g.speed_limited));
+        static_cast<unsigned long>(g.backed_off), static_cast<unsigned long>(g.speed_limited),
+        static_cast<unsigned long>(g.scan_interventions),
+        static_cast<unsigned long>(g.scan_commands), static_cast<unsigned long>(g.scan_stopped));
   }
 
   void onInit() override {
@@ -71,24 +77,39 @@ class ControllerNodelet : public nodelet::Nodelet {
     map_sub_ = nh.subscribe("map", 1, &ControllerNodelet::OnMap, this);
     pose_sub_.subscribe(nh, "pose", config_.sync_queue_size);
     plan_sub_.subscribe(nh, "plan", config_.sync_queue_size);
-    if (config_.recovery_hold.enabled) {
-      status_sub_.subscribe(nh, "localization/status", config_.sync_queue_size);
+    // ExactTime sets: pose + plan, with localization/status for the hold and the simulator's
+    // `scan` for the scan guard.
+    const int q = config_.sync_queue_size;
+    const bool with_status = config_.recovery_hold.enabled;
+    const bool with_scan = ScanGuarded();
+    if (with_status) status_sub_.subscribe(nh, "localization/status", q);
+    if (with_scan) scan_sub_.subscribe(nh, "scan", q);
+    if (with_status && with_scan) {
+      sync_status_scan_ =
+          std::make_unique<message_filters::TimeSynchronizer<Pose, Plan, Status, Scan>>(
+              pose_sub_, plan_sub_, status_sub_, scan_sub_, q);
+      sync_status_scan_->registerCallback(&ControllerNodelet::OnStepStatusScan, this);
+    } else if (with_status) {
       sync_with_status_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan, Status>>(
-          pose_sub_, plan_sub_, status_sub_, config_.sync_queue_size);
+          pose_sub_, plan_sub_, status_sub_, q);
       sync_with_status_->registerCallback(&ControllerNodelet::OnStepWithStatus, this);
+    } else if (with_scan) {
+      sync_with_scan_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan, Scan>>(
+          pose_sub_, plan_sub_, scan_sub_, q);
+      sync_with_scan_->registerCallback(&ControllerNodelet::OnStepWithScan, this);
     } else {
-      sync_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan>>(
-          pose_sub_, plan_sub_, config_.sync_queue_size);
+      sync_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan>>(pose_sub_, plan_sub_,
+                                                                             q);
       sync_->registerCallback(&ControllerNodelet::OnStepWithoutStatus, this);
     }
     const control::SafetyConfig& s = config_.follower.safety;
     NODELET_INFO(
         "controller: %s, advance %s, safety %s (clearance %.2f-%.2f m, guard %d steps), "
-        "hold while recovering %s (at most %.1f s)",
+        "scan guard %s, hold while recovering %s (at most %.1f s)",
         config_.controller.c_str(), control::ToString(config_.follower.pd.advance),
         s.enabled ? "on" : "off", s.slow_clearance_m, s.full_speed_clearance_m,
-        s.guard_horizon_steps, config_.recovery_hold.enabled ? "on" : "off",
-        config_.recovery_hold.max_hold_s);
+        s.guard_horizon_steps, with_scan ? "on" : "off",
+        config_.recovery_hold.enabled ? "on" : "off", config_.recovery_hold.max_hold_s);
   }
 
   void OnMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
@@ -101,17 +122,32 @@ class ControllerNodelet : public nodelet::Nodelet {
     if (!follower_->SetMap(info_, probability_, known_)) Reject("map refused: sizes differ");
   }
 
+  // The scan guard runs (and the scan is synced) for the PD controller with safety on.
+  bool ScanGuarded() const {
+    return config_.follower.controller == control::ControllerType::kPd &&
+           config_.follower.safety.enabled && config_.follower.scan_guard.enabled;
+  }
+
+  void OnStepStatusScan(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan,
+                        const Status::ConstPtr& status, const Scan::ConstPtr& scan) {
+    OnStep(pose, plan, status.get(), scan.get());
+  }
   void OnStepWithStatus(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan,
                         const Status::ConstPtr& status) {
-    OnStep(pose, plan, status.get());
+    OnStep(pose, plan, status.get(), nullptr);
   }
-
+  void OnStepWithScan(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan,
+                      const Scan::ConstPtr& scan) {
+    OnStep(pose, plan, nullptr, scan.get());
+  }
   void OnStepWithoutStatus(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan) {
-    OnStep(pose, plan, nullptr);
+    OnStep(pose, plan, nullptr, nullptr);
   }
 
-  // `status`: the step's localization/status (null without the recovery hold).
-  void OnStep(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan, const Status* status) {
+  // `status`: the step's localization/status (null without the recovery hold); `scan`: the
+  // step's LiDAR scan (null without the scan guard).
+  void OnStep(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan, const Status* status,
+              const Scan* scan) {
     const ros::Time stamp = pose->header.stamp;
     // A re-sent step (lockstep watchdog) gets the same answer again; an older one is dropped.
     if (!ring_.Admit(stamp)) return;
@@ -125,6 +161,7 @@ class ControllerNodelet : public nodelet::Nodelet {
       NODELET_DEBUG("controller: new plan with %zu poses at t = %.1f s", path->size(),
                     stamp.toSec());
     }
+    if (scan) UseScan(*scan);
     const Vec2 position = ros_conv::ToEigen(pose->pose.pose.position);
     Vec2 u = Vec2::Zero();
     if (pose->header.frame_id != config_.map_frame || !position.allFinite()) {
@@ -137,6 +174,17 @@ class ControllerNodelet : public nodelet::Nodelet {
     status_pub_.publish(ros_conv::MakeControllerStatus(stamp, config_.map_frame, *follower_,
                                                        rejected_, status ? hold_.get() : nullptr));
     if (++steps_ % kGuardLogEverySteps == 0) LogGuardStats();
+  }
+
+  // Hands the step's scan to the scan guard; a refused scan leaves this step guarded by the map
+  // alone.
+  void UseScan(const Scan& scan) {
+    mapping::ScanView view;  // points into `scan`, used within this call
+    const std::string problem = ros_conv::ScanForLocalizer(scan, config_.base_frame, &view);
+    if (problem.empty() && follower_->SetScan(view)) return;
+    follower_->ClearScan();
+    Reject("scan refused (" + (problem.empty() ? std::string("geometry not finite") : problem) +
+           "); this step is guarded by the map alone");
   }
 
   // True when this step's command must be zero: the localization recovers (RecoveryHold). The
@@ -175,8 +223,11 @@ class ControllerNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<Pose> pose_sub_;
   message_filters::Subscriber<Plan> plan_sub_;
   message_filters::Subscriber<Status> status_sub_;
+  message_filters::Subscriber<Scan> scan_sub_;
   std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan>> sync_;
   std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan, Status>> sync_with_status_;
+  std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan, Scan>> sync_with_scan_;
+  std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan, Status, Scan>> sync_status_scan_;
   ros_ring::StepRing ring_;
   unsigned rejected_ = 0;
   std::uint64_t steps_ = 0;

@@ -47,6 +47,13 @@ ControllerStatusPtr MakeControllerStatus(const ros::Time& stamp, const std::stri
   status->guard_backed_off = static_cast<std::uint32_t>(g.backed_off);
   status->speed_limited = static_cast<std::uint32_t>(g.speed_limited);
   status->rejected_messages = rejected_messages;
+  const control::SafeCommand& scan = follower.last_scan_safety();
+  status->has_scan = follower.has_scan();
+  status->scan_clearance_m = scan.clearance_m;
+  status->scan_guard_action = control::ToString(scan.action);
+  status->scan_guarded_commands = static_cast<std::uint32_t>(g.scan_commands);
+  status->scan_guard_interventions = static_cast<std::uint32_t>(g.scan_interventions);
+  status->scan_guard_stopped = static_cast<std::uint32_t>(g.scan_stopped);
   if (hold) {
     status->held_for_recovery = hold->holding();
     status->recovery_hold_steps = static_cast<std::uint32_t>(hold->held_steps());

@@ -70,6 +70,10 @@ ControllerNodeConfig LoadControllerNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "safety/guard_margin_m", &s.guard_margin_m, &e);
   Read(pnh, "safety/guard_horizon_steps", &s.guard_horizon_steps, &e);
   Read(pnh, "safety/guard_halvings", &s.guard_halvings, &e);
+  Read(pnh, "scan_guard/enabled", &f.scan_guard.enabled, &e);
+  Read(pnh, "scan_guard/resolution_m", &f.scan_guard.resolution_m, &e);
+  Read(pnh, "scan_guard/radius_m", &f.scan_guard.radius_m, &e);
+  Read(pnh, "scan_guard/speed_limit", &f.scan_guard.speed_limit, &e);
   Read(pnh, "first_step_dt_s", &c.first_step_dt_s, &e);
   Read(pnh, "map_frame", &c.map_frame, &e);
   Read(pnh, "base_frame", &c.base_frame, &e);

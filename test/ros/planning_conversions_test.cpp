@@ -152,6 +152,15 @@ TEST(ControllerParamsTest, UnknownAdvanceRuleAndBadSafetyValuesAreNamed) {
   EXPECT_EQ(errors[2], "pd/advance must be one of progress, tolerance; got 'distance'");
 }
 
+TEST(ControllerParamsTest, BadScanGuardValuesAreNamed) {
+  ros_params::ControllerNodeConfig config;
+  config.follower.scan_guard.resolution_m = -0.05;
+  const ValidationErrors errors = config.Validate();
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].rfind("scan_guard/resolution_m = -0.05 must be finite and > 0", 0), 0u)
+      << errors[0];
+}
+
 TEST(ControllerParamsTest, BadRecoveryHoldBudgetIsNamed) {
   ros_params::ControllerNodeConfig config;
   config.recovery_hold.max_hold_s = -2.0;
@@ -188,6 +197,10 @@ TEST(ControllerParamsTest, ShippedYamlStatesTheDefaults) {
             d.follower.open_loop.nominal_speed_mps);
   EXPECT_EQ(y["first_step_dt_s"].as<double>(), d.first_step_dt_s);
   EXPECT_EQ(y["sync_queue_size"].as<int>(), d.sync_queue_size);
+  EXPECT_EQ(y["scan_guard"]["enabled"].as<bool>(), d.follower.scan_guard.enabled);
+  EXPECT_EQ(y["scan_guard"]["resolution_m"].as<double>(), d.follower.scan_guard.resolution_m);
+  EXPECT_EQ(y["scan_guard"]["radius_m"].as<double>(), d.follower.scan_guard.radius_m);
+  EXPECT_EQ(y["scan_guard"]["speed_limit"].as<bool>(), d.follower.scan_guard.speed_limit);
   EXPECT_EQ(y["recovery_hold"]["enabled"].as<bool>(), d.recovery_hold.enabled);
   EXPECT_EQ(y["recovery_hold"]["max_hold_s"].as<double>(), d.recovery_hold.max_hold_s);
   EXPECT_EQ(y["map_frame"].as<std::string>(), d.map_frame);

@@ -14,6 +14,9 @@ it goes) on its own master, judged from the results JSON against ground truth:
   it is not met: seed 0 ends at 0.147 m (seeds 0-9 at 06b3590: 0.075-0.230 m, 0.136 m over the
   runs); dead reckoning on the same run is 0.34 m, and 0.49 m over those seeds, so the bound
   still tells a working LiDAR model from none.
+- the scan guard: the same FastSLAM kidnap (seed 0) touches the wall 5 times while lost with the
+  guard against the map alone (`scan_guard: {enabled: false}`), and never with the scan guard
+  (the default), which sees the walls where they are;
 - the hold while recovering (`hold_while_recovering:=true`, FastSLAM, the kidnap, recorded): the
   controller commands zero on exactly the steps whose localization/status says `recovering`,
   says so in controller/status, and drives again once the filter tracks.
@@ -62,6 +65,18 @@ class LocalizationRecovery(unittest.TestCase):
         self.assertLess(faults[0]["max_error_m"], 0.2, faults[0])
         self.assertLess(r["localization_error_m"]["max"], 0.35)
         self.assertEqual(r["collisions"], 0)
+
+    def test_the_scan_guard_keeps_a_lost_robot_off_the_walls(self):
+        args = ["faults:=kidnap_default", "beacon_mapper:=fastslam"]
+        guarded = run("scan_guard", args, max_sim_time=100)
+        off = os.path.join(tempfile.mkdtemp(prefix="ee_loc_noscan_"), "controller.yaml")
+        with open(off, "w") as f:
+            f.write("scan_guard: {enabled: false}\n")
+        unguarded = run("no_scan_guard", args + ["controller_params:=" + off], max_sim_time=100)
+        for r in (guarded, unguarded):
+            self.assertGreater(r["faults"][0]["max_error_m"], 2.0, "the kidnap did not move the robot")
+        self.assertGreater(unguarded["collisions"], 0, "the map guard alone kept it off the walls")
+        self.assertEqual(guarded["collisions"], 0)
 
     def test_the_controller_holds_still_while_the_filter_recovers(self):
         bag = os.path.join(tempfile.mkdtemp(prefix="ee_loc_hold_bag_"), "run.bag")

@@ -1,5 +1,6 @@
 #include "entropy_explorer/core/control/path_follower.h"
 
+#include <limits>
 #include <stdexcept>
 
 #include "entropy_explorer/core/common/validation.h"
@@ -46,6 +47,7 @@ ValidationErrors PathFollowerConfig::Validate() const {
   if (controller == ControllerType::kPd) {
     add(pd.Validate(), "pd/");
     add(safety.Validate(), "safety/");
+    add(scan_guard.Validate(), "");
   } else {
     add(open_loop.Validate(), "open_loop/");
   }
@@ -54,8 +56,12 @@ ValidationErrors PathFollowerConfig::Validate() const {
 
 PathFollower::PathFollower(const PathFollowerConfig& config)
     : config_(CheckedConfig(config)),
-      guard_(config_.controller == ControllerType::kPd ? config_.safety : SafetyConfig{}) {
+      guard_(config_.controller == ControllerType::kPd ? config_.safety : SafetyConfig{}),
+      scan_guard_(config_.controller == ControllerType::kPd ? config_.scan_guard
+                                                            : ScanGuardConfig{},
+                  config_.controller == ControllerType::kPd ? config_.safety : SafetyConfig{}) {
   last_safety_.clearance_m = clearance_.Clearance(Vec2::Zero());
+  last_scan_safety_.clearance_m = std::numeric_limits<double>::infinity();
   if (config_.controller == ControllerType::kPd) {
     pd_ = std::make_unique<PdController>(config_.pd);
   } else {
@@ -82,12 +88,33 @@ bool PathFollower::SetMap(const GridInfo& info, const std::vector<float>& probab
   return clearance_.SetProbabilities(info, probability, known, config_.safety.occupied_threshold);
 }
 
+bool PathFollower::SetScan(const mapping::ScanView& scan) { return scan_guard_.SetScan(scan); }
+
+void PathFollower::ClearScan() { scan_guard_.Clear(); }
+
+Vec2 PathFollower::ScanGuarded(const Vec2& u, double dt_s) {
+  last_scan_safety_ = SafeCommand();
+  last_scan_safety_.command = u;
+  last_scan_safety_.clearance_m = std::numeric_limits<double>::infinity();
+  last_scan_safety_.speed_limit_mps = config_.pd.max_speed_mps;
+  if (!config_.safety.enabled || !config_.scan_guard.enabled || !scan_guard_.has_scan()) return u;
+  last_scan_safety_ = scan_guard_.Apply(u, dt_s, config_.pd.max_speed_mps);
+  if (u != Vec2::Zero() || last_scan_safety_.backed_off) {
+    ++stats_.scan_commands;
+    if (last_scan_safety_.backed_off || last_scan_safety_.action != GuardAction::kNone) {
+      ++stats_.scan_interventions;
+    }
+    if (last_scan_safety_.action == GuardAction::kStopped) ++stats_.scan_stopped;
+  }
+  return last_scan_safety_.command;
+}
+
 Vec2 PathFollower::Compute(const Vec2& position, double dt_s) {
   if (!pd_) return open_loop_->Compute(position, dt_s);
   const Vec2 u = pd_->Compute(position, dt_s);
   last_safety_ = guard_.Apply(clearance_, position, u, dt_s, config_.pd.max_speed_mps);
   if (!guard_.config().enabled || !clearance_.has_map() || u == Vec2::Zero()) {
-    return last_safety_.command;
+    return ScanGuarded(last_safety_.command, dt_s);
   }
   ++stats_.commands;
   if (u.norm() > last_safety_.speed_limit_mps) ++stats_.speed_limited;
@@ -106,7 +133,7 @@ Vec2 PathFollower::Compute(const Vec2& position, double dt_s) {
       ++stats_.stopped;
       break;
   }
-  return last_safety_.command;
+  return ScanGuarded(last_safety_.command, dt_s);
 }
 
 void PathFollower::Resume() {

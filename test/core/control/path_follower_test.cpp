@@ -134,11 +134,14 @@ struct Drive {
   GuardStats guard;
 };
 
-// The step ring in miniature: the planner replans from the pose (here the true position: the
-// follower is tested, not localization), the follower commands, the simulator moves the robot
-// with control noise. `fixed_path` replaces the planner when not empty.
+// The step ring in miniature: the planner replans from the pose, the follower commands, the
+// simulator moves the robot with control noise. The pose is the true position plus `offset`
+// (zero: the follower is tested, not localization; else an estimate that is off, as when the
+// filter has lost track). `fixed_path` replaces the planner when not empty. With `use_scan` the
+// follower is handed each step's true LiDAR scan (base_link) for its scan guard.
 Drive DriveL(const PathFollowerConfig& config, std::uint64_t seed,
-             const std::vector<Vec2>& fixed_path = {}) {
+             const std::vector<Vec2>& fixed_path = {}, const Vec2& offset = Vec2::Zero(),
+             bool use_scan = false) {
   const world::World w = LCorridor();
   const KnownMap map = MapOf(w);
   sim::SimulatorConfig sc;
@@ -149,18 +152,30 @@ Drive DriveL(const PathFollowerConfig& config, std::uint64_t seed,
   PathFollower follower(config);
   follower.SetMap(map.info, map.probability, {});
   const Vec2 goal(5.5, 5.5);
+  std::vector<float> ranges;
+  mapping::ScanView view;
+  view.angle_min_rad = sim.lidar().angle_min_rad;
+  view.angle_increment_rad = sim.lidar().EffectiveAngleIncrement();
+  view.range_min_m = sim.lidar().min_range_m;
+  view.range_max_m = sim.lidar().max_range_m;
   Drive d;
   for (int k = 0; k < 1200 && !d.reached; ++k) {
-    const Vec2 p = sim.true_position();
+    const Vec2 p = sim.true_position() + offset;
     if (fixed_path.empty()) {
       planner.Step(p, goal);
       follower.UpdatePath(planner.path());
     } else {
       follower.UpdatePath(fixed_path);
     }
+    if (use_scan) {
+      sim.Scan(&ranges);
+      view.ranges = ranges.data();
+      view.count = static_cast<int>(ranges.size());
+      EXPECT_TRUE(follower.SetScan(view));
+    }
     sim.Step(follower.Compute(p, sc.dt_s));
     d.min_wall_distance_m = std::min(d.min_wall_distance_m, w.DistanceToWalls(sim.true_position()));
-    d.reached = (sim.true_position() - goal).norm() < 0.3;
+    d.reached = (sim.true_position() + offset - goal).norm() < 0.3;
   }
   d.collisions = sim.collisions();
   d.guard = follower.guard_stats();
@@ -195,6 +210,36 @@ TEST(PathFollowerTest, AStalePathThroughTheCornerIsGuardedAlongTheWall) {
   PathFollowerConfig off;
   off.safety.enabled = false;
   EXPECT_GT(DriveL(off, 0, {Vec2(0.5, 0.5), Vec2(5.5, 5.5)}).collisions, 0);
+}
+
+TEST(PathFollowerTest, WithAWrongEstimateTheScanGuardKeepsTheTrueDiscOffTheWalls) {
+  // Estimated 0.55 m above the truth: following the corridor's centre by the estimate puts the
+  // true robot against the lower wall. The map guard, which works at the estimate, lets it (1-28
+  // collisions on each of these seeds); the scan guard sees the wall where it is and keeps the
+  // true disc at its margin (the robot then stands: it cannot follow a path it is not on).
+  const Vec2 offset(0.0, 0.55);
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    const Drive with = DriveL(PathFollowerConfig{}, seed, {}, offset, true);
+    EXPECT_EQ(with.collisions, 0) << "seed " << seed;
+    EXPECT_GT(with.min_wall_distance_m, sim::SimulatorConfig().robot_radius_m) << "seed " << seed;
+    EXPECT_GT(with.guard.scan_interventions, 0u) << "seed " << seed;
+    const Drive without = DriveL(PathFollowerConfig{}, seed, {}, offset, false);
+    EXPECT_GT(without.collisions, 0) << "seed " << seed << ": the map guard alone sufficed";
+  }
+  // scan_guard.enabled false: as without a scan.
+  PathFollowerConfig off;
+  off.scan_guard.enabled = false;
+  EXPECT_EQ(DriveL(off, 0, {}, offset, true).guard.scan_commands, 0u);
+}
+
+TEST(PathFollowerTest, BadScanGuardConfigIsNamedForPdOnly) {
+  PathFollowerConfig config;
+  config.scan_guard.radius_m = 0.0;
+  const ValidationErrors errors = config.Validate();
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].rfind("scan_guard/radius_m = 0", 0), 0u) << errors[0];
+  config.controller = ControllerType::kOpenLoop;
+  EXPECT_TRUE(config.Validate().empty());
 }
 
 TEST(PathFollowerTest, TheGuardCountsItsInterventionsAndNeedsAMap) {

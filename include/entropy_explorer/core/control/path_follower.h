@@ -12,6 +12,7 @@
 #include "entropy_explorer/core/control/open_loop_controller.h"
 #include "entropy_explorer/core/control/pd_controller.h"
 #include "entropy_explorer/core/control/safety_guard.h"
+#include "entropy_explorer/core/control/scan_guard.h"
 
 namespace entropy_explorer::control {
 
@@ -29,9 +30,12 @@ struct PathFollowerConfig {
   /// Clearance speed limit and guard of the PD controller's commands (the open-loop controller
   /// drives by timing alone and is not guarded).
   SafetyConfig safety;
+  /// The same guard against the step's own LiDAR returns, after the map's (PD, with safety
+  /// enabled only).
+  ScanGuardConfig scan_guard;
 
   /// Every problem of the selected controller's config, prefixed "pd/" or "open_loop/", and of
-  /// the safety config (PD only), prefixed "safety/".
+  /// the safety and scan guard configs (PD only), prefixed "safety/" and "scan_guard/".
   ValidationErrors Validate() const;
 };
 
@@ -46,6 +50,11 @@ struct GuardStats {
 
   /// Commands the guard changed: slowed, slid, stopped or backed off (each counted once).
   std::uint64_t interventions = 0;
+  /// The scan guard (after the map's): commands checked against a scan, and of those changed
+  /// (slowed, slid, stopped or backed off), and stopped.
+  std::uint64_t scan_commands = 0;
+  std::uint64_t scan_interventions = 0;
+  std::uint64_t scan_stopped = 0;
 };
 
 /// The controller stage of the step ring: one PD or open-loop controller (SPEC section 6) that
@@ -68,6 +77,12 @@ class PathFollower {
   bool SetMap(const GridInfo& info, const std::vector<float>& probability,
               const std::vector<std::uint8_t>& known);
 
+  /// The LiDAR returns of the step (base_link) that the next Compute() is guarded against
+  /// (ScanGuard); false when the scan's geometry is not finite (then, as after ClearScan(), no
+  /// scan guards until the next good one).
+  bool SetScan(const mapping::ScanView& scan);
+  void ClearScan();
+
   /// Velocity command, m/s, map frame (= base_link axes, the robot does not rotate); zero when
   /// Done(). `dt_s` as the selected controller takes it, and the guard's step.
   Vec2 Compute(const Vec2& position, double dt_s);
@@ -86,6 +101,10 @@ class PathFollower {
   const ClearanceMap& clearance_map() const { return clearance_; }
   /// What the guard did in the last Compute() (action kNone, clearance +inf before a map).
   const SafeCommand& last_safety() const { return last_safety_; }
+  /// What the scan guard did in the last Compute() (action kNone, clearance +inf without a
+  /// scan).
+  const SafeCommand& last_scan_safety() const { return last_scan_safety_; }
+  bool has_scan() const { return scan_guard_.has_scan(); }
   const GuardStats& guard_stats() const { return stats_; }
 
  private:
@@ -96,7 +115,12 @@ class PathFollower {
   SafetyGuard guard_;
   ClearanceMap clearance_;
   SafeCommand last_safety_;
+  ScanGuard scan_guard_;
+  SafeCommand last_scan_safety_;
   GuardStats stats_;
+
+  /// The scan guard's version of the map-guarded command `u` (counted in stats_).
+  Vec2 ScanGuarded(const Vec2& u, double dt_s);
 };
 
 }  // namespace entropy_explorer::control
