@@ -31,13 +31,16 @@ safety:
   guard_margin_m: 0.1         # m; the swept disc has radius robot_radius_m + this
   guard_horizon_steps: 5      # the command is checked over this many steps of dt (0.5 s)
   guard_halvings: 3           # tries 1/2, 1/4, 1/8 of the command, then slides, then stops
-# The same guard (speed limit, swept disc, backing out) against the step's own LiDAR returns, after
-# the map's (PD with safety enabled only). The map guard works at the estimated position; a robot
-# whose estimate is off drives into walls the map has elsewhere, the scan sees them where they are.
+# The same guard (swept disc, halving, sliding, backing out) against the step's own LiDAR returns,
+# after the map's (PD with safety enabled only). The map guard works at the estimated position; a
+# robot whose estimate is off drives into walls the map has elsewhere, the scan sees them where
+# they are. A last resort against contact: a smaller margin and horizon than the map guard's.
 scan_guard:
   enabled: true
   resolution_m: 0.05          # m, cells of the local obstacle grid built from the returns
   radius_m: 1.5               # m, half side of that grid (beyond the guard's reach)
+  margin_m: 0.03              # m; the swept disc has radius safety/robot_radius_m + this
+  horizon_steps: 2            # the command is checked over this many steps of dt (0.2 s)
   speed_limit: false          # true: the clearance speed limit from the scan too (else the map's alone)
 open_loop:
   nominal_speed_mps: 1.0      # speed along the path, by timing alone

@@ -73,6 +73,8 @@ ControllerNodeConfig LoadControllerNodeConfig(const ros::NodeHandle& pnh) {
   Read(pnh, "scan_guard/enabled", &f.scan_guard.enabled, &e);
   Read(pnh, "scan_guard/resolution_m", &f.scan_guard.resolution_m, &e);
   Read(pnh, "scan_guard/radius_m", &f.scan_guard.radius_m, &e);
+  Read(pnh, "scan_guard/margin_m", &f.scan_guard.margin_m, &e);
+  Read(pnh, "scan_guard/horizon_steps", &f.scan_guard.horizon_steps, &e);
   Read(pnh, "scan_guard/speed_limit", &f.scan_guard.speed_limit, &e);
   Read(pnh, "first_step_dt_s", &c.first_step_dt_s, &e);
   Read(pnh, "map_frame", &c.map_frame, &e);

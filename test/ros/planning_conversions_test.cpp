@@ -200,6 +200,8 @@ TEST(ControllerParamsTest, ShippedYamlStatesTheDefaults) {
   EXPECT_EQ(y["scan_guard"]["enabled"].as<bool>(), d.follower.scan_guard.enabled);
   EXPECT_EQ(y["scan_guard"]["resolution_m"].as<double>(), d.follower.scan_guard.resolution_m);
   EXPECT_EQ(y["scan_guard"]["radius_m"].as<double>(), d.follower.scan_guard.radius_m);
+  EXPECT_EQ(y["scan_guard"]["margin_m"].as<double>(), d.follower.scan_guard.margin_m);
+  EXPECT_EQ(y["scan_guard"]["horizon_steps"].as<int>(), d.follower.scan_guard.horizon_steps);
   EXPECT_EQ(y["scan_guard"]["speed_limit"].as<bool>(), d.follower.scan_guard.speed_limit);
   EXPECT_EQ(y["recovery_hold"]["enabled"].as<bool>(), d.recovery_hold.enabled);
   EXPECT_EQ(y["recovery_hold"]["max_hold_s"].as<double>(), d.recovery_hold.max_hold_s);

@@ -20,14 +20,22 @@ ValidationErrors ScanGuardConfig::Validate() const {
     e.push_back(Describe("scan_guard/radius_m", radius_m,
                          "at most 2000 cells of resolution_m (" + Num(resolution_m) + ")"));
   }
+  if (!FiniteAtLeast(margin_m, 0.0)) {
+    e.push_back(Describe("scan_guard/margin_m", margin_m, "finite and >= 0"));
+  }
+  if (horizon_steps < 1 || horizon_steps > 100) {
+    e.push_back(Describe("scan_guard/horizon_steps", horizon_steps, "in [1, 100]"));
+  }
   return e;
 }
 
 namespace {
 
-// The guard of the scan: the map guard's, without its speed limit unless asked (a limit that
-// reaches the full speed at any clearance above zero).
+// The guard of the scan: the map guard's with the scan's margin and horizon, without its speed
+// limit unless asked (a limit that reaches the full speed at any clearance above zero).
 SafetyConfig ScanSafety(const ScanGuardConfig& config, SafetyConfig safety) {
+  safety.guard_margin_m = config.margin_m;
+  safety.guard_horizon_steps = config.horizon_steps;
   if (!config.speed_limit) {
     safety.slow_clearance_m = 0.0;
     safety.full_speed_clearance_m = 1e-9;

@@ -39,10 +39,14 @@ TEST(ScanGuardTest, DefaultsAreValidAndBadValuesAreNamed) {
   ScanGuardConfig c;
   c.resolution_m = 0.0;
   c.radius_m = -1.0;
+  c.margin_m = -0.01;
+  c.horizon_steps = 0;
   ValidationErrors e = c.Validate();
-  ASSERT_EQ(e.size(), 2u);
+  ASSERT_EQ(e.size(), 4u);
   EXPECT_EQ(e[0].rfind("scan_guard/resolution_m = 0 must be", 0), 0u) << e[0];
   EXPECT_EQ(e[1].rfind("scan_guard/radius_m = -1 must be", 0), 0u) << e[1];
+  EXPECT_EQ(e[2].rfind("scan_guard/margin_m = -0.01 must be", 0), 0u) << e[2];
+  EXPECT_EQ(e[3].rfind("scan_guard/horizon_steps = 0 must be", 0), 0u) << e[3];
   EXPECT_THROW(ScanGuard(c, SafetyConfig{}), std::invalid_argument);
   c = ScanGuardConfig();
   c.radius_m = 1e6;  // 2e7 cells a side
@@ -53,24 +57,27 @@ TEST(ScanGuardTest, DefaultsAreValidAndBadValuesAreNamed) {
 
 TEST(ScanGuardTest, ACommandIntoAWallThatTheScanSeesIsCutOthersPass) {
   ScanGuard guard(ScanGuardConfig{}, SafetyConfig{});
-  const WallScan scan(0.4);
-  ASSERT_TRUE(guard.SetScan(scan.view));
+  const double reach = SafetyConfig().robot_radius_m + ScanGuardConfig().margin_m;  // 0.13 m
+  const double horizon = ScanGuardConfig().horizon_steps * kDt;                     // 0.2 s
+  // A wall 0.4 m ahead is beyond the reach of 1 m/s over the horizon: nothing to do.
+  ASSERT_TRUE(guard.SetScan(WallScan(0.4).view));
   EXPECT_GT(guard.obstacle_points(), 10);
-  // 1 m/s at the wall 0.4 m ahead: the 0.5 s horizon would cross it; what is left keeps the
-  // swept disc (0.1 m + 0.1 m margin) off the wall, within a cell of the grid.
+  EXPECT_EQ(guard.Apply(Vec2(1.0, 0.0), kDt, 1.0).action, GuardAction::kNone);
+  // At 0.25 m it is not: what is left keeps the swept disc off the wall, within a cell.
+  ASSERT_TRUE(guard.SetScan(WallScan(0.25).view));
   const SafeCommand into = guard.Apply(Vec2(1.0, 0.0), kDt, 1.0);
   EXPECT_NE(into.action, GuardAction::kNone);
   EXPECT_LT(into.command.x(), 1.0);
-  EXPECT_GE(0.4 - into.command.x() * 5 * kDt, 0.2 - 0.05) << into.command.x();
-  EXPECT_NEAR(into.clearance_m, 0.4, 0.06);  // within a cell
+  EXPECT_GE(0.25 - into.command.x() * horizon, reach - 0.06) << into.command.x();
+  EXPECT_NEAR(into.clearance_m, 0.25, 0.06);  // within a cell
   // Along the wall and away from it: unchanged (no speed limit from the scan by default).
   for (const Vec2& u : {Vec2(0.0, 1.0), Vec2(-1.0, 0.0), Vec2(0.0, -0.5)}) {
     const SafeCommand c = guard.Apply(u, kDt, 1.0);
     EXPECT_EQ(c.command, u);
     EXPECT_EQ(c.action, GuardAction::kNone);
   }
-  // With the scan's speed limit, the same command along the wall at 0.4 m... is at full speed
-  // (0.35 m is full_speed_clearance_m); at 0.25 m it is slowed.
+  // With the scan's speed limit, the same command along the wall at 0.25 m is slowed (full
+  // speed from safety/full_speed_clearance_m, 0.35 m).
   ScanGuardConfig limited;
   limited.speed_limit = true;
   ScanGuard slow(limited, SafetyConfig{});
@@ -82,7 +89,7 @@ TEST(ScanGuardTest, ACommandIntoAWallThatTheScanSeesIsCutOthersPass) {
 
 TEST(ScanGuardTest, InsideTheMarginItBacksOut) {
   ScanGuard guard(ScanGuardConfig{}, SafetyConfig{});
-  ASSERT_TRUE(guard.SetScan(WallScan(0.15).view));
+  ASSERT_TRUE(guard.SetScan(WallScan(0.11).view));  // inside 0.1 m + 0.03 m
   const SafeCommand c = guard.Apply(Vec2(0.0, 0.5), kDt, 1.0);
   EXPECT_TRUE(c.backed_off);
   EXPECT_LT(c.command.x(), 0.0) << "away from the wall at +x";

@@ -18,18 +18,23 @@ struct ScanGuardConfig {
   /// Half side of that grid around the robot, m; returns farther out are not obstacles to it.
   /// Must exceed the guard's reach (robot radius + margin + max speed x horizon).
   double radius_m = 1.5;
+  /// The swept disc's radius beyond safety/robot_radius_m, m; >= 0. Smaller than the map
+  /// guard's margin: this guard is the last resort against contact, and while the estimate is
+  /// right the map's guard keeps the robot farther off, so this one changes nothing.
+  double margin_m = 0.03;
+  /// The command's straight motion is checked over this many steps of dt; in [1, 100].
+  int horizon_steps = 2;
   /// Also apply the clearance speed limit (safety/slow_clearance_m ...) to the scan's
-  /// clearance. false: the speed limit stays the map guard's, and the scan guard only checks the
-  /// swept disc and backs out (it then changes nothing while the estimate is right).
+  /// clearance. false: the speed limit stays the map guard's.
   bool speed_limit = false;
 
   /// Every problem found, each naming its parameter ("scan_guard/...").
   ValidationErrors Validate() const;
 };
 
-/// The same guard as the map's (SafetyGuard: clearance speed limit, swept disc, halving,
-/// sliding, backing out), against the returns of the robot's own scan of this step instead of
-/// the mapped obstacles at the estimated position. The map guard trusts the estimate; a robot
+/// The same guard as the map's (SafetyGuard: swept disc, halving, sliding, backing out; with
+/// its own, smaller margin and horizon), against the returns of the robot's own scan of this
+/// step instead of the mapped obstacles at the estimated position. The map guard trusts the estimate; a robot
 /// whose estimate is off (a kidnap, a drift the filter has not caught) drives into walls the
 /// map has elsewhere. The scan sees the walls where they are: in base_link, the robot at its
 /// origin (the robot does not rotate, so a command in the map frame is one in base_link). Only
