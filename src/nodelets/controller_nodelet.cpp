@@ -7,8 +7,6 @@
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <geometry_msgs/TwistStamped.h>
-#include <message_filters/subscriber.h>
-#include <message_filters/time_synchronizer.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
@@ -21,6 +19,7 @@
 #include "entropy_explorer/LocalizationStatus.h"
 #include "entropy_explorer/core/control/path_follower.h"
 #include "entropy_explorer/core/control/recovery_hold.h"
+#include "entropy_explorer/ros/controller_inputs.h"
 #include "entropy_explorer/ros/controller_messages.h"
 #include "entropy_explorer/ros/controller_params.h"
 #include "entropy_explorer/ros/conversions.h"
@@ -32,10 +31,10 @@
 namespace entropy_explorer {
 
 class ControllerNodelet : public nodelet::Nodelet {
-  using Pose = geometry_msgs::PoseWithCovarianceStamped;
-  using Plan = nav_msgs::Path;
-  using Status = entropy_explorer::LocalizationStatus;
-  using Scan = sensor_msgs::LaserScan;
+  using Pose = ros_ctrl::StepInputs::Pose;
+  using Plan = ros_ctrl::StepInputs::Plan;
+  using Status = ros_ctrl::StepInputs::Status;
+  using Scan = ros_ctrl::StepInputs::Scan;
 
  public:
   ~ControllerNodelet() override {
@@ -47,17 +46,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   static constexpr std::uint64_t kGuardLogEverySteps = 500;
 
   void LogGuardStats() {
-    const control::GuardStats& g = follower_->guard_stats();
-    NODELET_INFO(
-        "controller: t = %.1f s, guard changed %lu of %lu commands (%lu slowed, %lu "
-        "slid, %lu stopped, %lu backed off); %lu speed-limited by clearance; scan guard changed "
-        "%lu of %lu (%lu stopped)",
-        ring_.last().toSec(), static_cast<unsigned long>(g.interventions),
-        static_cast<unsigned long>(g.commands), static_cast<unsigned long>(g.slowed),
-        static_cast<unsigned long>(g.slid), static_cast<unsigned long>(g.stopped),
-        static_cast<unsigned long>(g.backed_off), static_cast<unsigned long>(g.speed_limited),
-        static_cast<unsigned long>(g.scan_interventions),
-        static_cast<unsigned long>(g.scan_commands), static_cast<unsigned long>(g.scan_stopped));
+    NODELET_INFO("controller: t = %.1f s, %s", ring_.last().toSec(),
+                 ros_conv::GuardStatsLine(follower_->guard_stats()).c_str());
   }
 
   void onInit() override {
@@ -75,33 +65,12 @@ class ControllerNodelet : public nodelet::Nodelet {
         nh.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", ros_topics::kPerStepQueue);
     status_pub_ = nh.advertise<ControllerStatus>("controller/status", ros_topics::kPerStepQueue);
     map_sub_ = nh.subscribe("map", 1, &ControllerNodelet::OnMap, this);
-    pose_sub_.subscribe(nh, "pose", config_.sync_queue_size);
-    plan_sub_.subscribe(nh, "plan", config_.sync_queue_size);
-    // ExactTime sets: pose + plan, with localization/status for the hold and the simulator's
-    // `scan` for the scan guard.
-    const int q = config_.sync_queue_size;
-    const bool with_status = config_.recovery_hold.enabled;
     const bool with_scan = ScanGuarded();
-    if (with_status) status_sub_.subscribe(nh, "localization/status", q);
-    if (with_scan) scan_sub_.subscribe(nh, "scan", q);
-    if (with_status && with_scan) {
-      sync_status_scan_ =
-          std::make_unique<message_filters::TimeSynchronizer<Pose, Plan, Status, Scan>>(
-              pose_sub_, plan_sub_, status_sub_, scan_sub_, q);
-      sync_status_scan_->registerCallback(&ControllerNodelet::OnStepStatusScan, this);
-    } else if (with_status) {
-      sync_with_status_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan, Status>>(
-          pose_sub_, plan_sub_, status_sub_, q);
-      sync_with_status_->registerCallback(&ControllerNodelet::OnStepWithStatus, this);
-    } else if (with_scan) {
-      sync_with_scan_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan, Scan>>(
-          pose_sub_, plan_sub_, scan_sub_, q);
-      sync_with_scan_->registerCallback(&ControllerNodelet::OnStepWithScan, this);
-    } else {
-      sync_ = std::make_unique<message_filters::TimeSynchronizer<Pose, Plan>>(pose_sub_, plan_sub_,
-                                                                             q);
-      sync_->registerCallback(&ControllerNodelet::OnStepWithoutStatus, this);
-    }
+    inputs_ = std::make_unique<ros_ctrl::StepInputs>(
+        nh, config_.recovery_hold.enabled, with_scan, config_.sync_queue_size,
+        [this](const auto& pose, const auto& plan, const auto& status, const auto& scan) {
+          OnStep(pose, plan, status.get(), scan.get());
+        });
     const control::SafetyConfig& s = config_.follower.safety;
     NODELET_INFO(
         "controller: %s, advance %s, safety %s (clearance %.2f-%.2f m, guard %d steps), "
@@ -126,22 +95,6 @@ class ControllerNodelet : public nodelet::Nodelet {
   bool ScanGuarded() const {
     return config_.follower.controller == control::ControllerType::kPd &&
            config_.follower.safety.enabled && config_.follower.scan_guard.enabled;
-  }
-
-  void OnStepStatusScan(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan,
-                        const Status::ConstPtr& status, const Scan::ConstPtr& scan) {
-    OnStep(pose, plan, status.get(), scan.get());
-  }
-  void OnStepWithStatus(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan,
-                        const Status::ConstPtr& status) {
-    OnStep(pose, plan, status.get(), nullptr);
-  }
-  void OnStepWithScan(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan,
-                      const Scan::ConstPtr& scan) {
-    OnStep(pose, plan, nullptr, scan.get());
-  }
-  void OnStepWithoutStatus(const Pose::ConstPtr& pose, const Plan::ConstPtr& plan) {
-    OnStep(pose, plan, nullptr, nullptr);
   }
 
   // `status`: the step's localization/status (null without the recovery hold); `scan`: the
@@ -220,14 +173,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   GridInfo info_;
   std::vector<float> probability_;
   std::vector<std::uint8_t> known_;
-  message_filters::Subscriber<Pose> pose_sub_;
-  message_filters::Subscriber<Plan> plan_sub_;
-  message_filters::Subscriber<Status> status_sub_;
-  message_filters::Subscriber<Scan> scan_sub_;
-  std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan>> sync_;
-  std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan, Status>> sync_with_status_;
-  std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan, Scan>> sync_with_scan_;
-  std::unique_ptr<message_filters::TimeSynchronizer<Pose, Plan, Status, Scan>> sync_status_scan_;
+  std::unique_ptr<ros_ctrl::StepInputs> inputs_;
   ros_ring::StepRing ring_;
   unsigned rejected_ = 0;
   std::uint64_t steps_ = 0;

@@ -2,6 +2,8 @@
 
 #include <geometry_msgs/Twist.h>
 
+#include <sstream>
+
 namespace entropy_explorer::ros_conv {
 
 geometry_msgs::TwistStampedPtr MakeStampedCommand(const ros::Time& stamp, const std::string& frame,
@@ -20,6 +22,16 @@ void PublishCommand(const ros::Time& stamp, const std::string& frame, const Vec2
   const geometry_msgs::TwistStampedPtr stamped = MakeStampedCommand(stamp, frame, u);
   ring->Publish(stamp, stamped_pub, stamped);
   ring->Publish(stamp, plain_pub, boost::make_shared<geometry_msgs::Twist>(stamped->twist));
+}
+
+std::string GuardStatsLine(const control::GuardStats& g) {
+  std::ostringstream out;
+  out << "guard changed " << g.interventions << " of " << g.commands << " commands (" << g.slowed
+      << " slowed, " << g.slid << " slid, " << g.stopped << " stopped, " << g.backed_off
+      << " backed off); " << g.speed_limited << " speed-limited by clearance; scan guard changed "
+      << g.scan_interventions << " of " << g.scan_commands << " (" << g.scan_stopped
+      << " stopped)";
+  return out.str();
 }
 
 ControllerStatusPtr MakeControllerStatus(const ros::Time& stamp, const std::string& frame,

@@ -24,6 +24,10 @@ void PublishCommand(const ros::Time& stamp, const std::string& frame, const Vec2
                     const ros::Publisher& stamped_pub, const ros::Publisher& plain_pub,
                     ros_ring::StepRing* ring);
 
+/// The guards' counts as one log line ("guard changed ... of ... commands (...); ...; scan
+/// guard changed ... of ...").
+std::string GuardStatsLine(const control::GuardStats& g);
+
 /// controller/status: the follower's path, its last safety decision and guard counts, the
 /// number of messages the node refused, and the recovery hold's state (`hold` null: none).
 ControllerStatusPtr MakeControllerStatus(const ros::Time& stamp, const std::string& frame,
