@@ -64,17 +64,13 @@ bool ScanGuard::SetScan(const mapping::ScanView& scan) {
     return false;
   }
   std::fill(mask_.begin(), mask_.end(), 0);
-  for (int i = 0; i < scan.count; ++i) {
-    const double r = scan.ranges[i];
-    if (!std::isfinite(r) || r < scan.range_min_m || r >= scan.range_max_m) continue;
-    const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
-    const Vec2 p = scan.origin + r * Vec2(std::cos(a), std::sin(a));
-    const Cell c = info_.WorldToCell(p);
-    if (!info_.Contains(c)) continue;
+  mapping::ForEachReturn(scan, [&](int, const Vec2& end) {
+    const Cell c = info_.WorldToCell(end);
+    if (!info_.Contains(c)) return;
     std::uint8_t& m = mask_[info_.Index(c)];
     if (!m) ++points_;
     m = 1;
-  }
+  });
   has_scan_ = clearance_.SetObstacles(info_, mask_);
   return has_scan_;
 }

@@ -35,19 +35,15 @@ void HitCounts::Follow(const GridInfo& grown) {
 int HitCounts::AddEndpoints(const ScanView& scan, std::vector<int>* changed) {
   if (scan.ranges == nullptr || scan.count <= 0 || info_.NumCells() == 0) return 0;
   int counted = 0;
-  for (int i = 0; i < scan.count; ++i) {
-    const double r = scan.ranges[i];
-    if (!std::isfinite(r) || r < scan.range_min_m || r >= scan.range_max_m) continue;
-    const double angle = scan.angle_min_rad + i * scan.angle_increment_rad;
-    const Vec2 end = scan.origin + r * Vec2(std::cos(angle), std::sin(angle));
+  ForEachReturn(scan, [&](int, const Vec2& end) {
     const Cell cell = info_.WorldToCell(end);
-    if (!info_.Contains(cell)) continue;
+    if (!info_.Contains(cell)) return;
     const int index = info_.Index(cell);
     std::uint16_t& c = counts_[static_cast<std::size_t>(index)];
     if (c < kMaxCount) ++c;
     ++counted;
     if (changed != nullptr) changed->push_back(index);
-  }
+  });
   return counted;
 }
 

@@ -52,7 +52,7 @@ class ScanGuard {
   /// Forgets the scan (a step without one): Apply() then passes commands unchanged.
   void Clear();
   bool has_scan() const { return has_scan_; }
-  /// Returns inside the local grid in the last scan.
+  /// Cells of the local grid holding a return of the last scan.
   int obstacle_points() const { return points_; }
 
   /// The safe version of `command` (m/s) for a step of `dt_s` s; unchanged without a scan.

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include <cstdint>
 #include <vector>
 
@@ -38,6 +40,19 @@ struct ScanView {
   double range_min_m = 0.0;
   double range_max_m = 0.0;
 };
+
+/// Calls f(i, end) for every ray i of `scan` that returned (a finite range in [range_min_m,
+/// range_max_m)), end = origin + r (cos a, sin a) at the ray's angle a.
+template <typename F>
+void ForEachReturn(const ScanView& scan, F&& f) {
+  if (scan.ranges == nullptr) return;
+  for (int i = 0; i < scan.count; ++i) {
+    const double r = scan.ranges[i];
+    if (!std::isfinite(r) || r < scan.range_min_m || r >= scan.range_max_m) continue;
+    const double angle = scan.angle_min_rad + i * scan.angle_increment_rad;
+    f(i, Vec2(scan.origin + r * Vec2(std::cos(angle), std::sin(angle))));
+  }
+}
 
 /// Outcome of OccupancyGrid::IntegrateScan.
 enum class ScanStatus {
